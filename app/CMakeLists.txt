@@ -1,0 +1,20 @@
+# The command line `viewseq`: every app/cli/*.cc is compiled in, and each command file
+# registers itself, so adding a command touches no shared file. Links no GUI library.
+file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc")
+add_executable(viewseq ${cli_sources})
+set(viewseq_engine_modules "")
+foreach(module core geometry io world mapping route synthesis recognition localization package)
+  if(TARGET viewseq_${module})
+    list(APPEND viewseq_engine_modules viewseq_${module})
+    string(TOUPPER ${module} module_upper)
+    target_compile_definitions(viewseq PRIVATE VIEWSEQ_HAS_${module_upper}=1)
+  endif()
+endforeach()
+target_link_libraries(viewseq PRIVATE ${viewseq_engine_modules})
+target_compile_definitions(viewseq PRIVATE VIEWSEQ_VERSION="${PROJECT_VERSION}")
+viewseq_set_warnings(viewseq)
+install(TARGETS viewseq)
+
+if(VIEWSEQ_BUILD_GUI AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/studio/CMakeLists.txt")
+  add_subdirectory(studio)
+endif()

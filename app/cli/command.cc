@@ -1,0 +1,123 @@
+#include "app/cli/command.h"
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <mutex>
+
+namespace viewseq::cli {
+
+std::optional<std::string> Args::Get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string Args::Require(const std::string& name) const {
+  auto value = Get(name);
+  if (!value) throw UsageError("missing required option --" + name);
+  return *value;
+}
+
+std::string Args::GetOr(const std::string& name, const std::string& fallback) const {
+  return Get(name).value_or(fallback);
+}
+
+double Args::GetDouble(const std::string& name, double fallback) const {
+  auto value = Get(name);
+  if (!value) return fallback;
+  char* end = nullptr;
+  const double number = std::strtod(value->c_str(), &end);
+  if (value->empty() || end != value->c_str() + value->size() || !std::isfinite(number)) {
+    throw UsageError("--" + name + " expects a finite number, got '" + *value + "'");
+  }
+  return number;
+}
+
+long long Args::GetInt(const std::string& name, long long fallback) const {
+  auto value = Get(name);
+  if (!value) return fallback;
+  char* end = nullptr;
+  const long long number = std::strtoll(value->c_str(), &end, 10);
+  if (value->empty() || end != value->c_str() + value->size()) {
+    throw UsageError("--" + name + " expects an integer, got '" + *value + "'");
+  }
+  return number;
+}
+
+Args ParseArgs(const std::vector<OptionSpec>& options, const std::vector<std::string>& argv) {
+  Args args;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& token = argv[i];
+    if (token.rfind("--", 0) != 0 || token == "--") {
+      args.positional_.push_back(token);
+      continue;
+    }
+    std::string name = token.substr(2), value;
+    bool has_inline_value = false;
+    if (auto eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_inline_value = true;
+    }
+    const OptionSpec* spec = nullptr;
+    for (const auto& option : options) {
+      if (option.name == name) spec = &option;
+    }
+    if (!spec) throw UsageError("unknown option --" + name + " (see --help)");
+    if (spec->value.empty()) {
+      if (has_inline_value) throw UsageError("--" + name + " takes no value");
+      args.values_[name] = "1";
+      continue;
+    }
+    if (!has_inline_value) {
+      if (i + 1 >= argv.size()) throw UsageError("--" + name + " needs a value " + spec->value);
+      value = argv[++i];
+    }
+    args.values_[name] = value;
+  }
+  return args;
+}
+
+std::vector<Command>& MutableCommands() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+void RegisterCommand(Command command) { MutableCommands().push_back(std::move(command)); }
+const std::vector<Command>& Commands() { return MutableCommands(); }
+
+namespace {
+
+CancellationToken& InterruptToken() {
+  static CancellationToken token;
+  return token;
+}
+
+std::mutex g_progress_mutex;
+bool g_progress_line_open = false;
+
+extern "C" void HandleInterrupt(int) { InterruptToken().Cancel(); }
+
+}  // namespace
+
+Progress MakeTerminalProgress() {
+  std::signal(SIGINT, HandleInterrupt);
+  std::signal(SIGTERM, HandleInterrupt);
+  return Progress(
+      [](double fraction, const std::string& stage) {
+        std::lock_guard lock(g_progress_mutex);
+        std::fprintf(stderr, "\r%-40.40s %5.1f %%", stage.c_str(), 100.0 * fraction);
+        std::fflush(stderr);
+        g_progress_line_open = true;
+      },
+      InterruptToken());
+}
+
+void FinishTerminalProgress() {
+  std::lock_guard lock(g_progress_mutex);
+  if (g_progress_line_open) std::fprintf(stderr, "\n");
+  g_progress_line_open = false;
+}
+
+}  // namespace viewseq::cli

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/core/progress.h"
+
+namespace viewseq::cli {
+
+// Wrong use of the command line (unknown option, missing value): exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One option a command accepts. Flags take no value.
+struct OptionSpec {
+  std::string name;   // without the leading "--"
+  std::string value;  // placeholder shown in help ("PATH"); empty for a flag
+  std::string help;
+  std::string default_value;  // shown in help; empty = none
+};
+
+// Parsed arguments of one command.
+class Args {
+ public:
+  bool Has(const std::string& name) const { return values_.count(name) > 0; }
+  std::optional<std::string> Get(const std::string& name) const;
+  // The value of a required option; throws UsageError naming it when absent.
+  std::string Require(const std::string& name) const;
+  std::string GetOr(const std::string& name, const std::string& fallback) const;
+  // Numeric values; throw UsageError when the value is not a finite number / integer.
+  double GetDouble(const std::string& name, double fallback) const;
+  long long GetInt(const std::string& name, long long fallback) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  friend Args ParseArgs(const std::vector<OptionSpec>&, const std::vector<std::string>&);
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+// Parses `--name value`, `--name=value` and flags; rejects unknown options.
+Args ParseArgs(const std::vector<OptionSpec>& options, const std::vector<std::string>& argv);
+
+struct Command {
+  std::string name;     // may contain a space for nested commands ("world export")
+  std::string summary;  // one line for `viewseq --help`
+  std::string usage;    // positional part of the usage line, e.g. "PATH"
+  std::vector<OptionSpec> options;
+  // Runs the command; returns the exit code (0 success, 1 failure). Engine errors thrown
+  // from here are reported by main with exit code 1, UsageError with 2.
+  std::function<int(const Args&)> run;
+};
+
+// Registration happens from static objects in each command's file.
+void RegisterCommand(Command command);
+const std::vector<Command>& Commands();
+
+struct CommandRegistrar {
+  explicit CommandRegistrar(Command command) { RegisterCommand(std::move(command)); }
+};
+
+// A Progress that prints a single updating line on stderr and is cancelled by Ctrl-C.
+Progress MakeTerminalProgress();
+// Ends the progress line (prints a newline if one is pending).
+void FinishTerminalProgress();
+
+}  // namespace viewseq::cli

@@ -1,0 +1,1 @@
+viewseq_add_engine_module(NAME core LIBS Threads::Threads)

@@ -1,0 +1,1 @@
+viewseq_add_engine_module(NAME recognition DEPS core geometry io LIBS viewseq_libsvm)

@@ -1,0 +1,1 @@
+viewseq_add_engine_module(NAME synthesis DEPS core geometry io mapping route)

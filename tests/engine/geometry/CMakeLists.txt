@@ -1,0 +1,1 @@
+viewseq_add_gtest_dir(NAME geometry LIBS viewseq_geometry)
