@@ -1,0 +1,49 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include <QObject>
+#include <QString>
+
+#include "engine/core/progress.h"
+
+namespace viewseq::widgets {
+
+// Runs one engine job at a time on a worker thread (QtConcurrent) with the engine's
+// Progress and CancellationToken. Progress reports from the worker are marshalled to the GUI
+// thread with queued invocations. The job's result is applied by `apply` on the GUI thread
+// only when the job succeeded: a cancelled or failed job changes nothing. GUI thread only,
+// except `work`, which runs on the worker.
+class JobRunner : public QObject {
+  Q_OBJECT
+
+ public:
+  // The worker part: does the computation and returns the GUI-thread part that applies it.
+  using Work = std::function<std::function<void()>(const Progress& progress)>;
+
+  explicit JobRunner(QObject* parent = nullptr);
+  ~JobRunner() override;
+
+  // Starts a job; returns false (and does nothing) while another one runs.
+  bool Start(const QString& name, Work work);
+  void Cancel();
+  bool IsRunning() const;
+  QString current_name() const;
+  // Blocks (processing events) until the current job ended; for tests and --screenshot.
+  void WaitForIdle();
+
+ signals:
+  void Started(const QString& name);
+  void ProgressChanged(double fraction, const QString& stage);
+  void Succeeded(const QString& name);
+  void Cancelled(const QString& name);
+  void Failed(const QString& name, const QString& message);
+  void Idle();
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace viewseq::widgets

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <memory>
+
+#include <QMainWindow>
+#include <QString>
+#include <QStringList>
+
+namespace viewseq::widgets {
+
+class MapView;
+class RouteDocument;
+class RouteEditor;
+class JobRunner;
+struct StudioProject;
+
+// How the studio starts.
+struct StudioOptions {
+  QString open_path;        // dataset folder, Strecha scene or .vsproj; empty = campus demo
+  bool build_campus = true; // with no path: simulate and map the campus in background jobs
+  int campus_frames = 0;    // 0 = the full acquisition route; small numbers for tests
+  int campus_width = 512;   // simulated equirectangular image size
+  bool restore_state = true;
+};
+
+// The studio's window: map view in the centre, layer panel, route list and log docks, the
+// job progress in the status bar. GUI thread only.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(const StudioOptions& options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  MapView* map_view() const;
+  RouteDocument* routes() const;
+  RouteEditor* route_editor() const;
+  JobRunner* jobs() const;
+  const StudioProject& project() const;
+  bool IsDirty() const;
+
+  // Opens a dataset folder, Strecha scene or project file; errors are shown in a message
+  // box (or thrown when `throw_errors`). Returns success.
+  bool OpenPath(const QString& path, bool throw_errors = false);
+  bool SaveProjectAs(const QString& file);
+  // Waits until background jobs ended (for --screenshot and tests).
+  void WaitForJobs();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  // Docks of the inspection tools (mainwindow_docks.cc).
+  void AddInspectionDocks();
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  friend struct Impl;
+};
+
+}  // namespace viewseq::widgets

@@ -1,0 +1,127 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <Eigen/Core>
+#include <QImage>
+#include <QOpenGLWidget>
+#include <QString>
+
+#include "widgets/map_scene.h"
+
+namespace viewseq::widgets {
+
+// Layers of the map view, each toggleable (LayerPanel).
+enum class MapLayer {
+  kPoints,
+  kEstimatedTrajectory,
+  kTruthTrajectory,
+  kCameras,
+  kWorld,
+  kRoutes,
+  kLocations,
+  kGrid,
+  kScaleBar,
+  kAxes,
+};
+constexpr int kMapLayerCount = 10;
+
+enum class PointColoring { kHeight, kObservations, kPlain };
+
+// What a click hit.
+struct MapPick {
+  enum class Kind { kNothing, kPoint, kCamera, kLocation, kRouteVertex, kGround };
+  Kind kind = Kind::kNothing;
+  int index = -1;      // point / camera index, location index within its route, vertex index
+  int route_id = -1;   // for kLocation and kRouteVertex
+  int id = -1;         // camera id or location id
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  QString Describe() const;  // one line for the status bar
+};
+
+// The 3D map: a QOpenGLWidget hosting a VTK render window (no VTK in this header). Top view
+// (orthographic, north up) by default; left drag rotates in 3D orbit mode and pans in top
+// view, middle drag pans, wheel zooms about the cursor. Picking works in device pixels so it
+// is correct on high-DPI screens.
+//
+// Route drawing: in draw mode, a left click on the ground emits GroundClicked; pressing on a
+// vertex handle of an editable route and dragging emits VertexDragged (once per move) and
+// VertexDragFinished; Delete, Return/Enter and Escape emit the matching key signals; a
+// double click emits FinishRequested. The view never edits routes itself (RouteEditor does).
+//
+// All methods must be called from the GUI thread.
+class MapView : public QOpenGLWidget {
+  Q_OBJECT
+
+ public:
+  explicit MapView(QWidget* parent = nullptr);
+  ~MapView() override;
+
+  // Replaces everything drawn. Keeps the camera unless `fit` is set.
+  void SetScene(const MapScene& scene, bool fit = false);
+  const MapScene& scene() const;
+  // Replaces only the routes (cheap; used while editing).
+  void SetRoutes(const std::vector<SceneRoute>& routes);
+
+  void SetLayerVisible(MapLayer layer, bool visible);
+  bool IsLayerVisible(MapLayer layer) const;
+  void SetPointColoring(PointColoring coloring);
+  PointColoring point_coloring() const;
+  void SetPointSize(double pixels);
+  double point_size() const;
+  // Highlights one location (route id and location index); (-1, -1) clears.
+  void SetSelectedLocation(int route_id, int location_index);
+  void SetBackground(const Rgb& color);
+  // Grid spacing in metres (also the snapping step of RouteEditor).
+  void SetGridSpacing(double metres);
+  double grid_spacing() const;
+
+  // Camera: orthographic top view (default) or perspective 3D orbit.
+  void SetTopView(bool top);
+  bool IsTopView() const;
+  void FitAll();
+  // Zooms by a factor about the view centre (> 1 zooms in).
+  void Zoom(double factor);
+
+  void SetDrawMode(bool on);
+  bool IsDrawMode() const;
+
+  // Picking at a position in logical widget pixels (as in mouse events).
+  MapPick PickAt(const QPoint& logical_pos) const;
+  // The point on the ground plane z = 0 under a logical widget position.
+  std::optional<Eigen::Vector2d> GroundAt(const QPoint& logical_pos) const;
+  // Logical widget position of a world point (for tests and overlays).
+  std::optional<QPointF> ProjectToWidget(const Eigen::Vector3d& point_in_world) const;
+
+  // Renders the current view off screen at the widget's size and returns it.
+  QImage Snapshot();
+
+ signals:
+  void Picked(const viewseq::widgets::MapPick& pick);
+  void GroundClicked(const Eigen::Vector2d& point_on_ground);
+  void VertexDragged(int route_id, int vertex_index, const Eigen::Vector2d& point_on_ground);
+  void VertexDragFinished(int route_id, int vertex_index);
+  void VertexSelected(int route_id, int vertex_index);
+  void DeleteRequested();
+  void FinishRequested();
+  void CancelRequested();
+  void HoverChanged(const QString& text);
+
+ protected:
+  void initializeGL() override;
+  void paintGL() override;
+  void resizeGL(int w, int h) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace viewseq::widgets

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+
+#include "widgets/map_scene.h"
+
+namespace viewseq::widgets {
+
+// A route as the studio edits it: a polyline on the ground and the spacing of its
+// viewpoints. Locations are derived (PlaceRouteLocations), never stored as edits.
+struct StudioRoute {
+  int id = 0;
+  QString name;
+  std::vector<Eigen::Vector2d> vertices;
+  double spacing_m = 10.0;
+  bool visible = true;
+  bool editable = true;  // false for the world's built-in routes shown for reference
+
+  bool operator==(const StudioRoute& other) const = default;
+  double LengthM() const;
+};
+
+// Viewpoints of a route: one every `spacing_m` along the polyline from its start, facing
+// along the segment; at each interior vertex (a turn) two locations at the vertex, one per
+// direction of the two segments that meet there. Ids count from 0 along the route.
+std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d>& vertices,
+                                               double spacing_m, double height_m = 1.2);
+
+// The routes of a project, edited only through the undo stack (every mutating method below
+// pushes a command). Signals RoutesChanged after each change, including undo and redo.
+// GUI thread only.
+class RouteDocument : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit RouteDocument(QObject* parent = nullptr);
+
+  QUndoStack* undo_stack() { return &undo_stack_; }
+  const std::vector<StudioRoute>& routes() const { return routes_; }
+  const StudioRoute* Find(int id) const;
+  int IndexOf(int id) const;
+
+  // Edits (undoable). Return the id of a created route.
+  int AddRoute(const QString& name, const std::vector<Eigen::Vector2d>& vertices = {},
+               double spacing_m = 10.0);
+  int DuplicateRoute(int id);
+  void RemoveRoute(int id);
+  void RenameRoute(int id, const QString& name);
+  void SetRouteVisible(int id, bool visible);
+  void SetSpacing(int id, double spacing_m);
+  void AddVertex(int id, const Eigen::Vector2d& point);
+  void InsertVertex(int id, int index, const Eigen::Vector2d& point);
+  void RemoveVertex(int id, int index);
+  // Consecutive moves of the same vertex merge into one undo step until EndVertexMove.
+  void MoveVertex(int id, int index, const Eigen::Vector2d& point);
+  void EndVertexMove();
+  void SetVertices(int id, const std::vector<Eigen::Vector2d>& vertices, const QString& text);
+
+  // Replaces all routes without an undo step (project load); clears the undo stack.
+  void Reset(const std::vector<StudioRoute>& routes);
+
+  // Routes as the map view draws them (visible ones, with their locations).
+  std::vector<SceneRoute> SceneRoutes() const;
+
+  // Direct state change used by the undo commands; not for callers.
+  void ApplyState(const std::vector<StudioRoute>& routes);
+  int NextId() { return next_id_++; }
+
+ signals:
+  void RoutesChanged();
+
+ private:
+  void PushState(const std::vector<StudioRoute>& after, const QString& text, int merge_id = -1);
+
+  std::vector<StudioRoute> routes_;
+  QUndoStack undo_stack_;
+  int next_id_ = 1;
+  bool move_open_ = false;
+};
+
+// Routes files: the engine's JSON route format and a CSV of vertices (`route,x,y` with a
+// header). Readers throw InputError naming file, line and field; writers are atomic.
+std::vector<StudioRoute> ReadRoutesJson(const std::string& path);
+void WriteRoutesJson(const std::string& path, const std::vector<StudioRoute>& routes);
+std::vector<StudioRoute> ReadRoutesCsv(const std::string& path);
+void WriteRoutesCsv(const std::string& path, const std::vector<StudioRoute>& routes);
+
+}  // namespace viewseq::widgets
