@@ -38,6 +38,9 @@ struct Map {
   std::vector<MapPoint> points;
   double bucket_size_m = 2.0;  // suggested bucket edge for the synthesis index
   nlohmann::json provenance;   // dataset, options, method, report figures
+  // Folder image paths are written relative to (absolute when outside it or empty).
+  std::filesystem::path dataset_root;
+  nlohmann::json report;  // the MappingReport as JSON (map/report.json)
 };
 
 }  // namespace viewseq

@@ -1,0 +1,33 @@
+#pragma once
+
+#include "engine/core/progress.h"
+#include "engine/io/dataset.h"
+#include "engine/mapping/map.h"
+#include "engine/mapping/mapping_report.h"
+
+namespace viewseq {
+
+// Options of map building from images with known poses (a Strecha scene).
+struct PosedMapOptions {
+  int max_features = 8000;           // SIFT features per image
+  double ratio_test = 0.8;           // Lowe's ratio test on the two nearest neighbours
+  int pair_window = 3;               // match each image with the next `pair_window` images
+  double max_epipolar_px = 2.0;      // matches farther from the known epipolar line: dropped
+  double max_reprojection_px = 2.0;  // points with a larger error in any observing image
+  double min_parallax_deg = 2.0;
+  int min_observations = 2;  // images that must see a point
+  double bucket_size_m = 0.5;
+
+  void Check() const;
+};
+
+// Builds a map from posed images: SIFT matching between image pairs, epipolar filtering with
+// the known poses, tracks merged across pairs, multi-view triangulation, reprojection filter.
+// Keyframes take the dataset's poses. Fills `report` with the median reprojection error and
+// the pair relative-pose errors of the bearing-vector RANSAC against the given poses.
+// Throws InputError when frames lack poses or images are unreadable, CancelledError when
+// cancelled.
+Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const Progress& progress,
+                  MappingReport* report);
+
+}  // namespace viewseq

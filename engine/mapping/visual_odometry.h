@@ -1,0 +1,52 @@
+#pragma once
+
+#include "engine/core/progress.h"
+#include "engine/io/dataset.h"
+#include "engine/mapping/feature_tracker.h"
+#include "engine/mapping/map.h"
+#include "engine/mapping/mapping_report.h"
+#include "engine/mapping/relative_pose.h"
+
+namespace viewseq {
+
+// Options of map building from an image sequence (the paper's Sec. III).
+struct MappingOptions {
+  TrackerOptions tracker;
+  RelativePoseOptions relative_pose;
+  // Visual rotation is refused, and odometry used for rotation too, when it differs from the
+  // odometry's rotation (yaw change) by more than this.
+  double max_rotation_disagreement_deg = 2.0;
+  // Steps shorter than this (odometry distance) count as standing still: the frame is
+  // skipped for pose estimation (warning) and the vehicle pose is kept.
+  double min_step_m = 0.02;
+  // Without odometry: translation length per frame pair (0 = unit length, up to scale).
+  double user_scale_m = 0;
+  // Camera centre height above the ground (odometry is planar; the map's z is up).
+  double camera_height_m = 1.6;
+  // Triangulation: features tracked over at least this many consecutive frames, from the
+  // first and last frame of the track.
+  int min_track_length = 5;
+  double min_parallax_deg = 2.0;      // at the point, between the two rays
+  double max_reprojection_deg = 0.3;  // angular residual in every frame of the track
+  double max_point_distance_m = 80;   // from the nearer of the two cameras
+  double bucket_size_m = 2.0;         // written to the map for the synthesis index
+  // Every n-th frame becomes a keyframe of the map (all frames are tracked).
+  int keyframe_every = 1;
+  // Use frames [first_frame, first_frame + max_frames) (0 = all).
+  int first_frame = 0;
+  int max_frames = 0;
+
+  void Check() const;
+};
+
+// Builds a map from a sequence: Harris/LK tracking, bearing-vector eight-point RANSAC per
+// frame pair, scale from odometry (or unit/user scale without it), odometry fallback for
+// rotation, triangulation of long tracks. Keyframes carry the estimated poses. Fills `report`
+// (when given) including the figures against ground truth where the dataset has it.
+// Throws InputError for unreadable images or odometry that does not match the frames,
+// OptionsError on bad options, ComputationError when fewer than 2 frames can be used,
+// CancelledError when cancelled.
+Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
+                         const Progress& progress, MappingReport* report);
+
+}  // namespace viewseq
