@@ -1,12 +1,12 @@
 #pragma once
 
+#include <QWidget>
 #include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <QWidget>
 #include <opencv2/core.hpp>
 
 #include "engine/geometry/camera.h"

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <QObject>
+#include <QWidget>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -11,8 +13,6 @@
 #include <thread>
 
 #include <Eigen/Core>
-#include <QObject>
-#include <QWidget>
 #include <opencv2/core.hpp>
 
 class QLabel;

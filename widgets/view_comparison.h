@@ -1,11 +1,11 @@
 #pragma once
 
+#include <QWidget>
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <QWidget>
 #include <opencv2/core.hpp>
 
 #include "engine/core/object_class.h"

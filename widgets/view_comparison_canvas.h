@@ -1,11 +1,11 @@
 #pragma once
 
-#include <optional>
-#include <vector>
-
 #include <QColor>
 #include <QImage>
 #include <QWidget>
+#include <optional>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "engine/core/object_class.h"
