@@ -1,0 +1,81 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/types.hpp>
+
+#include "engine/geometry/camera.h"
+#include "engine/geometry/rigid3d.h"
+
+namespace viewseq {
+
+// A convex volume bounded by planes; a point p is inside when n . p + d >= 0 for every plane
+// (n, d). Built for a pinhole view (or one window of it) between a near and a far depth.
+struct Frustum {
+  std::vector<Eigen::Vector4d> planes;  // (n.x, n.y, n.z, d), n pointing inwards
+
+  // The pyramidal volume of the pixel rectangle `rect` of a pinhole camera at
+  // `world_from_cam`, between depths near_m and far_m along the optical axis. The side planes
+  // pass through the camera centre and the rectangle's outer pixel edges (rect.x - 0.5 ...).
+  // Distortion is ignored. Requires 0 < near_m < far_m.
+  static Frustum ForWindow(const Camera& camera, const Rigid3d& world_from_cam,
+                           const cv::Rect& rect, double near_m, double far_m);
+  // The same for the whole image.
+  static Frustum ForView(const Camera& camera, const Rigid3d& world_from_cam, double near_m,
+                         double far_m);
+
+  bool Contains(const Eigen::Vector3d& point) const;
+  // False only when the axis-aligned box lies completely outside one plane (conservative:
+  // may return true for a box that misses the volume).
+  bool MayIntersectBox(const Eigen::Vector3d& box_min, const Eigen::Vector3d& box_max) const;
+};
+
+// Map points sorted into fixed-size cubic buckets (the paper's bucketing). A query visits
+// only the buckets whose box may intersect the frustum and tests the points in them, so it
+// returns exactly the points inside the frustum. Immutable after construction; queries are
+// safe from many threads.
+class BucketIndex {
+ public:
+  BucketIndex() = default;
+  // Requires bucket_size_m > 0 and finite points (throws InputError naming the point index).
+  BucketIndex(const std::vector<Eigen::Vector3d>& points, double bucket_size_m);
+
+  // Indices (into the constructor's vector) of the points inside `frustum`, in increasing
+  // bucket order. `buckets_visited` (optional) receives the number of buckets tested point
+  // by point.
+  std::vector<int> Query(const Frustum& frustum, int* buckets_visited = nullptr) const;
+
+  std::size_t point_count() const { return points_.size(); }
+  std::size_t bucket_count() const { return buckets_.size(); }
+  double bucket_size_m() const { return bucket_size_m_; }
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+
+ private:
+  struct Bucket {
+    Eigen::Vector3i key;
+    Eigen::Vector3d box_min, box_max;  // of the bucket's cell
+    int begin = 0, end = 0;            // range in sorted_
+  };
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<int> sorted_;                     // point indices grouped by bucket
+  std::vector<Eigen::Vector3d> sorted_points_;  // the same points, contiguous per bucket
+  std::vector<Bucket> buckets_;
+  // Coarse grid of super-buckets (groups of buckets) so that a query over a large map skips
+  // whole regions with one box test.
+  struct Block {
+    Eigen::Vector3d box_min, box_max;
+    std::vector<int> buckets;
+  };
+  std::vector<Block> blocks_;
+  double bucket_size_m_ = 2.0;
+};
+
+// Reference for tests: every point inside `frustum`, tested one by one.
+std::vector<int> BruteForceFrustumQuery(const std::vector<Eigen::Vector3d>& points,
+                                        const Frustum& frustum);
+
+}  // namespace viewseq

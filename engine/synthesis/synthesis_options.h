@@ -1,0 +1,48 @@
+#pragma once
+
+#include "engine/geometry/camera.h"
+
+namespace viewseq {
+
+// Options of the window-wise homography synthesis (the paper's Sec. IV-B).
+struct SynthesisOptions {
+  // The new view: a pinhole camera without distortion (default 640x480, 70 degrees
+  // horizontal field of view).
+  Camera camera = Camera::PinholeFromHfov(640, 480, 70.0);
+  // Window edge in pixels; windows tile the image from the top-left corner (the last row and
+  // column may be narrower).
+  int window_px = 32;
+  // Depth range along the new view's optical axis of the points that count for a window.
+  double near_m = 0.5;
+  double far_m = 200.0;
+  // A window needs at least this many points for a plane; fewer is treated as empty (sky).
+  int min_points_per_window = 1;
+  // Maximum angle between the new view's viewing direction and that of the keyframe used for
+  // windows without points (the paper's 5 degrees).
+  double sky_max_angle_deg = 5.0;
+  // Bucket edge of the point index in metres; 0 takes the map's `bucket_size_m`.
+  double bucket_size_m = 0.0;
+  // Step in pixels of the exact source-coordinate grid inside a window for keyframes whose
+  // sampling is not a plain homography (equirectangular or distorted); source coordinates
+  // between grid nodes are interpolated bilinearly. 1 computes every pixel exactly.
+  int mapping_grid_px = 8;
+  // Colour of unfilled pixels (BGR).
+  int unfilled_gray = 0;
+
+  // Throws OptionsError naming the field.
+  void Check() const;
+};
+
+// Options of the scaling baseline.
+struct ScalingOptions {
+  Camera camera = Camera::PinholeFromHfov(640, 480, 70.0);
+  // Nominal scene depth in metres: moving forward by d along the view direction scales the
+  // source view about its centre by nominal_depth_m / (nominal_depth_m - d).
+  double nominal_depth_m = 20.0;
+  // The scale factor is clamped to [1 / max_scale, max_scale].
+  double max_scale = 4.0;
+
+  void Check() const;
+};
+
+}  // namespace viewseq

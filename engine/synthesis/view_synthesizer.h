@@ -1,0 +1,161 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "engine/geometry/camera.h"
+#include "engine/geometry/rigid3d.h"
+#include "engine/mapping/map.h"
+#include "engine/synthesis/bucket_index.h"
+#include "engine/synthesis/synthesis_options.h"
+
+namespace viewseq {
+
+// Which rule filled a window of a generated view.
+enum class FillRule {
+  kHomography,             // points in the window: plane at their mean depth, homography
+  kSkyRotation,            // no points: rotation-only mapping, keyframe within the angle limit
+  kSkyRotationBeyond5Deg,  // no points and no keyframe within the limit: the closest one
+  kUnfilled,               // nothing to fill it from (no keyframes)
+};
+const char* FillRuleName(FillRule rule);
+// Inverse of FillRuleName; throws InputError for an unknown name.
+FillRule FillRuleFromName(const std::string& name);
+
+// How one window of a generated view was made; open to inspection (homography inspector,
+// records.json).
+//
+// The mapping goes through a virtual pinhole view of the source keyframe: a camera at the
+// keyframe's centre, rotated by `source_from_virtual` relative to the keyframe's camera frame,
+// with intrinsics `virtual_K`. `homography` maps a window pixel (x, y, 1) of the new view
+// (full-image pixel coordinates) to a pixel of that virtual view exactly; the image is
+// sampled at keyframe.camera.Project(source_from_virtual * virtual_K^-1 * H * x). For a
+// pinhole keyframe without distortion the virtual view is the keyframe itself
+// (source_from_virtual = I, virtual_K = K); for an equirectangular keyframe it is centred on
+// the plane patch.
+struct WindowRecord {
+  cv::Rect rect;             // window in the new view, pixels
+  int point_count = 0;       // map points inside the window's frustum
+  double plane_depth_m = 0;  // depth of the virtual plane (mean point depth); 0 without points
+  int source_keyframe = -1;  // index into Map::keyframes; -1 when unfilled
+  // Distance from the source keyframe's centre to the plane patch centre (homography) or
+  // angle between viewing directions in degrees (sky rules).
+  double source_distance_m = 0;
+  double direction_angle_deg = 0;
+  bool patch_fully_visible = true;  // every patch corner projects into the source image
+  Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d source_from_virtual = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d virtual_K = Eigen::Matrix3d::Identity();
+  FillRule rule = FillRule::kUnfilled;
+  int unfilled_pixels = 0;  // pixels of this window whose source position is outside
+};
+
+// Wall-clock milliseconds of one Generate call by stage.
+struct SynthesisTimings {
+  double lookup_ms = 0;  // bucket query, point projection, per-window planes, source choice
+  double warp_ms = 0;    // sampling the source images
+  double total_ms = 0;
+};
+
+// A generated pinhole view with its per-window records.
+struct GeneratedView {
+  Camera camera;
+  Rigid3d world_from_cam;
+  cv::Mat image;   // CV_8UC3 BGR
+  cv::Mat labels;  // CV_8UC1 ObjectClass ids, warped from keyframe labels; empty without them
+  std::vector<WindowRecord> windows;  // row-major over the window grid
+  int unfilled_pixels = 0;
+  int points_in_view = 0;  // map points inside the view frustum
+  int empty_windows = 0;   // windows filled by a sky rule
+  SynthesisTimings timings;
+  std::vector<std::string> warnings;  // e.g. "no map point visible"
+};
+
+// The source images of a synthesizer: one colour image (and optionally one label image) per
+// map keyframe, loaded once on first use. Safe to use from many threads.
+class KeyframeImages {
+ public:
+  // Images are read from the keyframes' image_path on first use; label images from
+  // `label_paths` (same order as the keyframes; empty for none).
+  KeyframeImages(std::vector<std::filesystem::path> image_paths,
+                 std::vector<std::filesystem::path> label_paths = {});
+  // Images given in memory (tests, the studio). Labels may be empty.
+  KeyframeImages(std::vector<cv::Mat> images, std::vector<cv::Mat> labels = {});
+  ~KeyframeImages();
+  KeyframeImages(const KeyframeImages&) = delete;
+  KeyframeImages& operator=(const KeyframeImages&) = delete;
+
+  std::size_t size() const;
+  bool has_labels() const;
+  // The colour image of keyframe i (CV_8UC3). Throws IoError naming the file when it cannot be
+  // read.
+  const cv::Mat& Image(int i) const;
+  // The label image of keyframe i, or an empty Mat.
+  const cv::Mat& Labels(int i) const;
+  // Loads every image now (optionally in parallel) so that later calls never touch the disk.
+  void LoadAll() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The paper's window-wise homography view generation. Construction indexes the map points;
+// afterwards Generate is const and safe to call from many threads at once.
+class ViewSynthesizer {
+ public:
+  // Copies what it needs from `map` (points, keyframe poses and cameras). Images are read from
+  // the keyframes' image paths on first use. Throws OptionsError for bad options, InputError
+  // when the map has no keyframes.
+  ViewSynthesizer(const Map& map, const SynthesisOptions& options = {});
+  // The same with the source images supplied (one per keyframe, labels optional).
+  ViewSynthesizer(const Map& map, std::shared_ptr<const KeyframeImages> images,
+                  const SynthesisOptions& options = {});
+
+  // Generates the view of `options.camera` at `world_from_cam` (TUM-ordered pose, camera z
+  // forward). Never throws for a pose without visible points: every window is then filled by
+  // the sky rule and a warning is added. Throws InputError for a non-finite pose, IoError when
+  // a source image cannot be read.
+  GeneratedView Generate(const Rigid3d& world_from_cam) const;
+  // The same with another pinhole camera (e.g. a held-out photograph's intrinsics).
+  GeneratedView Generate(const Rigid3d& world_from_cam, const Camera& camera) const;
+
+  const SynthesisOptions& options() const { return options_; }
+  const BucketIndex& index() const { return index_; }
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  const KeyframeImages& images() const { return *images_; }
+  std::shared_ptr<const KeyframeImages> shared_images() const { return images_; }
+
+ private:
+  SynthesisOptions options_;
+  std::vector<Keyframe> keyframes_;
+  std::shared_ptr<const KeyframeImages> images_;
+  BucketIndex index_;
+  Eigen::Vector3d points_min_ = Eigen::Vector3d::Zero(), points_max_ = Eigen::Vector3d::Zero();
+};
+
+// The position in the source keyframe image (pixels) at which the window pixel `pixel` of a
+// record is sampled, computed exactly through the record's homography and virtual view.
+// Returns nullopt when the point falls behind the source camera.
+std::optional<Eigen::Vector2d> SourcePixelOf(const WindowRecord& record,
+                                             const Camera& source_camera,
+                                             const Eigen::Vector2d& pixel);
+
+// The positions at which the engine actually sampled the source for the window pixels of
+// `record` (row-major over record.rect; NaN where nothing was sampled). Used by the record
+// test and the homography inspector; reproduces the warp's interpolation exactly.
+std::vector<Eigen::Vector2d> EngineSamplePositions(const WindowRecord& record,
+                                                   const Camera& source_camera,
+                                                   int mapping_grid_px);
+
+// records.json (docs/formats.md, "Window records JSON").
+nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view);
+
+}  // namespace viewseq
