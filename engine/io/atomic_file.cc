@@ -1,0 +1,165 @@
+#include "engine/io/atomic_file.h"
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <system_error>
+
+#include "engine/core/error.h"
+
+namespace viewseq {
+namespace fs = std::filesystem;
+namespace {
+
+std::string RandomHex() {
+  // random_device alone may be deterministic on some platforms; a process-wide counter keeps
+  // names distinct within one process regardless.
+  static std::atomic<unsigned long long> counter{0};
+  static const unsigned long long process_salt = [] {
+    std::random_device device;
+    return (static_cast<unsigned long long>(device()) << 32) ^ device();
+  }();
+  unsigned long long value = process_salt ^ (0x9e3779b97f4a7c15ULL * (++counter));
+  value ^= value >> 31;
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", value);
+  return buffer;
+}
+
+void EnsureParent(const fs::path& path) {
+  const fs::path parent = path.parent_path();
+  if (parent.empty()) return;
+  std::error_code error;
+  fs::create_directories(parent, error);
+  if (error) throw IoError("cannot create folder '" + parent.string() + "': " + error.message());
+}
+
+void RemoveQuietly(const fs::path& path) {
+  std::error_code ignored;
+  fs::remove_all(path, ignored);
+}
+
+}  // namespace
+
+fs::path UniqueSiblingPath(const fs::path& path, const std::string& tag) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path candidate = path;
+    candidate += "." + tag + "-" + RandomHex();
+    std::error_code error;
+    if (!fs::exists(candidate, error)) return candidate;
+  }
+  throw IoError("cannot find a free temporary name beside '" + path.string() + "'");
+}
+
+void WriteAtomicallyWith(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  EnsureParent(path);
+  const fs::path temporary = UniqueSiblingPath(path, "tmp");
+  try {
+    write(temporary);
+  } catch (...) {
+    RemoveQuietly(temporary);
+    throw;
+  }
+  std::error_code error;
+  if (!fs::exists(temporary, error)) {
+    throw IoError("writing '" + path.string() + "' produced no file");
+  }
+  fs::rename(temporary, path, error);
+  if (error) {
+    RemoveQuietly(temporary);
+    throw IoError("cannot replace '" + path.string() + "': " + error.message());
+  }
+}
+
+void WriteFileAtomically(const fs::path& path, std::string_view bytes) {
+  WriteAtomicallyWith(path, [&](const fs::path& temporary) {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError("cannot open '" + temporary.string() + "' for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw IoError("cannot write '" + path.string() + "' (disk full?)");
+  });
+}
+
+void WriteFileAtomically(const fs::path& path, const std::vector<unsigned char>& bytes) {
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+std::string ReadFileToString(const fs::path& path) {
+  std::error_code error;
+  if (fs::is_directory(path, error)) throw IoError("'" + path.string() + "' is a folder");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open '" + path.string() + "'");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw IoError("cannot read '" + path.string() + "'");
+  return buffer.str();
+}
+
+AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
+  if (target_.empty()) throw IoError("AtomicDirectory: empty target path");
+  // A trailing separator would give the staging folder a name inside the target.
+  if (!target_.has_filename()) target_ = target_.parent_path();
+  EnsureParent(target_);
+  staging_ = UniqueSiblingPath(target_, "partial");
+  std::error_code error;
+  fs::create_directory(staging_, error);
+  if (error) {
+    throw IoError("cannot create staging folder '" + staging_.string() + "': " + error.message());
+  }
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  if (!committed_ && !staging_.empty()) RemoveQuietly(staging_);
+}
+
+AtomicDirectory::AtomicDirectory(AtomicDirectory&& other) noexcept
+    : target_(std::move(other.target_)),
+      staging_(std::move(other.staging_)),
+      committed_(other.committed_) {
+  other.staging_.clear();
+  other.committed_ = true;
+}
+
+AtomicDirectory& AtomicDirectory::operator=(AtomicDirectory&& other) noexcept {
+  if (this != &other) {
+    if (!committed_ && !staging_.empty()) RemoveQuietly(staging_);
+    target_ = std::move(other.target_);
+    staging_ = std::move(other.staging_);
+    committed_ = other.committed_;
+    other.staging_.clear();
+    other.committed_ = true;
+  }
+  return *this;
+}
+
+void AtomicDirectory::Commit() {
+  if (committed_) throw IoError("folder '" + target_.string() + "' was already committed");
+  std::error_code error;
+  fs::path previous;
+  if (fs::exists(fs::symlink_status(target_, error))) {
+    previous = UniqueSiblingPath(target_, "old");
+    fs::rename(target_, previous, error);
+    if (error) {
+      throw IoError("cannot move the previous '" + target_.string() +
+                    "' aside: " + error.message());
+    }
+  }
+  fs::rename(staging_, target_, error);
+  if (error) {
+    const std::string message = error.message();
+    if (!previous.empty()) {
+      std::error_code restore_error;
+      fs::rename(previous, target_, restore_error);
+    }
+    throw IoError("cannot move '" + staging_.string() + "' to '" + target_.string() +
+                  "': " + message);
+  }
+  committed_ = true;
+  if (!previous.empty()) RemoveQuietly(previous);
+}
+
+}  // namespace viewseq
