@@ -33,7 +33,8 @@ inline constexpr std::string_view kRoutePackageReadmeName = "README.txt";
 // One location of the route, as the navigation phase needs it.
 struct PackageLocation {
   int id = 0;                           // 0..n-1 in route order; index into the belief vector
-  std::string name;                     // display name ("L03")
+  std::string name;                     // the route module's location id ("P03", "P04a")
+  int position_index = 0;               // position along the route (a turn has two locations)
   Rigid3d world_from_cam;               // viewpoint in the map frame
   double heading_rad = 0;               // viewing direction, counter-clockwise from +x
   double distance_along_route_m = 0;    // arc length of the viewpoint on the polyline

@@ -1,0 +1,651 @@
+#include "engine/package/route_package.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <set>
+#include <sstream>
+
+#include "engine/core/error.h"
+#include "engine/package/sha256.h"
+#include "engine/package/zip_archive.h"
+
+namespace viewseq {
+namespace {
+
+using nlohmann::json;
+
+// Field access with errors that name the manifest and the field path.
+class Fields {
+ public:
+  Fields(const json& object, std::string source, std::string path)
+      : object_(object), source_(std::move(source)), path_(std::move(path)) {
+    if (!object_.is_object()) Fail(path_.empty() ? "manifest" : path_, "must be an object");
+  }
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
+    throw InputError(source_, 0, field, problem);
+  }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool Has(const std::string& key) const { return object_.contains(key); }
+
+  const json& Raw(const std::string& key) const {
+    auto it = object_.find(key);
+    if (it == object_.end()) Fail(Path(key), "is missing");
+    return *it;
+  }
+  std::string String(const std::string& key) const {
+    const json& value = Raw(key);
+    if (!value.is_string()) Fail(Path(key), "must be a string");
+    return value.get<std::string>();
+  }
+  double Number(const std::string& key) const {
+    const json& value = Raw(key);
+    if (!value.is_number()) Fail(Path(key), "must be a number");
+    const double number = value.get<double>();
+    if (!std::isfinite(number)) Fail(Path(key), "must be finite");
+    return number;
+  }
+  int Int(const std::string& key, int min_value = 0) const {
+    const json& value = Raw(key);
+    if (!value.is_number_integer()) Fail(Path(key), "must be an integer");
+    const long long number = value.get<long long>();
+    if (number < min_value || number > 1000000000) {
+      Fail(Path(key), "must be an integer of at least " + std::to_string(min_value));
+    }
+    return static_cast<int>(number);
+  }
+  bool Bool(const std::string& key) const {
+    const json& value = Raw(key);
+    if (!value.is_boolean()) Fail(Path(key), "must be true or false");
+    return value.get<bool>();
+  }
+  const json& Array(const std::string& key) const {
+    const json& value = Raw(key);
+    if (!value.is_array()) Fail(Path(key), "must be an array");
+    return value;
+  }
+  Fields Object(const std::string& key) const { return Fields(Raw(key), source_, Path(key)); }
+  std::vector<double> Numbers(const std::string& key, std::size_t expected_size) const {
+    const json& array = Array(key);
+    if (expected_size && array.size() != expected_size) {
+      Fail(Path(key), "must hold " + std::to_string(expected_size) + " numbers");
+    }
+    std::vector<double> numbers;
+    for (const json& value : array) {
+      if (!value.is_number() || !std::isfinite(value.get<double>())) {
+        Fail(Path(key), "must hold finite numbers only");
+      }
+      numbers.push_back(value.get<double>());
+    }
+    return numbers;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  const json& object_;
+  std::string source_;
+  std::string path_;
+};
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+json CameraToJson(const Camera& camera) {
+  json j;
+  j["model"] = camera.model() == CameraModel::kPinhole ? "pinhole" : "equirectangular";
+  j["width"] = camera.width();
+  j["height"] = camera.height();
+  if (camera.model() == CameraModel::kPinhole) {
+    j["fx"] = camera.fx();
+    j["fy"] = camera.fy();
+    j["cx"] = camera.cx();
+    j["cy"] = camera.cy();
+    j["distortion_k1_k2_p1_p2"] = {camera.k1(), camera.k2(), camera.p1(), camera.p2()};
+  }
+  j["spec"] = camera.ToString();
+  return j;
+}
+
+Camera CameraFromJson(const Fields& f) {
+  const std::string model = f.String("model");
+  const int width = f.Int("width", 1);
+  const int height = f.Int("height", 1);
+  if (model == "equirectangular") return Camera::Equirectangular(width, height);
+  if (model != "pinhole") f.Fail(f.Path("model"), "must be 'pinhole' or 'equirectangular'");
+  const double fx = f.Number("fx"), fy = f.Number("fy");
+  if (fx <= 0 || fy <= 0) f.Fail(f.Path("fx"), "focal lengths must be positive");
+  Camera camera = Camera::Pinhole(width, height, fx, fy, f.Number("cx"), f.Number("cy"));
+  if (f.Has("distortion_k1_k2_p1_p2")) {
+    const auto d = f.Numbers("distortion_k1_k2_p1_p2", 4);
+    camera = camera.WithDistortion(d[0], d[1], d[2], d[3]);
+  }
+  return camera;
+}
+
+std::string CheckedName(const Fields& f, const std::string& key) {
+  const std::string name = f.String(key);
+  if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
+    f.Fail(f.Path(key), "'" + name + "' is not a safe relative file name inside the package");
+  }
+  return name;
+}
+
+int LineOfOffset(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+}
+
+}  // namespace
+
+LibsvmModelInfo InspectLibsvmModel(std::string_view text, const std::string& source) {
+  LibsvmModelInfo info;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  int line_number = 0;
+  bool in_vectors = false;
+  int vectors = 0;
+  auto fail = [&](const std::string& field, const std::string& problem) {
+    throw InputError(source, line_number, field, problem);
+  };
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    if (!in_vectors) {
+      std::string key;
+      if (!(words >> key)) continue;
+      if (key == "SV") {
+        in_vectors = true;
+        continue;
+      }
+      if (key == "svm_type") {
+        words >> info.svm_type;
+      } else if (key == "kernel_type") {
+        words >> info.kernel_type;
+      } else if (key == "nr_class") {
+        if (!(words >> info.nr_class) || info.nr_class < 1) fail(key, "must be a positive count");
+      } else if (key == "total_sv") {
+        if (!(words >> info.total_sv) || info.total_sv < 0) fail(key, "must be a count");
+      } else if (key == "label") {
+        int label = 0;
+        while (words >> label) info.labels.push_back(label);
+      } else if (key == "degree" || key == "gamma" || key == "coef0" || key == "rho" ||
+                 key == "probA" || key == "probB" || key == "nr_sv") {
+        double value = 0;
+        while (words >> value) {
+          if (!std::isfinite(value)) fail(key, "must hold finite numbers");
+        }
+        if (!words.eof()) fail(key, "must hold numbers");
+      } else {
+        fail(key, "unknown libsvm model header field");
+      }
+      continue;
+    }
+    if (line.empty()) continue;
+    ++vectors;
+    const int coefficients = std::max(1, info.nr_class - 1);
+    for (int c = 0; c < coefficients; ++c) {
+      double coefficient = 0;
+      if (!(words >> coefficient) || !std::isfinite(coefficient)) {
+        fail("SV", "support vector " + std::to_string(vectors) + " lacks its coefficients");
+      }
+    }
+    std::string pair;
+    int previous = 0;
+    while (words >> pair) {
+      const auto colon = pair.find(':');
+      if (colon == std::string::npos) fail("SV", "'" + pair + "' is not index:value");
+      char* end = nullptr;
+      const long index = std::strtol(pair.c_str(), &end, 10);
+      if (end != pair.c_str() + colon || index <= previous) {
+        fail("SV", "feature indices must be positive and increasing ('" + pair + "')");
+      }
+      const double value = std::strtod(pair.c_str() + colon + 1, &end);
+      if (end != pair.c_str() + pair.size() || !std::isfinite(value)) {
+        fail("SV", "'" + pair + "' has no finite value");
+      }
+      previous = static_cast<int>(index);
+      info.max_feature_index = std::max(info.max_feature_index, previous);
+    }
+  }
+  if (info.svm_type.empty()) fail("svm_type", "is missing (not a libsvm model)");
+  if (info.kernel_type.empty()) fail("kernel_type", "is missing");
+  if (!in_vectors) fail("SV", "the support vector section is missing");
+  const bool classifier = info.svm_type == "c_svc" || info.svm_type == "nu_svc";
+  if (classifier && static_cast<int>(info.labels.size()) != info.nr_class) {
+    fail("label", "must list nr_class labels");
+  }
+  if (vectors != info.total_sv) {
+    fail("total_sv", "says " + std::to_string(info.total_sv) + " support vectors but " +
+                         std::to_string(vectors) + " are present (truncated model?)");
+  }
+  return info;
+}
+
+json ManifestToJson(const RoutePackageManifest& m) {
+  json j;
+  j["format"] = m.format_name;
+  j["version"] = std::to_string(m.version_major) + "." + std::to_string(m.version_minor);
+  j["created_utc"] = m.created_utc;
+  j["generator"] = m.generator;
+  json polyline = json::array();
+  for (const Eigen::Vector2d& p : m.route_polyline) polyline.push_back({p.x(), p.y()});
+  j["route"] = {{"name", m.route_name}, {"polyline_xy_m", polyline}};
+  json locations = json::array();
+  for (const PackageLocation& l : m.locations) {
+    const Eigen::Quaterniond& q = l.world_from_cam.rotation;
+    const Eigen::Vector3d& t = l.world_from_cam.translation;
+    locations.push_back({{"id", l.id},
+                         {"name", l.name},
+                         {"position_index", l.position_index},
+                         {"world_from_cam",
+                          {{"translation", {t.x(), t.y(), t.z()}},
+                           {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}},
+                         {"heading_rad", l.heading_rad},
+                         {"distance_along_route_m", l.distance_along_route_m},
+                         {"at_turn", l.at_turn},
+                         {"views", l.view_files},
+                         {"model", l.model_file}});
+  }
+  j["locations"] = locations;
+  j["camera"] = CameraToJson(m.camera);
+  const PackageWindowGrid& g = m.window_grid;
+  j["window_grid"] = {{"image_width", g.image_width},
+                      {"image_height", g.image_height},
+                      {"cols", g.cols},
+                      {"rows", g.rows},
+                      {"window_width_px", g.window_width_px},
+                      {"window_height_px", g.window_height_px}};
+  json classes = json::array();
+  for (ObjectClass c : m.object_classes) {
+    classes.push_back({{"id", static_cast<int>(c)}, {"name", std::string(ObjectClassName(c))}});
+  }
+  j["object_classes"] = classes;
+  json features = json::array();
+  const PackageFeatureScaling& s = m.feature_scaling;
+  for (std::size_t i = 0; i < s.lower.size(); ++i) {
+    features.push_back({{"name", i < s.feature_names.size() ? s.feature_names[i] : ""},
+                        {"lower", s.lower[i]},
+                        {"upper", i < s.upper.size() ? s.upper[i] : 0.0}});
+  }
+  j["feature_scaling"] = {
+      {"target_lower", s.target_lower}, {"target_upper", s.target_upper}, {"features", features}};
+  j["object_model"] = m.object_model_file;
+  j["location_feature_dim"] = m.location_feature_dim;
+  j["view_method"] = m.view_method;
+  j["source_map_id"] = m.source_map_id;
+  j["localization"] = m.localization;
+  j["evaluation"] = m.evaluation;
+  json files = json::object();
+  for (const auto& [name, sha] : m.checksums) files[name] = {{"sha256", sha}};
+  j["files"] = files;
+  return j;
+}
+
+RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) {
+  const Fields f(j, source, "");
+  RoutePackageManifest m;
+  m.format_name = f.String("format");
+  if (m.format_name != kRoutePackageFormatName) {
+    f.Fail("format", "is '" + m.format_name + "', expected '" +
+                         std::string(kRoutePackageFormatName) + "' (not a route package)");
+  }
+  const std::string version = f.String("version");
+  {
+    int major = -1, minor = -1;
+    char dot = 0;
+    std::istringstream in(version);
+    std::string rest;
+    if (!(in >> major >> dot >> minor) || dot != '.' || major < 0 || minor < 0 || (in >> rest)) {
+      f.Fail("version", "'" + version + "' is not MAJOR.MINOR");
+    }
+    if (major != kRoutePackageVersionMajor) {
+      f.Fail("version", "unsupported package format version " + version + " (this reader reads " +
+                            std::to_string(kRoutePackageVersionMajor) +
+                            ".x; a different major version is incompatible)");
+    }
+    m.version_major = major;
+    m.version_minor = minor;
+  }
+  m.created_utc = f.String("created_utc");
+  m.generator = f.String("generator");
+  const Fields route = f.Object("route");
+  m.route_name = route.String("name");
+  for (const json& p : route.Array("polyline_xy_m")) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+      f.Fail("route.polyline_xy_m", "must hold [x, y] pairs");
+    }
+    m.route_polyline.emplace_back(p[0].get<double>(), p[1].get<double>());
+    if (!m.route_polyline.back().allFinite()) f.Fail("route.polyline_xy_m", "must be finite");
+  }
+  const json& locations = f.Array("locations");
+  if (locations.empty()) f.Fail("locations", "a package needs at least one location");
+  for (std::size_t i = 0; i < locations.size(); ++i) {
+    const Fields l(locations[i], source, "locations[" + std::to_string(i) + "]");
+    PackageLocation location;
+    location.id = l.Int("id");
+    if (location.id != static_cast<int>(i)) {
+      l.Fail(l.Path("id"), "must be " + std::to_string(i) + " (ids are 0..n-1 in route order)");
+    }
+    location.name = l.String("name");
+    location.position_index = l.Int("position_index");
+    const Fields pose = l.Object("world_from_cam");
+    const auto t = pose.Numbers("translation", 3);
+    const auto q = pose.Numbers("rotation_xyzw", 4);
+    const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
+    if (std::abs(rotation.norm() - 1.0) > 1e-3) {
+      pose.Fail(pose.Path("rotation_xyzw"), "must be a unit quaternion");
+    }
+    location.world_from_cam = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
+    location.heading_rad = l.Number("heading_rad");
+    location.distance_along_route_m = l.Number("distance_along_route_m");
+    location.at_turn = l.Bool("at_turn");
+    const json& views = l.Array("views");
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const std::string field = l.Path("views[" + std::to_string(v) + "]");
+      if (!views[v].is_string()) l.Fail(field, "must be a file name");
+      const std::string name = views[v].get<std::string>();
+      if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
+        l.Fail(field, "'" + name + "' is not a safe relative file name inside the package");
+      }
+      location.view_files.push_back(name);
+    }
+    location.model_file = CheckedName(l, "model");
+    m.locations.push_back(std::move(location));
+  }
+  m.camera = CameraFromJson(f.Object("camera"));
+  const Fields grid = f.Object("window_grid");
+  m.window_grid.image_width = grid.Int("image_width", 1);
+  m.window_grid.image_height = grid.Int("image_height", 1);
+  m.window_grid.cols = grid.Int("cols", 1);
+  m.window_grid.rows = grid.Int("rows", 1);
+  m.window_grid.window_width_px = grid.Int("window_width_px", 1);
+  m.window_grid.window_height_px = grid.Int("window_height_px", 1);
+  const json& classes = f.Array("object_classes");
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    const Fields c(classes[i], source, "object_classes[" + std::to_string(i) + "]");
+    const int id = c.Int("id", 1);
+    const std::string name = c.String("name");
+    const auto by_name = ObjectClassFromName(name);
+    if (!by_name || static_cast<int>(*by_name) != id || *by_name == ObjectClass::kVoid) {
+      c.Fail(c.Path("name"), "'" + name + "' with id " + std::to_string(id) +
+                                 " is not an object class of this reader");
+    }
+    m.object_classes.push_back(*by_name);
+  }
+  const Fields scaling = f.Object("feature_scaling");
+  m.feature_scaling.target_lower = scaling.Number("target_lower");
+  m.feature_scaling.target_upper = scaling.Number("target_upper");
+  if (!(m.feature_scaling.target_lower < m.feature_scaling.target_upper)) {
+    scaling.Fail(scaling.Path("target_upper"), "must exceed target_lower");
+  }
+  const json& features = scaling.Array("features");
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const Fields feature(features[i], source,
+                         "feature_scaling.features[" + std::to_string(i) + "]");
+    m.feature_scaling.feature_names.push_back(feature.String("name"));
+    m.feature_scaling.lower.push_back(feature.Number("lower"));
+    m.feature_scaling.upper.push_back(feature.Number("upper"));
+    if (m.feature_scaling.upper.back() < m.feature_scaling.lower.back()) {
+      feature.Fail(feature.Path("upper"), "must not be below lower");
+    }
+  }
+  m.object_model_file = CheckedName(f, "object_model");
+  m.location_feature_dim = f.Int("location_feature_dim", 1);
+  m.view_method = f.String("view_method");
+  m.source_map_id = f.String("source_map_id");
+  m.localization = f.Raw("localization");
+  if (!m.localization.is_object()) f.Fail("localization", "must be an object");
+  m.evaluation = f.Raw("evaluation");
+  if (!m.evaluation.is_null() && !m.evaluation.is_object()) {
+    f.Fail("evaluation", "must be an object or null");
+  }
+  const Fields files = f.Object("files");
+  for (const auto& [name, value] : f.Raw("files").items()) {
+    const std::string field = "files." + name;
+    if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
+      f.Fail(field, "'" + name + "' is not a safe relative file name inside the package");
+    }
+    if (name == kRoutePackageManifestName) f.Fail(field, "the manifest cannot list itself");
+    const Fields entry(value, source, field);
+    const std::string sha = entry.String("sha256");
+    if (!IsSha256Hex(sha)) entry.Fail(entry.Path("sha256"), "must be 64 lowercase hex digits");
+    m.checksums[name] = sha;
+  }
+  (void)files;
+  return m;
+}
+
+void ValidateRoutePackage(const RoutePackageContents& contents, const std::string& source) {
+  const RoutePackageManifest& m = contents.manifest;
+  auto fail = [&](const std::string& field, const std::string& problem) {
+    throw InputError(source, 0, field, problem);
+  };
+  if (m.format_name != kRoutePackageFormatName) fail("format", "is not " + m.format_name);
+  if (m.version_major != kRoutePackageVersionMajor) fail("version", "unsupported major version");
+  if (m.locations.empty()) fail("locations", "a package needs at least one location");
+  if (m.camera.width() <= 0 || m.camera.height() <= 0) fail("camera", "has no size");
+  const PackageWindowGrid& g = m.window_grid;
+  if (g.cols <= 0 || g.rows <= 0 || g.window_width_px <= 0 || g.window_height_px <= 0) {
+    fail("window_grid", "needs positive cols, rows and window sizes");
+  }
+  if (g.image_width != m.camera.width() || g.image_height != m.camera.height()) {
+    fail("window_grid", "image size " + std::to_string(g.image_width) + "x" +
+                            std::to_string(g.image_height) + " differs from the camera's " +
+                            std::to_string(m.camera.width()) + "x" +
+                            std::to_string(m.camera.height()));
+  }
+  if (g.window_width_px > g.image_width || g.window_height_px > g.image_height) {
+    fail("window_grid", "windows are larger than the image");
+  }
+  if (m.object_classes.empty()) fail("object_classes", "is empty");
+  const PackageFeatureScaling& s = m.feature_scaling;
+  if (s.lower.size() != s.upper.size() || s.lower.size() != s.feature_names.size()) {
+    fail("feature_scaling", "names, lower and upper bounds differ in length");
+  }
+  if (s.lower.empty()) fail("feature_scaling.features", "is empty");
+  if (m.location_feature_dim <= 0) fail("location_feature_dim", "must be positive");
+
+  for (const auto& [name, data] : contents.files) {
+    CheckArchiveEntryName(source, name);
+    if (name == kRoutePackageManifestName) fail(name, "files must not hold the manifest");
+  }
+  auto require = [&](const std::string& name, const std::string& what) -> const std::string& {
+    auto it = contents.files.find(name);
+    if (it == contents.files.end())
+      fail(name, what + " '" + name + "' is missing from the package");
+    return it->second;
+  };
+
+  // The object recogniser: its classes must be the manifest's, its features the scaled ones.
+  const LibsvmModelInfo objects = InspectLibsvmModel(require(m.object_model_file, "object model"),
+                                                     source + ":" + m.object_model_file);
+  std::set<int> class_ids;
+  for (ObjectClass c : m.object_classes) class_ids.insert(static_cast<int>(c));
+  for (int label : objects.labels) {
+    if (!class_ids.count(label)) {
+      fail(m.object_model_file, "object model has label " + std::to_string(label) +
+                                    ", which is not among the manifest's object classes");
+    }
+  }
+  if (objects.max_feature_index > static_cast<int>(s.lower.size())) {
+    fail(m.object_model_file,
+         "object model uses feature " + std::to_string(objects.max_feature_index) +
+             " but the manifest scales " + std::to_string(s.lower.size()) + " features");
+  }
+
+  std::set<std::string> model_names;
+  for (const PackageLocation& l : m.locations) {
+    const std::string who = "location " + std::to_string(l.id) + " (" + l.name + ")";
+    if (l.view_files.empty())
+      fail("locations[" + std::to_string(l.id) + "].views", who + " has no views");
+    for (const std::string& view : l.view_files) require(view, who + ": view");
+    if (!model_names.insert(l.model_file).second) {
+      fail(l.model_file, who + " shares its model file with another location");
+    }
+    const LibsvmModelInfo info =
+        InspectLibsvmModel(require(l.model_file, who + ": model"), source + ":" + l.model_file);
+    if (info.max_feature_index > m.location_feature_dim) {
+      fail(l.model_file, who + ": model uses feature " + std::to_string(info.max_feature_index) +
+                             " but location_feature_dim is " +
+                             std::to_string(m.location_feature_dim));
+    }
+    if (info.nr_class > 2) fail(l.model_file, who + ": a location model must be binary");
+  }
+
+  if (!m.checksums.empty()) {
+    for (const auto& [name, sha] : m.checksums) {
+      auto it = contents.files.find(name);
+      if (it == contents.files.end()) {
+        fail(name, "listed in manifest.json files but missing from the package");
+      }
+      if (Sha256Hex(it->second) != sha) {
+        fail(name, "SHA-256 checksum mismatch: the file was modified or corrupted after export");
+      }
+    }
+    for (const auto& [name, data] : contents.files) {
+      if (!m.checksums.count(name)) {
+        fail(name, "entry is not listed in manifest.json files (added after export?)");
+      }
+    }
+  }
+}
+
+std::string RoutePackageReadme(const RoutePackageManifest& m) {
+  std::ostringstream out;
+  out << "ViewSeq route package: " << m.route_name << "\n\n"
+      << "This file is a trained route package (.vsroute, format " << kRoutePackageFormatName << " "
+      << m.version_major << "." << m.version_minor << "), a zip archive with everything\n"
+      << "the navigation phase of view-based localization needs for one route: "
+      << m.locations.size() << " locations\n"
+      << "with their poses on the map, the " << m.view_method
+      << " views of each location, the object recogniser (libsvm)\n"
+      << "and one localization SVM per location (libsvm), the window grid, the feature\n"
+      << "scaling, and the Markov filter options.\n\n"
+      << "Contents:\n"
+      << "  manifest.json   format, route, locations, camera, grid, classes, scaling, and a\n"
+      << "                  SHA-256 for every other file\n"
+      << "  views/          the training views of each location (PNG)\n"
+      << "  models/         objects.svm and one location_NNN.svm per location (libsvm text)\n\n"
+      << "Use:\n"
+      << "  viewseq package verify ROUTE.vsroute\n"
+      << "  viewseq localize --package ROUTE.vsroute --images DIR [--odometry odometry.csv]\n"
+      << "                   [--out result.csv]\n\n"
+      << "Do not edit the files inside: every file is checked against its checksum when the\n"
+      << "package is opened, and a modified package is refused.\n\n"
+      << "Generated by " << m.generator << " on " << m.created_utc << " from map "
+      << m.source_map_id << ".\n";
+  return out.str();
+}
+
+std::uint64_t WriteRoutePackage(const RoutePackageContents& input,
+                                const std::filesystem::path& path,
+                                const WriteRoutePackageOptions& options, const Progress& progress) {
+  options.Check();
+  RoutePackageContents contents = input;
+  RoutePackageManifest& m = contents.manifest;
+  m.format_name = std::string(kRoutePackageFormatName);
+  m.version_major = kRoutePackageVersionMajor;
+  m.version_minor = kRoutePackageVersionMinor;
+  if (m.created_utc.empty()) m.created_utc = NowUtc();
+  m.checksums.clear();
+  const std::string readme_name(kRoutePackageReadmeName);
+  if (!contents.files.count(readme_name)) contents.files[readme_name] = RoutePackageReadme(m);
+  ValidateRoutePackage(contents, path.string());
+  progress.Update(0.0, "checksums");
+  for (const auto& [name, data] : contents.files) m.checksums[name] = Sha256Hex(data);
+
+  std::vector<ZipEntry> entries;
+  entries.push_back({std::string(kRoutePackageManifestName), ManifestToJson(m).dump(2) + "\n"});
+  entries.push_back({readme_name, contents.files[readme_name]});
+  for (auto& [name, data] : contents.files) {
+    if (name != readme_name) entries.push_back({name, data});
+  }
+  WriteZipArchive(path, entries, options.force, progress.Sub(0.05, 1.0));
+  return std::filesystem::file_size(path);
+}
+
+RoutePackageContents ReadRoutePackage(const std::filesystem::path& path, const Progress& progress) {
+  const std::string file = path.string();
+  std::vector<ZipEntry> entries = ReadZipArchive(path, progress.Sub(0.0, 0.8));
+  RoutePackageContents contents;
+  const ZipEntry* manifest_entry = nullptr;
+  for (ZipEntry& entry : entries) {
+    if (entry.name == kRoutePackageManifestName) {
+      manifest_entry = &entry;
+    } else if (entry.name.back() != '/') {
+      contents.files[entry.name] = std::move(entry.data);
+    }
+  }
+  if (!manifest_entry)
+    throw InputError(file, 0, "manifest.json", "is missing (not a route package)");
+  const std::string manifest_source = file + ":manifest.json";
+  json j;
+  try {
+    j = json::parse(manifest_entry->data);
+  } catch (const json::parse_error& e) {
+    throw InputError(manifest_source, LineOfOffset(manifest_entry->data, e.byte), "json",
+                     std::string("not valid JSON: ") + e.what());
+  }
+  contents.manifest = ManifestFromJson(j, manifest_source);
+  if (contents.manifest.checksums.empty()) {
+    throw InputError(manifest_source, 0, "files", "lists no checksums");
+  }
+  progress.Update(0.8, "validating package");
+  ValidateRoutePackage(contents, file);
+  progress.Update(1.0, "validating package");
+  return contents;
+}
+
+std::string DescribeRoutePackage(const RoutePackageContents& contents, std::uint64_t size_bytes) {
+  const RoutePackageManifest& m = contents.manifest;
+  std::ostringstream out;
+  std::size_t views = 0, view_bytes = 0, model_bytes = 0;
+  for (const PackageLocation& l : m.locations) {
+    views += l.view_files.size();
+    for (const auto& v : l.view_files) view_bytes += contents.files.at(v).size();
+    model_bytes += contents.files.at(l.model_file).size();
+  }
+  char line[256];
+  out << "route package  " << m.route_name << "  (format " << m.format_name << " "
+      << m.version_major << "." << m.version_minor << ")\n";
+  out << "created        " << m.created_utc << " by " << m.generator << "\n";
+  out << "source map     " << m.source_map_id << "\n";
+  out << "view method    " << m.view_method << "\n";
+  double length = 0;
+  for (std::size_t i = 1; i < m.route_polyline.size(); ++i) {
+    length += (m.route_polyline[i] - m.route_polyline[i - 1]).norm();
+  }
+  std::snprintf(line, sizeof(line), "route          %zu vertices, %.1f m\n",
+                m.route_polyline.size(), length);
+  out << line;
+  std::size_t turns = 0;
+  for (const auto& l : m.locations) turns += l.at_turn ? 1 : 0;
+  out << "locations      " << m.locations.size() << " (" << turns << " at turns), " << views
+      << " views\n";
+  out << "camera         " << m.camera.ToString() << "\n";
+  out << "window grid    " << m.window_grid.cols << " x " << m.window_grid.rows << " windows of "
+      << m.window_grid.window_width_px << " x " << m.window_grid.window_height_px << " px\n";
+  out << "object classes";
+  for (ObjectClass c : m.object_classes) out << " " << ObjectClassName(c);
+  out << "\nfeatures       " << m.feature_scaling.lower.size() << " per window;"
+      << " location input " << m.location_feature_dim << " values\n";
+  std::snprintf(line, sizeof(line),
+                "size           %.1f KiB (views %.1f KiB, location models %.1f KiB), %zu files\n",
+                static_cast<double>(size_bytes) / 1024.0, static_cast<double>(view_bytes) / 1024.0,
+                static_cast<double>(model_bytes) / 1024.0, contents.files.size() + 1);
+  out << line;
+  if (m.evaluation.is_object()) out << "evaluation     " << m.evaluation.dump() << "\n";
+  out << "checksums      " << m.checksums.size() << " files verified (SHA-256)\n";
+  return out.str();
+}
+
+}  // namespace viewseq

@@ -1,0 +1,273 @@
+#include "engine/package/zip_archive.h"
+
+#include <cerrno>
+#include <cstring>
+#include <set>
+#include <system_error>
+
+#include <zip.h>
+
+#include "engine/core/error.h"
+#include "engine/core/rng.h"
+
+namespace viewseq {
+namespace {
+
+std::string ZipErrorText(int code) {
+  zip_error_t error;
+  zip_error_init_with_code(&error, code);
+  std::string text = zip_error_strerror(&error);
+  zip_error_fini(&error);
+  return text;
+}
+
+std::string ArchiveErrorText(zip_t* archive) { return zip_error_strerror(zip_get_error(archive)); }
+
+// A temporary path beside `path` that no other writer picks.
+std::filesystem::path TemporaryPathBeside(const std::filesystem::path& path) {
+  static std::uint64_t counter = 0;
+  const std::uint64_t tag =
+      HashMix(reinterpret_cast<std::uintptr_t>(&path), HashMix(++counter, std::random_device{}()));
+  char suffix[32];
+  std::snprintf(suffix, sizeof(suffix), ".tmp-%08llx",
+                static_cast<unsigned long long>(tag & 0xffffffffull));
+  return path.parent_path() / (path.filename().string() + suffix);
+}
+
+struct ProgressState {
+  const Progress* progress = nullptr;
+  bool cancelled = false;
+};
+
+void OnZipProgress(zip_t*, double fraction, void* user) {
+  auto* state = static_cast<ProgressState*>(user);
+  if (state->progress->IsCancelled()) {
+    state->cancelled = true;
+    return;
+  }
+  try {
+    state->progress->Update(fraction, "writing package");
+  } catch (const CancelledError&) {
+    state->cancelled = true;
+  }
+}
+
+int OnZipCancel(zip_t*, void* user) {
+  auto* state = static_cast<ProgressState*>(user);
+  if (state->progress->IsCancelled()) state->cancelled = true;
+  return state->cancelled ? 1 : 0;
+}
+
+// Deflating already-compressed images gains nothing; store them.
+bool IsCompressedFormat(const std::string& name) {
+  auto ends_with = [&](std::string_view suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return ends_with(".png") || ends_with(".jpg") || ends_with(".jpeg");
+}
+
+}  // namespace
+
+bool IsSafeArchiveEntryName(std::string_view name) {
+  if (name.empty() || name.front() == '/') return false;
+  if (name.size() >= 2 && name[1] == ':') return false;  // C:..., a drive letter
+  for (char c : name) {
+    if (c == '\\' || c == '\0') return false;
+  }
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    std::size_t end = name.find('/', start);
+    if (end == std::string_view::npos) end = name.size();
+    const std::string_view part = name.substr(start, end - start);
+    // A trailing '/' marks a directory entry; every other empty part is suspicious.
+    if (part.empty() && end != name.size()) return false;
+    if (part == "." || part == "..") return false;
+    start = end + 1;
+  }
+  return true;
+}
+
+void CheckArchiveEntryName(const std::string& archive, std::string_view name) {
+  if (IsSafeArchiveEntryName(name)) return;
+  std::string why;
+  if (name.empty()) {
+    why = "empty entry name";
+  } else if (name.front() == '/' || (name.size() >= 2 && name[1] == ':')) {
+    why = "absolute path in entry name (refused: it would extract outside the package folder)";
+  } else if (name.find('\\') != std::string_view::npos ||
+             name.find('\0') != std::string_view::npos) {
+    why = "backslash or NUL in entry name";
+  } else {
+    why = "'..', '.' or empty component in entry name (refused: zip slip)";
+  }
+  throw InputError(archive, 0, std::string(name), why);
+}
+
+void WriteZipArchive(const std::filesystem::path& path, const std::vector<ZipEntry>& entries,
+                     bool overwrite, const Progress& progress) {
+  std::set<std::string> names;
+  for (const ZipEntry& entry : entries) {
+    CheckArchiveEntryName(path.string(), entry.name);
+    if (!names.insert(entry.name).second) {
+      throw InputError(path.string(), 0, entry.name, "duplicate entry name");
+    }
+  }
+  std::error_code ec;
+  if (!overwrite && std::filesystem::exists(path, ec)) {
+    throw IoError(path.string() + ": file exists (use force to replace it)");
+  }
+  if (!path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), ec)) {
+    throw IoError(path.string() + ": folder " + path.parent_path().string() + " does not exist");
+  }
+  progress.ThrowIfCancelled();
+
+  const std::filesystem::path temporary = TemporaryPathBeside(path);
+  int error_code = 0;
+  zip_t* archive = zip_open(temporary.c_str(), ZIP_CREATE | ZIP_EXCL, &error_code);
+  if (!archive) {
+    throw IoError(temporary.string() + ": cannot create: " + ZipErrorText(error_code));
+  }
+  auto fail = [&](const std::string& message) {
+    zip_discard(archive);
+    std::filesystem::remove(temporary, ec);
+    throw IoError(path.string() + ": " + message);
+  };
+  for (const ZipEntry& entry : entries) {
+    zip_source_t* source = zip_source_buffer(archive, entry.data.data(), entry.data.size(), 0);
+    if (!source) fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
+    const zip_int64_t index =
+        zip_file_add(archive, entry.name.c_str(), source, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
+    if (index < 0) {
+      zip_source_free(source);
+      fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
+    }
+    const zip_int32_t method = IsCompressedFormat(entry.name) ? ZIP_CM_STORE : ZIP_CM_DEFLATE;
+    if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 0) != 0) {
+      fail("cannot set compression of " + entry.name + ": " + ArchiveErrorText(archive));
+    }
+  }
+  ProgressState state{&progress, false};
+  zip_register_progress_callback_with_state(archive, 0.02, OnZipProgress, nullptr, &state);
+  zip_register_cancel_callback_with_state(archive, OnZipCancel, nullptr, &state);
+  if (zip_close(archive) != 0) {
+    const std::string message = ArchiveErrorText(archive);
+    zip_discard(archive);
+    std::filesystem::remove(temporary, ec);
+    if (state.cancelled) throw CancelledError();
+    throw IoError(path.string() + ": cannot write: " + message);
+  }
+  if (state.cancelled || progress.IsCancelled()) {
+    std::filesystem::remove(temporary, ec);
+    throw CancelledError();
+  }
+  if (overwrite) {
+    std::filesystem::rename(temporary, path, ec);
+  } else {
+    // A hard link fails when the target appeared meanwhile, so an existing file is never
+    // replaced; file systems without hard links fall back to a checked rename.
+    std::filesystem::create_hard_link(temporary, path, ec);
+    if (ec == std::errc::file_exists) {
+      std::filesystem::remove(temporary, ec);
+      throw IoError(path.string() + ": file exists (use force to replace it)");
+    }
+    if (ec) {
+      ec.clear();
+      if (std::filesystem::exists(path)) {
+        std::filesystem::remove(temporary, ec);
+        throw IoError(path.string() + ": file exists (use force to replace it)");
+      }
+      std::filesystem::rename(temporary, path, ec);
+    } else {
+      std::filesystem::remove(temporary, ec);
+      ec.clear();
+    }
+  }
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw IoError(path.string() + ": cannot move the written package into place: " + ec.message());
+  }
+}
+
+std::vector<ZipEntry> ReadZipArchive(const std::filesystem::path& path, const Progress& progress,
+                                     std::uint64_t max_entry_bytes) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw IoError(file + ": no such file");
+  }
+  int error_code = 0;
+  zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &error_code);
+  if (!archive) {
+    std::string why = ZipErrorText(error_code);
+    if (error_code == ZIP_ER_NOZIP || error_code == ZIP_ER_INCONS) {
+      why += " (the file is not a zip archive, or it is truncated or corrupted)";
+    }
+    throw InputError(file, 0, "zip", why);
+  }
+  struct Closer {
+    zip_t* archive;
+    ~Closer() { zip_discard(archive); }
+  } closer{archive};
+
+  const zip_int64_t count = zip_get_num_entries(archive, 0);
+  std::vector<ZipEntry> entries;
+  std::set<std::string> names;
+  for (zip_int64_t i = 0; i < count; ++i) {
+    progress.Update(static_cast<double>(i) / static_cast<double>(count), "reading package");
+    const auto index = static_cast<zip_uint64_t>(i);
+    zip_stat_t stat;
+    zip_stat_init(&stat);
+    if (zip_stat_index(archive, index, ZIP_FL_ENC_RAW, &stat) != 0 ||
+        !(stat.valid & ZIP_STAT_NAME) || !(stat.valid & ZIP_STAT_SIZE)) {
+      throw InputError(file, 0, "entry " + std::to_string(i),
+                       "cannot read entry header: " + ArchiveErrorText(archive));
+    }
+    const std::string name(stat.name);
+    CheckArchiveEntryName(file, name);
+    if (!names.insert(name).second) throw InputError(file, 0, name, "duplicate entry name");
+    if ((stat.valid & ZIP_STAT_ENCRYPTION_METHOD) && stat.encryption_method != ZIP_EM_NONE) {
+      throw InputError(file, 0, name, "encrypted entries are not supported");
+    }
+    if (name.back() == '/') {
+      if (stat.size != 0) throw InputError(file, 0, name, "directory entry with content");
+      continue;
+    }
+    if (stat.size > max_entry_bytes) {
+      throw InputError(file, 0, name,
+                       "entry of " + std::to_string(stat.size) + " bytes exceeds the limit");
+    }
+    zip_file_t* handle = zip_fopen_index(archive, index, 0);
+    if (!handle) {
+      throw InputError(file, 0, name, "cannot open entry: " + ArchiveErrorText(archive));
+    }
+    ZipEntry entry{name, std::string(stat.size, '\0')};
+    zip_uint64_t done = 0;
+    bool failed = false;
+    while (done < stat.size) {
+      const zip_int64_t n = zip_fread(handle, entry.data.data() + done, stat.size - done);
+      if (n <= 0) {
+        failed = true;
+        break;
+      }
+      done += static_cast<zip_uint64_t>(n);
+    }
+    // Reading past the end makes libzip verify the CRC of the whole entry.
+    char probe = 0;
+    std::string error;
+    if (!failed && zip_fread(handle, &probe, 1) != 0) failed = true;
+    if (failed) error = zip_error_strerror(zip_file_get_error(handle));
+    zip_fclose(handle);
+    if (failed) {
+      throw InputError(file, 0, name,
+                       "entry is corrupted (" + error + "; " + std::to_string(done) + " of " +
+                           std::to_string(stat.size) + " bytes read)");
+    }
+    entries.push_back(std::move(entry));
+  }
+  progress.Update(1.0, "reading package");
+  return entries;
+}
+
+}  // namespace viewseq
