@@ -1,0 +1,46 @@
+#include "engine/recognition/window_grid.h"
+
+#include "engine/core/error.h"
+#include "engine/core/options.h"
+
+namespace viewseq {
+
+cv::Rect WindowGrid::WindowRect(int index) const {
+  return cv::Rect(ColOf(index) * window_px, RowOf(index) * window_px, window_px, window_px);
+}
+
+void WindowGrid::Check() const {
+  CheckOption(window_px > 0, "window_px", "must be positive");
+  CheckOption(image_width >= window_px && image_height >= window_px, "window_px",
+              "must not exceed the image size " + std::to_string(image_width) + "x" +
+                  std::to_string(image_height));
+}
+
+std::string WindowGrid::ToString() const {
+  return std::to_string(image_width) + "x" + std::to_string(image_height) + "/" +
+         std::to_string(window_px);
+}
+
+nlohmann::json WindowGrid::ToJson() const {
+  return {{"image_width", image_width},
+          {"image_height", image_height},
+          {"window_px", window_px},
+          {"cols", cols()},
+          {"rows", rows()}};
+}
+
+WindowGrid WindowGrid::FromJson(const nlohmann::json& json, const std::string& file) {
+  auto get = [&](const char* key) {
+    if (!json.is_object() || !json.contains(key) || !json[key].is_number_integer()) {
+      throw InputError(file, 0, std::string("grid.") + key, "missing or not an integer");
+    }
+    return json[key].get<int>();
+  };
+  WindowGrid grid(get("image_width"), get("image_height"), get("window_px"));
+  if (grid.window_px <= 0 || grid.count() <= 0) {
+    throw InputError(file, 0, "grid", "holds no window (" + grid.ToString() + ")");
+  }
+  return grid;
+}
+
+}  // namespace viewseq
