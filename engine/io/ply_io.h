@@ -8,15 +8,15 @@
 
 namespace viewseq {
 
-struct Rgb {
+struct PointColor {
   std::uint8_t r = 0, g = 0, b = 0;
-  bool operator==(const Rgb& other) const = default;
+  bool operator==(const PointColor& other) const = default;
 };
 
 // A point cloud: positions with optional colours (empty, or one per position).
 struct PointCloud {
   std::vector<Eigen::Vector3d> positions;
-  std::vector<Rgb> colors;
+  std::vector<PointColor> colors;
 
   bool HasColors() const { return !colors.empty(); }
 };
