@@ -84,18 +84,6 @@ Dataset ReadDatasetFolder(const fs::path& root) {
   const bool has_labels = view.BoolOr("has_labels", false);
   const bool has_depth = view.BoolOr("has_depth", false);
 
-  std::vector<double> timestamps(static_cast<std::size_t>(frame_count));
-  bool have_timestamps = false;
-  if (view.Has("timestamps")) {
-    const JsonView list = view.Array("timestamps");
-    if (list.size() != static_cast<std::size_t>(frame_count)) {
-      list.Fail("has " + std::to_string(list.size()) + " entries for " +
-                std::to_string(frame_count) + " frames");
-    }
-    for (std::size_t i = 0; i < list.size(); ++i) timestamps[i] = list.DoubleAt(i);
-    have_timestamps = true;
-  }
-
   dataset.frames.resize(static_cast<std::size_t>(frame_count));
   for (int i = 0; i < frame_count; ++i) {
     DatasetFrame& frame = dataset.frames[static_cast<std::size_t>(i)];
@@ -119,6 +107,18 @@ Dataset ReadDatasetFolder(const fs::path& root) {
       view.Fail("frames", "declares " + std::to_string(frame_count) + " frames but '" +
                               extra.filename().string() + "' exists");
     }
+  }
+
+  std::vector<double> timestamps(static_cast<std::size_t>(frame_count));
+  bool have_timestamps = false;
+  if (view.Has("timestamps")) {
+    const JsonView list = view.Array("timestamps");
+    if (list.size() != static_cast<std::size_t>(frame_count)) {
+      list.Fail("has " + std::to_string(list.size()) + " entries for " +
+                std::to_string(frame_count) + " frames");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) timestamps[i] = list.DoubleAt(i);
+    have_timestamps = true;
   }
 
   auto check_timestamp = [&](std::size_t i, double t, const std::string& where, int line) {

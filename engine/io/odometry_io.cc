@@ -30,6 +30,9 @@ std::vector<OdometrySample> ParseOdometryCsv(const std::string& text,
   samples.reserve(last);
   for (std::size_t i = 1; i < last; ++i) {
     const int line_number = static_cast<int>(i) + 1;
+    if (IsBlank(lines[i])) {
+      throw InputError(file_name, line_number, "timestamp", "blank line before the last row");
+    }
     const auto fields = SplitAt(lines[i], ',');
     if (fields.size() != 4) {
       throw InputError(file_name, line_number, fields.size() < 4 ? kFields[fields.size()] : "yaw",

@@ -279,7 +279,7 @@ PointCloud ReadPly(const std::filesystem::path& path) {
     for (long long i = 0; i < vertex.count; ++i) {
       const auto line = next_line();
       if (!line) {
-        throw InputError(file, line_number, "vertex",
+        throw InputError(file, line_number + 1, "vertex",
                          "file ends after " + std::to_string(i) + " of " +
                              std::to_string(vertex.count) + " vertices");
       }

@@ -1,0 +1,1 @@
+viewseq_add_gtest_dir(NAME io LIBS viewseq_io opencv_features2d opencv_imgcodecs)
