@@ -12,11 +12,11 @@ namespace viewseq {
 
 // The result of one navigation-phase step.
 struct NavigationStep {
-  int frame = 0;               // 0-based count of steps since the last Reset
-  int best_location = -1;      // id of the location with the highest belief
-  double best_belief = 0;      // its belief
-  std::vector<double> belief;  // belief of every location (sums to 1)
-  std::vector<double> scores;  // raw localization SVM outputs of this image, per location
+  int frame = 0;                    // 0-based count of steps since the last Reset
+  int best_location = -1;           // id of the location with the highest belief
+  double best_belief = 0;           // its belief
+  std::vector<double> belief;       // belief of every location (sums to 1)
+  std::vector<double> likelihoods;  // localization SVM likelihoods of this image, per location
 };
 
 // The navigation phase against a route package: for each input image, object recognition
@@ -39,10 +39,15 @@ class RouteNavigator {
   // the image is empty.
   cv::Mat PrepareImage(const cv::Mat& image_bgr, double view_yaw_rad = 0.0) const;
 
-  // One step with an image already in the package's camera (see PrepareImage). `moved_m`,
-  // when known from odometry, is the distance travelled since the previous step; it drives the
-  // Markov motion model (without it the package's default step is used).
-  NavigationStep Step(const cv::Mat& view_bgr, std::optional<double> moved_m = std::nullopt);
+  // One step with an image already in the package's camera (see PrepareImage): window
+  // recognition, the location SVMs' likelihoods, one Markov step (prediction with the
+  // package's motion model, then correction). Throws InputError when the image does not have
+  // the camera's size.
+  NavigationStep Step(const cv::Mat& view_bgr);
+
+  // The heading (map frame, counter-clockwise from +x) of a location.
+  double LocationHeading(int location) const;
+  const std::vector<double>& belief() const;
 
   const RoutePackageManifest& manifest() const;
 

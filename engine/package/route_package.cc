@@ -452,7 +452,22 @@ void ValidateRoutePackage(const RoutePackageContents& contents, const std::strin
     fail("feature_scaling", "names, lower and upper bounds differ in length");
   }
   if (s.lower.empty()) fail("feature_scaling.features", "is empty");
-  if (m.location_feature_dim <= 0) fail("location_feature_dim", "must be positive");
+  if (g.cols != g.image_width / g.window_width_px ||
+      g.rows != g.image_height / g.window_height_px) {
+    fail("window_grid", std::to_string(g.cols) + " x " + std::to_string(g.rows) +
+                            " windows do not tile the image with windows of " +
+                            std::to_string(g.window_width_px) + " x " +
+                            std::to_string(g.window_height_px) + " px");
+  }
+  // A location SVM reads one value per window and object class (a one-hot label or the class
+  // probabilities), for every class of this reader.
+  const int expected_dim = g.CellCount() * kObjectClassCount;
+  if (m.location_feature_dim != expected_dim) {
+    fail("location_feature_dim", "is " + std::to_string(m.location_feature_dim) +
+                                     " but the grid's " + std::to_string(g.CellCount()) +
+                                     " windows x " + std::to_string(kObjectClassCount) +
+                                     " classes make " + std::to_string(expected_dim));
+  }
 
   for (const auto& [name, data] : contents.files) {
     CheckArchiveEntryName(source, name);
@@ -465,42 +480,22 @@ void ValidateRoutePackage(const RoutePackageContents& contents, const std::strin
     return it->second;
   };
 
-  // The object recogniser: its classes must be the manifest's, its features the scaled ones.
-  const LibsvmModelInfo objects = InspectLibsvmModel(require(m.object_model_file, "object model"),
-                                                     source + ":" + m.object_model_file);
-  std::set<int> class_ids;
-  for (ObjectClass c : m.object_classes) class_ids.insert(static_cast<int>(c));
-  for (int label : objects.labels) {
-    if (!class_ids.count(label)) {
-      fail(m.object_model_file, "object model has label " + std::to_string(label) +
-                                    ", which is not among the manifest's object classes");
-    }
-  }
-  if (objects.max_feature_index > static_cast<int>(s.lower.size())) {
-    fail(m.object_model_file,
-         "object model uses feature " + std::to_string(objects.max_feature_index) +
-             " but the manifest scales " + std::to_string(s.lower.size()) + " features");
-  }
-
+  // Every referenced file first, so that a missing one is named as what it is.
+  require(m.object_model_file, "object model");
   std::set<std::string> model_names;
   for (const PackageLocation& l : m.locations) {
     const std::string who = "location " + std::to_string(l.id) + " (" + l.name + ")";
-    if (l.view_files.empty())
+    if (l.view_files.empty()) {
       fail("locations[" + std::to_string(l.id) + "].views", who + " has no views");
+    }
     for (const std::string& view : l.view_files) require(view, who + ": view");
     if (!model_names.insert(l.model_file).second) {
       fail(l.model_file, who + " shares its model file with another location");
     }
-    const LibsvmModelInfo info =
-        InspectLibsvmModel(require(l.model_file, who + ": model"), source + ":" + l.model_file);
-    if (info.max_feature_index > m.location_feature_dim) {
-      fail(l.model_file, who + ": model uses feature " + std::to_string(info.max_feature_index) +
-                             " but location_feature_dim is " +
-                             std::to_string(m.location_feature_dim));
-    }
-    if (info.nr_class > 2) fail(l.model_file, who + ": a location model must be binary");
+    require(l.model_file, who + ": model");
   }
 
+  // Then integrity: nothing changed, nothing added since export.
   if (!m.checksums.empty()) {
     for (const auto& [name, sha] : m.checksums) {
       auto it = contents.files.find(name);
@@ -516,6 +511,35 @@ void ValidateRoutePackage(const RoutePackageContents& contents, const std::strin
         fail(name, "entry is not listed in manifest.json files (added after export?)");
       }
     }
+  }
+
+  // Then the models against the manifest: the recogniser's classes must be the manifest's and
+  // its features the scaled ones; location models read location_feature_dim values.
+  const LibsvmModelInfo objects = InspectLibsvmModel(contents.files.at(m.object_model_file),
+                                                     source + ":" + m.object_model_file);
+  std::set<int> class_ids;
+  for (ObjectClass c : m.object_classes) class_ids.insert(static_cast<int>(c));
+  for (int label : objects.labels) {
+    if (!class_ids.count(label)) {
+      fail(m.object_model_file, "object model has label " + std::to_string(label) +
+                                    ", which is not among the manifest's object classes");
+    }
+  }
+  if (objects.max_feature_index > static_cast<int>(s.lower.size())) {
+    fail(m.object_model_file,
+         "object model uses feature " + std::to_string(objects.max_feature_index) +
+             " but the manifest scales " + std::to_string(s.lower.size()) + " features");
+  }
+  for (const PackageLocation& l : m.locations) {
+    const std::string who = "location " + std::to_string(l.id) + " (" + l.name + ")";
+    const LibsvmModelInfo info =
+        InspectLibsvmModel(contents.files.at(l.model_file), source + ":" + l.model_file);
+    if (info.max_feature_index > m.location_feature_dim) {
+      fail(l.model_file, who + ": model uses feature " + std::to_string(info.max_feature_index) +
+                             " but location_feature_dim is " +
+                             std::to_string(m.location_feature_dim));
+    }
+    if (info.nr_class > 2) fail(l.model_file, who + ": a location model must be binary");
   }
 }
 
