@@ -41,6 +41,10 @@ struct ScalingOptions {
   double nominal_depth_m = 20.0;
   // The scale factor is clamped to [1 / max_scale, max_scale].
   double max_scale = 4.0;
+  // Window grid of the records (and of label agreement), and the exact-mapping grid step as
+  // in SynthesisOptions.
+  int window_px = 32;
+  int mapping_grid_px = 8;
 
   void Check() const;
 };

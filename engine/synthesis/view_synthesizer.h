@@ -12,6 +12,7 @@
 
 #include "engine/geometry/camera.h"
 #include "engine/geometry/rigid3d.h"
+#include "engine/io/dataset.h"
 #include "engine/mapping/map.h"
 #include "engine/synthesis/bucket_index.h"
 #include "engine/synthesis/synthesis_options.h"
@@ -24,6 +25,7 @@ enum class FillRule {
   kSkyRotation,            // no points: rotation-only mapping, keyframe within the angle limit
   kSkyRotationBeyond5Deg,  // no points and no keyframe within the limit: the closest one
   kUnfilled,               // nothing to fill it from (no keyframes)
+  kScaling,                // the scaling baseline's single mapping (ScalingSynthesizer)
 };
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
@@ -106,6 +108,10 @@ class KeyframeImages {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Source images of a map: the keyframes' image paths, and label images from `dataset` (the
+// frames whose index equals a keyframe id) when every keyframe has one. Images load lazily.
+std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset);
 
 // The paper's window-wise homography view generation. Construction indexes the map points;
 // afterwards Generate is const and safe to call from many threads at once.

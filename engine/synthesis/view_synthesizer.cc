@@ -1,0 +1,523 @@
+#include "engine/synthesis/view_synthesizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/error.h"
+#include "engine/core/options.h"
+#include "engine/core/parallel.h"
+#include "engine/synthesis/window_sampling.h"
+
+namespace viewseq {
+
+using synthesis_detail::ComputeSamplePositions;
+using synthesis_detail::SampleWindow;
+using synthesis_detail::VirtualViewOf;
+using synthesis_detail::WindowGrid;
+
+const char* FillRuleName(FillRule rule) {
+  switch (rule) {
+    case FillRule::kHomography:
+      return "homography";
+    case FillRule::kSkyRotation:
+      return "sky_rotation";
+    case FillRule::kSkyRotationBeyond5Deg:
+      return "sky_rotation_beyond_limit";
+    case FillRule::kUnfilled:
+      return "unfilled";
+    case FillRule::kScaling:
+      return "scaling";
+  }
+  return "unfilled";
+}
+
+FillRule FillRuleFromName(const std::string& name) {
+  for (FillRule rule :
+       {FillRule::kHomography, FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
+        FillRule::kUnfilled, FillRule::kScaling}) {
+    if (name == FillRuleName(rule)) return rule;
+  }
+  throw InputError("unknown fill rule '" + name + "'");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Source images
+
+struct KeyframeImages::Impl {
+  struct Slot {
+    std::once_flag once;
+    cv::Mat image;
+    cv::Mat labels;
+  };
+  std::vector<std::filesystem::path> image_paths;
+  std::vector<std::filesystem::path> label_paths;
+  std::vector<std::unique_ptr<Slot>> slots;
+  bool has_labels = false;
+
+  void Load(int i) const {
+    Slot& slot = *slots[i];
+    std::call_once(slot.once, [&] {
+      if (i < static_cast<int>(image_paths.size())) {
+        cv::Mat image = cv::imread(image_paths[i].string(), cv::IMREAD_COLOR);
+        if (image.empty()) {
+          throw IoError("cannot read keyframe image '" + image_paths[i].string() + "'");
+        }
+        cv::Mat labels;
+        if (i < static_cast<int>(label_paths.size()) && !label_paths[i].empty()) {
+          labels = cv::imread(label_paths[i].string(), cv::IMREAD_UNCHANGED);
+          if (labels.empty()) {
+            throw IoError("cannot read keyframe label image '" + label_paths[i].string() + "'");
+          }
+          if (labels.channels() > 1) cv::extractChannel(labels, labels, 0);
+          if (labels.depth() != CV_8U) labels.convertTo(labels, CV_8U);
+        }
+        slot.image = image;
+        slot.labels = labels;
+      }
+    });
+  }
+};
+
+KeyframeImages::KeyframeImages(std::vector<std::filesystem::path> image_paths,
+                               std::vector<std::filesystem::path> label_paths)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->image_paths = std::move(image_paths);
+  impl_->label_paths = std::move(label_paths);
+  impl_->has_labels = !impl_->label_paths.empty();
+  for (const auto& p : impl_->label_paths) impl_->has_labels &= !p.empty();
+  for (std::size_t i = 0; i < impl_->image_paths.size(); ++i) {
+    impl_->slots.push_back(std::make_unique<Impl::Slot>());
+  }
+}
+
+KeyframeImages::KeyframeImages(std::vector<cv::Mat> images, std::vector<cv::Mat> labels)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->has_labels = !labels.empty() && labels.size() == images.size();
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    auto slot = std::make_unique<Impl::Slot>();
+    if (images[i].type() == CV_8UC1) {
+      cv::cvtColor(images[i], slot->image, cv::COLOR_GRAY2BGR);
+    } else if (images[i].type() == CV_8UC3) {
+      slot->image = images[i];
+    } else {
+      throw InputError("keyframe image " + std::to_string(i) + " must be CV_8UC3 or CV_8UC1");
+    }
+    if (impl_->has_labels) {
+      if (labels[i].type() != CV_8UC1 || labels[i].size() != images[i].size()) {
+        throw InputError("keyframe label image " + std::to_string(i) +
+                         " must be CV_8UC1 of the image's size");
+      }
+      slot->labels = labels[i];
+    }
+    std::call_once(slot->once, [] {});
+    impl_->slots.push_back(std::move(slot));
+  }
+}
+
+KeyframeImages::~KeyframeImages() = default;
+
+std::size_t KeyframeImages::size() const { return impl_->slots.size(); }
+bool KeyframeImages::has_labels() const { return impl_->has_labels; }
+
+const cv::Mat& KeyframeImages::Image(int i) const {
+  impl_->Load(i);
+  return impl_->slots[i]->image;
+}
+
+const cv::Mat& KeyframeImages::Labels(int i) const {
+  impl_->Load(i);
+  return impl_->slots[i]->labels;
+}
+
+void KeyframeImages::LoadAll() const {
+  ParallelFor(size(), [this](std::size_t i) { impl_->Load(static_cast<int>(i)); });
+}
+
+std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset) {
+  std::vector<std::filesystem::path> images, labels;
+  bool all_labels = dataset != nullptr;
+  for (const Keyframe& keyframe : map.keyframes) {
+    images.push_back(keyframe.image_path);
+    std::filesystem::path label;
+    if (dataset) {
+      for (const DatasetFrame& frame : dataset->frames) {
+        if (frame.index == keyframe.id && frame.label_path) label = *frame.label_path;
+      }
+    }
+    all_labels &= !label.empty();
+    labels.push_back(label);
+  }
+  if (!all_labels) labels.clear();
+  return std::make_shared<KeyframeImages>(std::move(images), std::move(labels));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options
+
+void SynthesisOptions::Check() const {
+  CheckOption(camera.model() == CameraModel::kPinhole, "camera", "must be a pinhole camera");
+  CheckOption(!camera.HasDistortion(), "camera", "must have no distortion");
+  CheckOption(camera.width() > 0 && camera.height() > 0, "camera", "must have a size");
+  CheckOption(window_px >= 1 && window_px <= 4096, "window_px", "must be in [1, 4096]");
+  CheckFinite(near_m, "near_m");
+  CheckFinite(far_m, "far_m");
+  CheckOption(near_m > 0, "near_m", "must be positive");
+  CheckOption(far_m > near_m, "far_m", "must be greater than near_m");
+  CheckOption(min_points_per_window >= 1, "min_points_per_window", "must be at least 1");
+  CheckFinite(sky_max_angle_deg, "sky_max_angle_deg");
+  CheckOption(sky_max_angle_deg >= 0 && sky_max_angle_deg <= 180, "sky_max_angle_deg",
+              "must be in [0, 180]");
+  CheckFinite(bucket_size_m, "bucket_size_m");
+  CheckOption(bucket_size_m >= 0, "bucket_size_m", "must not be negative (0 = the map's)");
+  CheckOption(mapping_grid_px >= 1 && mapping_grid_px <= 64, "mapping_grid_px",
+              "must be in [1, 64]");
+  CheckOption(unfilled_gray >= 0 && unfilled_gray <= 255, "unfilled_gray", "must be in [0, 255]");
+}
+
+void ScalingOptions::Check() const {
+  CheckOption(camera.model() == CameraModel::kPinhole && !camera.HasDistortion(), "camera",
+              "must be a pinhole camera without distortion");
+  CheckFinite(nominal_depth_m, "nominal_depth_m");
+  CheckOption(nominal_depth_m > 0, "nominal_depth_m", "must be positive");
+  CheckFinite(max_scale, "max_scale");
+  CheckOption(max_scale >= 1, "max_scale", "must be at least 1");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The synthesizer
+
+ViewSynthesizer::ViewSynthesizer(const Map& map, const SynthesisOptions& options)
+    : ViewSynthesizer(map, KeyframeImagesForMap(map, nullptr), options) {}
+
+ViewSynthesizer::ViewSynthesizer(const Map& map, std::shared_ptr<const KeyframeImages> images,
+                                 const SynthesisOptions& options)
+    : options_(options), keyframes_(map.keyframes), images_(std::move(images)) {
+  options_.Check();
+  if (keyframes_.empty()) throw InputError("view synthesis: the map has no keyframes");
+  if (!images_ || images_->size() != keyframes_.size()) {
+    throw InputError("view synthesis: " + std::to_string(images_ ? images_->size() : 0) +
+                     " source images for " + std::to_string(keyframes_.size()) + " keyframes");
+  }
+  for (const Keyframe& keyframe : keyframes_) {
+    if (!keyframe.world_from_cam.IsFinite()) {
+      throw InputError("view synthesis: keyframe " + std::to_string(keyframe.id) +
+                       " has a non-finite pose");
+    }
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(map.points.size());
+  for (const MapPoint& p : map.points) points.push_back(p.point_in_world);
+  const double bucket = options_.bucket_size_m > 0
+                            ? options_.bucket_size_m
+                            : (map.bucket_size_m > 0 ? map.bucket_size_m : 2.0);
+  index_ = BucketIndex(points, bucket);
+  if (!points.empty()) {
+    points_min_ = points_max_ = points.front();
+    for (const Eigen::Vector3d& p : points) {
+      points_min_ = points_min_.cwiseMin(p);
+      points_max_ = points_max_.cwiseMax(p);
+    }
+  }
+}
+
+GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam) const {
+  return Generate(world_from_cam, options_.camera);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+struct KeyframeGeometry {
+  Rigid3d cam_from_world;
+  Eigen::Vector3d centre;
+  Eigen::Vector3d forward;
+};
+
+}  // namespace
+
+GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Camera& camera) const {
+  const Clock::time_point start = Clock::now();
+  if (!world_from_cam.IsFinite()) throw InputError("view synthesis: the pose is not finite");
+  if (camera.model() != CameraModel::kPinhole || camera.HasDistortion()) {
+    throw InputError("view synthesis: new views must be pinhole cameras without distortion");
+  }
+  GeneratedView view;
+  view.camera = camera;
+  view.world_from_cam = world_from_cam;
+  const int window_px = options_.window_px;
+  const int cols = (camera.width() + window_px - 1) / window_px;
+  const int rows = (camera.height() + window_px - 1) / window_px;
+  const std::vector<cv::Rect> rects = WindowGrid(camera.width(), camera.height(), window_px);
+
+  // Points of the view, binned by the window they project into.
+  const Frustum frustum = Frustum::ForView(camera, world_from_cam, options_.near_m, options_.far_m);
+  const std::vector<int> visible = index_.Query(frustum);
+  view.points_in_view = static_cast<int>(visible.size());
+  const Rigid3d cam_from_world = world_from_cam.Inverse();
+  const Eigen::Matrix3d R = cam_from_world.RotationMatrix();
+  const Eigen::Vector3d t = cam_from_world.translation;
+  std::vector<int> counts(rects.size(), 0);
+  std::vector<double> depth_sums(rects.size(), 0.0);
+  const std::vector<Eigen::Vector3d>& points = index_.points();
+  const double fx = camera.fx(), fy = camera.fy(), cx = camera.cx(), cy = camera.cy();
+  for (int i : visible) {
+    const Eigen::Vector3d p = R * points[i] + t;
+    const double u = fx * p.x() / p.z() + cx, v = fy * p.y() / p.z() + cy;
+    const int col = std::clamp(static_cast<int>(std::floor((u + 0.5) / window_px)), 0, cols - 1);
+    const int row = std::clamp(static_cast<int>(std::floor((v + 0.5) / window_px)), 0, rows - 1);
+    ++counts[row * cols + col];
+    depth_sums[row * cols + col] += p.z();
+  }
+
+  // Keyframe geometry relative to this view.
+  const std::size_t keyframe_count = keyframes_.size();
+  std::vector<KeyframeGeometry> geometry(keyframe_count);
+  const Eigen::Vector3d forward = world_from_cam.rotation * Eigen::Vector3d::UnitZ();
+  int sky_keyframe = -1, closest_direction = -1;
+  double sky_distance = std::numeric_limits<double>::infinity();
+  double closest_angle = std::numeric_limits<double>::infinity();
+  const double max_angle = DegToRad(options_.sky_max_angle_deg);
+  for (std::size_t k = 0; k < keyframe_count; ++k) {
+    const Rigid3d& world_from_kf = keyframes_[k].world_from_cam;
+    geometry[k].cam_from_world = world_from_kf.Inverse();
+    geometry[k].centre = world_from_kf.translation;
+    geometry[k].forward = world_from_kf.rotation * Eigen::Vector3d::UnitZ();
+    const double angle = std::acos(std::clamp(geometry[k].forward.dot(forward), -1.0, 1.0));
+    if (angle < closest_angle) {
+      closest_angle = angle;
+      closest_direction = static_cast<int>(k);
+    }
+    // Among the keyframes within the angle limit, the nearest: sky is at infinity, but a
+    // window without points may also hold distant objects, which the nearest image shows best.
+    const double distance = (geometry[k].centre - world_from_cam.translation).norm();
+    if (angle <= max_angle && distance < sky_distance) {
+      sky_distance = distance;
+      sky_keyframe = static_cast<int>(k);
+    }
+  }
+  const bool sky_within_limit = sky_keyframe >= 0;
+  if (!sky_within_limit) sky_keyframe = closest_direction;
+
+  const Eigen::Matrix3d K_new_inv = camera.K().inverse();
+  auto ray_of = [&](double u, double v) {
+    return Eigen::Vector3d((u - cx) / fx, (v - cy) / fy, 1.0);
+  };
+  auto fill_rotation = [&](WindowRecord* record, int k, bool within_limit) {
+    const Rigid3d src_from_new = geometry[k].cam_from_world * world_from_cam;
+    const Eigen::Matrix3d R_sn = src_from_new.RotationMatrix();
+    const cv::Rect& r = record->rect;
+    const Eigen::Vector3d centre_ray =
+        ray_of(r.x + 0.5 * (r.width - 1), r.y + 0.5 * (r.height - 1));
+    VirtualViewOf(keyframes_[k].camera, R_sn * centre_ray, &record->source_from_virtual,
+                  &record->virtual_K);
+    record->homography =
+        record->virtual_K * record->source_from_virtual.transpose() * R_sn * K_new_inv;
+    record->source_keyframe = k;
+    record->rule = within_limit ? FillRule::kSkyRotation : FillRule::kSkyRotationBeyond5Deg;
+    record->direction_angle_deg =
+        RadToDeg(std::acos(std::clamp(geometry[k].forward.dot(forward), -1.0, 1.0)));
+  };
+
+  view.windows.resize(rects.size());
+  std::vector<double> distance2(keyframe_count);
+  std::vector<int> order;
+  for (std::size_t w = 0; w < rects.size(); ++w) {
+    WindowRecord& record = view.windows[w];
+    record.rect = rects[w];
+    record.point_count = counts[w];
+    if (counts[w] < options_.min_points_per_window) {
+      fill_rotation(&record, sky_keyframe, sky_within_limit);
+      ++view.empty_windows;
+      continue;
+    }
+    const double depth = depth_sums[w] / counts[w];
+    record.plane_depth_m = depth;
+    const cv::Rect& r = rects[w];
+    const double x0 = r.x - 0.5, x1 = r.x + r.width - 0.5, y0 = r.y - 0.5,
+                 y1 = r.y + r.height - 0.5;
+    // The plane patch: the window's corners and centre on the plane z = depth.
+    const Eigen::Vector3d patch_in_cam[5] = {depth * ray_of(x0, y0), depth * ray_of(x1, y0),
+                                             depth * ray_of(x1, y1), depth * ray_of(x0, y1),
+                                             depth * ray_of(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
+    Eigen::Vector3d patch_in_world[5];
+    for (int c = 0; c < 5; ++c) patch_in_world[c] = world_from_cam * patch_in_cam[c];
+    // Keyframes that face the patch (in front of the plane) and see all of it.
+    auto sees = [&](int k, bool whole) {
+      const Eigen::Vector3d kf_in_new = cam_from_world * geometry[k].centre;
+      if (kf_in_new.z() >= depth) return false;
+      const Camera& kf_camera = keyframes_[k].camera;
+      for (int c = whole ? 0 : 4; c < 5; ++c) {
+        const auto pixel = kf_camera.Project(geometry[k].cam_from_world * patch_in_world[c]);
+        if (!pixel || !kf_camera.IsInside(*pixel)) return false;
+      }
+      return true;
+    };
+    for (std::size_t k = 0; k < keyframe_count; ++k) {
+      distance2[k] = (geometry[k].centre - patch_in_world[4]).squaredNorm();
+    }
+    const int nearest =
+        static_cast<int>(std::min_element(distance2.begin(), distance2.end()) - distance2.begin());
+    int chosen = -1;
+    bool whole = true;
+    if (sees(nearest, true)) {
+      chosen = nearest;
+    } else {
+      order.resize(keyframe_count);
+      for (std::size_t k = 0; k < keyframe_count; ++k) order[k] = static_cast<int>(k);
+      std::sort(order.begin(), order.end(),
+                [&](int a, int b) { return distance2[a] < distance2[b]; });
+      for (int k : order) {
+        if (sees(k, true)) {
+          chosen = k;
+          break;
+        }
+      }
+      if (chosen < 0) {
+        whole = false;
+        for (int k : order) {
+          if (sees(k, false)) {
+            chosen = k;
+            break;
+          }
+        }
+      }
+    }
+    if (chosen < 0) {
+      // No keyframe sees the patch at all: the rotation rule is the best left.
+      fill_rotation(&record, sky_keyframe, sky_within_limit);
+      record.patch_fully_visible = false;
+      continue;
+    }
+    const Rigid3d src_from_new = geometry[chosen].cam_from_world * world_from_cam;
+    const Eigen::Matrix3d R_sn = src_from_new.RotationMatrix();
+    // Points X on the plane z = depth of the new camera map to R X + t (n^T X) / depth.
+    const Eigen::Matrix3d plane_map =
+        R_sn + src_from_new.translation * Eigen::Vector3d::UnitZ().transpose() / depth;
+    VirtualViewOf(keyframes_[chosen].camera, geometry[chosen].cam_from_world * patch_in_world[4],
+                  &record.source_from_virtual, &record.virtual_K);
+    record.homography =
+        record.virtual_K * record.source_from_virtual.transpose() * plane_map * K_new_inv;
+    record.source_keyframe = chosen;
+    record.rule = FillRule::kHomography;
+    record.patch_fully_visible = whole;
+    record.source_distance_m = std::sqrt(distance2[chosen]);
+    record.direction_angle_deg =
+        RadToDeg(std::acos(std::clamp(geometry[chosen].forward.dot(forward), -1.0, 1.0)));
+  }
+  view.timings.lookup_ms = MsSince(start);
+
+  // Warping.
+  const Clock::time_point warp_start = Clock::now();
+  view.image =
+      cv::Mat(camera.height(), camera.width(), CV_8UC3, cv::Scalar::all(options_.unfilled_gray));
+  if (images_->has_labels()) {
+    view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(0));
+  }
+  std::vector<Eigen::Vector2f> positions;
+  for (WindowRecord& record : view.windows) {
+    if (record.source_keyframe < 0) {
+      record.unfilled_pixels = record.rect.area();
+      view.unfilled_pixels += record.unfilled_pixels;
+      continue;
+    }
+    const Camera& source = keyframes_[record.source_keyframe].camera;
+    ComputeSamplePositions(record, source, options_.mapping_grid_px, &positions);
+    record.unfilled_pixels =
+        SampleWindow(record.rect, positions, source, images_->Image(record.source_keyframe),
+                     images_->Labels(record.source_keyframe), options_.unfilled_gray, &view.image,
+                     view.labels.empty() ? nullptr : &view.labels);
+    view.unfilled_pixels += record.unfilled_pixels;
+  }
+  view.timings.warp_ms = MsSince(warp_start);
+  view.timings.total_ms = MsSince(start);
+
+  if (view.points_in_view == 0) {
+    view.warnings.push_back(
+        "no map point is visible from this pose; every window was filled "
+        "by the rotation-only rule");
+  }
+  if (!sky_within_limit) {
+    view.warnings.push_back("no keyframe looks within " +
+                            std::to_string(options_.sky_max_angle_deg) +
+                            " degrees of this view; windows without points use the closest one");
+  }
+  if (!index_.points().empty()) {
+    const Eigen::Vector3d& p = world_from_cam.translation;
+    const double margin = 20.0;
+    if ((p.array() < points_min_.array() - margin).head<2>().any() ||
+        (p.array() > points_max_.array() + margin).head<2>().any()) {
+      view.warnings.push_back("the pose lies outside the map (more than 20 m beyond its points)");
+    }
+  }
+  return view;
+}
+
+std::optional<Eigen::Vector2d> SourcePixelOf(const WindowRecord& record,
+                                             const Camera& source_camera,
+                                             const Eigen::Vector2d& pixel) {
+  const Eigen::Vector3d q = record.homography * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
+  const Eigen::Vector3d ray = record.source_from_virtual * record.virtual_K.inverse() * q;
+  return source_camera.Project(ray);
+}
+
+std::vector<Eigen::Vector2d> EngineSamplePositions(const WindowRecord& record,
+                                                   const Camera& source_camera,
+                                                   int mapping_grid_px) {
+  std::vector<Eigen::Vector2f> positions;
+  ComputeSamplePositions(record, source_camera, mapping_grid_px, &positions);
+  std::vector<Eigen::Vector2d> result;
+  result.reserve(positions.size());
+  for (const Eigen::Vector2f& p : positions) result.push_back(p.cast<double>());
+  return result;
+}
+
+nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
+  auto matrix = [](const Eigen::Matrix3d& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2)});
+    return rows;
+  };
+  nlohmann::json windows = nlohmann::json::array();
+  for (const WindowRecord& w : view.windows) {
+    windows.push_back({{"rect", {w.rect.x, w.rect.y, w.rect.width, w.rect.height}},
+                       {"point_count", w.point_count},
+                       {"plane_depth_m", w.plane_depth_m},
+                       {"source_keyframe", w.source_keyframe},
+                       {"source_distance_m", w.source_distance_m},
+                       {"direction_angle_deg", w.direction_angle_deg},
+                       {"patch_fully_visible", w.patch_fully_visible},
+                       {"rule", FillRuleName(w.rule)},
+                       {"homography", matrix(w.homography)},
+                       {"source_from_virtual", matrix(w.source_from_virtual)},
+                       {"virtual_K", matrix(w.virtual_K)},
+                       {"unfilled_pixels", w.unfilled_pixels}});
+  }
+  const Rigid3d& p = view.world_from_cam;
+  return {{"format", "viewseq-window-records"},
+          {"version", 1},
+          {"camera", view.camera.ToString()},
+          {"pose",
+           {p.translation.x(), p.translation.y(), p.translation.z(), p.rotation.x(), p.rotation.y(),
+            p.rotation.z(), p.rotation.w()}},
+          {"points_in_view", view.points_in_view},
+          {"empty_windows", view.empty_windows},
+          {"unfilled_pixels", view.unfilled_pixels},
+          {"timings_ms",
+           {{"lookup", view.timings.lookup_ms},
+            {"warp", view.timings.warp_ms},
+            {"total", view.timings.total_ms}}},
+          {"warnings", view.warnings},
+          {"windows", windows}};
+}
+
+}  // namespace viewseq

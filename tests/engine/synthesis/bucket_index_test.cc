@@ -1,0 +1,81 @@
+#include "engine/synthesis/bucket_index.h"
+
+#include <algorithm>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/rng.h"
+
+namespace viewseq {
+namespace {
+
+TEST(BucketIndex, ReturnsExactlyTheBruteForceFrustumPoints) {
+  Rng rng = MakeRng(DefaultSeed(), 11);
+  std::uniform_real_distribution<double> xy(-60, 60), z(-1, 15), unit(0, 1);
+  std::vector<Eigen::Vector3d> points(30000);
+  for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
+  for (double bucket : {0.7, 2.0, 5.0}) {
+    const BucketIndex index(points, bucket);
+    EXPECT_EQ(index.point_count(), points.size());
+    long long total = 0, visited_total = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2),
+                                                   2 * kPi * unit(rng), 0.3 * (unit(rng) - 0.5));
+      // The whole view and a few windows, with random near / far limits.
+      std::vector<Frustum> frustums = {Frustum::ForView(camera, pose, 0.5, 80.0)};
+      for (int w = 0; w < 4; ++w) {
+        const cv::Rect rect(static_cast<int>(unit(rng) * 600), static_cast<int>(unit(rng) * 440),
+                            32, 32);
+        frustums.push_back(
+            Frustum::ForWindow(camera, pose, rect, 0.2 + unit(rng), 20 + 100 * unit(rng)));
+      }
+      for (const Frustum& f : frustums) {
+        int visited = 0;
+        std::vector<int> fast = index.Query(f, &visited);
+        std::vector<int> slow = BruteForceFrustumQuery(points, f);
+        std::sort(fast.begin(), fast.end());
+        ASSERT_EQ(fast, slow) << "bucket " << bucket << " trial " << trial;
+        total += static_cast<long long>(slow.size());
+        visited_total += visited;
+      }
+    }
+    EXPECT_GT(total, 1000);  // the test must exercise non-trivial answers
+    // The index skips most buckets.
+    EXPECT_LT(visited_total, 20LL * 5 * static_cast<long long>(index.bucket_count()) / 2);
+  }
+}
+
+TEST(BucketIndex, WindowFrustumMatchesProjection) {
+  // A point is in a window's frustum exactly when it projects into the window's pixels.
+  const Camera camera = Camera::PinholeFromHfov(320, 240, 70);
+  const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.3);
+  const cv::Rect rect(64, 96, 32, 32);
+  const Frustum f = Frustum::ForWindow(camera, pose, rect, 0.5, 50);
+  Rng rng = MakeRng(DefaultSeed(), 12);
+  std::uniform_real_distribution<double> d(-30, 30);
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d p(d(rng), d(rng), d(rng) * 0.2 + 1);
+    const Eigen::Vector3d pc = pose.Inverse() * p;
+    const auto pixel = camera.Project(pc);
+    const bool expected = pixel && pc.z() >= 0.5 && pc.z() <= 50 && pixel->x() >= rect.x - 0.5 &&
+                          pixel->x() <= rect.x + rect.width - 0.5 && pixel->y() >= rect.y - 0.5 &&
+                          pixel->y() <= rect.y + rect.height - 0.5;
+    // Points within 1e-9 of a boundary may go either way.
+    if (expected != f.Contains(p)) {
+      ASSERT_TRUE(pixel.has_value());
+      const double margin = std::min({std::abs(pixel->x() - (rect.x - 0.5)),
+                                      std::abs(pixel->x() - (rect.x + rect.width - 0.5)),
+                                      std::abs(pixel->y() - (rect.y - 0.5)),
+                                      std::abs(pixel->y() - (rect.y + rect.height - 0.5))});
+      EXPECT_LT(margin, 1e-6);
+    }
+    inside += expected;
+  }
+  EXPECT_GT(inside, 5);
+}
+
+}  // namespace
+}  // namespace viewseq

@@ -1,0 +1,292 @@
+#include "engine/synthesis/view_synthesizer.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "engine/core/object_class.h"
+#include "engine/core/rng.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_quality.h"
+
+namespace viewseq {
+namespace {
+
+// A scene made in the test: one textured plane Z = kPlaneZ (world frame with the new camera
+// at the origin looking along +Z) in front of a sky whose colour depends only on direction.
+constexpr double kPlaneZ = 10.0;
+
+cv::Vec3b PlaneColour(double x, double y) {
+  auto channel = [&](double phase) {
+    const double v = 128 + 55 * std::sin(x * 2 * kPi / 0.9 + phase) * std::cos(y * 2 * kPi / 0.7) +
+                     40 * std::sin((x + 0.6 * y) * 2 * kPi / 2.3 + 2 * phase);
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
+  };
+  return cv::Vec3b(channel(0), channel(1.3), channel(2.1));
+}
+
+cv::Vec3b SkyColour(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d u = d.normalized();
+  auto channel = [&](double phase) {
+    const double v = 128 + 60 * std::sin(8 * u.x() + phase) * std::cos(6 * u.y()) + 30 * u.z();
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
+  };
+  return cv::Vec3b(channel(0.2), channel(1.1), channel(2.5));
+}
+
+// Renders the scene (plane only when `with_plane`, sky elsewhere) through any camera.
+cv::Mat RenderScene(const Camera& camera, const Rigid3d& world_from_cam, bool with_plane,
+                    cv::Mat* labels = nullptr) {
+  cv::Mat image(camera.height(), camera.width(), CV_8UC3);
+  if (labels) *labels = cv::Mat(camera.height(), camera.width(), CV_8UC1);
+  for (int v = 0; v < camera.height(); ++v) {
+    for (int u = 0; u < camera.width(); ++u) {
+      const Eigen::Vector3d ray = world_from_cam.rotation * camera.Unproject(Eigen::Vector2d(u, v));
+      const Eigen::Vector3d& o = world_from_cam.translation;
+      const double s = ray.z() > 1e-9 ? (kPlaneZ - o.z()) / ray.z() : -1;
+      const bool hit = with_plane && s > 0;
+      if (hit) {
+        const Eigen::Vector3d p = o + s * ray;
+        image.at<cv::Vec3b>(v, u) = PlaneColour(p.x(), p.y());
+      } else {
+        image.at<cv::Vec3b>(v, u) = SkyColour(ray);
+      }
+      if (labels) {
+        labels->at<std::uint8_t>(v, u) =
+            static_cast<std::uint8_t>(hit ? ObjectClass::kBuilding : ObjectClass::kSky);
+      }
+    }
+  }
+  return image;
+}
+
+Rigid3d Pose(double x, double y, double z, double yaw_deg, double pitch_deg = 0) {
+  // Camera looking along +Z, turned about the world's -Y axis (y is down) by yaw.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(DegToRad(yaw_deg), Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(DegToRad(pitch_deg), Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return Rigid3d(R, Eigen::Vector3d(x, y, z));
+}
+
+struct PlaneMap {
+  Map map;
+  std::shared_ptr<KeyframeImages> images;
+};
+
+// Map points on the plane (only where |x|, |y| < extent) and keyframes rendered directly.
+PlaneMap MakePlaneMap(const std::vector<std::pair<Camera, Rigid3d>>& keyframes, int point_count,
+                      double extent = 12.0) {
+  PlaneMap result;
+  Rng rng = MakeRng(DefaultSeed(), 21);
+  std::uniform_real_distribution<double> coord(-extent, extent);
+  for (int i = 0; i < point_count; ++i) {
+    MapPoint p;
+    p.point_in_world = Eigen::Vector3d(coord(rng), coord(rng), kPlaneZ);
+    result.map.points.push_back(p);
+  }
+  std::vector<cv::Mat> images, labels;
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    Keyframe keyframe;
+    keyframe.id = static_cast<int>(k);
+    keyframe.camera = keyframes[k].first;
+    keyframe.world_from_cam = keyframes[k].second;
+    result.map.keyframes.push_back(keyframe);
+    cv::Mat l;
+    images.push_back(RenderScene(keyframe.camera, keyframe.world_from_cam, true, &l));
+    labels.push_back(l);
+  }
+  result.map.bucket_size_m = 1.0;
+  result.images = std::make_shared<KeyframeImages>(images, labels);
+  return result;
+}
+
+SynthesisOptions SmallOptions() {
+  SynthesisOptions options;
+  options.camera = Camera::PinholeFromHfov(320, 240, 70);
+  options.window_px = 16;
+  return options;
+}
+
+TEST(ViewSynthesizer, PlaneViewFromAnotherPoseMatchesDirectRender) {
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  // A pinhole keyframe behind and to the side, and an equirectangular one.
+  for (const bool equirect : {false, true}) {
+    const Camera kf_camera =
+        equirect ? Camera::Equirectangular(2048, 1024) : Camera::PinholeFromHfov(480, 360, 90);
+    const PlaneMap scene = MakePlaneMap({{kf_camera, Pose(1.0, -0.4, -3.0, 8, 3)}}, 20000);
+    const ViewSynthesizer synthesizer(scene.map, scene.images, SmallOptions());
+    const GeneratedView view = synthesizer.Generate(target);
+    const cv::Mat actual = RenderScene(SmallOptions().camera, target, true);
+    EXPECT_EQ(view.unfilled_pixels, 0);
+    EXPECT_EQ(view.empty_windows, 0);
+    for (const WindowRecord& w : view.windows) {
+      EXPECT_EQ(w.rule, FillRule::kHomography);
+      EXPECT_NEAR(w.plane_depth_m, kPlaneZ, 1e-9);
+    }
+    const double ssim = Ssim(view.image, actual);
+    const double psnr = Psnr(view.image, actual);
+    EXPECT_GT(ssim, 0.97) << (equirect ? "equirect" : "pinhole");
+    std::printf("plane %s: SSIM %.4f PSNR %.2f\n", equirect ? "equirect" : "pinhole", ssim, psnr);
+    EXPECT_GT(psnr, 30.0) << (equirect ? "equirect" : "pinhole");
+    // The labels come along with the same mapping.
+    ASSERT_FALSE(view.labels.empty());
+    EXPECT_EQ(cv::countNonZero(view.labels != static_cast<int>(ObjectClass::kBuilding)), 0);
+    // The scaling baseline from the same keyframe is clearly worse (wrong centre).
+    const ScalingSynthesizer scaling(scene.map, scene.images, {SmallOptions().camera, 13.0});
+    const GeneratedView scaled = scaling.Generate(target);
+    EXPECT_LT(Ssim(scaled.image, actual), ssim - 0.2);
+  }
+}
+
+TEST(ViewSynthesizer, TiltedPlaneIsApproximatedWindowByWindow) {
+  // The new view looks at the plane obliquely: the window planes are parallel to the image,
+  // not to the plane, so the result is close but not exact.
+  const Rigid3d target = Pose(0.5, 0, 1, 25);
+  const PlaneMap scene = MakePlaneMap(
+      {{Camera::PinholeFromHfov(640, 480, 110), Pose(-1.0, 0.3, -2.0, 10)}}, 40000, 20);
+  const ViewSynthesizer synthesizer(scene.map, scene.images, SmallOptions());
+  const GeneratedView view = synthesizer.Generate(target);
+  const cv::Mat actual = RenderScene(SmallOptions().camera, target, true);
+  const double ssim = Ssim(view.image, actual);
+  EXPECT_EQ(view.unfilled_pixels, 0);
+  EXPECT_GT(ssim, 0.8) << "unfilled " << view.unfilled_pixels << " empty " << view.empty_windows;
+}
+
+TEST(ViewSynthesizer, HomographyRecordsReproduceTheWarp) {
+  for (const bool equirect : {false, true}) {
+    const Camera kf_camera =
+        equirect ? Camera::Equirectangular(1024, 512) : Camera::PinholeFromHfov(480, 360, 90);
+    const Rigid3d kf_pose = Pose(1.0, -0.4, -3.0, 8, 3);
+    const PlaneMap scene = MakePlaneMap({{kf_camera, kf_pose}}, 20000);
+    const SynthesisOptions options = SmallOptions();
+    const ViewSynthesizer synthesizer(scene.map, scene.images, options);
+    const Rigid3d target = Pose(0.2, 0.1, 0.5, -5);
+    const GeneratedView view = synthesizer.Generate(target);
+    double max_corner_error = 0, max_pixel_error = 0, max_plane_error = 0;
+    for (const WindowRecord& w : view.windows) {
+      ASSERT_EQ(w.rule, FillRule::kHomography);
+      const std::vector<Eigen::Vector2d> engine =
+          EngineSamplePositions(w, kf_camera, options.mapping_grid_px);
+      ASSERT_EQ(engine.size(), static_cast<std::size_t>(w.rect.area()));
+      const Eigen::Matrix3d virtual_from_source = w.source_from_virtual.transpose();
+      for (int y = 0; y < w.rect.height; ++y) {
+        for (int x = 0; x < w.rect.width; ++x) {
+          const Eigen::Vector2d pixel(w.rect.x + x, w.rect.y + y);
+          const auto exact = SourcePixelOf(w, kf_camera, pixel);
+          ASSERT_TRUE(exact.has_value());
+          Eigen::Vector2d e = engine[y * w.rect.width + x];
+          if (equirect)
+            e.x() -= kf_camera.width() * std::round((e.x() - exact->x()) / kf_camera.width());
+          const double error = (e - *exact).norm();
+          max_pixel_error = std::max(max_pixel_error, error);
+          const bool corner =
+              (x == 0 || x == w.rect.width - 1) && (y == 0 || y == w.rect.height - 1);
+          if (corner) {
+            max_corner_error = std::max(max_corner_error, error);
+            // H maps the window corner to the virtual view exactly: compare with projecting
+            // the point of the window's virtual plane seen through the corner.
+            const Eigen::Vector3d in_cam = w.plane_depth_m * options.camera.K().inverse() *
+                                           Eigen::Vector3d(pixel.x(), pixel.y(), 1);
+            const Eigen::Vector3d on_plane = target * in_cam;
+            const Eigen::Vector3d in_virtual = virtual_from_source * (kf_pose.Inverse() * on_plane);
+            const Eigen::Vector3d q = w.virtual_K * in_virtual;
+            const Eigen::Vector3d h = w.homography * Eigen::Vector3d(pixel.x(), pixel.y(), 1);
+            max_plane_error = std::max(max_plane_error, (q.hnormalized() - h.hnormalized()).norm());
+          }
+        }
+      }
+    }
+    EXPECT_LT(max_corner_error, 1e-3) << equirect;
+    EXPECT_LT(max_pixel_error, equirect ? 0.05 : 1e-3) << equirect;
+    EXPECT_LT(max_plane_error, 1e-6) << equirect;
+  }
+}
+
+TEST(ViewSynthesizer, SkyWindowsUseTheRotationRule) {
+  // Points only on the lower part of the plane; the new view looks up, so its upper windows
+  // see no points. Keyframes at the new view's centre see the sky exactly as the new view.
+  PlaneMap scene = MakePlaneMap({{Camera::PinholeFromHfov(480, 360, 100), Pose(0, 0, 0, 3)},
+                                 {Camera::PinholeFromHfov(480, 360, 100), Pose(0, 0, -0.5, 4.5)},
+                                 {Camera::PinholeFromHfov(480, 360, 100), Pose(0, 0, -8, 0.5)},
+                                 {Camera::PinholeFromHfov(480, 360, 100), Pose(0, 0, 0, 30)}},
+                                0);
+  // Points on the plane below the horizon of the new view only.
+  Rng rng = MakeRng(DefaultSeed(), 22);
+  std::uniform_real_distribution<double> x(-10, 10), y(3, 10);
+  for (int i = 0; i < 3000; ++i) {
+    MapPoint p;
+    p.point_in_world = Eigen::Vector3d(x(rng), y(rng), kPlaneZ);
+    scene.map.points.push_back(p);
+  }
+  // Sky-only keyframe images (directional texture), so rotation-only copies are exact.
+  std::vector<cv::Mat> images;
+  for (const Keyframe& k : scene.map.keyframes) {
+    images.push_back(RenderScene(k.camera, k.world_from_cam, false));
+  }
+  const SynthesisOptions options = SmallOptions();
+  const ViewSynthesizer synthesizer(scene.map, std::make_shared<KeyframeImages>(images), options);
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  const GeneratedView view = synthesizer.Generate(target);
+  const cv::Mat actual = RenderScene(options.camera, target, false);
+  int sky = 0;
+  for (const WindowRecord& w : view.windows) {
+    if (w.point_count > 0) continue;
+    ++sky;
+    EXPECT_EQ(w.rule, FillRule::kSkyRotation);
+    // Keyframes 0 and 1 are within 5 degrees; keyframe 0 is the nearer (keyframe 2 is
+    // closer in direction but 8 m away... and still within 5 degrees: nearest wins).
+    EXPECT_EQ(w.source_keyframe, 0);
+    EXPECT_NEAR(w.direction_angle_deg, 3.0, 1e-6);
+    const double psnr = Psnr(view.image(w.rect), actual(w.rect));
+    EXPECT_GT(psnr, 35.0);
+  }
+  EXPECT_GT(sky, 10);
+  EXPECT_EQ(view.empty_windows, sky);
+
+  // No keyframe within 5 degrees: the closest in direction, marked.
+  const GeneratedView turned = synthesizer.Generate(Pose(0, 0, 0, 12));
+  for (const WindowRecord& w : turned.windows) {
+    if (w.point_count > 0) continue;
+    EXPECT_EQ(w.rule, FillRule::kSkyRotationBeyond5Deg);
+    EXPECT_EQ(w.source_keyframe, 1);  // 4.5 degrees vs 12: 7.5 degrees off
+  }
+  EXPECT_FALSE(turned.warnings.empty());
+
+  // A pose that sees no point at all: every window by the rotation rule, with a warning.
+  const GeneratedView away = synthesizer.Generate(Pose(0, 0, 0, 180));
+  EXPECT_EQ(away.points_in_view, 0);
+  EXPECT_EQ(away.empty_windows, static_cast<int>(away.windows.size()));
+  EXPECT_FALSE(away.warnings.empty());
+  EXPECT_FALSE(away.image.empty());
+}
+
+TEST(ViewSynthesizer, RefusesNonFinitePoses) {
+  const PlaneMap scene =
+      MakePlaneMap({{Camera::PinholeFromHfov(160, 120, 90), Pose(0, 0, -1, 0)}}, 100);
+  const ViewSynthesizer synthesizer(scene.map, scene.images, SmallOptions());
+  Rigid3d bad = Pose(0, 0, 0, 0);
+  bad.translation.x() = std::nan("");
+  EXPECT_THROW(synthesizer.Generate(bad), InputError);
+  SynthesisOptions options = SmallOptions();
+  options.window_px = 0;
+  EXPECT_THROW(ViewSynthesizer(scene.map, scene.images, options), OptionsError);
+}
+
+TEST(ViewQuality, MetricsBehave) {
+  cv::Mat a(64, 64, CV_8UC3), b;
+  cv::randu(a, 0, 255);
+  EXPECT_TRUE(std::isinf(Psnr(a, a)));
+  EXPECT_NEAR(Ssim(a, a), 1.0, 1e-6);
+  b = a.clone();
+  b(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar::all(0));
+  EXPECT_LT(Ssim(a, b), 0.9);
+  cv::Mat la(64, 64, CV_8UC1, cv::Scalar(1)), lb = la.clone();
+  lb(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(3));
+  EXPECT_NEAR(WindowLabelAgreement(la, lb, 32), 0.75, 1e-12);
+  EXPECT_THROW(Psnr(a, la), InputError);
+}
+
+}  // namespace
+}  // namespace viewseq
