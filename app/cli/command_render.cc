@@ -1,0 +1,115 @@
+// `viewseq render`: one view of a world at a pose, with its label and depth images.
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/cli/command.h"
+#include "engine/core/error.h"
+#include "engine/core/object_class.h"
+#include "engine/io/atomic_file.h"
+#include "engine/world/condition.h"
+#include "engine/world/renderer.h"
+#include "engine/world/scene.h"
+
+namespace viewseq::cli {
+namespace {
+
+// "x y z qx qy qz qw" (TUM order, world_from_cam).
+Rigid3d ParsePose(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<double> values;
+  std::string token;
+  while (in >> token) {
+    char* end = nullptr;
+    const double value = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(value)) {
+      throw InputError("--pose: '" + token + "' is not a finite number");
+    }
+    values.push_back(value);
+  }
+  if (values.size() != 7) {
+    throw InputError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
+                     std::to_string(values.size()));
+  }
+  const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
+  if (q.norm() < 1e-9) throw InputError("--pose: the quaternion has zero norm");
+  return Rigid3d(q, Eigen::Vector3d(values[0], values[1], values[2]));
+}
+
+void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
+  std::string extension = path.extension().string();
+  if (extension.empty()) throw InputError("output '" + path.string() + "' needs an extension");
+  std::vector<unsigned char> bytes;
+  bool ok = false;
+  try {
+    ok = cv::imencode(extension, image, bytes);
+  } catch (const cv::Exception& e) {
+    throw InputError("cannot encode '" + path.string() + "' as " + extension + ": " + e.what());
+  }
+  if (!ok) throw InputError("cannot encode '" + path.string() + "' as " + extension);
+  WriteFileAtomically(path, bytes);
+}
+
+cv::Mat ColoredLabels(const cv::Mat& labels) {
+  cv::Mat out(labels.size(), CV_8UC3);
+  for (int y = 0; y < labels.rows; ++y) {
+    for (int x = 0; x < labels.cols; ++x) {
+      const auto c = ObjectClassColorBgr(static_cast<ObjectClass>(labels.at<std::uint8_t>(y, x)));
+      out.at<cv::Vec3b>(y, x) = cv::Vec3b(c[0], c[1], c[2]);
+    }
+  }
+  return out;
+}
+
+int RunRender(const Args& args) {
+  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  const Rigid3d world_from_cam = ParsePose(args.Require("pose"));
+  const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
+  const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));
+  const std::string out = args.Require("out");
+  RenderOptions options;
+  options.shadows = !args.Has("no-shadows");
+  options.supersample = static_cast<int>(args.GetInt("supersample", 1));
+  options.noise_seed = static_cast<std::uint64_t>(args.GetInt("seed", 1));
+  if (options.supersample != 1 && options.supersample != 2) {
+    throw UsageError("--supersample must be 1 or 2");
+  }
+  const Renderer renderer(scene);
+  const RenderResult result = renderer.Render(camera, world_from_cam, condition, options);
+  WriteImage(out, result.color);
+  if (auto labels = args.Get("labels")) {
+    WriteImage(*labels, args.Has("label-colors") ? ColoredLabels(result.labels) : result.labels);
+  }
+  if (auto depth = args.Get("depth")) WriteImage(*depth, result.depth);
+  std::printf("wrote %s (%dx%d, %s)\n", out.c_str(), camera.width(), camera.height(),
+              camera.ToString().c_str());
+  return 0;
+}
+
+const CommandRegistrar kRegistrar({
+    "render",
+    "render a view of a world at a pose (colour, labels, depth)",
+    "",
+    {
+        {"world", "NAME|FILE", "built-in world or scene .json", "campus"},
+        {"pose", "\"x y z qx qy qz qw\"", "world_from_cam in TUM order (camera z forward)", ""},
+        {"camera", "SPEC",
+         "pinhole:WxH:hfov=DEG, pinhole:WxH:fx=..,fy=..,cx=..,cy=.. or "
+         "equirect:WxH",
+         "pinhole:640x480:hfov=70"},
+        {"condition", "NAME", "acquisition, test-a or test-b", "acquisition"},
+        {"out", "PNG", "colour image", ""},
+        {"labels", "PNG", "label image (ObjectClass ids)", ""},
+        {"label-colors", "", "write the label image in the overlay colours instead of ids", ""},
+        {"depth", "TIFF", "depth image (float metres, inf for sky)", ""},
+        {"supersample", "N", "1 or 2 (2x2 rays per pixel)", "1"},
+        {"no-shadows", "", "skip sun shadow rays", ""},
+        {"seed", "N", "sensor noise seed", "1"},
+    },
+    RunRender,
+});
+
+}  // namespace
+}  // namespace viewseq::cli
