@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/progress.h"
+#include "engine/localization/experiment.h"
 
 class QLabel;
 class QPushButton;
@@ -48,6 +50,19 @@ inline constexpr PaperTableRow kPaperTableI[] = {
 using EvaluationRunner = std::function<EvaluationFigures(const Progress& progress)>;
 // Writes the report files of the last run into a folder (atomic). Throws IoError.
 using EvaluationExporter = std::function<void(const std::filesystem::path& folder)>;
+
+// The panel's figures from an experiment or EvaluateRoute report (engine/localization).
+EvaluationFigures FiguresFromReport(const ExperimentReport& report);
+
+// Writes the report files of `viewseq evaluate` into `folder`: report.json (every figure,
+// ExperimentReport::ToJson), report.md (ToMarkdown) and table1.txt (TableText). Each file is
+// written atomically; the folder is created. Throws IoError.
+void WriteEvaluationReportFiles(const ExperimentReport& report,
+                                const std::filesystem::path& folder);
+
+// A runner and exporter pair for the panel that runs EvaluateRoute with `options` and keeps
+// the last report for the exporter.
+std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(EvaluateRouteOptions options);
 
 // Runs the localization evaluation of the current route as a cancellable job and shows
 // Table I (actual, proposed, scaling) beside the paper's figures, the per-location results

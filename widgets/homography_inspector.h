@@ -3,6 +3,7 @@
 #include <QWidget>
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@
 
 #include "engine/geometry/camera.h"
 #include "engine/geometry/rigid3d.h"
+#include "engine/mapping/map.h"
+#include "engine/synthesis/view_synthesizer.h"
 
 class QComboBox;
 class QLabel;
@@ -20,23 +23,18 @@ namespace viewseq::widgets {
 
 class ViewCanvas;
 
-// How a window of a generated view was filled (mirrors the synthesis records).
-enum class WindowFillRule {
-  kHomography,  // points inside the frustum: plane at their mean depth, warped by homography
-  kRotation,    // no points (sky): copied by a rotation-only mapping from a similar direction
-  kUnfilled,    // neither was possible
-};
-const char* WindowFillRuleName(WindowFillRule rule);
+// The engine's fill rules (engine/synthesis/view_synthesizer.h).
+using WindowFillRule = FillRule;
+inline const char* WindowFillRuleName(WindowFillRule rule) { return FillRuleName(rule); }
 
-// One window of a generated view as the inspector shows it.
+// One window of a generated view as the inspector shows it: the engine's record unchanged
+// plus what the inspector draws from it.
 struct InspectedWindow {
-  cv::Rect rect;  // in the generated view, pixels
-  int point_count = 0;
-  double plane_depth_m = 0;  // mean depth of the points (kHomography only)
-  WindowFillRule rule = WindowFillRule::kUnfilled;
-  int source_keyframe = -1;  // keyframe id of the source image, -1 when unfilled
-  // Maps homogeneous pixels of the generated view to pixels of the source image.
-  Eigen::Matrix3d source_from_view = Eigen::Matrix3d::Identity();
+  WindowRecord record;  // rect, points, plane depth, rule, source keyframe, homography
+  // The window's outline in the source keyframe image (pixels, closed polygon through the
+  // corners TL, TR, BR, BL and points between them), computed exactly through the record's
+  // mapping (SourcePixelOf). Empty when unfilled.
+  std::vector<Eigen::Vector2d> source_outline;
   std::vector<int> point_ids;  // map points inside the window's frustum (may be empty)
 };
 
@@ -68,8 +66,19 @@ struct WindowFrustumGeometry {
 WindowFrustumGeometry ComputeWindowFrustum(const InspectedView& view, int window,
                                            double far_m = 30.0);
 
-// The window's rectangle mapped into the source image (corners TL, TR, BR, BL).
-std::array<Eigen::Vector2d, 4> ProjectedQuadrilateral(const InspectedWindow& window);
+// The four corners (TL, TR, BR, BL of the window's outer pixel edges) mapped into the source
+// keyframe image through the record's mapping; nullopt when a corner falls behind it.
+std::optional<std::array<Eigen::Vector2d, 4>> ProjectedQuadrilateral(const WindowRecord& record,
+                                                                     const Camera& source_camera);
+
+// Builds the inspector's view from a generated view: copies every record, computes each
+// window's source outline (`samples_per_edge` points per edge) and, with `points` given
+// (the map points in world coordinates), the ids of the points inside each window's frustum
+// between the synthesis depth limits.
+InspectedView MakeInspectedView(const GeneratedView& view, const std::vector<Keyframe>& keyframes,
+                                const std::vector<Eigen::Vector3d>* points = nullptr,
+                                double near_m = 0.5, double far_m = 200.0,
+                                int samples_per_edge = 8);
 
 // Returns the image of a keyframe by id (empty Mat when unknown). Called on the GUI thread.
 using KeyframeImageProvider = std::function<cv::Mat(int keyframe_id)>;

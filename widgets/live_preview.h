@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -14,6 +15,9 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_synthesizer.h"
 
 class QLabel;
 
@@ -40,6 +44,13 @@ struct PreviewResult {
 
 // Produces both views for a request. Called on the worker thread only, one call at a time.
 using PreviewGenerator = std::function<PreviewResult(const PreviewRequest&)>;
+
+// A generator over the engine's synthesizers (either may be null): the proposed view from
+// `proposed`, the scaled one from `scaling`, both at the level camera pose of the request
+// (WorldFromCamFromHeading of its position and heading). Both synthesizers are const and
+// thread-safe; they must outlive the generator's use (shared ownership).
+PreviewGenerator MakeSynthesisPreviewGenerator(std::shared_ptr<const ViewSynthesizer> proposed,
+                                               std::shared_ptr<const ScalingSynthesizer> scaling);
 
 // One worker thread with a single "latest request" slot: Request() overwrites the slot, so
 // while a frame is being generated only the newest position waits and stale positions are

@@ -1,10 +1,331 @@
-// Docks of the inspection tools (view comparison, homography inspector, window labelling,
-// evaluation panel, live preview) are added to the studio's window here, one call each.
-// MainWindow's constructor calls AddInspectionDocks() after its own docks exist.
+// Docks of the inspection tools (view comparison, homography inspector, live preview, window
+// labelling, evaluation panel), added to the studio's window in one place. MainWindow's
+// constructor calls AddInspectionDocks() after its own docks exist.
+//
+// The docks share one InspectionSession: the map of the project (loaded in a job), its two
+// synthesizers, the synthetic world's renderer for actual views when the project has a world,
+// and the object recogniser when the project names a model (settings "object_model"). A
+// session job generates the views of a route's locations for the comparison; the inspector
+// follows the comparison's selection; dragging a route vertex previews the selected location.
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenuBar>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QVBoxLayout>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "engine/mapping/map_io.h"
+#include "engine/recognition/object_recognizer.h"
+#include "engine/recognition/training_set.h"
+#include "engine/route/placement.h"
+#include "engine/world/condition.h"
+#include "engine/world/renderer.h"
+#include "engine/world/scene.h"
+#include "widgets/evaluation_panel.h"
+#include "widgets/homography_inspector.h"
+#include "widgets/job_runner.h"
+#include "widgets/live_preview.h"
 #include "widgets/main_window.h"
+#include "widgets/map_view.h"
+#include "widgets/route_document.h"
+#include "widgets/studio_project.h"
+#include "widgets/view_comparison.h"
+#include "widgets/window_label_editor.h"
 
 namespace viewseq::widgets {
+namespace {
 
-void MainWindow::AddInspectionDocks() {}
+constexpr int kRecognitionWindowPx = 20;
+
+// What the inspection docks share. Built on a worker thread, then only read.
+struct InspectionSession {
+  std::filesystem::path map_dir;
+  Map map;
+  std::vector<Eigen::Vector3d> points;
+  std::shared_ptr<const ViewSynthesizer> proposed;
+  std::shared_ptr<const ScalingSynthesizer> scaling;
+  std::shared_ptr<const Renderer> renderer;            // null without a synthetic world
+  std::shared_ptr<const ObjectRecognizer> recognizer;  // null without a model
+};
+
+// The compared location's generated views, kept for the inspector.
+struct ComparedRoute {
+  int route_id = -1;
+  std::vector<Location> locations;
+  std::vector<GeneratedView> proposed;
+};
+
+Route EngineRoute(const StudioRoute& route) {
+  Route r;
+  r.name = route.name.toStdString();
+  r.vertices = route.vertices;
+  return r;
+}
+
+// Window classes of an image: the recogniser's when there is one, else the majority of a
+// label image (synthetic ground truth or labels warped from the keyframes).
+std::vector<ObjectClass> WindowClasses(const InspectionSession& s, const cv::Mat& image,
+                                       const cv::Mat& labels) {
+  std::vector<ObjectClass> classes;
+  if (image.empty()) return classes;
+  if (s.recognizer && s.recognizer->grid().Fits(image.size())) {
+    for (const WindowRecognition& w : s.recognizer->RecognizeWindows(image)) {
+      classes.push_back(w.label);
+    }
+    return classes;
+  }
+  if (!labels.empty()) {
+    return MajorityWindowLabels(labels, WindowGrid(labels.cols, labels.rows, kRecognitionWindowPx));
+  }
+  return classes;
+}
+
+std::vector<cv::Rect> WindowRects(const InspectionSession& s, const cv::Size& size) {
+  const WindowGrid grid = s.recognizer && s.recognizer->grid().Fits(size)
+                              ? s.recognizer->grid()
+                              : WindowGrid(size.width, size.height, kRecognitionWindowPx);
+  std::vector<cv::Rect> rects;
+  for (int i = 0; i < grid.count(); ++i) rects.push_back(grid.WindowRect(i));
+  return rects;
+}
+
+std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
+                                               const Progress& progress) {
+  auto s = std::make_shared<InspectionSession>();
+  progress.Update(0.0, "loading the map");
+  s->map_dir = project.map;
+  s->map = LoadMap(project.map);
+  for (const MapPoint& p : s->map.points) s->points.push_back(p.point_in_world);
+  progress.Update(0.3, "indexing map points");
+  s->proposed = std::make_shared<ViewSynthesizer>(s->map);
+  s->scaling = std::make_shared<ScalingSynthesizer>(s->map, s->proposed->shared_images());
+  progress.Update(0.5, "loading keyframe images");
+  s->proposed->images().LoadAll();
+  if (!project.world.empty()) {
+    progress.Update(0.8, "building the world");
+    s->renderer = std::make_shared<Renderer>(ResolveWorld(project.world));
+  }
+  if (project.settings.contains("object_model") && project.settings["object_model"].is_string()) {
+    s->recognizer = std::make_shared<ObjectRecognizer>(
+        ObjectRecognizer::Load(project.settings["object_model"].get<std::string>()));
+  }
+  progress.Update(1.0, "map loaded");
+  return s;
+}
+
+}  // namespace
+
+void MainWindow::AddInspectionDocks() {
+  auto session = std::make_shared<std::shared_ptr<const InspectionSession>>();
+  auto compared = std::make_shared<ComparedRoute>();
+
+  auto* comparison = new ViewComparison(this);
+  auto* inspector = new HomographyInspector(this);
+  auto* labelling = new WindowLabelEditor(this);
+  auto* evaluation = new EvaluationPanel(this);
+  auto* preview = new LivePreview(
+      [session](const PreviewRequest& request) {
+        const std::shared_ptr<const InspectionSession> s = *session;
+        if (!s) throw Error("the map is not loaded: compare a route first");
+        return MakeSynthesisPreviewGenerator(s->proposed, s->scaling)(request);
+      },
+      this);
+
+  // Comparison dock: a button generates the views of the last route's locations.
+  auto* comparison_page = new QWidget(this);
+  auto* comparison_layout = new QVBoxLayout(comparison_page);
+  auto* compare_bar = new QHBoxLayout();
+  auto* compare_button = new QPushButton(tr("Generate and compare the route's views"), this);
+  auto* compare_note = new QLabel(this);
+  compare_bar->addWidget(compare_button);
+  compare_bar->addWidget(compare_note, 1);
+  comparison_layout->addLayout(compare_bar);
+  comparison_layout->addWidget(comparison, 1);
+
+  auto* labelling_page = new QWidget(this);
+  auto* labelling_layout = new QVBoxLayout(labelling_page);
+  auto* label_bar = new QHBoxLayout();
+  auto* open_image = new QPushButton(tr("Open image..."), this);
+  auto* save_labels = new QPushButton(tr("Save window labels..."), this);
+  label_bar->addWidget(open_image);
+  label_bar->addWidget(save_labels);
+  label_bar->addStretch(1);
+  labelling_layout->addLayout(label_bar);
+  labelling_layout->addWidget(labelling, 1);
+
+  struct DockSpec {
+    QWidget* widget;
+    QString title;
+    const char* name;
+  };
+  const DockSpec specs[] = {{comparison_page, tr("View comparison"), "ViewComparisonDock"},
+                            {inspector, tr("Homography inspector"), "HomographyInspectorDock"},
+                            {preview, tr("Live preview"), "LivePreviewDock"},
+                            {labelling_page, tr("Window labelling"), "WindowLabellingDock"},
+                            {evaluation, tr("Evaluation"), "EvaluationDock"}};
+  QMenu* menu = menuBar()->addMenu(tr("&Inspect"));
+  QDockWidget* first = nullptr;
+  for (const DockSpec& spec : specs) {
+    auto* dock = new QDockWidget(spec.title, this);
+    dock->setObjectName(QString::fromLatin1(spec.name));
+    dock->setWidget(spec.widget);
+    addDockWidget(Qt::BottomDockWidgetArea, dock);
+    if (first) {
+      tabifyDockWidget(first, dock);
+    } else {
+      first = dock;
+    }
+    dock->hide();
+    menu->addAction(dock->toggleViewAction());
+  }
+
+  connect(compare_button, &QPushButton::clicked, this, [=, this] {
+    const StudioProject project = this->project();
+    const StudioRoute* route = nullptr;
+    for (const StudioRoute& r : routes()->routes()) {
+      if (r.editable && r.vertices.size() >= 2) route = &r;
+    }
+    if (project.map.empty() || !route) {
+      compare_note->setText(tr("Needs a map and a drawn route."));
+      return;
+    }
+    const StudioRoute chosen = *route;
+    std::shared_ptr<const InspectionSession> existing = *session;
+    jobs()->Start(tr("Compare views"), [=](const Progress& progress) -> std::function<void()> {
+      std::shared_ptr<const InspectionSession> s = existing;
+      if (!s || s->map_dir != project.map) s = LoadSession(project, progress.Sub(0, 0.3));
+      PlacementOptions placement;
+      placement.spacing_m = chosen.spacing_m;
+      const Route engine_route = EngineRoute(chosen);
+      auto result = std::make_shared<ComparedRoute>();
+      result->route_id = chosen.id;
+      result->locations = PlaceLocations(engine_route, placement);
+      std::vector<ComparisonLocation> locations;
+      const Camera camera = s->proposed->options().camera;
+      const Condition condition = ConditionPreset("acquisition");
+      for (std::size_t i = 0; i < result->locations.size(); ++i) {
+        const Location& l = result->locations[i];
+        progress.Sub(0.3, 1.0).Update(static_cast<double>(i) / result->locations.size(),
+                                      "generating views");
+        GeneratedView proposed = s->proposed->Generate(l.world_from_cam);
+        const GeneratedView scaled = s->scaling->Generate(l.world_from_cam);
+        ComparisonLocation c;
+        c.name = l.id;
+        if (s->renderer) {
+          const RenderResult actual = s->renderer->Render(camera, l.world_from_cam, condition);
+          c.actual.image_bgr = actual.color;
+          c.actual.window_rects = WindowRects(*s, actual.color.size());
+          c.actual.window_classes = WindowClasses(*s, actual.color, actual.labels);
+        }
+        c.proposed.image_bgr = proposed.image;
+        c.proposed.window_rects = WindowRects(*s, proposed.image.size());
+        c.proposed.window_classes = WindowClasses(*s, proposed.image, proposed.labels);
+        c.scaled.image_bgr = scaled.image;
+        c.scaled.window_rects = WindowRects(*s, scaled.image.size());
+        c.scaled.window_classes = WindowClasses(*s, scaled.image, scaled.labels);
+        ComputeComparisonFigures(&c);
+        locations.push_back(std::move(c));
+        result->proposed.push_back(std::move(proposed));
+      }
+      return [=] {
+        *session = s;
+        *compared = std::move(*result);
+        compare_note->setText(
+            s->recognizer
+                ? MainWindow::tr("markers: object recogniser")
+                : MainWindow::tr("markers: label images (no object model in the project)"));
+        comparison->SetLocations(locations);
+      };
+    });
+  });
+
+  connect(comparison, &ViewComparison::CurrentLocationChanged, this, [=, this](int index) {
+    const std::shared_ptr<const InspectionSession> s = *session;
+    if (!s || index < 0 || index >= static_cast<int>(compared->proposed.size())) return;
+    map_view()->SetSelectedLocation(compared->route_id, index);
+    inspector->SetView(
+        MakeInspectedView(compared->proposed[index], s->map.keyframes, &s->points,
+                          s->proposed->options().near_m, s->proposed->options().far_m),
+        [s](int k) { return s->proposed->images().Image(k); });
+  });
+  connect(inspector, &HomographyInspector::FrustumChanged, this,
+          [this](const WindowFrustumGeometry& g) {
+            if (!g.valid) return;
+            statusBar()->showMessage(tr("window %1: %2 points in its frustum, source keyframe %3")
+                                         .arg(g.window)
+                                         .arg(g.point_ids.size())
+                                         .arg(g.source_keyframe),
+                                     5000);
+          });
+
+  // Live preview: dragging a vertex of the compared route moves its locations; the selected
+  // one is regenerated while dragging.
+  connect(map_view(), &MapView::VertexDragged, this,
+          [=, this](int route_id, int, const Eigen::Vector2d&) {
+            if (!*session || route_id != compared->route_id) return;
+            const StudioRoute* route = routes()->Find(route_id);
+            if (!route) return;
+            PlacementOptions placement;
+            placement.spacing_m = route->spacing_m;
+            std::vector<Location> moved;
+            try {
+              moved = PlaceLocations(EngineRoute(*route), placement);
+            } catch (const Error&) {
+              return;
+            }
+            const int index =
+                std::clamp(comparison->CurrentIndex(), 0, static_cast<int>(moved.size()) - 1);
+            if (moved.empty()) return;
+            PreviewRequest request;
+            request.location_index = index;
+            request.position_in_world = moved[index].world_from_cam.translation;
+            request.heading_rad = moved[index].heading_rad;
+            preview->Request(request);
+          });
+  connect(preview, &LivePreview::StatusMessage, this,
+          [this](const QString& text) { statusBar()->showMessage(text, 3000); });
+
+  connect(open_image, &QPushButton::clicked, this, [=, this] {
+    const QString file = QFileDialog::getOpenFileName(this, tr("Open image to label"), {},
+                                                      tr("Images (*.png *.jpg *.jpeg *.tif)"));
+    if (file.isEmpty()) return;
+    try {
+      labelling->OpenImage(file.toStdString());
+    } catch (const std::exception& e) {
+      statusBar()->showMessage(QString::fromUtf8(e.what()), 8000);
+    }
+  });
+  connect(save_labels, &QPushButton::clicked, this, [=, this] {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Save window labels"),
+                                                      QStringLiteral("window_labels.json"),
+                                                      tr("Window labels (*.json)"));
+    if (file.isEmpty()) return;
+    try {
+      labelling->Save(file.toStdString());
+    } catch (const std::exception& e) {
+      statusBar()->showMessage(QString::fromUtf8(e.what()), 8000);
+    }
+  });
+  connect(labelling, &WindowLabelEditor::TrainingFinished, this,
+          [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
+
+  // Evaluation: runs EvaluateRoute over the project's folders when they are all there.
+  const StudioProject& project = this->project();
+  if (!project.dataset.empty() && !project.map.empty() && !project.views.empty()) {
+    EvaluateRouteOptions options;
+    options.dataset_dir = project.dataset;
+    options.map_dir = project.map;
+    options.views_dir = project.views;
+    options.route_file = project.views / "route.json";
+    options.test_dir = project.views / "test";
+    auto [runner, exporter] = MakeEvaluateRouteJob(options);
+    evaluation->SetRunner(std::move(runner), std::move(exporter));
+  }
+}
 
 }  // namespace viewseq::widgets

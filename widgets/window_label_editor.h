@@ -1,6 +1,8 @@
 #pragma once
 
+#include <QStringList>
 #include <QWidget>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -8,9 +10,14 @@
 #include <opencv2/core.hpp>
 
 #include "engine/core/object_class.h"
+#include "engine/core/progress.h"
+#include "engine/recognition/object_recognizer.h"
+#include "engine/recognition/window_grid.h"
 
 class QButtonGroup;
 class QLabel;
+class QProgressBar;
+class QPushButton;
 class QUndoStack;
 
 namespace viewseq::widgets {
@@ -31,8 +38,15 @@ class WindowLabelEditor : public QWidget {
   // Shows an image with the given grid of windows (image pixels); all windows start void.
   void SetImage(const cv::Mat& image_bgr, std::vector<cv::Rect> windows,
                 const std::filesystem::path& image_path = {});
-  // Reads an image and lays the recogniser's default window grid over it. Throws IoError.
+  // Shows an image cut by a recognition window grid (engine/recognition/window_grid.h).
+  void SetImage(const cv::Mat& image_bgr, const WindowGrid& grid,
+                const std::filesystem::path& image_path = {});
+  // Reads an image and lays a grid of `DefaultWindowPx()` windows over it. Throws IoError.
   void OpenImage(const std::filesystem::path& image_path);
+  void SetDefaultWindowPx(int window_px) { default_window_px_ = window_px; }
+  int DefaultWindowPx() const { return default_window_px_; }
+  // The grid of the current image (window_px 0 when the windows were given as rectangles).
+  const WindowGrid& grid() const { return grid_; }
 
   const std::vector<ObjectClass>& labels() const { return labels_; }
   const std::vector<cv::Rect>& windows() const { return windows_; }
@@ -42,7 +56,10 @@ class WindowLabelEditor : public QWidget {
   ViewCanvas* canvas() const { return canvas_; }
   int LabelledCount() const;
 
-  // Writes the window-label file atomically (engine/recognition's format). Throws IoError.
+  // Writes the current image's labels into a window-label file (engine/recognition's
+  // WindowLabelFile), keeping the other images of an existing file; the image is named
+  // relative to the file's folder. Atomic. Throws InputError when the image has no path or
+  // the existing file uses another grid, IoError.
   void Save(const std::filesystem::path& label_path) const;
   // Reads labels for the current image from a window-label file. Throws InputError when the
   // file does not match the image's grid.
@@ -53,9 +70,14 @@ class WindowLabelEditor : public QWidget {
 
  public slots:
   void SetPaletteClass(viewseq::ObjectClass object_class);
+  // Runs TrainRecogniserFromLabelFiles on a worker thread with progress and Cancel in the
+  // editor; `label_files` empty = the file last saved. The report is shown and emitted.
+  void StartTraining(const QStringList& label_files = {}, const QString& model_path = {});
+  void CancelTraining();
 
  signals:
   void LabelsChanged();
+  void TrainingFinished(bool ok, const QString& report);
 
  private:
   friend class SetWindowLabelsCommand;
@@ -65,6 +87,8 @@ class WindowLabelEditor : public QWidget {
   void RefreshCanvas();
 
   cv::Mat image_;
+  WindowGrid grid_;
+  int default_window_px_ = 20;
   std::filesystem::path image_path_;
   std::vector<cv::Rect> windows_;
   std::vector<ObjectClass> labels_;
@@ -75,6 +99,12 @@ class WindowLabelEditor : public QWidget {
   QUndoStack* undo_ = nullptr;
   QButtonGroup* palette_ = nullptr;
   QLabel* status_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QPushButton* train_button_ = nullptr;
+  QPushButton* cancel_button_ = nullptr;
+  mutable std::filesystem::path last_saved_;
+  CancellationToken training_token_;
+  bool training_ = false;
 };
 
 // Per-class figures of a trained object recogniser, as the training job reports them.
@@ -95,5 +125,26 @@ struct RecogniserTrainingReport {
 
 // Formats the report as plain text lines (the job's report dialog and the log).
 std::string FormatTrainingReport(const RecogniserTrainingReport& report);
+
+struct RecogniserTrainingOptions {
+  ObjectRecognizerOptions recognizer;
+  FeatureOptions features;
+  // Share of each class's labelled windows held out for the per-class accuracy (stratified,
+  // seeded); the final model is trained on the rest.
+  double evaluation_fraction = 0.25;
+  std::uint64_t seed = 1;
+  std::filesystem::path model_path;  // where to save the model; empty = not saved
+
+  void Check() const;
+};
+
+// The training job of the labelling tool: reads the labelled windows of every window-label
+// file (images from each file's folder), trains an object recogniser on a stratified split and
+// reports per-class accuracy on the held-out windows; saves the model when a path is given.
+// Throws InputError (bad file, image missing, grids differ), ComputationError (fewer than two
+// classes labelled), CancelledError, IoError. `trained` (optional) receives the recogniser.
+RecogniserTrainingReport TrainRecogniserFromLabelFiles(
+    const std::vector<std::filesystem::path>& label_files, const RecogniserTrainingOptions& options,
+    const Progress& progress, ObjectRecognizer* trained = nullptr);
 
 }  // namespace viewseq::widgets
