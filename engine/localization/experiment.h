@@ -35,7 +35,12 @@ struct ExperimentOptions {
   int view_height = 240;
   double view_hfov_deg = 80;
   int window_px = 20;          // object-recognition window size
-  int acquisition_frames = 0;  // 0 = the world's default acquisition length for the mode
+  int acquisition_frames = 0;  // 0 = the whole acquisition road
+  // The simulated omnidirectional acquisition camera (equirectangular, width = 2 x height)
+  // and the distance driven between its frames.
+  int acquisition_width = 1024;
+  int acquisition_height = 512;
+  double acquisition_spacing_m = 0.3;
   FeatureOptions features;
   ObjectRecognizerOptions recognizer;
   LocationModelsOptions location;
@@ -43,7 +48,7 @@ struct ExperimentOptions {
   PlacementOptions placement;
   // Conditions whose rendered label images train the object recogniser, and the held-out
   // condition on which its precision/recall is reported.
-  std::vector<std::string> recognizer_conditions = {"acquisition", "overcast", "evening"};
+  std::vector<std::string> recognizer_conditions = {"acquisition", "test-b"};
   std::string recognizer_test_condition = "test-a";
   int recognizer_images_per_condition = 12;
   // The evaluation traversal: condition, lateral offset, heading jitter, inputs per location

@@ -1,0 +1,72 @@
+// `viewseq demo --out DIR [--quick]`: the paper's experiment from nothing, Table I printed.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/cli/command.h"
+#include "engine/core/error.h"
+#include "engine/io/project_file.h"
+#include "engine/localization/experiment.h"
+#include "engine/localization/experiment_outputs.h"
+#include "engine/route/route.h"
+
+namespace viewseq::cli {
+namespace {
+
+ExperimentOptions OptionsFromArgs(const Args& args) {
+  ExperimentOptions o = args.Has("quick") ? ExperimentOptions::Quick() : ExperimentOptions();
+  o.seed = static_cast<std::uint64_t>(args.GetInt("seed", static_cast<long long>(o.seed)));
+  o.window_px = static_cast<int>(args.GetInt("window-px", o.window_px));
+  if (auto e = args.Get("encoding")) o.location.encoding = LocationEncodingFromName(*e);
+  o.sensitivity = args.Has("sensitivity");
+  o.inputs_per_location =
+      static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
+  return o;
+}
+
+int RunDemo(const Args& args) {
+  const std::filesystem::path out = std::filesystem::absolute(args.Require("out"));
+  const ExperimentOptions options = OptionsFromArgs(args);
+  options.Check();
+  const Progress progress = MakeTerminalProgress();
+  const ExperimentReport report = RunExperiment(options, out, progress);
+  FinishTerminalProgress();
+  WriteExperimentOutputs(report, out);
+
+  Project project;
+  project.file = out / "campus.vsproj";
+  project.name = "campus";
+  project.world = "campus";
+  project.dataset_dir = report.dataset_dir;
+  project.map_dir = report.map_dir;
+  project.routes.push_back(RouteToJson(report.route));
+  project.views_dirs[report.route.name] = out / "views";
+  project.settings["demo"] = options.ToJson();
+  WriteProject(project);
+
+  std::printf("%s", report.TableText().c_str());
+  const auto& r = report.recognition;
+  std::printf("object recognition on %s: %.1f %% of %d windows\n",
+              options.recognizer_test_condition.c_str(), 100 * r.accuracy, r.total);
+  std::printf("total %.1f s; report: %s\n", report.total_seconds,
+              (out / "report.md").string().c_str());
+  return 0;
+}
+
+const CommandRegistrar kDemo({
+    "demo",
+    "run the paper's experiment from nothing (simulate, map, generate views, train, localise) "
+    "and print Table I",
+    "",
+    {{"out", "DIR", "output folder (dataset, map, views, models, report, pictures)", ""},
+     {"quick", "", "small images and few frames (about a minute)", ""},
+     {"seed", "N", "seed of the world, the noise and the SVMs", "1"},
+     {"window-px", "PX", "object-recognition window size", "20 (quick: 10)"},
+     {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
+     {"inputs-per-location", "N", "test inputs around each location", "5"},
+     {"sensitivity", "", "also measure window size, feature set and encoding", ""}},
+    RunDemo,
+});
+
+}  // namespace
+}  // namespace viewseq::cli

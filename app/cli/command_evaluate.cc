@@ -1,0 +1,58 @@
+// `viewseq evaluate`: the experiment's learning and evaluation on existing folders.
+#include <cstdio>
+#include <filesystem>
+
+#include "app/cli/command.h"
+#include "engine/core/error.h"
+#include "engine/localization/experiment.h"
+#include "engine/localization/experiment_outputs.h"
+
+namespace viewseq::cli {
+namespace {
+
+int RunEvaluate(const Args& args) {
+  EvaluateRouteOptions o;
+  o.route_file = args.Require("route");
+  o.views_dir = args.Require("views");
+  o.test_dir = args.Require("test");
+  o.dataset_dir = args.GetOr("dataset", "");
+  o.map_dir = args.GetOr("map", "");
+  o.recognizer_model = args.GetOr("recognizer", "");
+  o.window_labels = args.GetOr("window-labels", "");
+  if (args.Has("quick")) o.experiment = ExperimentOptions::Quick();
+  o.experiment.window_px = static_cast<int>(args.GetInt("window-px", o.experiment.window_px));
+  o.experiment.view_hfov_deg = args.GetDouble("hfov", o.experiment.view_hfov_deg);
+  if (auto e = args.Get("encoding")) o.experiment.location.encoding = LocationEncodingFromName(*e);
+  o.experiment.sensitivity = args.Has("sensitivity");
+  const std::filesystem::path out = args.Require("out");
+  const Progress progress = MakeTerminalProgress();
+  const ExperimentReport report = EvaluateRoute(o, progress);
+  FinishTerminalProgress();
+  WriteExperimentOutputs(report, out);
+  std::printf("%s", report.TableText().c_str());
+  std::printf("report: %s\n", (out / "report.md").string().c_str());
+  return 0;
+}
+
+const CommandRegistrar kEvaluate({
+    "evaluate",
+    "train location SVMs from existing view folders and localise test inputs (Table I)",
+    "",
+    {{"route", "FILE", "route JSON whose locations the views belong to", ""},
+     {"views", "DIR", "views/<actual|proposed|scaling>/<location id>/NN.png", ""},
+     {"test", "DIR", "test inputs <location id>/NN.png in route order", ""},
+     {"out", "DIR", "where report.json, report.md, models and pictures go", ""},
+     {"recognizer", "FILE", "object model (objects.svm with objects.svm.json)", ""},
+     {"window-labels", "FILE", "window-label file of real images to train the object model", ""},
+     {"dataset", "DIR", "acquisition dataset (recorded in the report)", ""},
+     {"map", "DIR", "map folder (recorded in the report)", ""},
+     {"window-px", "PX", "window size when training an object model", "20"},
+     {"hfov", "DEG", "horizontal field of view of the views", "80"},
+     {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
+     {"quick", "", "the quick preset's learning settings", ""},
+     {"sensitivity", "", "also measure window size, feature set and encoding", ""}},
+    RunEvaluate,
+});
+
+}  // namespace
+}  // namespace viewseq::cli

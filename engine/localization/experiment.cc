@@ -1,0 +1,322 @@
+#include "engine/localization/experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/core/options.h"
+#include "engine/core/parallel.h"
+#include "engine/core/rng.h"
+#include "engine/io/dataset_io.h"
+#include "engine/localization/experiment_data.h"
+#include "engine/mapping/map_io.h"
+#include "engine/mapping/visual_odometry.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_synthesizer.h"
+#include "engine/world/condition.h"
+#include "engine/world/renderer.h"
+#include "engine/world/scene.h"
+#include "engine/world/simulator.h"
+
+namespace viewseq {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Records the wall time of each stage into the report.
+class StageClock {
+ public:
+  explicit StageClock(ExperimentReport& report) : report_(report), start_(Clock::now()) {}
+  void Done(const std::string& stage) {
+    report_.timings.push_back({stage, SecondsSince(start_)});
+    LogInfo("experiment: " + stage + " took " + std::to_string(report_.timings.back().seconds) +
+            " s");
+    start_ = Clock::now();
+  }
+
+ private:
+  ExperimentReport& report_;
+  Clock::time_point start_;
+};
+
+// A pose `along_m` ahead of and `lateral_m` to the right of a location, turned by
+// `heading_offset_rad`.
+Rigid3d OffsetPose(const Location& location, double camera_height_m, double along_m,
+                   double lateral_m, double heading_offset_rad) {
+  const Eigen::Vector2d forward(std::cos(location.heading_rad), std::sin(location.heading_rad));
+  const Eigen::Vector2d right(forward.y(), -forward.x());
+  const Eigen::Vector2d p = location.position + along_m * forward + lateral_m * right;
+  return WorldFromCamFromHeading(Eigen::Vector3d(p.x(), p.y(), camera_height_m),
+                                 location.heading_rad + heading_offset_rad);
+}
+
+}  // namespace
+
+const char* ViewMethodName(ViewMethod method) {
+  switch (method) {
+    case ViewMethod::kActual:
+      return "actual";
+    case ViewMethod::kProposed:
+      return "proposed";
+    case ViewMethod::kScaling:
+      return "scaling";
+  }
+  return "actual";
+}
+
+void ExperimentOptions::Check() const {
+  CheckOption(view_width >= 32 && view_height >= 24, "view_width/view_height",
+              "must be at least 32x24");
+  CheckOption(view_hfov_deg > 10 && view_hfov_deg < 170, "view_hfov_deg", "must be in (10, 170)");
+  CheckOption(window_px >= 4 && window_px <= std::min(view_width, view_height), "window_px",
+              "must be in [4, min(view size)]");
+  CheckOption(acquisition_frames >= 0, "acquisition_frames", "must not be negative");
+  CheckOption(acquisition_width >= 64 && acquisition_width == 2 * acquisition_height,
+              "acquisition_width", "must be at least 64 and twice acquisition_height");
+  CheckOption(acquisition_spacing_m > 0.05 && acquisition_spacing_m <= 2.0, "acquisition_spacing_m",
+              "must be in (0.05, 2]");
+  features.Check();
+  recognizer.Check();
+  location.Check();
+  filter.Check();
+  placement.Check();
+  CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
+  CheckOption(recognizer_images_per_condition >= 1, "recognizer_images_per_condition",
+              "must be at least 1");
+  CheckOption(inputs_per_location >= 1, "inputs_per_location", "must be at least 1");
+  CheckOption(input_spacing_m >= 0, "input_spacing_m", "must not be negative");
+  CheckOption(std::abs(test_lateral_offset_m) < 5, "test_lateral_offset_m", "must be below 5 m");
+  CheckOption(test_heading_jitter_deg >= 0 && test_heading_jitter_deg < 45,
+              "test_heading_jitter_deg", "must be in [0, 45)");
+}
+
+nlohmann::json ExperimentOptions::ToJson() const {
+  return {{"seed", seed},
+          {"quick", quick},
+          {"view_width", view_width},
+          {"view_height", view_height},
+          {"view_hfov_deg", view_hfov_deg},
+          {"window_px", window_px},
+          {"acquisition_width", acquisition_width},
+          {"acquisition_height", acquisition_height},
+          {"acquisition_spacing_m", acquisition_spacing_m},
+          {"acquisition_frames", acquisition_frames},
+          {"features", features.ToJson()},
+          {"recognizer", recognizer.ToJson()},
+          {"location", location.ToJson()},
+          {"filter", filter.ToJson()},
+          {"placement",
+           {{"spacing_m", placement.spacing_m},
+            {"turn_threshold_deg", placement.turn_threshold_deg},
+            {"training_views", placement.training_views},
+            {"training_spacing_m", placement.training_spacing_m}}},
+          {"recognizer_conditions", recognizer_conditions},
+          {"recognizer_test_condition", recognizer_test_condition},
+          {"recognizer_images_per_condition", recognizer_images_per_condition},
+          {"test_condition", test_condition},
+          {"test_lateral_offset_m", test_lateral_offset_m},
+          {"test_heading_jitter_deg", test_heading_jitter_deg},
+          {"inputs_per_location", inputs_per_location},
+          {"input_spacing_m", input_spacing_m},
+          {"sensitivity", sensitivity}};
+}
+
+ExperimentOptions ExperimentOptions::Quick() {
+  ExperimentOptions o;
+  o.quick = true;
+  o.view_width = 160;
+  o.view_height = 120;
+  o.window_px = 10;
+  o.acquisition_width = 512;
+  o.acquisition_height = 256;
+  o.acquisition_spacing_m = 0.6;
+  o.recognizer_images_per_condition = 6;
+  o.recognizer.max_training_samples = 1500;
+  o.recognizer.svm.log2_c = {1, 3, 5};
+  o.recognizer.svm.log2_gamma = {-5, -3, -1};
+  return o;
+}
+
+ExperimentReport RunExperiment(const ExperimentOptions& options,
+                               const std::filesystem::path& work_dir, const Progress& progress) {
+  options.Check();
+  const auto start = Clock::now();
+  ExperimentReport report;
+  report.options = options;
+  StageClock clock(report);
+  std::filesystem::create_directories(work_dir);
+
+  progress.Update(0.0, "world");
+  const Scene scene = BuildCampusScene(options.seed);
+  const Renderer renderer(scene);
+  const Condition acquisition_condition = ConditionPreset("acquisition");
+  clock.Done("world");
+
+  // Acquisition run along the acquisition road (omnidirectional camera, wheel odometry).
+  report.dataset_dir = work_dir / "dataset";
+  SimulationOptions sim;
+  sim.camera = Camera::Equirectangular(options.acquisition_width, options.acquisition_height);
+  sim.drive.spacing_m = options.acquisition_spacing_m;
+  sim.max_frames = options.acquisition_frames;
+  sim.write_depth = false;
+  sim.seed = options.seed;
+  sim.odometry.seed = options.seed;
+  SimulationResult simulation =
+      SimulateAcquisition(scene, SceneRoute(scene, "acquisition"), acquisition_condition, sim,
+                          report.dataset_dir, progress.Sub(0.0, 0.3));
+  clock.Done("acquisition");
+
+  // Map by visual odometry (not the ground-truth poses).
+  report.map_dir = work_dir / "map";
+  const Dataset dataset = ReadDataset(report.dataset_dir);
+  MappingOptions mapping;
+  MappingReport mapping_report;
+  Map map = BuildMapFromSequence(dataset, mapping, progress.Sub(0.3, 0.5), &mapping_report);
+  SaveMap(map, report.map_dir);
+  report.extra["mapping"] = mapping_report.ToJson();
+  report.extra["mapping"].erase("frame_records");
+  clock.Done("map");
+
+  // The test route and its locations, in map coordinates (the odometry starts at the true
+  // start pose, so the map frame is the world frame up to drift).
+  report.route.name = "test";
+  report.route.vertices = SceneRoute(scene, "test");
+  report.route.camera_height_m = sim.drive.camera_height_m;
+  report.route_file = work_dir / "test_route.json";
+  WriteRoute(report.route_file, report.route);
+  report.locations = PlaceLocations(report.route, options.placement);
+  if (report.locations.size() < 2) {
+    throw InputError(report.route_file.string(), 0, "vertices",
+                     "the route gives fewer than two locations");
+  }
+  clock.Done("route");
+
+  // Views of every location: five consecutive viewpoints each, three ways.
+  report.camera =
+      Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
+  const auto images = KeyframeImagesForMap(map, &dataset);
+  SynthesisOptions synthesis;
+  synthesis.camera = report.camera;
+  synthesis.window_px = options.window_px;
+  ScalingOptions scaling_options;
+  scaling_options.camera = report.camera;
+  scaling_options.window_px = options.window_px;
+  const ViewSynthesizer proposed(map, images, synthesis);
+  const ScalingSynthesizer scaling(map, images, scaling_options);
+  images->LoadAll();
+  ExperimentData data;
+  data.camera = report.camera;
+  const int n = static_cast<int>(report.locations.size());
+  for (const Location& l : report.locations) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Keyframe& k : map.keyframes) {
+      best = std::min(best, (k.world_from_cam.translation.head<2>() - l.position).norm());
+    }
+    data.distance_to_acquisition_m.push_back(best);
+  }
+  for (auto& m : data.views) m.assign(n, {});
+  std::vector<std::vector<Rigid3d>> viewpoints(n);
+  for (int l = 0; l < n; ++l) {
+    viewpoints[l] = TrainingViewpoints(report.route, report.locations[l], options.placement);
+    for (auto& m : data.views) m[l].resize(viewpoints[l].size());
+  }
+  std::vector<std::pair<int, int>> jobs;
+  for (int l = 0; l < n; ++l) {
+    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
+  }
+  RenderOptions render;
+  render.threads = 1;
+  std::atomic<int> done{0};
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    const auto [l, v] = jobs[j];
+    const Rigid3d& pose = viewpoints[l][v];
+    RenderOptions r = render;
+    r.noise_seed = HashMix(options.seed, j);
+    RenderResult actual = renderer.Render(report.camera, pose, acquisition_condition, r);
+    data.views[0][l][v] = {actual.color, actual.labels};
+    GeneratedView p = proposed.Generate(pose, report.camera);
+    data.views[1][l][v] = {p.image, p.labels};
+    GeneratedView s = scaling.Generate(pose, report.camera);
+    data.views[2][l][v] = {s.image, s.labels};
+    progress.Update(0.5 + 0.2 * (++done) / jobs.size(), "views");
+  });
+  clock.Done("views");
+
+  // Evaluation traversal: another day, offset sideways, small heading jitter.
+  const Condition test_condition = ConditionPreset(options.test_condition);
+  Rng rng = MakeRng(options.seed, 0x7e57);
+  std::uniform_real_distribution<double> jitter(-options.test_heading_jitter_deg,
+                                                options.test_heading_jitter_deg);
+  std::vector<Rigid3d> test_poses;
+  for (int l = 0; l < n; ++l) {
+    for (int k = 0; k < options.inputs_per_location; ++k) {
+      const double along = (k - 0.5 * (options.inputs_per_location - 1)) * options.input_spacing_m;
+      test_poses.push_back(OffsetPose(report.locations[l], report.route.camera_height_m, along,
+                                      options.test_lateral_offset_m, DegToRad(jitter(rng))));
+      data.test_true_location.push_back(l);
+    }
+  }
+  data.test_inputs.resize(test_poses.size());
+  ParallelFor(test_poses.size(), [&](std::size_t i) {
+    RenderOptions r = render;
+    r.noise_seed = HashMix(options.seed + 1, i);
+    data.test_inputs[i] = renderer.Render(report.camera, test_poses[i], test_condition, r).color;
+  });
+  clock.Done("test inputs");
+
+  // Recogniser images: pinhole views along the acquisition road with varied headings, under
+  // the training conditions; held-out images under another condition at other poses.
+  auto recognizer_images = [&](const std::string& condition_name, std::uint64_t stream, int count,
+                               std::vector<LabelledImage>& out) {
+    const Condition condition = ConditionPreset(condition_name);
+    Rng pick = MakeRng(options.seed, stream);
+    std::uniform_int_distribution<std::size_t> frame(0, simulation.truth.size() - 1);
+    std::uniform_real_distribution<double> turn(-kPi, kPi);
+    std::vector<Rigid3d> poses;
+    for (int i = 0; i < count; ++i) {
+      const VehiclePose& v = simulation.truth[frame(pick)];
+      poses.push_back(WorldFromCamFromHeading(
+          Eigen::Vector3d(v.position.x(), v.position.y(), sim.drive.camera_height_m),
+          v.heading_rad + turn(pick)));
+    }
+    const std::size_t first = out.size();
+    out.resize(first + poses.size());
+    ParallelFor(poses.size(), [&](std::size_t i) {
+      RenderOptions r = render;
+      r.noise_seed = HashMix(stream, i);
+      RenderResult rr = renderer.Render(report.camera, poses[i], condition, r);
+      out[first + i] = {rr.color, rr.labels};
+    });
+  };
+  for (std::size_t c = 0; c < options.recognizer_conditions.size(); ++c) {
+    recognizer_images(options.recognizer_conditions[c], 100 + c,
+                      options.recognizer_images_per_condition, data.recognizer_train);
+  }
+  // The actual training views are labelled renders too (acquisition condition).
+  recognizer_images(options.recognizer_test_condition, 999, options.recognizer_images_per_condition,
+                    data.recognizer_test);
+  clock.Done("recogniser images");
+  simulation = {};
+
+  RunLearningAndEvaluation(data, options, report, progress.Sub(0.75, 1.0),
+                           [&](const std::string& stage) { clock.Done(stage); });
+  report.views_dir = work_dir / "views";
+  report.total_seconds = SecondsSince(start);
+  report.complete = true;
+  return report;
+}
+
+}  // namespace viewseq

@@ -1,0 +1,418 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/core/parallel.h"
+#include "engine/localization/experiment.h"
+#include "engine/localization/experiment_data.h"
+
+namespace viewseq {
+namespace {
+
+std::string Fixed(double v, int digits = 1) {
+  if (!std::isfinite(v)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
+  return buffer;
+}
+
+struct TrainedRecognizer {
+  std::shared_ptr<ObjectRecognizer> recognizer;
+  RecognitionEvaluation evaluation;
+  bool evaluated = false;
+};
+
+TrainedRecognizer TrainRecognizer(const ExperimentData& data, const WindowGrid& grid,
+                                  const FeatureOptions& features, const ExperimentOptions& options,
+                                  const Progress& progress) {
+  WindowTrainingSet train;
+  train.grid = grid;
+  train.features = features;
+  for (std::size_t i = 0; i < data.recognizer_train.size(); ++i) {
+    const LabelledImage& li = data.recognizer_train[i];
+    if (li.labels.empty()) continue;
+    AddLabelledImage(train, li.image, li.labels, "recogniser image " + std::to_string(i));
+  }
+  TrainedRecognizer out;
+  out.recognizer = std::make_shared<ObjectRecognizer>(
+      ObjectRecognizer::Train(train, options.recognizer, progress));
+  WindowTrainingSet test;
+  test.grid = grid;
+  test.features = features;
+  for (std::size_t i = 0; i < data.recognizer_test.size(); ++i) {
+    const LabelledImage& li = data.recognizer_test[i];
+    if (li.labels.empty()) continue;
+    AddLabelledImage(test, li.image, li.labels, "held-out image " + std::to_string(i));
+  }
+  if (!test.samples.empty()) {
+    out.evaluation = EvaluateRecognizer(*out.recognizer, test);
+    out.evaluated = true;
+  }
+  return out;
+}
+
+// Window recognitions of every view and test input, computed once per recogniser.
+struct Recognitions {
+  std::array<std::vector<std::vector<std::vector<WindowRecognition>>>, kViewMethodCount> views;
+  std::vector<std::vector<WindowRecognition>> tests;
+};
+
+Recognitions RecognizeAll(const ExperimentData& data, const ObjectRecognizer& recognizer,
+                          const Progress& progress) {
+  Recognitions r;
+  std::vector<std::pair<const cv::Mat*, std::vector<WindowRecognition>*>> jobs;
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    r.views[m].resize(data.views[m].size());
+    for (std::size_t l = 0; l < data.views[m].size(); ++l) {
+      r.views[m][l].resize(data.views[m][l].size());
+      for (std::size_t v = 0; v < data.views[m][l].size(); ++v) {
+        jobs.push_back({&data.views[m][l][v].image, &r.views[m][l][v]});
+      }
+    }
+  }
+  r.tests.resize(data.test_inputs.size());
+  for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
+    jobs.push_back({&data.test_inputs[i], &r.tests[i]});
+  }
+  std::atomic<int> done{0};
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    *jobs[j].second = recognizer.RecognizeWindows(*jobs[j].first);
+    if ((++done) % 16 == 0) progress.Update(double(done) / jobs.size(), "object recognition");
+  });
+  return r;
+}
+
+MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const Recognitions& rec,
+                            const WindowGrid& grid, LocationEncoding encoding,
+                            const ExperimentOptions& options,
+                            const std::vector<Location>& locations, const Progress& progress) {
+  const int m = static_cast<int>(method);
+  const int n = static_cast<int>(rec.views[m].size());
+  if (n < 2) {
+    throw InputError("the route has " + std::to_string(n) +
+                     " locations; localization needs at least two");
+  }
+  MethodResult result;
+  result.method = method;
+  std::vector<std::vector<std::vector<double>>> encoded(n);
+  for (int l = 0; l < n; ++l) {
+    if (rec.views[m][l].empty()) {
+      const std::string id =
+          l < static_cast<int>(locations.size()) ? locations[l].id : std::to_string(l);
+      throw InputError("location " + id + " has no training views for the " +
+                       ViewMethodName(method) + " method");
+    }
+    for (const auto& windows : rec.views[m][l]) encoded[l].push_back(EncodeView(windows, encoding));
+  }
+  LocationModelsOptions lo = options.location;
+  lo.encoding = encoding;
+  lo.svm.seed = options.seed + 17 * m;
+  result.models =
+      std::make_shared<LocationModels>(LocationModels::Train(encoded, grid, lo, progress));
+  MarkovFilter filter(n, options.filter);
+  int single_correct = 0;
+  for (std::size_t i = 0; i < rec.tests.size(); ++i) {
+    const std::vector<double> likelihood =
+        result.models->Likelihoods(EncodeView(rec.tests[i], encoding));
+    filter.Step(likelihood);
+    result.beliefs.push_back(filter.belief());
+    const int best = static_cast<int>(std::max_element(likelihood.begin(), likelihood.end()) -
+                                      likelihood.begin());
+    single_correct += best == data.test_true_location[i];
+  }
+  result.true_location = data.test_true_location;
+  result.metrics = ComputeLocalizationMetrics(result.beliefs, result.true_location, n,
+                                              options.filter.nonzero_epsilon);
+  result.single_view_accuracy =
+      rec.tests.empty() ? 0 : 100.0 * single_correct / static_cast<double>(rec.tests.size());
+  result.views.resize(n);
+  for (int l = 0; l < n; ++l) {
+    for (const LabelledImage& li : data.views[m][l]) result.views[l].push_back(li.image);
+  }
+  result.view_windows = rec.views[m];
+  return result;
+}
+
+void CheckGrids(const ExperimentData& data, const WindowGrid& grid) {
+  auto check = [&](const cv::Mat& image, const std::string& what) {
+    if (!grid.Fits(image.size())) {
+      throw InputError(what + " is " + std::to_string(image.cols) + "x" +
+                       std::to_string(image.rows) + " but the window grid is " + grid.ToString());
+    }
+  };
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    for (std::size_t l = 0; l < data.views[m].size(); ++l) {
+      for (std::size_t v = 0; v < data.views[m][l].size(); ++v) {
+        check(data.views[m][l][v].image, std::string(ViewMethodName(static_cast<ViewMethod>(m))) +
+                                             " view " + std::to_string(v) + " of location " +
+                                             std::to_string(l));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
+    check(data.test_inputs[i], "test input " + std::to_string(i));
+  }
+}
+
+}  // namespace
+
+void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOptions& options,
+                              ExperimentReport& report, const Progress& progress,
+                              const std::function<void(const std::string&)>& stage_done) {
+  if (data.test_inputs.size() != data.test_true_location.size() || data.test_inputs.empty()) {
+    throw InputError("the evaluation needs test inputs with their true locations");
+  }
+  report.camera = data.camera;
+  TrainedRecognizer trained;
+  if (data.given_recognizer) {
+    trained.recognizer = data.given_recognizer;
+    report.grid = trained.recognizer->grid();
+  } else {
+    report.grid = WindowGrid(data.camera.width(), data.camera.height(), options.window_px);
+    trained = TrainRecognizer(data, report.grid, options.features, options, progress.Sub(0, 0.4));
+  }
+  CheckGrids(data, report.grid);
+  report.recognizer = trained.recognizer;
+  if (trained.evaluated) report.recognition = trained.evaluation;
+  report.extra["recognition_evaluated"] = trained.evaluated;
+  stage_done("object recogniser");
+
+  const Recognitions rec = RecognizeAll(data, *report.recognizer, progress.Sub(0.4, 0.6));
+  report.test_inputs = data.test_inputs;
+  report.test_windows = rec.tests;
+  stage_done("object recognition");
+
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    if (!data.has_method[m]) continue;
+    report.methods[m] = EvaluateMethod(static_cast<ViewMethod>(m), data, rec, report.grid,
+                                       options.location.encoding, options, report.locations,
+                                       progress.Sub(0.6 + 0.1 * m, 0.7 + 0.1 * m));
+  }
+  stage_done("location SVMs and Markov filter");
+
+  // Pictures: locations like the paper's A (near the acquisition road), B and C (far).
+  const int n = static_cast<int>(data.views[0].size());
+  if (data.distance_to_acquisition_m.size() == static_cast<std::size_t>(n) && n >= 3) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return data.distance_to_acquisition_m[a] < data.distance_to_acquisition_m[b];
+    });
+    report.picture_locations = {order.front(), order[n / 2], order.back()};
+  } else {
+    report.picture_locations = {0, n / 2, std::max(0, n - 1)};
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (options.picture_locations[i] >= 0 && options.picture_locations[i] < n) {
+      report.picture_locations[i] = options.picture_locations[i];
+    }
+  }
+  report.scaling_source_location = report.picture_locations[0];
+
+  if (options.sensitivity && !data.given_recognizer) {
+    auto run_row = [&](const std::string& variable, const std::string& value, int window_px,
+                       const FeatureOptions& features, LocationEncoding encoding) {
+      SensitivityRow row;
+      row.variable = variable;
+      row.value = value;
+      const WindowGrid grid(data.camera.width(), data.camera.height(), window_px);
+      TrainedRecognizer t;
+      const bool same = window_px == options.window_px && features == options.features;
+      if (same) {
+        t.recognizer = report.recognizer;
+        t.evaluation = report.recognition;
+      } else {
+        t = TrainRecognizer(data, grid, features, options, Progress(nullptr, progress.token()));
+      }
+      const Recognitions r =
+          same ? rec : RecognizeAll(data, *t.recognizer, Progress(nullptr, progress.token()));
+      row.object_accuracy = 100.0 * t.evaluation.accuracy;
+      for (int m = 0; m < kViewMethodCount; ++m) {
+        if (!data.has_method[m]) continue;
+        const MethodResult mr =
+            EvaluateMethod(static_cast<ViewMethod>(m), data, r, grid, encoding, options,
+                           report.locations, Progress(nullptr, progress.token()));
+        row.recognition_rate[m] = mr.metrics.recognition_rate;
+        row.highest_score_rate[m] = mr.metrics.highest_score_rate;
+      }
+      report.sensitivity.push_back(row);
+      LogInfo("sensitivity: " + variable + " = " + value + " done");
+    };
+    const int w = options.window_px;
+    for (int px : {w / 2, w, 2 * w}) {
+      if (px < 4 || px > std::min(data.camera.width(), data.camera.height())) continue;
+      run_row("window_px", std::to_string(px), px, options.features, options.location.encoding);
+    }
+    run_row("features", "paper (r, g, b, edge)", w, FeatureOptions::PaperOnly(),
+            options.location.encoding);
+    run_row("features", "all", w, FeatureOptions(), options.location.encoding);
+    for (LocationEncoding e : {LocationEncoding::kOneHot, LocationEncoding::kProbabilities}) {
+      run_row("encoding", LocationEncodingName(e), w, options.features, e);
+    }
+    stage_done("sensitivity");
+  }
+}
+
+nlohmann::json ExperimentReport::ToJson() const {
+  nlohmann::json j;
+  j["format"] = "viewseq-experiment-report";
+  j["version"] = 1;
+  j["complete"] = complete;
+  j["error"] = error;
+  j["seed"] = options.seed;
+  j["options"] = options.ToJson();
+  j["route"] = RouteToJson(route);
+  j["camera"] = camera.ToString();
+  j["grid"] = grid.ToJson();
+  nlohmann::json locs = nlohmann::json::array();
+  for (const Location& l : locations) {
+    locs.push_back({{"id", l.id},
+                    {"position", {l.position.x(), l.position.y()}},
+                    {"heading_deg", RadToDeg(l.heading_rad)}});
+  }
+  j["locations"] = locs;
+  j["inputs_per_location"] = options.inputs_per_location;
+  j["recognition"] = recognition.ToJson();
+  nlohmann::json table = nlohmann::json::object();
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    const MethodResult& r = methods[m];
+    nlohmann::json mj = r.metrics.ToJson();
+    for (std::size_t k = 0; k < mj["per_location"].size() && k < locations.size(); ++k) {
+      mj["per_location"][k]["id"] = locations[k].id;
+    }
+    mj["single_view_accuracy"] = r.single_view_accuracy;
+    mj["paper_recognition_rate"] = PaperTable::kRecognitionRate[m];
+    mj["paper_highest_score_rate"] = PaperTable::kHighestScoreRate[m];
+    mj["beliefs"] = r.beliefs;
+    mj["true_location"] = r.true_location;
+    if (r.models) {
+      mj["location_models"] = r.models->MetadataJson();
+      nlohmann::json sel = nlohmann::json::array();
+      for (int l = 0; l < r.models->LocationCount(); ++l) {
+        sel.push_back(
+            {{"c", r.models->svm(l).selection().c}, {"gamma", r.models->svm(l).selection().gamma}});
+      }
+      mj["location_svms"] = sel;
+    }
+    table[ViewMethodName(static_cast<ViewMethod>(m))] = mj;
+  }
+  j["methods"] = table;
+  if (recognizer) j["object_model"] = recognizer->MetadataJson();
+  j["picture_locations"] = picture_locations;
+  nlohmann::json sens = nlohmann::json::array();
+  for (const SensitivityRow& row : sensitivity) {
+    sens.push_back({{"variable", row.variable},
+                    {"value", row.value},
+                    {"object_accuracy", row.object_accuracy},
+                    {"recognition_rate", row.recognition_rate},
+                    {"highest_score_rate", row.highest_score_rate}});
+  }
+  j["sensitivity"] = sens;
+  nlohmann::json times = nlohmann::json::array();
+  for (const StageTiming& t : timings)
+    times.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+  j["timings"] = times;
+  j["total_seconds"] = total_seconds;
+  j["folders"] = {{"dataset", dataset_dir.string()},
+                  {"map", map_dir.string()},
+                  {"views", views_dir.string()},
+                  {"route", route_file.string()}};
+  j["extra"] = extra;
+  return j;
+}
+
+std::string ExperimentReport::TableText() const {
+  std::ostringstream out;
+  out << "TABLE I  Comparison of view sequences in terms of localization accuracy (%)\n";
+  out << "                      actual    proposed  scaling   | paper: actual proposed scaling\n";
+  auto row = [&](const char* name, bool highest) {
+    char line[200];
+    const auto& paper = highest ? PaperTable::kHighestScoreRate : PaperTable::kRecognitionRate;
+    auto v = [&](int m) {
+      return highest ? methods[m].metrics.highest_score_rate : methods[m].metrics.recognition_rate;
+    };
+    std::snprintf(line, sizeof(line),
+                  "%-20s  %-8.1f  %-8.1f  %-8.1f  |        %-6.1f %-8.1f %-6.1f\n", name, v(0),
+                  v(1), v(2), paper[0], paper[1], paper[2]);
+    out << line;
+  };
+  row("Recognition rate", false);
+  row("Highest-score rate", true);
+  out << "(" << methods[0].metrics.inputs << " inputs: " << locations.size() << " locations x "
+      << options.inputs_per_location << ")\n";
+  return out.str();
+}
+
+std::string ExperimentReport::ToMarkdown() const {
+  std::ostringstream md;
+  md << "# View-sequence localization experiment\n\n";
+  if (!complete) md << "**Incomplete: " << error << "**\n\n";
+  md << "Seed " << options.seed << (options.quick ? ", quick preset" : ", full preset")
+     << "; views " << camera.width() << "x" << camera.height() << ", window grid "
+     << grid.ToString() << "; " << locations.size() << " locations x "
+     << options.inputs_per_location << " test inputs (condition " << options.test_condition
+     << ", lateral offset " << Fixed(options.test_lateral_offset_m, 2) << " m, heading jitter "
+     << Fixed(options.test_heading_jitter_deg, 1) << " deg).\n\n";
+  md << "## Table I\n\n| | actual | proposed | scaling | paper actual | paper proposed | paper "
+        "scaling |\n|---|---|---|---|---|---|---|\n";
+  md << "| Recognition rate";
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].metrics.recognition_rate);
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(PaperTable::kRecognitionRate[m]);
+  md << " |\n| Highest-score rate";
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].metrics.highest_score_rate);
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(PaperTable::kHighestScoreRate[m]);
+  md << " |\n| Single view, no filter (argmax)";
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
+  md << " | | | |\n\n## Per location (recognized / highest of " << options.inputs_per_location
+     << " inputs)\n\n| location | actual | proposed | scaling "
+     << "|\n|---|---|---|---|\n";
+  for (std::size_t l = 0; l < locations.size(); ++l) {
+    md << "| " << locations[l].id;
+    for (int m = 0; m < 3; ++m) {
+      const auto& per = methods[m].metrics.per_location;
+      if (l < per.size())
+        md << " | " << per[l].recognized << " / " << per[l].highest;
+      else
+        md << " | -";
+    }
+    md << " |\n";
+  }
+  md << "\n## Object recognition on the held-out condition (" << options.recognizer_test_condition
+     << ")\n\nAccuracy " << Fixed(100 * recognition.accuracy) << " % over " << recognition.total
+     << " windows.\n\n| class | precision | recall | windows |\n|---|---|---|---|\n";
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    md << "| " << ObjectClassName(kObjectClasses[c]) << " | "
+       << Fixed(100 * recognition.precision[c]) << " | " << Fixed(100 * recognition.recall[c])
+       << " | " << recognition.support[c] << " |\n";
+  }
+  md << "\nConfusion matrix (rows true, columns predicted: sky tree building uniform other)\n\n";
+  for (int t = 0; t < kObjectClassCount; ++t) {
+    md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
+    for (int p = 0; p < kObjectClassCount; ++p) md << " " << recognition.confusion[t][p];
+    md << "\n";
+  }
+  if (!sensitivity.empty()) {
+    md << "\n## Sensitivity (recognition / highest-score rate, %)\n\n| variable | value | "
+          "object acc. | actual | proposed | scaling |\n|---|---|---|---|---|---|\n";
+    for (const SensitivityRow& r : sensitivity) {
+      md << "| " << r.variable << " | " << r.value << " | " << Fixed(r.object_accuracy);
+      for (int m = 0; m < 3; ++m) {
+        md << " | " << Fixed(r.recognition_rate[m]) << " / " << Fixed(r.highest_score_rate[m]);
+      }
+      md << " |\n";
+    }
+  }
+  md << "\n## Stage timings\n\n| stage | seconds |\n|---|---|\n";
+  for (const StageTiming& t : timings)
+    md << "| " << t.stage << " | " << Fixed(t.seconds, 2) << " |\n";
+  md << "| total | " << Fixed(total_seconds, 2) << " |\n";
+  return md.str();
+}
+
+}  // namespace viewseq

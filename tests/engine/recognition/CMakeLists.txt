@@ -1,0 +1,1 @@
+viewseq_add_gtest_dir(NAME recognition LIBS viewseq_recognition)

@@ -1,0 +1,106 @@
+#include "engine/recognition/svm_classifier.h"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "engine/core/rng.h"
+
+namespace viewseq {
+namespace {
+
+// Three well-separated Gaussian blobs in 4-D.
+void MakeBlobs(int per_class, std::uint64_t seed, std::vector<std::vector<double>>& rows,
+               std::vector<int>& labels) {
+  Rng rng = MakeRng(seed);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  const double centres[3][4] = {{-0.6, -0.6, 0, 0.5}, {0.6, -0.6, 0.3, -0.5}, {0, 0.7, -0.4, 0}};
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < per_class; ++i) {
+      std::vector<double> r(4);
+      for (int d = 0; d < 4; ++d) r[d] = centres[c][d] + noise(rng);
+      rows.push_back(r);
+      labels.push_back(c + 1);
+    }
+  }
+}
+
+std::filesystem::path TempPath(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("viewseq_svm_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+TEST(SvmClassifier, SeparatesBlobsWithCrossValidatedParameters) {
+  std::vector<std::vector<double>> train, test;
+  std::vector<int> train_labels, test_labels;
+  MakeBlobs(60, 1, train, train_labels);
+  MakeBlobs(100, 2, test, test_labels);
+  SvmTrainOptions options;
+  const SvmClassifier svm = SvmClassifier::Train(train, train_labels, options);
+  EXPECT_GE(svm.selection().cv_accuracy, 0.97);
+  EXPECT_GT(svm.selection().c, 0);
+  int correct = 0;
+  for (std::size_t i = 0; i < test.size(); ++i) {
+    correct += svm.Predict(test[i]) == test_labels[i];
+    const std::vector<double> p = svm.Probabilities(test[i]);
+    double sum = 0;
+    for (double v : p) sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-6);
+  }
+  EXPECT_GE(static_cast<double>(correct) / test.size(), 0.98);
+  EXPECT_GT(svm.ProbabilityOf(test[0], test_labels[0]), 0.5);
+}
+
+TEST(SvmClassifier, SaveLoadPredictsTheSame) {
+  std::vector<std::vector<double>> rows;
+  std::vector<int> labels;
+  MakeBlobs(30, 3, rows, labels);
+  SvmTrainOptions options;
+  options.cross_validate = false;
+  const SvmClassifier svm = SvmClassifier::Train(rows, labels, options);
+  const auto path = TempPath("model.svm");
+  svm.Save(path);
+  const SvmClassifier loaded = SvmClassifier::Load(path, 4);
+  EXPECT_EQ(loaded.labels(), svm.labels());
+  for (const auto& r : rows) {
+    EXPECT_EQ(loaded.Predict(r), svm.Predict(r));
+    EXPECT_NEAR(loaded.Probabilities(r)[0], svm.Probabilities(r)[0], 1e-5);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(SvmClassifier, BinaryDecisionValueFavoursPositiveLabel) {
+  std::vector<std::vector<double>> rows = {{-1, 0}, {-0.9, 0.1}, {-1.1, -0.1},
+                                           {1, 0},  {0.9, 0.1},  {1.1, -0.1}};
+  std::vector<int> labels = {-1, -1, -1, 1, 1, 1};
+  SvmTrainOptions options;
+  options.cross_validate = false;
+  options.probability = false;
+  const SvmClassifier svm = SvmClassifier::Train(rows, labels, options);
+  EXPECT_GT(svm.DecisionValue({1, 0}, 1), 0);
+  EXPECT_LT(svm.DecisionValue({-1, 0}, 1), 0);
+  EXPECT_GT(svm.DecisionValue({-1, 0}, -1), 0);
+}
+
+TEST(SvmClassifier, RejectsOneClassAndBadFiles) {
+  EXPECT_THROW(SvmClassifier::Train({{0.0}, {1.0}}, {1, 1}, SvmTrainOptions()), ComputationError);
+  EXPECT_THROW(SvmClassifier::Load(TempPath("missing.svm"), 4), InputError);
+  const auto path = TempPath("corrupt.svm");
+  {
+    std::ofstream out(path);
+    out << "this is not a model\n";
+  }
+  EXPECT_THROW(SvmClassifier::Load(path, 4), InputError);
+  {
+    std::ofstream out(path);
+    out << "svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\ntotal_sv 2\nrho 0\n";
+  }
+  EXPECT_THROW(SvmClassifier::Load(path, 4), InputError);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace viewseq
