@@ -37,7 +37,7 @@ Condition ConditionPreset(const std::string& name) {
     c.sun_azimuth_deg = -40;
     c.sun_elevation_deg = 42;
     c.sun_strength = 1.0;
-    c.ambient = 0.45;
+    c.ambient = 0.55;
     c.overcast = 0.0;
     c.cloud_cover = 0.3;
     c.season = Season::kSummer;
@@ -66,7 +66,7 @@ Condition ConditionPreset(const std::string& name) {
     c.sun_azimuth_deg = 200;
     c.sun_elevation_deg = 16;
     c.sun_strength = 0.95;
-    c.ambient = 0.35;
+    c.ambient = 0.42;
     c.overcast = 0.1;
     c.cloud_cover = 0.45;
     c.season = Season::kAutumn;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "engine/core/options.h"
 #include "engine/core/parallel.h"
@@ -130,6 +131,33 @@ bool IntersectEllipsoid(const Ray& ray, const Prim& p, double t_max, double* t_h
 
 double Clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
+// What one render needs of its condition, computed once instead of per ray.
+struct Lighting {
+  const Condition* condition = nullptr;
+  Eigen::Vector3d sun = Eigen::Vector3d::UnitZ();
+  Rgb sun_color = Rgb::Ones();
+  Rgb sky_light = Rgb::Ones();
+  Rgb horizon = Rgb::Ones();
+  Rgb zenith = Rgb::Ones();
+  bool shadows = true;
+  double max_distance = 2000;
+};
+
+Lighting MakeLighting(const Condition& c, const RenderOptions& options) {
+  Lighting l;
+  l.condition = &c;
+  l.sun = c.SunDirection();
+  // Warm direct light at low sun.
+  const double warm = Clamp01(1.0 - c.sun_elevation_deg / 30.0);
+  l.sun_color = Rgb(1.0, 1.0 - 0.08 * warm, 1.0 - 0.25 * warm);
+  l.sky_light = Rgb(0.95, 0.98, 1.05);
+  l.horizon = Rgb(0.72, 0.80, 0.92) * (1 - c.overcast) + Rgb(0.78, 0.79, 0.80) * c.overcast;
+  l.zenith = Rgb(0.22, 0.42, 0.82) * (1 - c.overcast) + Rgb(0.66, 0.67, 0.69) * c.overcast;
+  l.shadows = options.shadows;
+  l.max_distance = options.max_distance_m;
+  return l;
+}
+
 }  // namespace
 
 void RenderOptions::Check() const {
@@ -168,13 +196,10 @@ struct Renderer::Impl {
   Rgb ShadeGround(const Eigen::Vector3d& p, const Condition& c) const;
   Rgb ShadePrim(const Prim& prim, int detail, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
                 const Condition& c) const;
-  Rgb Sky(const Eigen::Vector3d& dir, const Condition& c) const;
-  Rgb HorizonColor(const Condition& c) const;
-  Rgb Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Condition& c,
-            bool shadows) const;
+  Rgb Sky(const Eigen::Vector3d& dir, const Lighting& l) const;
+  Rgb Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Lighting& l) const;
   // Radiance along one ray and what it hit.
-  Rgb Radiance(const Ray& ray, const Condition& c, const RenderOptions& options, ObjectClass* label,
-               float* depth) const;
+  Rgb Radiance(const Ray& ray, const Lighting& l, ObjectClass* label, float* depth) const;
 };
 
 Renderer::Impl::Impl(const Scene& s) : scene(s) {
@@ -560,22 +585,18 @@ Rgb Renderer::Impl::ShadePrim(const Prim& prim, int detail, const Eigen::Vector3
   return Rgb(0.5, 0.5, 0.5);
 }
 
-Rgb Renderer::Impl::HorizonColor(const Condition& c) const {
-  const Rgb clear(0.72, 0.80, 0.92), grey(0.78, 0.79, 0.80);
-  return clear * (1 - c.overcast) + grey * c.overcast;
-}
-
-Rgb Renderer::Impl::Sky(const Eigen::Vector3d& dir, const Condition& c) const {
+Rgb Renderer::Impl::Sky(const Eigen::Vector3d& dir, const Lighting& l) const {
+  const Condition& c = *l.condition;
   const double elevation = std::max(0.0, dir.z());
-  const Rgb zenith_clear(0.22, 0.42, 0.82), zenith_grey(0.66, 0.67, 0.69);
-  const Rgb zenith = zenith_clear * (1 - c.overcast) + zenith_grey * c.overcast;
-  const double w = std::pow(1.0 - elevation, 3.0);
-  Rgb sky = zenith * (1 - w) + HorizonColor(c) * w;
-  const Eigen::Vector3d sun = c.SunDirection();
-  const double cos_sun = dir.dot(sun);
+  const double e = 1.0 - elevation;
+  const double w = e * e * e;
+  Rgb sky = l.zenith * (1 - w) + l.horizon * w;
+  const double cos_sun = dir.dot(l.sun);
   const double clear = 1 - c.overcast;
-  if (cos_sun > 0)
-    sky += Rgb(1.0, 0.9, 0.7) * (0.25 * clear * c.sun_strength * std::pow(cos_sun, 8));
+  if (cos_sun > 0) {
+    const double c2 = cos_sun * cos_sun, c4 = c2 * c2;
+    sky += Rgb(1.0, 0.9, 0.7) * (0.25 * clear * c.sun_strength * c4 * c4);
+  }
   // Clouds on a horizontal layer; fade towards the horizon where the layer is far away.
   if (dir.z() > 0.02) {
     const double t = scene.sky.cloud_height_m / dir.z();
@@ -594,44 +615,41 @@ Rgb Renderer::Impl::Sky(const Eigen::Vector3d& dir, const Condition& c) const {
   return sky;
 }
 
-Rgb Renderer::Impl::Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Condition& c,
-                          bool shadows) const {
+Rgb Renderer::Impl::Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                          const Lighting& l) const {
+  const Condition& c = *l.condition;
   const double ambient = c.ambient * (0.6 + 0.4 * n.z());
-  const Eigen::Vector3d sun = c.SunDirection();
-  const double ndl = n.dot(sun);
+  const double ndl = n.dot(l.sun);
   double direct = 0;
   if (ndl > 0 && c.sun_strength > 0) {
     direct = 0.8 * c.sun_strength * ndl;
-    if (shadows && c.overcast < 0.95) {
-      const Ray shadow = MakeRay(p + n * 1e-4, sun);
+    if (l.shadows && c.overcast < 0.95) {
+      const Ray shadow = MakeRay(p + n * 1e-4, l.sun);
       if (Occluded(shadow, kInf)) direct *= c.overcast;
     }
   }
-  // Warm direct light at low sun.
-  const double warm = Clamp01(1.0 - c.sun_elevation_deg / 30.0);
-  const Rgb sun_color(1.0, 1.0 - 0.08 * warm, 1.0 - 0.25 * warm);
-  const Rgb sky_color(0.95, 0.98, 1.05);
-  return sky_color * ambient + sun_color * direct;
+  return l.sky_light * ambient + l.sun_color * direct;
 }
 
-Rgb Renderer::Impl::Radiance(const Ray& ray, const Condition& c, const RenderOptions& options,
-                             ObjectClass* label, float* depth) const {
+Rgb Renderer::Impl::Radiance(const Ray& ray, const Lighting& l, ObjectClass* label,
+                             float* depth) const {
   int prim_index = -1, detail = 0;
-  const RayHit hit = Cast(ray, options.max_distance_m, &prim_index, &detail);
+  const RayHit hit = Cast(ray, l.max_distance, &prim_index, &detail);
   if (!hit.hit) {
     *label = ObjectClass::kSky;
     *depth = std::numeric_limits<float>::infinity();
-    return Sky(ray.dir, c);
+    return Sky(ray.dir, l);
   }
   *label = hit.label;
   *depth = static_cast<float>(hit.distance_m);
+  const Condition& c = *l.condition;
   const Rgb albedo = prim_index >= 0 ? ShadePrim(prims[static_cast<std::size_t>(prim_index)],
                                                  detail, hit.point, hit.normal, c)
                                      : ShadeGround(hit.point, c);
-  Rgb color = albedo.cwiseProduct(Light(hit.point, hit.normal, c, options.shadows));
+  Rgb color = albedo.cwiseProduct(Light(hit.point, hit.normal, l));
   // Aerial perspective: distant surfaces fade towards the horizon colour.
   const double haze = 1.0 - std::exp(-hit.distance_m / 700.0);
-  return color * (1 - haze) + HorizonColor(c) * haze;
+  return color * (1 - haze) + l.horizon * haze;
 }
 
 Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
@@ -662,17 +680,29 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
   const bool simple_pinhole = !equirect && !camera.HasDistortion();
   const Eigen::Vector3d gain = condition.white_balance * condition.exposure * 255.0;
   const int ss = options.supersample;
+  const Lighting lighting = MakeLighting(condition, options);
+  // Equirectangular bearings separate into a longitude per column and a latitude per row
+  // (at every sub-pixel offset), so the trigonometry is done once per column and row.
+  std::vector<double> sin_lon, cos_lon, sin_lat, cos_lat;
+  if (equirect) {
+    for (int x = 0; x < width * ss; ++x) {
+      const double u = (x + 0.5) / ss - 0.5;
+      const double lon = ((u + 0.5) / width - 0.5) * 2 * kPi;
+      sin_lon.push_back(std::sin(lon));
+      cos_lon.push_back(std::cos(lon));
+    }
+    for (int y = 0; y < height * ss; ++y) {
+      const double v = (y + 0.5) / ss - 0.5;
+      const double lat = ((v + 0.5) / height - 0.5) * kPi;
+      sin_lat.push_back(std::sin(lat));
+      cos_lat.push_back(std::cos(lat));
+    }
+  }
   const double sigma = options.sensor_noise ? condition.noise_sigma : 0.0;
   auto bearing = [&](double u, double v) -> Eigen::Vector3d {
     if (simple_pinhole) {
       return Eigen::Vector3d((u - camera.cx()) / camera.fx(), (v - camera.cy()) / camera.fy(), 1)
           .normalized();
-    }
-    if (equirect) {
-      const double lon = ((u + 0.5) / width - 0.5) * 2 * kPi;
-      const double lat = ((v + 0.5) / height - 0.5) * kPi;
-      const double cl = std::cos(lat);
-      return Eigen::Vector3d(cl * std::sin(lon), std::sin(lat), cl * std::cos(lon));
     }
     return camera.Unproject(Eigen::Vector2d(u, v));
   };
@@ -690,8 +720,17 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
           for (int s = 0; s < ss * ss; ++s) {
             const double du = ss == 1 ? 0.0 : ((s % 2) - 0.5) * 0.5;
             const double dv = ss == 1 ? 0.0 : ((s / 2) - 0.5) * 0.5;
-            const Ray ray = MakeRay(origin, rotation * bearing(x + du, y + dv));
-            sum += impl_->Radiance(ray, condition, options, &labels[s], &depths[s]);
+            Eigen::Vector3d dir;
+            if (equirect) {
+              const std::size_t col = static_cast<std::size_t>(x * ss + s % ss);
+              const std::size_t row = static_cast<std::size_t>(y * ss + s / ss);
+              dir = Eigen::Vector3d(cos_lat[row] * sin_lon[col], sin_lat[row],
+                                    cos_lat[row] * cos_lon[col]);
+            } else {
+              dir = bearing(x + du, y + dv);
+            }
+            const Ray ray = MakeRay(origin, rotation * dir);
+            sum += impl_->Radiance(ray, lighting, &labels[s], &depths[s]);
           }
           sum /= ss * ss;
           ObjectClass label = labels[0];

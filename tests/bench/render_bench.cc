@@ -2,6 +2,7 @@
 // frame with sun shadows (the simulator's default frame), and per 640x480 pinhole view.
 // Prints rays/s (primary rays) and frames/s; run with VIEWSEQ_THREADS to pin the threads.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include "engine/core/parallel.h"
 #include "engine/world/renderer.h"
@@ -25,6 +26,14 @@ const std::vector<VehiclePose>& Poses() {
   return poses;
 }
 
+// CPU seconds used by the whole process (all threads) so far.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 void Run(benchmark::State& state, const Camera& camera, const char* condition_name, bool shadows,
          int supersample) {
   const Condition condition = ConditionPreset(condition_name);
@@ -32,6 +41,7 @@ void Run(benchmark::State& state, const Camera& camera, const char* condition_na
   options.shadows = shadows;
   options.supersample = supersample;
   std::size_t frame = 0;
+  const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
     const auto& pose = Poses()[frame++ % Poses().size()];
     RenderResult result = Campus().Render(camera, pose.world_from_cam, condition, options);
@@ -44,6 +54,13 @@ void Run(benchmark::State& state, const Camera& camera, const char* condition_na
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["threads"] = DefaultThreadCount();
+  // Core-seconds per frame over all threads: on a shared, loaded machine the wall time
+  // depends on the other processes, this figure does not; frames/s on idle cores is about
+  // threads / cpu_s_per_frame.
+  const double cpu_per_frame =
+      (ProcessCpuSeconds() - cpu_start) / static_cast<double>(state.iterations());
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu_per_frame;
+  state.counters["idle_fps_estimate"] = DefaultThreadCount() / cpu_per_frame;
 }
 
 void BM_Equirect1024x512Shadows(benchmark::State& state) {
