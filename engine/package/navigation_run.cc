@@ -15,6 +15,7 @@
 #include "engine/io/dataset_io.h"
 #include "engine/io/odometry_io.h"
 #include "engine/io/text_fields.h"
+#include "engine/package/package_export.h"
 
 namespace viewseq {
 namespace {
