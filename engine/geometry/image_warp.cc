@@ -1,6 +1,8 @@
 #include "engine/geometry/image_warp.h"
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -19,16 +21,21 @@ constexpr float kUnseen = -1000.0f;
 // wrap around the seam; the row above the top (below the bottom) is the row across the pole,
 // i.e. the first (last) row shifted by half the width.
 cv::Mat PadEquirect(const cv::Mat& src) {
-  cv::Mat wrapped;
-  cv::copyMakeBorder(src, wrapped, 0, 0, 1, 1, cv::BORDER_WRAP);
-  cv::Mat padded(src.rows + 2, src.cols + 2, src.type());
-  wrapped.copyTo(padded.rowRange(1, src.rows + 1));
-  const int half = src.cols / 2;
-  for (int x = 0; x < src.cols + 2; ++x) {
-    // Padded column x holds source column x - 1 (mod width); across the pole add half a turn.
-    const int across = ((x - 1 + half) % src.cols + src.cols) % src.cols + 1;
-    wrapped.row(0).col(across).copyTo(padded.row(0).col(x));
-    wrapped.row(src.rows - 1).col(across).copyTo(padded.row(src.rows + 1).col(x));
+  const int width = src.cols, height = src.rows;
+  cv::Mat padded(height + 2, width + 2, src.type());
+  src.copyTo(padded(cv::Rect(1, 1, width, height)));
+  src.col(width - 1).copyTo(padded(cv::Rect(0, 1, 1, height)));
+  src.col(0).copyTo(padded(cv::Rect(width + 1, 1, 1, height)));
+  const std::size_t pixel_bytes = src.elemSize();
+  const int half = width / 2;
+  for (const auto& [padded_row, source_row] : {std::pair{0, 1}, std::pair{height + 1, height}}) {
+    const unsigned char* across_pole = padded.ptr(source_row);
+    unsigned char* out = padded.ptr(padded_row);
+    for (int x = 0; x < width + 2; ++x) {
+      // Padded column x holds source column x - 1 (mod width); across the pole add half a turn.
+      const int column = ((x - 1 + half) % width + width) % width + 1;
+      std::memcpy(out + x * pixel_bytes, across_pole + column * pixel_bytes, pixel_bytes);
+    }
   }
   return padded;
 }
