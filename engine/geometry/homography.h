@@ -19,10 +19,9 @@ namespace viewseq {
 //
 // For X1 on the plane, n^T X1 / d = 1, so X2 = R X1 + t (n^T X1) / d = (R + t n^T / d) X1.
 // Note the sign: with this convention (plane n^T X = d, d > 0, and X2 = R X1 + t),
-// H = K2 (R + t n^T / d) K1^-1. Textbooks that write the plane as n^T X + d = 0, or use the
-// translation of camera 2's centre in camera 1, write the same matrix as K2 (R - t n^T / d)
-// K1^-1; PlaneInducedHomography below follows the convention stated here and is tested by
-// transferring plane points.
+// H = K2 (R + t n^T / d) K1^-1. Texts that write the plane as n^T X + d = 0 get the same
+// matrix as K2 (R - t n^T / d) K1^-1. PlaneInducedHomography follows the convention stated
+// here and is tested by transferring points that lie on the plane.
 Eigen::Matrix3d PlaneInducedHomography(const Eigen::Matrix3d& K1, const Eigen::Matrix3d& K2,
                                        const Rigid3d& cam2_from_cam1,
                                        const Eigen::Vector3d& plane_normal_in_cam1,
