@@ -22,12 +22,12 @@ struct TrackerOptions {
   double quality_level = 0.005;      // relative to the strongest corner of the cell
   double min_distance_px = 6;        // between corners
   int block_size = 5;                // Harris window
-  int lk_window_px = 21;             // Lucas-Kanade window edge
+  int lk_window_px = 15;             // Lucas-Kanade window edge
   int lk_levels = 3;                 // pyramid levels above the base
   double forward_backward_px = 0.5;  // max distance after tracking forth and back
   // Equirectangular only: rows within this latitude of a pole are masked (the vehicle, the
   // sky straight up, and the strong stretching there).
-  double pole_mask_deg = 20;
+  double pole_mask_deg = 45;
   // Equirectangular only: columns wrapped onto each side so tracks cross the left/right seam.
   int seam_pad_px = 48;
 

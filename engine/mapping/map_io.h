@@ -1,6 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/mapping/map.h"
 
@@ -17,5 +20,8 @@ void SaveMap(const Map& map, const std::filesystem::path& dir);
 // resolved against the dataset root recorded in map.json). Throws InputError naming the file
 // and field that is missing or malformed.
 Map LoadMap(const std::filesystem::path& dir);
+
+// A stable id for a map: 16 hex digits of FNV-1a over the provenance's JSON text.
+std::string ProvenanceId(const nlohmann::json& provenance);
 
 }  // namespace viewseq

@@ -34,7 +34,7 @@ struct TrajectoryFigures {
   double ate_rmse_m = 0;
   double ate_percent_of_length = 0;        // 100 * ATE RMSE / ground-truth path length
   double rotation_drift_deg_per_100m = 0;  // rotation error at the end over path length
-  double rotation_rmse_deg = 0;            // RMSE of orientation errors after alignment
+  double rotation_rmse_deg = 0;            // RMSE of orientation errors relative to the first frame
   double path_length_m = 0;
   int poses = 0;
 };

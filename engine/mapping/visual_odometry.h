@@ -13,6 +13,17 @@ namespace viewseq {
 struct MappingOptions {
   TrackerOptions tracker;
   RelativePoseOptions relative_pose;
+  // Thresholds in pixels, converted to angles through the camera's resolution (they override
+  // relative_pose.ransac_threshold_deg and max_reprojection_deg when positive).
+  double ransac_threshold_px = 0.5;
+  double max_reprojection_px = 1.5;
+  // A frame pair whose median parallax (after removing the rotation) is below this many
+  // pixels has no usable baseline: pure rotation, translation not observable.
+  double min_motion_parallax_px = 0.3;
+  // Each frame's pose is estimated against a reference frame up to this many frames back
+  // (a longer baseline separates rotation from translation better, and errors chain fewer
+  // times); 1 = frame to frame.
+  int pose_reference_frames = 4;
   // Visual rotation is refused, and odometry used for rotation too, when it differs from the
   // odometry's rotation (yaw change) by more than this.
   double max_rotation_disagreement_deg = 2.0;
@@ -22,10 +33,12 @@ struct MappingOptions {
   // Without odometry: translation length per frame pair (0 = unit length, up to scale).
   double user_scale_m = 0;
   // Camera centre height above the ground (odometry is planar; the map's z is up).
-  double camera_height_m = 1.6;
+  double camera_height_m = 1.2;
   // Triangulation: features tracked over at least this many consecutive frames, from the
   // first and last frame of the track.
   int min_track_length = 5;
+  // Refine each two-view point on all rays of its track (least squares).
+  bool refine_points_with_all_observations = true;
   double min_parallax_deg = 2.0;      // at the point, between the two rays
   double max_reprojection_deg = 0.3;  // angular residual in every frame of the track
   double max_point_distance_m = 80;   // from the nearer of the two cameras

@@ -1,1 +1,1 @@
-viewseq_add_gtest_dir(NAME mapping LIBS viewseq_mapping)
+viewseq_add_gtest_dir(NAME mapping LIBS viewseq_mapping viewseq_world)

@@ -1,0 +1,531 @@
+#include "engine/mapping/visual_odometry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+#include <Eigen/SVD>
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/core/options.h"
+#include "engine/geometry/triangulation.h"
+#include "engine/mapping/map_evaluation.h"
+#include "engine/mapping/map_io.h"
+#include "engine/mapping/triangulation.h"
+
+namespace viewseq {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// One observation of a track: the frame (position in the processed sequence) and the bearing.
+struct Observation {
+  int frame = 0;
+  Eigen::Vector3d bearing;
+};
+
+struct Track {
+  std::vector<Observation> observations;
+  std::uint8_t r = 200, g = 200, b = 200;
+};
+
+// The rotation R minimising sum |b2 - R b1|^2 (Kabsch), for frames without parallax.
+Eigen::Matrix3d RotationFromBearings(const std::vector<Eigen::Vector3d>& b1,
+                                     const std::vector<Eigen::Vector3d>& b2) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < b1.size(); ++i) h += b2[i] * b1[i].transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+std::string Format(double value, int precision = 2) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+void MappingOptions::Check() const {
+  tracker.Check();
+  relative_pose.Check();
+  CheckOption(max_rotation_disagreement_deg > 0, "max_rotation_disagreement_deg",
+              "must be positive");
+  CheckOption(min_step_m >= 0, "min_step_m", "must not be negative");
+  CheckOption(user_scale_m >= 0 && std::isfinite(user_scale_m), "user_scale_m",
+              "must be a finite number >= 0");
+  CheckFinite(camera_height_m, "camera_height_m");
+  CheckOption(min_track_length >= 2, "min_track_length", "must be at least 2");
+  CheckOption(min_parallax_deg >= 0 && min_parallax_deg < 90, "min_parallax_deg",
+              "must be in [0, 90)");
+  CheckOption(max_reprojection_deg > 0, "max_reprojection_deg", "must be positive");
+  CheckOption(ransac_threshold_px >= 0 && ransac_threshold_px < 20, "ransac_threshold_px",
+              "must be in [0, 20)");
+  CheckOption(max_reprojection_px >= 0 && max_reprojection_px < 50, "max_reprojection_px",
+              "must be in [0, 50)");
+  CheckOption(max_point_distance_m > 0, "max_point_distance_m", "must be positive");
+  CheckOption(bucket_size_m > 0, "bucket_size_m", "must be positive");
+  CheckOption(min_motion_parallax_px >= 0, "min_motion_parallax_px", "must not be negative");
+  CheckOption(pose_reference_frames >= 1, "pose_reference_frames", "must be at least 1");
+  CheckOption(keyframe_every >= 1, "keyframe_every", "must be at least 1");
+  CheckOption(first_frame >= 0, "first_frame", "must not be negative");
+  CheckOption(max_frames >= 0, "max_frames", "must not be negative");
+}
+
+Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
+                         const Progress& progress, MappingReport* report_out) {
+  options.Check();
+  const Clock::time_point start_time = Clock::now();
+  MappingReport report;
+  report.method = "visual_odometry";
+  report.dataset = dataset.root.string();
+
+  const int total = static_cast<int>(dataset.frames.size());
+  if (options.first_frame >= total) {
+    throw InputError(dataset.root.string(), 0, "first_frame",
+                     "is " + std::to_string(options.first_frame) + " but the dataset has " +
+                         std::to_string(total) + " frames");
+  }
+  const int end =
+      options.max_frames > 0 ? std::min(total, options.first_frame + options.max_frames) : total;
+  const int count = end - options.first_frame;
+  if (count < 2) {
+    throw ComputationError("mapping needs at least 2 frames, the dataset gives " +
+                           std::to_string(count));
+  }
+  const Camera camera = dataset.camera;
+  if (!dataset.per_frame_cameras.empty()) {
+    for (const Camera& c : dataset.per_frame_cameras) {
+      if (!(c == camera)) {
+        throw InputError(dataset.root.string(), 0, "camera",
+                         "frames have different cameras: visual odometry needs one camera "
+                         "(use --posed for posed images)");
+      }
+    }
+  }
+  int with_odometry = 0;
+  int with_truth = 0;
+  for (int k = options.first_frame; k < end; ++k) {
+    with_odometry += dataset.frames[k].odometry.has_value();
+    with_truth += dataset.frames[k].world_from_cam_truth.has_value();
+  }
+  if (with_odometry != 0 && with_odometry != count) {
+    throw InputError(
+        (dataset.root / "odometry.csv").string(), 0, "rows",
+        std::to_string(with_odometry) + " odometry rows for " + std::to_string(count) + " images");
+  }
+  const bool has_odometry = with_odometry == count;
+  const bool has_truth = with_truth == count;
+  report.metric_scale = has_odometry || options.user_scale_m > 0;
+  report.scale_source = has_odometry ? "odometry" : (options.user_scale_m > 0 ? "user" : "unit");
+  if (!has_odometry) {
+    report.warnings.push_back(
+        options.user_scale_m > 0
+            ? "no odometry: translation of " + Format(options.user_scale_m, 3) +
+                  " m per frame pair (user scale); rotation only from vision"
+            : "no odometry: the trajectory and map are up to scale (unit translation per frame "
+              "pair)");
+    LogWarning(report.warnings.back());
+  }
+
+  // Vehicle poses from odometry: the camera sits at camera_height_m looking along the yaw.
+  auto odometry_pose = [&](int k) {
+    const OdometrySample& o = *dataset.frames[k].odometry;
+    return WorldFromCamFromHeading(Eigen::Vector3d(o.x, o.y, options.camera_height_m), o.yaw);
+  };
+  std::vector<Rigid3d> odometry_world_from_cam;
+  if (has_odometry) {
+    double length = 0;
+    for (int k = options.first_frame; k < end; ++k) {
+      odometry_world_from_cam.push_back(odometry_pose(k));
+      if (!odometry_world_from_cam.back().IsFinite()) {
+        throw InputError((dataset.root / "odometry.csv").string(), k + 2, "x,y,yaw", "not finite");
+      }
+      if (k > options.first_frame) {
+        length += (odometry_world_from_cam.back().translation -
+                   odometry_world_from_cam[odometry_world_from_cam.size() - 2].translation)
+                      .norm();
+      }
+    }
+    if (length < std::max(options.min_step_m, 1e-6)) {
+      throw ComputationError("the vehicle stands still for the whole sequence (odometry path " +
+                             Format(length, 3) + " m): no baseline to triangulate");
+    }
+  }
+
+  // Angles of one pixel at the image centre (equirectangular: everywhere on the equator).
+  const double deg_per_px = camera.model() == CameraModel::kEquirectangular
+                                ? 360.0 / camera.width()
+                                : RadToDeg(std::atan(1.0 / camera.fx()));
+  RelativePoseOptions relative_pose = options.relative_pose;
+  if (options.ransac_threshold_px > 0) {
+    relative_pose.ransac_threshold_deg = options.ransac_threshold_px * deg_per_px;
+  }
+  const double max_reprojection_deg = options.max_reprojection_px > 0
+                                          ? options.max_reprojection_px * deg_per_px
+                                          : options.max_reprojection_deg;
+
+  FeatureTracker tracker(camera, options.tracker);
+  std::vector<Rigid3d> world_from_cam;
+  world_from_cam.reserve(static_cast<std::size_t>(count));
+  std::unordered_map<std::int64_t, Track> tracks;
+  std::vector<Track> finished;
+  std::vector<TrackedFeature> previous;
+  Eigen::Vector3d last_step_in_prev(0, 0, 1);
+  int reference = 0;  // frame the current pose is estimated against
+  double tracking_seconds = 0;
+  std::vector<int> standing_frames;
+  std::vector<int> few_feature_frames;
+
+  for (int k = options.first_frame; k < end; ++k) {
+    const int f = k - options.first_frame;
+    progress.Update(0.85 * f / count, "tracking");
+    const DatasetFrame& frame = dataset.frames[k];
+    const cv::Mat image = cv::imread(frame.image_path.string(), cv::IMREAD_COLOR);
+    if (image.empty()) {
+      throw InputError(frame.image_path.string(), 0, "image",
+                       "cannot be read (missing or not an image)");
+    }
+    if (image.cols != camera.width() || image.rows != camera.height()) {
+      throw InputError(frame.image_path.string(), 0, "size",
+                       std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                           " differs from the camera's " + std::to_string(camera.width()) + "x" +
+                           std::to_string(camera.height()));
+    }
+    const Clock::time_point t0 = Clock::now();
+    std::vector<int> continued;
+    const std::vector<TrackedFeature>& features = tracker.Track(image, &continued);
+
+    FramePoseRecord record;
+    record.frame_index = k;
+    std::vector<Eigen::Vector3d> b1, b2;
+    std::vector<std::size_t> pair_feature;  // index in `features` of each correspondence
+    // Correspondences between the reference frame and this one: features whose current track
+    // was already observed there.
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      if (continued[i] < 0) continue;
+      auto it = tracks.find(features[i].id);
+      if (it == tracks.end()) continue;
+      const std::vector<Observation>& observations = it->second.observations;
+      const int offset = reference - observations.front().frame;
+      if (offset < 0 || offset >= static_cast<int>(observations.size())) continue;
+      b1.push_back(observations[static_cast<std::size_t>(offset)].bearing);
+      b2.push_back(camera.Unproject(features[i].pixel));
+      pair_feature.push_back(i);
+    }
+    record.tracked = static_cast<int>(b1.size());
+    std::vector<bool> outlier(features.size(), false);
+
+    if (f == 0) {
+      world_from_cam.push_back(
+          has_odometry
+              ? odometry_world_from_cam[0]
+              : WorldFromCamFromHeading(Eigen::Vector3d(0, 0, options.camera_height_m), 0.0));
+      record.source = PoseSource::kFirst;
+    } else {
+      const Rigid3d world_from_prev = world_from_cam[static_cast<std::size_t>(reference)];
+      // The motion cam_k <- cam_{k-1}, from odometry when available.
+      std::optional<Rigid3d> odo_cur_from_prev;
+      double step = 0;
+      if (has_odometry) {
+        odo_cur_from_prev =
+            odometry_world_from_cam[f].Inverse() * odometry_world_from_cam[reference];
+        step = (odometry_world_from_cam[f].translation -
+                odometry_world_from_cam[reference].translation)
+                   .norm();
+      } else {
+        step = (options.user_scale_m > 0 ? options.user_scale_m : 1.0) * (f - reference);
+      }
+      Rigid3d cur_from_prev;
+      const std::optional<RelativePoseResult> visual =
+          (has_odometry && step < options.min_step_m) ? std::nullopt
+                                                      : EstimateRelativePose(b1, b2, relative_pose);
+      if (visual) {
+        record.inliers = static_cast<int>(visual->inliers.size());
+        std::vector<bool> inlier(b1.size(), false);
+        for (int i : visual->inliers) inlier[static_cast<std::size_t>(i)] = true;
+        for (std::size_t i = 0; i < b1.size(); ++i) {
+          if (!inlier[i]) outlier[pair_feature[i]] = true;
+        }
+      }
+      if (record.tracked < options.relative_pose.min_inliers * 2) {
+        few_feature_frames.push_back(k);
+      }
+
+      if (has_odometry && step < options.min_step_m) {
+        // Standing still: no baseline; keep the position and take the odometry's rotation.
+        cur_from_prev = Rigid3d(odo_cur_from_prev->rotation, Eigen::Vector3d::Zero());
+        record.source = PoseSource::kOdometry;
+        record.reason = "standing still (odometry step " + Format(step, 3) + " m)";
+        standing_frames.push_back(k);
+      } else if (!visual) {
+        record.reason = "too few inliers (" + std::to_string(record.tracked) + " tracked)";
+        if (has_odometry) {
+          cur_from_prev = *odo_cur_from_prev;
+          record.source = PoseSource::kOdometry;
+        } else {
+          // Without odometry: constant motion, with the rotation from the bearings if any.
+          Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+          if (b1.size() >= 3) r = RotationFromBearings(b1, b2);
+          cur_from_prev = Rigid3d(r, -(r * last_step_in_prev) * step);
+          record.source = PoseSource::kVisual;
+        }
+      } else {
+        Rigid3d visual_motion = visual->cam2_from_cam1;
+        const bool no_parallax =
+            visual->median_parallax_deg < options.min_motion_parallax_px * deg_per_px;
+        if (has_odometry) {
+          record.visual_vs_odometry_rotation_deg =
+              RadToDeg(RotationAngleBetween(visual_motion.rotation, odo_cur_from_prev->rotation));
+        }
+        if (no_parallax && !has_odometry) {
+          // Pure rotation: the translation is unobservable; rotation only.
+          const Eigen::Matrix3d r = RotationFromBearings(b1, b2);
+          cur_from_prev = Rigid3d(r, Eigen::Vector3d::Zero());
+          record.source = PoseSource::kVisual;
+          record.reason = "pure rotation (no parallax): no translation";
+        } else if (has_odometry && (no_parallax || record.visual_vs_odometry_rotation_deg >
+                                                       options.max_rotation_disagreement_deg)) {
+          // The paper's rule: a visual estimate far from the odometry is not trusted; the
+          // odometry rotation is used, and the translation direction re-estimated with it.
+          const Eigen::Matrix3d r = odo_cur_from_prev->RotationMatrix();
+          const std::optional<Rigid3d> with_rotation =
+              no_parallax ? std::nullopt
+                          : EstimateTranslationGivenRotation(b1, b2, r, visual->inliers);
+          if (with_rotation) {
+            cur_from_prev = Rigid3d(r, with_rotation->translation.normalized() * step);
+            record.source = PoseSource::kOdometryRotation;
+          } else {
+            cur_from_prev = *odo_cur_from_prev;
+            record.source = PoseSource::kOdometry;
+          }
+          record.reason = no_parallax ? "no parallax (pure rotation?)"
+                                      : "visual rotation differs from odometry by " +
+                                            Format(record.visual_vs_odometry_rotation_deg) + " deg";
+        } else {
+          cur_from_prev = Rigid3d(visual_motion.rotation, visual_motion.translation * step);
+          record.source = PoseSource::kVisual;
+        }
+      }
+      if (!cur_from_prev.IsFinite()) {
+        cur_from_prev = odo_cur_from_prev ? *odo_cur_from_prev : Rigid3d();
+        record.source = has_odometry ? PoseSource::kOdometry : PoseSource::kVisual;
+        record.reason = "non-finite visual estimate";
+      }
+      record.step_m = cur_from_prev.translation.norm();
+      if (record.step_m > 0) {
+        last_step_in_prev =
+            -(cur_from_prev.RotationMatrix().transpose() * cur_from_prev.translation) /
+            record.step_m;
+      }
+      world_from_cam.push_back(world_from_prev * cur_from_prev.Inverse());
+      // A new reference once the baseline is long enough, after a fallback, or when the
+      // features shared with the reference run low.
+      if (f - reference >= options.pose_reference_frames || record.source != PoseSource::kVisual ||
+          record.inliers < 2 * options.relative_pose.min_inliers) {
+        reference = f;
+      }
+    }
+    tracking_seconds += Seconds(t0, Clock::now());
+    if (record.source == PoseSource::kVisual) ++report.frames_visual;
+    if (record.source == PoseSource::kOdometry || record.source == PoseSource::kOdometryRotation) {
+      ++report.frames_odometry;
+    }
+
+    // Extend tracks; a feature that was an outlier of this frame pair ends its track and
+    // starts a new one here (its earlier observations are still triangulated).
+    std::unordered_map<std::int64_t, Track> next_tracks;
+    next_tracks.reserve(features.size());
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      const TrackedFeature& feature = features[i];
+      Track track;
+      auto it = tracks.find(feature.id);
+      if (it != tracks.end() && !outlier[i]) {
+        track = std::move(it->second);
+        tracks.erase(it);
+      } else {
+        const int u =
+            std::clamp(static_cast<int>(std::lround(feature.pixel.x())), 0, image.cols - 1);
+        const int v =
+            std::clamp(static_cast<int>(std::lround(feature.pixel.y())), 0, image.rows - 1);
+        const cv::Vec3b c = image.at<cv::Vec3b>(v, u);
+        track.b = c[0];
+        track.g = c[1];
+        track.r = c[2];
+      }
+      track.observations.push_back({f, camera.Unproject(feature.pixel)});
+      next_tracks.emplace(feature.id, std::move(track));
+    }
+    for (auto& [id, track] : tracks) finished.push_back(std::move(track));
+    tracks = std::move(next_tracks);
+    previous = features;
+    report.frame_records.push_back(record);
+  }
+  for (auto& [id, track] : tracks) finished.push_back(std::move(track));
+  tracks.clear();
+
+  if (!standing_frames.empty()) {
+    report.warnings.push_back("vehicle standing still at " +
+                              std::to_string(standing_frames.size()) + " frame(s) (first: frame " +
+                              std::to_string(standing_frames[0]) +
+                              "): position kept, odometry rotation used");
+    LogWarning(report.warnings.back());
+  }
+  if (!few_feature_frames.empty()) {
+    report.warnings.push_back(std::to_string(few_feature_frames.size()) +
+                              " frame(s) with too few tracked features (textureless?), first: "
+                              "frame " +
+                              std::to_string(few_feature_frames[0]));
+    LogWarning(report.warnings.back());
+  }
+
+  // Triangulation from the first and the last frame of each long track.
+  Map map;
+  const double max_reprojection_rad = DegToRad(max_reprojection_deg);
+  const double cos_limit = std::cos(max_reprojection_rad);
+  TriangulationOptions triangulation;
+  triangulation.min_parallax_deg = std::max(0.01, options.min_parallax_deg);
+  std::vector<Eigen::Matrix3d> world_from_cam_rotation(world_from_cam.size());
+  for (std::size_t i = 0; i < world_from_cam.size(); ++i) {
+    world_from_cam_rotation[i] = world_from_cam[i].RotationMatrix();
+  }
+  for (std::size_t t = 0; t < finished.size(); ++t) {
+    if (t % 4096 == 0) progress.Update(0.85 + 0.1 * t / finished.size(), "triangulating");
+    const Track& track = finished[t];
+    if (static_cast<int>(track.observations.size()) < options.min_track_length) continue;
+    const Observation& first = track.observations.front();
+    const Observation& last = track.observations.back();
+    Ray a{world_from_cam[first.frame].translation,
+          world_from_cam_rotation[first.frame] * first.bearing};
+    Ray b{world_from_cam[last.frame].translation,
+          world_from_cam_rotation[last.frame] * last.bearing};
+    const std::optional<TriangulatedPoint> p = TriangulateMidpoint(a, b, triangulation);
+    if (!p || p->parallax_deg < options.min_parallax_deg) continue;
+    Eigen::Vector3d position = p->point;
+    if (options.refine_points_with_all_observations) {
+      // The paper's two-view point, refined on every ray of the track: tracking noise
+      // averages out (the first/last pair still decides which tracks qualify).
+      std::vector<Eigen::Vector3d> centers, rays;
+      for (const Observation& o : track.observations) {
+        centers.push_back(world_from_cam[o.frame].translation);
+        rays.push_back(world_from_cam_rotation[o.frame] * o.bearing);
+      }
+      // Rays weighted by distance would be the angular optimum; the nearest-point solution is
+      // close for the short tracks here, and the angular check below guards it.
+      if (const auto refined = TriangulateMultipleRays(centers, rays)) position = *refined;
+    }
+    if (std::min(p->depth1, p->depth2) > options.max_point_distance_m) continue;
+    bool good = true;
+    for (const Observation& o : track.observations) {
+      const Eigen::Vector3d in_cam = world_from_cam_rotation[o.frame].transpose() *
+                                     (position - world_from_cam[o.frame].translation);
+      const double n = in_cam.norm();
+      if (n <= 0 || in_cam.dot(o.bearing) / n < cos_limit) {
+        good = false;
+        break;
+      }
+    }
+    if (!good || !position.allFinite()) continue;
+    MapPoint point;
+    point.point_in_world = position;
+    point.r = track.r;
+    point.g = track.g;
+    point.b = track.b;
+    point.observations = static_cast<int>(track.observations.size());
+    map.points.push_back(point);
+  }
+
+  for (int f = 0; f < count; f += options.keyframe_every) {
+    const DatasetFrame& frame = dataset.frames[options.first_frame + f];
+    Keyframe keyframe;
+    keyframe.id = frame.index;
+    keyframe.timestamp = frame.timestamp;
+    keyframe.world_from_cam = world_from_cam[static_cast<std::size_t>(f)];
+    keyframe.image_path = frame.image_path;
+    keyframe.camera = camera;
+    map.keyframes.push_back(keyframe);
+  }
+  map.bucket_size_m = options.bucket_size_m;
+  map.dataset_root = dataset.root;
+
+  report.frames = count;
+  report.keyframes = static_cast<int>(map.keyframes.size());
+  report.points = static_cast<int>(map.points.size());
+  report.tracking_seconds = tracking_seconds;
+  report.tracking_fps = tracking_seconds > 0 ? (count / tracking_seconds) : 0;
+  if (map.points.empty()) {
+    report.warnings.push_back("no map point passed triangulation (no baseline or no texture)");
+    LogWarning(report.warnings.back());
+  }
+
+  progress.Update(0.96, "evaluating");
+  if (has_truth && count >= 3) {
+    std::vector<Rigid3d> truth;
+    for (int k = options.first_frame; k < end; ++k) {
+      truth.push_back(*dataset.frames[k].world_from_cam_truth);
+    }
+    // Evaluation needs a trajectory with extent; a run without translation has none.
+    try {
+      report.visual = EvaluateTrajectory(world_from_cam, truth, !report.metric_scale);
+      if (has_odometry) report.odometry = EvaluateTrajectory(odometry_world_from_cam, truth, false);
+      EvaluateMapPointsAgainstDepth(map, dataset, &report);
+    } catch (const ComputationError& e) {
+      report.warnings.push_back(std::string("not evaluated against ground truth: ") + e.what());
+      LogWarning(report.warnings.back());
+    }
+  }
+  report.total_seconds = Seconds(start_time, Clock::now());
+
+  nlohmann::json options_json = {
+      {"tracker",
+       {{"bucket_cols", options.tracker.bucket_cols},
+        {"bucket_rows", options.tracker.bucket_rows},
+        {"features_per_bucket", options.tracker.features_per_bucket},
+        {"max_features", options.tracker.max_features},
+        {"lk_window_px", options.tracker.lk_window_px},
+        {"lk_levels", options.tracker.lk_levels},
+        {"forward_backward_px", options.tracker.forward_backward_px},
+        {"pole_mask_deg", options.tracker.pole_mask_deg}}},
+      {"ransac_threshold_deg", options.relative_pose.ransac_threshold_deg},
+      {"min_inliers", options.relative_pose.min_inliers},
+      {"max_rotation_disagreement_deg", options.max_rotation_disagreement_deg},
+      {"min_step_m", options.min_step_m},
+      {"pose_reference_frames", options.pose_reference_frames},
+      {"ransac_threshold_px", options.ransac_threshold_px},
+      {"max_reprojection_px", options.max_reprojection_px},
+      {"user_scale_m", options.user_scale_m},
+      {"camera_height_m", options.camera_height_m},
+      {"min_track_length", options.min_track_length},
+      {"min_parallax_deg", options.min_parallax_deg},
+      {"max_reprojection_deg", options.max_reprojection_deg},
+      {"max_point_distance_m", options.max_point_distance_m},
+      {"keyframe_every", options.keyframe_every},
+      {"first_frame", options.first_frame},
+      {"max_frames", options.max_frames}};
+  map.provenance = {{"method", report.method},
+                    {"dataset", dataset.root.string()},
+                    {"dataset_name", dataset.name},
+                    {"frames", count},
+                    {"scale_source", report.scale_source},
+                    {"metric_scale", report.metric_scale},
+                    {"options", options_json}};
+  map.id = ProvenanceId(map.provenance);
+  map.report = report.ToJson();
+  progress.Update(1.0, "done");
+  if (report_out) *report_out = std::move(report);
+  return map;
+}
+
+}  // namespace viewseq

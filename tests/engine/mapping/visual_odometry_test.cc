@@ -1,0 +1,67 @@
+#include "engine/mapping/visual_odometry.h"
+
+#include <filesystem>
+
+#include "simulated_run.h"
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+
+namespace viewseq {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("viewseq_mapping_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// One rendered run shared by the tests of this file (rendering is the slow part).
+const Dataset& SharedRun() {
+  static const Dataset dataset = [] {
+    testing::SimulatedRunOptions options;
+    options.frames = 24;
+    return testing::WriteSimulatedRun(TempDir("vo") / "dataset", options);
+  }();
+  return dataset;
+}
+
+TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
+  const Dataset& dataset = SharedRun();
+  MappingOptions options;
+  MappingReport report;
+  const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
+  ASSERT_EQ(map.keyframes.size(), dataset.frames.size());
+  ASSERT_TRUE(report.visual.has_value());
+  ASSERT_TRUE(report.odometry.has_value());
+  std::printf(
+      "ATE %.4f m (%.3f %%), odometry %.4f m; rotation rmse %.3f deg; points %d; "
+      "visual frames %d/%d; point error median %.2f %%\n",
+      report.visual->ate_rmse_m, report.visual->ate_percent_of_length, report.odometry->ate_rmse_m,
+      report.visual->rotation_rmse_deg, report.points, report.frames_visual, report.frames,
+      report.point_error_median_percent.value_or(-1));
+  // 512x256 images over 7 m; the 1024x512 campus figures are in tests/bench/mapping_bench.cc.
+  EXPECT_LT(report.visual->ate_percent_of_length, 1.0);
+  EXPECT_LT(report.visual->rotation_rmse_deg, 0.6);
+  EXPECT_GE(report.frames_visual, report.frames * 3 / 4);
+  for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
+}
+
+TEST(VisualOdometry, TriangulatedPointsLieOnTheTrueSurfaces) {
+  const Dataset& dataset = SharedRun();
+  MappingOptions options;
+  MappingReport report;
+  const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
+  ASSERT_TRUE(report.point_error_median_percent.has_value());
+  EXPECT_GT(report.points, 400);
+  EXPECT_GT(report.points_evaluated, report.points * 9 / 10);
+  // At 512x256 one pixel is 0.7 degrees; the 2 % target is measured at 1024x512 (bench).
+  EXPECT_LT(*report.point_error_median_percent, 6.0);
+}
+
+}  // namespace
+}  // namespace viewseq
