@@ -180,6 +180,22 @@ TEST_F(MalformedDataset, UnknownVersionAndBadCamera) {
   EXPECT_EQ(error.field(), "camera");
 }
 
+TEST_F(MalformedDataset, TimestampListShorterThanTheFrames) {
+  nlohmann::json json = ReadJsonFile(root() / "dataset.json");
+  json["timestamps"].erase(json["timestamps"].size() - 1);
+  WriteJsonFileAtomically(root() / "dataset.json", json);
+  const InputError error = Refusal();
+  EXPECT_EQ(error.field(), "timestamps");
+  EXPECT_NE(std::string(error.what()).find("3 entries for 4 frames"), std::string::npos);
+}
+
+TEST_F(MalformedDataset, WrongFieldType) {
+  Edit("dataset.json", "\"has_labels\": true", "\"has_labels\": \"yes\"");
+  const InputError error = Refusal();
+  EXPECT_EQ(error.field(), "has_labels");
+  EXPECT_NE(std::string(error.what()).find("must be true or false"), std::string::npos);
+}
+
 TEST_F(MalformedDataset, NotADatasetAtAll) {
   EXPECT_NE(std::string(CatchInputError([&] { ReadDataset(root() / "images"); }).what())
                 .find("neither a dataset"),
