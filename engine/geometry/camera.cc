@@ -201,8 +201,11 @@ std::optional<Eigen::Vector2d> Camera::Project(const Eigen::Vector3d& p) const {
     if (norm < 1e-12) return std::nullopt;
     const double longitude = std::atan2(p.x(), p.z());
     const double latitude = std::asin(std::clamp(p.y() / norm, -1.0, 1.0));
-    return Eigen::Vector2d((longitude / (2 * kPi) + 0.5) * width_ - 0.5,
-                           (latitude / kPi + 0.5) * height_ - 0.5);
+    double u = (longitude / (2 * kPi) + 0.5) * width_ - 0.5;
+    // Straight behind (longitude +pi) belongs to the left border, so that every direction
+    // lands inside [-0.5, width - 0.5).
+    if (u >= width_ - 0.5) u -= width_;
+    return Eigen::Vector2d(u, (latitude / kPi + 0.5) * height_ - 0.5);
   }
   if (p.z() <= 1e-9) return std::nullopt;
   const Eigen::Vector2d n = Distort(Eigen::Vector2d(p.x() / p.z(), p.y() / p.z()));

@@ -16,7 +16,7 @@ enum class CameraModel { kPinhole, kEquirectangular };
 //
 // Pinhole: u = fx * x' + cx, v = fy * y' + cy, with (x', y') the normalised coordinates
 // after optional radial-tangential distortion (k1, k2, p1, p2; OpenCV's model).
-// Equirectangular: longitude = atan2(x, z) in (-pi, pi] maps to u from left to right,
+// Equirectangular: longitude = atan2(x, z) in [-pi, pi) maps to u from left to right,
 // latitude = asin(y / |p|) in [-pi/2, pi/2] (positive downwards) maps to v from top to bottom:
 // u = (lon / (2 pi) + 0.5) * width - 0.5, v = (lat / pi + 0.5) * height - 0.5.
 class Camera {

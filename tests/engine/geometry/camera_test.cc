@@ -88,6 +88,12 @@ TEST(Camera, EquirectSeamAndPoles) {
   // (x slightly positive) the right border.
   EXPECT_LT(camera.Project({-1e-3, 0, -1})->x(), 0.0);
   EXPECT_GT(camera.Project({1e-3, 0, -1})->x(), 998.0);
+  // Exactly behind (atan2 gives +pi or -pi by the sign of zero) is inside, at the left border.
+  for (double x : {0.0, -0.0}) {
+    const auto behind = camera.Project({x, 0.2, -1});
+    EXPECT_TRUE(camera.IsInside(*behind)) << behind->transpose();
+    EXPECT_NEAR(behind->x(), -0.5, 1e-9);
+  }
   // Poles: straight up (-y) maps to the top border, down to the bottom, at any longitude.
   for (double longitude : {-3.0, -1.0, 0.0, 2.0}) {
     const double tilt = 1e-9;
