@@ -1,0 +1,91 @@
+// `viewseq route place`: locations on a route; `viewseq route export`: a world's named route.
+#include <cstdio>
+
+#include "app/cli/command.h"
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/io/json_util.h"
+#include "engine/route/placement.h"
+#include "engine/route/route.h"
+#if VIEWSEQ_HAS_WORLD
+#include "engine/world/scene.h"
+#endif
+
+namespace viewseq::cli {
+namespace {
+
+int RunRoutePlace(const Args& args) {
+  const Route route = ReadRoute(args.Require("route"));
+  for (const std::string& warning : ValidateRoute(route)) LogWarning(warning);
+  PlacementOptions options;
+  options.spacing_m = args.GetDouble("spacing", options.spacing_m);
+  options.turn_threshold_deg = args.GetDouble("turn-threshold", options.turn_threshold_deg);
+  options.training_views = static_cast<int>(args.GetInt("training-views", options.training_views));
+  options.training_spacing_m = args.GetDouble("training-spacing", options.training_spacing_m);
+  const std::vector<Location> locations = PlaceLocations(route, options);
+  nlohmann::json json = LocationsToJson(route, options, locations);
+  if (args.Has("with-training")) {
+    for (std::size_t i = 0; i < locations.size(); ++i) {
+      nlohmann::json poses = nlohmann::json::array();
+      for (const Rigid3d& p : TrainingViewpoints(route, locations[i], options)) {
+        poses.push_back({p.translation.x(), p.translation.y(), p.translation.z(), p.rotation.x(),
+                         p.rotation.y(), p.rotation.z(), p.rotation.w()});
+      }
+      json["locations"][i]["training_poses"] = poses;
+    }
+  }
+  const std::string out = args.Require("out");
+  WriteJsonFileAtomically(out, json);
+  int positions = locations.empty() ? 0 : locations.back().position_index + 1;
+  std::printf("%zu locations on %d positions along '%s' (%.1f m) -> %s\n", locations.size(),
+              positions, route.name.c_str(), route.Length(), out.c_str());
+  return 0;
+}
+
+const CommandRegistrar kPlace({
+    "route place",
+    "place locations (viewpoints) along a route at a regular spacing",
+    "",
+    {
+        {"route", "R.json", "route file (docs/formats.md, Route JSON)", ""},
+        {"spacing", "M", "distance between positions along a segment", "10"},
+        {"turn-threshold", "DEG", "heading change that makes a vertex a turn (two locations)",
+         "20"},
+        {"training-views", "N", "training viewpoints per location", "5"},
+        {"training-spacing", "M", "spacing of the training viewpoints", "0.3"},
+        {"with-training", "", "also write each location's training poses", ""},
+        {"out", "locations.json", "output (docs/formats.md, Locations JSON)", ""},
+    },
+    RunRoutePlace,
+});
+
+#if VIEWSEQ_HAS_WORLD
+int RunRouteExport(const Args& args) {
+  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  Route route;
+  route.name = args.GetOr("name", "test");
+  route.vertices = SceneRoute(scene, route.name);
+  route.camera_height_m = args.GetDouble("camera-height", route.camera_height_m);
+  const std::string out = args.Require("out");
+  WriteRoute(out, route);
+  std::printf("route '%s' of world '%s' (%zu vertices, %.1f m) -> %s\n", route.name.c_str(),
+              scene.name.c_str(), route.vertices.size(), route.Length(), out.c_str());
+  return 0;
+}
+
+const CommandRegistrar kExport({
+    "route export",
+    "write a world's named route (e.g. the campus test route) as a route file",
+    "",
+    {
+        {"world", "NAME|FILE", "built-in world or scene .json", "campus"},
+        {"name", "NAME", "route name in the world (acquisition, test)", "test"},
+        {"camera-height", "M", "camera height of the route's viewpoints", "1.2"},
+        {"out", "R.json", "route file", ""},
+    },
+    RunRouteExport,
+});
+#endif
+
+}  // namespace
+}  // namespace viewseq::cli

@@ -1,0 +1,128 @@
+// `viewseq synth`: one generated view of a map at a pose, with its window records.
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/cli/command.h"
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/io/atomic_file.h"
+#include "engine/io/dataset_io.h"
+#include "engine/io/json_util.h"
+#include "engine/mapping/map_io.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_synthesizer.h"
+
+namespace viewseq::cli {
+namespace {
+
+Rigid3d ParseSynthPose(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<double> values;
+  std::string token;
+  while (in >> token) {
+    char* end = nullptr;
+    const double value = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(value)) {
+      throw InputError("--pose: '" + token + "' is not a finite number");
+    }
+    values.push_back(value);
+  }
+  if (values.size() != 7) {
+    throw InputError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
+                     std::to_string(values.size()));
+  }
+  const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
+  if (q.norm() < 1e-9) throw InputError("--pose: the quaternion has zero norm");
+  return Rigid3d(q, Eigen::Vector3d(values[0], values[1], values[2]));
+}
+
+void WritePngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  std::string extension = path.extension().string();
+  if (extension.empty()) extension = ".png";
+  if (!cv::imencode(extension, image, bytes)) {
+    throw InputError("cannot encode '" + path.string() + "' as " + extension);
+  }
+  WriteFileAtomically(path, bytes);
+}
+
+int RunSynth(const Args& args) {
+  const Map map = LoadMap(args.Require("map"));
+  const Rigid3d pose = ParseSynthPose(args.Require("pose"));
+  const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
+  const std::string method = args.GetOr("method", "proposed");
+  std::shared_ptr<KeyframeImages> images;
+  if (auto dataset_dir = args.Get("dataset")) {
+    const Dataset dataset = ReadDataset(*dataset_dir);
+    images = KeyframeImagesForMap(map, &dataset);
+  } else {
+    images = KeyframeImagesForMap(map, nullptr);
+  }
+  GeneratedView view;
+  if (method == "proposed") {
+    SynthesisOptions options;
+    options.camera = camera;
+    options.window_px = static_cast<int>(args.GetInt("window", options.window_px));
+    options.near_m = args.GetDouble("near", options.near_m);
+    options.far_m = args.GetDouble("far", options.far_m);
+    options.sky_max_angle_deg = args.GetDouble("sky-angle", options.sky_max_angle_deg);
+    const ViewSynthesizer synthesizer(map, images, options);
+    view = synthesizer.Generate(pose);
+  } else if (method == "scaling") {
+    ScalingOptions options;
+    options.camera = camera;
+    options.nominal_depth_m = args.GetDouble("nominal-depth", options.nominal_depth_m);
+    const ScalingSynthesizer synthesizer(map, images, options);
+    view = synthesizer.Generate(pose);
+  } else {
+    throw UsageError("--method must be 'proposed' or 'scaling'");
+  }
+  for (const std::string& warning : view.warnings) LogWarning(warning);
+  const std::string out = args.Require("out");
+  WritePngAtomically(out, view.image);
+  if (auto labels = args.Get("labels")) {
+    if (view.labels.empty()) throw InputError("--labels: the map's keyframes have no label images");
+    WritePngAtomically(*labels, view.labels);
+  }
+  if (auto records = args.Get("records")) {
+    WriteJsonFileAtomically(*records, GeneratedViewRecordsToJson(view));
+  }
+  const double total = camera.width() * double(camera.height());
+  std::printf(
+      "%s view %dx%d -> %s: %d points in view, %d of %zu windows without points, "
+      "%.2f%% unfilled, %.1f ms (lookup %.1f, warp %.1f)\n",
+      method.c_str(), camera.width(), camera.height(), out.c_str(), view.points_in_view,
+      view.empty_windows, view.windows.size(), 100.0 * view.unfilled_pixels / total,
+      view.timings.total_ms, view.timings.lookup_ms, view.timings.warp_ms);
+  return 0;
+}
+
+const CommandRegistrar kRegistrar({
+    "synth",
+    "generate the view of a map at a pose (window-wise homographies or scaling)",
+    "",
+    {
+        {"map", "MAP", "map folder", ""},
+        {"pose", "\"x y z qx qy qz qw\"", "world_from_cam in TUM order (camera z forward)", ""},
+        {"camera", "SPEC", "pinhole:WxH:hfov=DEG or pinhole:WxH:fx=..,fy=..,cx=..,cy=..",
+         "pinhole:640x480:hfov=70"},
+        {"method", "NAME", "proposed or scaling", "proposed"},
+        {"window", "PX", "window edge (proposed)", "32"},
+        {"near", "M", "nearest point depth used (proposed)", "0.5"},
+        {"far", "M", "farthest point depth used (proposed)", "200"},
+        {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
+        {"nominal-depth", "M", "scene depth of the scaling formula (scaling)", "20"},
+        {"dataset", "DIR", "dataset whose label images are warped along", ""},
+        {"out", "V.png", "generated image", ""},
+        {"labels", "PNG", "generated label image (needs --dataset with labels)", ""},
+        {"records", "records.json", "per-window records (docs/formats.md)", ""},
+    },
+    RunSynth,
+});
+
+}  // namespace
+}  // namespace viewseq::cli
