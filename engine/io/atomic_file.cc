@@ -53,9 +53,24 @@ fs::path UniqueSiblingPath(const fs::path& path, const std::string& tag) {
   throw IoError("cannot find a free temporary name beside '" + path.string() + "'");
 }
 
+namespace {
+
+// A free temporary name beside `path` that keeps its extension (`out.tmp-<hex>.png`), because
+// writers such as cv::imwrite choose the format by the extension.
+fs::path TemporaryPathKeepingExtension(const fs::path& path) {
+  const fs::path stem = path.parent_path() / path.stem();
+  const fs::path candidate = UniqueSiblingPath(stem, "tmp");
+  fs::path temporary = candidate;
+  temporary += path.extension();
+  std::error_code error;
+  return fs::exists(temporary, error) ? UniqueSiblingPath(path, "tmp") : temporary;
+}
+
+}  // namespace
+
 void WriteAtomicallyWith(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   EnsureParent(path);
-  const fs::path temporary = UniqueSiblingPath(path, "tmp");
+  const fs::path temporary = TemporaryPathKeepingExtension(path);
   try {
     write(temporary);
   } catch (...) {

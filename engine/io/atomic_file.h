@@ -17,7 +17,8 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::vector<unsigned char>& bytes);
 
-// For writers that need a file name (cv::imwrite, libzip): calls `write(temporary_path)`,
+// For writers that need a file name (cv::imwrite, libzip): calls `write(temporary_path)`
+// (a name beside `path` with the same extension, e.g. `out.tmp-1f3a...png`),
 // then renames the temporary file over `path`. If `write` throws or leaves no file, the
 // temporary file is removed, the target is untouched and the exception propagates (an
 // IoError when no file was written).

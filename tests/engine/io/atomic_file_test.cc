@@ -46,6 +46,20 @@ TEST(AtomicFile, FailedWriteLeavesTheTargetAsItWas) {
   EXPECT_THROW(ReadFileToString(folder / "missing.txt"), IoError);
 }
 
+TEST(AtomicFile, TemporaryNameKeepsTheExtension) {
+  TestFolder folder;
+  const fs::path file = folder / "image.png";
+  fs::path seen;
+  WriteAtomicallyWith(file, [&](const fs::path& temporary) {
+    seen = temporary;
+    std::ofstream(temporary) << "x";
+  });
+  EXPECT_EQ(seen.extension(), ".png");
+  EXPECT_EQ(seen.parent_path(), file.parent_path());
+  EXPECT_NE(seen, file);
+  EXPECT_EQ(ReadFileToString(file), "x");
+}
+
 TEST(AtomicDirectory, CommitReplacesAndUncommittedIsRemoved) {
   TestFolder folder;
   const fs::path target = folder / "map";
