@@ -1,10 +1,9 @@
 #pragma once
 
-#include <memory>
-
 #include <QMainWindow>
 #include <QString>
 #include <QStringList>
+#include <memory>
 
 namespace viewseq::widgets {
 
@@ -16,11 +15,11 @@ struct StudioProject;
 
 // How the studio starts.
 struct StudioOptions {
-  QString open_path;        // dataset folder, Strecha scene or .vsproj; empty = campus demo
-  bool build_campus = true; // with no path: simulate and map the campus in background jobs
-  int campus_frames = 0;    // 0 = the full acquisition route; small numbers for tests
-  int campus_width = 512;   // simulated equirectangular image size
-  bool restore_state = true;
+  QString open_path;          // dataset folder, Strecha scene or .vsproj; empty = campus demo
+  bool build_campus = true;   // with no path: simulate and map the campus in background jobs
+  int campus_frames = 0;      // 0 = the full acquisition route; small numbers for tests
+  int campus_width = 512;     // simulated equirectangular image size
+  bool restore_state = true;  // window state from QSettings, recovery offer, message boxes
 };
 
 // The studio's window: map view in the centre, layer panel, route list and log docks, the
@@ -45,6 +44,12 @@ class MainWindow : public QMainWindow {
   bool SaveProjectAs(const QString& file);
   // Waits until background jobs ended (for --screenshot and tests).
   void WaitForJobs();
+  // Background jobs (Jobs menu): simulate the world's acquisition route into the project's
+  // dataset (then build the map when `then_map`), build the map from the dataset.
+  void StartSimulation(bool then_map = false);
+  void StartMapBuilding();
+  // The last error shown to the user (empty when none); for --screenshot and tests.
+  QString last_error() const;
 
  protected:
   void closeEvent(QCloseEvent* event) override;

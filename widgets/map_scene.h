@@ -47,7 +47,8 @@ struct SceneTree {
 
 // A viewpoint of a route: position and heading (counter-clockwise from +x).
 struct SceneLocation {
-  int id = 0;
+  int id = 0;        // index along the route
+  std::string name;  // the engine's location id ("P03", "P04a"); shown as the label
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double heading_rad = 0;
 };

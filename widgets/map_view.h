@@ -1,12 +1,12 @@
 #pragma once
 
+#include <QImage>
+#include <QOpenGLWidget>
+#include <QString>
 #include <memory>
 #include <optional>
 
 #include <Eigen/Core>
-#include <QImage>
-#include <QOpenGLWidget>
-#include <QString>
 
 #include "widgets/map_scene.h"
 
@@ -33,9 +33,9 @@ enum class PointColoring { kHeight, kObservations, kPlain };
 struct MapPick {
   enum class Kind { kNothing, kPoint, kCamera, kLocation, kRouteVertex, kGround };
   Kind kind = Kind::kNothing;
-  int index = -1;      // point / camera index, location index within its route, vertex index
-  int route_id = -1;   // for kLocation and kRouteVertex
-  int id = -1;         // camera id or location id
+  int index = -1;     // point / camera index, location index within its route, vertex index
+  int route_id = -1;  // for kLocation and kRouteVertex
+  int id = -1;        // camera id or location id
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   QString Describe() const;  // one line for the status bar
 };

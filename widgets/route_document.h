@@ -1,12 +1,12 @@
 #pragma once
 
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <QObject>
-#include <QString>
-#include <QUndoStack>
 
 #include "widgets/map_scene.h"
 
@@ -26,9 +26,10 @@ struct StudioRoute {
   double LengthM() const;
 };
 
-// Viewpoints of a route: one every `spacing_m` along the polyline from its start, facing
-// along the segment; at each interior vertex (a turn) two locations at the vertex, one per
-// direction of the two segments that meet there. Ids count from 0 along the route.
+// Viewpoints of a route, placed by the engine (engine/route PlaceLocations): one every
+// `spacing_m` along each segment, facing along it; at each turn two locations at the vertex,
+// one per direction of the two segments that meet there. Empty while the route has fewer than
+// two distinct vertices.
 std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d>& vertices,
                                                double spacing_m, double height_m = 1.2);
 

@@ -1,0 +1,41 @@
+# Application-level tests of viewseq-studio, each one command line (the helper below). They
+# open a window and draw with OpenGL: labelled `gl`, run under xvfb-run.
+if(NOT TARGET viewseq-studio OR NOT VIEWSEQ_GL_TESTS)
+  return()
+endif()
+
+# viewseq_add_studio_test(NAME name ARGS arg... [CHECK_PNG file])
+function(viewseq_add_studio_test)
+  cmake_parse_arguments(ARG "" "NAME;CHECK_PNG" "ARGS" ${ARGN})
+  set(env "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/cache-${ARG_NAME}"
+          "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config-${ARG_NAME}"
+          "XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data-${ARG_NAME}")
+  if(ARG_CHECK_PNG)
+    add_test(NAME studio/${ARG_NAME}
+             COMMAND ${CMAKE_COMMAND} -DSTUDIO=$<TARGET_FILE:viewseq-studio> "-DARGS=${ARG_ARGS}"
+                     -DPNG=${ARG_CHECK_PNG} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.cmake)
+  else()
+    add_test(NAME studio/${ARG_NAME} COMMAND viewseq-studio ${ARG_ARGS})
+  endif()
+  set_tests_properties(studio/${ARG_NAME} PROPERTIES LABELS "gl;app" TIMEOUT 300
+                       ENVIRONMENT "${env}")
+endfunction()
+
+set(out ${CMAKE_CURRENT_BINARY_DIR})
+set(strecha ${PROJECT_SOURCE_DIR}/../shared/data/strecha)
+viewseq_add_studio_test(NAME screenshot_strecha
+  ARGS ${strecha}/castle-P19 --size 800x600 --screenshot ${out}/strecha.png
+  CHECK_PNG ${out}/strecha.png)
+viewseq_add_studio_test(NAME screenshot_campus_small
+  ARGS --campus-frames 8 --campus-width 128 --size 800x600 --screenshot ${out}/campus.png
+  CHECK_PNG ${out}/campus.png)
+viewseq_add_studio_test(NAME screenshot_japanese
+  ARGS --no-build --lang ja --size 800x600 --screenshot ${out}/campus_ja.png
+  CHECK_PNG ${out}/campus_ja.png)
+viewseq_add_studio_test(NAME help ARGS --help)
+# Bad usage exits with code 2, an unreadable path with 1.
+viewseq_add_studio_test(NAME bad_option ARGS --no-such-option)
+set_tests_properties(studio/bad_option PROPERTIES WILL_FAIL TRUE)
+viewseq_add_studio_test(NAME missing_path_fails
+  ARGS ${out}/does-not-exist --screenshot ${out}/never.png)
+set_tests_properties(studio/missing_path_fails PROPERTIES WILL_FAIL TRUE)

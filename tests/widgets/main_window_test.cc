@@ -1,0 +1,143 @@
+// The studio window: a cancelled or failed job leaves the project unchanged; a finished one
+// applies its result; save / open through the window round-trips; Strecha scenes open.
+#include <vtk_glew.h>
+// clang-format off
+#include "widgets/main_window.h"
+// clang-format on
+
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "engine/core/error.h"
+#include "tests/widgets/widget_test_support.h"
+#include "widgets/job_runner.h"
+#include "widgets/map_view.h"
+#include "widgets/route_document.h"
+#include "widgets/studio_project.h"
+
+namespace viewseq::widgets {
+namespace fs = std::filesystem;
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private:
+  static StudioOptions SmallCampus() {
+    StudioOptions o;
+    o.build_campus = false;
+    o.restore_state = false;
+    o.campus_frames = 3;
+    o.campus_width = 64;
+    return o;
+  }
+
+ private slots:
+  void initTestCase() {
+    // Each run starts from an empty cache (the ctest environment points it into the build).
+    QDir(QStandardPaths::writableLocation(QStandardPaths::CacheLocation)).removeRecursively();
+  }
+
+  void CampusDemoShowsWorldAndRoutes() {
+    MainWindow w(SmallCampus());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const MapScene& scene = w.map_view()->scene();
+    QVERIFY(scene.boxes.size() >= 8);  // buildings at least
+    QVERIFY(scene.trees.size() >= 40);
+    QCOMPARE(static_cast<int>(w.routes()->routes().size()), 2);
+    QVERIFY(!w.IsDirty());
+  }
+
+  void CancelledJobLeavesProjectUnchanged() {
+    MainWindow w(SmallCampus());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const StudioProject before = w.project();
+    const fs::path dataset = before.dataset;
+    QVERIFY(!dataset.empty());
+    QVERIFY(!fs::exists(dataset));
+    QSignalSpy cancelled(w.jobs(), &JobRunner::Cancelled);
+    w.StartSimulation(true);
+    QVERIFY(w.jobs()->IsRunning());
+    w.jobs()->Cancel();
+    w.WaitForJobs();
+    QCOMPARE(cancelled.count(), 1);
+    QVERIFY(w.project() == before);
+    QVERIFY(!fs::exists(dataset));  // nothing half-written in place
+    QVERIFY(w.map_view()->scene().points.empty());
+    QVERIFY(!w.IsDirty());
+  }
+
+  void FinishedJobsApplyTheirResult() {
+    MainWindow w(SmallCampus());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy ok(w.jobs(), &JobRunner::Succeeded);
+    w.StartSimulation(false);
+    w.WaitForJobs();
+    QCOMPARE(ok.count(), 1);
+    QVERIFY(fs::exists(w.project().dataset / "dataset.json"));
+    QCOMPARE(static_cast<int>(w.map_view()->scene().truth_trajectory.size()), 3);
+    QVERIFY(w.last_error().isEmpty());
+  }
+
+  void FailedJobLeavesProjectUnchanged() {
+    JobRunner runner;
+    QSignalSpy failed(&runner, &JobRunner::Failed);
+    bool applied = false;
+    runner.Start("failing", [&applied](const Progress& progress) -> std::function<void()> {
+      progress.Update(0.5, "half way");
+      throw InputError("broken.json", 3, "frames", "must be positive");
+      return [&applied] { applied = true; };
+    });
+    runner.WaitForIdle();
+    QCOMPARE(failed.count(), 1);
+    QVERIFY(failed.at(0).at(1).toString().contains("broken.json"));
+    QVERIFY(!applied);
+  }
+
+  void SaveAndReopenThroughTheWindow() {
+    QTemporaryDir tmp;
+    const QString file = tmp.path() + "/demo.vsproj";
+    StudioProject saved;
+    {
+      MainWindow w(SmallCampus());
+      w.routes()->AddRoute("drawn", {{0, 0}, {25, 0}, {25, 15}}, 5);
+      QVERIFY(w.IsDirty());
+      QVERIFY(w.windowTitle().contains("[*]"));
+      QVERIFY(w.SaveProjectAs(file));
+      QVERIFY(!w.IsDirty());
+      saved = w.project();
+    }
+    MainWindow w2(SmallCampus());
+    QVERIFY(w2.OpenPath(file, true));
+    QVERIFY(w2.project() == saved);
+    QCOMPARE(static_cast<int>(w2.routes()->routes().size()), 3);
+    QVERIFY(!w2.IsDirty());
+  }
+
+  void OpensStrechaScene() {
+    const QString scene = QStringLiteral(VIEWSEQ_SHARED_DATA_DIR "/strecha/castle-P19");
+    if (!QFileInfo::exists(scene)) QSKIP("no Strecha data");
+    StudioOptions o = SmallCampus();
+    o.open_path = scene;
+    MainWindow w(o);
+    QVERIFY(w.last_error().isEmpty());
+    QCOMPARE(static_cast<int>(w.map_view()->scene().cameras.size()), 19);
+    QCOMPARE(static_cast<int>(w.map_view()->scene().truth_trajectory.size()), 19);
+  }
+
+  void OpenErrorNamesTheFile() {
+    MainWindow w(SmallCampus());
+    QVERIFY(!w.OpenPath("/no/such/dataset"));
+    QVERIFY(w.last_error().contains("/no/such/dataset"));
+  }
+};
+
+}  // namespace viewseq::widgets
+
+VIEWSEQ_WIDGET_TEST_MAIN(viewseq::widgets::MainWindowTest)
+
+#include "main_window_test.moc"

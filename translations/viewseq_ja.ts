@@ -1,0 +1,1137 @@
+<?xml version='1.0' encoding='utf-8'?>
+<!DOCTYPE TS>
+<TS version="2.1" language="ja_JP" sourcelanguage="en">
+<context>
+    <name>AboutDialog</name>
+    <message>
+        <source>About ViewSeq Studio</source>
+        <translation>ViewSeq Studio について</translation>
+    </message>
+    <message>
+        <source>&lt;h3&gt;ViewSeq Studio %1&lt;/h3&gt;&lt;p&gt;View sequence generation for view-based outdoor navigation: map a route, author new routes on the map, generate the views a robot will see and evaluate localisation with them.&lt;/p&gt;</source>
+        <translation>&lt;h3&gt;ViewSeq Studio %1&lt;/h3&gt;&lt;p&gt;視覚ベース屋外ナビゲーションのためのビューシーケンス生成: 経路の地図を作り、地図上に新しい経路を作成し、ロボットが見るビューを生成して、それを用いた自己位置推定を評価します。&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>About text</source>
+        <translation>説明文</translation>
+    </message>
+</context>
+<context>
+    <name>EvaluationPanel</name>
+    <message>
+        <source>Evaluate route</source>
+        <translation>経路を評価</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>キャンセル</translation>
+    </message>
+    <message>
+        <source>Export report...</source>
+        <translation>レポートを書き出す...</translation>
+    </message>
+    <message>
+        <source>method</source>
+        <translation>手法</translation>
+    </message>
+    <message>
+        <source>recognition rate %</source>
+        <translation>認識率 %</translation>
+    </message>
+    <message>
+        <source>highest-score rate %</source>
+        <translation>最高スコア率 %</translation>
+    </message>
+    <message>
+        <source>paper: recognition %</source>
+        <translation>論文: 認識率 %</translation>
+    </message>
+    <message>
+        <source>paper: highest score %</source>
+        <translation>論文: 最高スコア率 %</translation>
+    </message>
+    <message>
+        <source>belief over time: rows = locations, columns = test frames; outlined cell = true location</source>
+        <translation>信念の時間変化: 行 = 地点、列 = テストフレーム、枠付きのセル = 真の地点</translation>
+    </message>
+    <message>
+        <source>Generate the route's views first: nothing to evaluate.</source>
+        <translation>先に経路のビューを生成してください: 評価するものがありません。</translation>
+    </message>
+    <message>
+        <source>evaluating...</source>
+        <translation>評価中...</translation>
+    </message>
+    <message>
+        <source>evaluation finished</source>
+        <translation>評価が完了しました</translation>
+    </message>
+    <message>
+        <source>Export evaluation report</source>
+        <translation>評価レポートを書き出す</translation>
+    </message>
+    <message>
+        <source>report written to %1</source>
+        <translation>レポートを %1 に書き出しました</translation>
+    </message>
+    <message>
+        <source>export failed: %1</source>
+        <translation>書き出しに失敗しました: %1</translation>
+    </message>
+    <message>
+        <source>location</source>
+        <translation>地点</translation>
+    </message>
+    <message>
+        <source>%1 recognised</source>
+        <translation>%1 認識</translation>
+    </message>
+    <message>
+        <source>%1 highest</source>
+        <translation>%1 最高</translation>
+    </message>
+    <message>
+        <source>belief over time: %1</source>
+        <translation>信念の時間変化: %1</translation>
+    </message>
+</context>
+<context>
+    <name>HomographyInspector</name>
+    <message>
+        <source>No colouring</source>
+        <translation>色分けなし</translation>
+    </message>
+    <message>
+        <source>Colour by rule</source>
+        <translation>規則で色分け</translation>
+    </message>
+    <message>
+        <source>Colour by number of points</source>
+        <translation>点の数で色分け</translation>
+    </message>
+    <message>
+        <source>Colour by source keyframe</source>
+        <translation>元のキーフレームで色分け</translation>
+    </message>
+    <message>
+        <source>Windows:</source>
+        <translation>ウィンドウ:</translation>
+    </message>
+    <message>
+        <source>no generated view</source>
+        <translation>生成されたビューがありません</translation>
+    </message>
+    <message>
+        <source>Window</source>
+        <translation>ウィンドウ</translation>
+    </message>
+    <message>
+        <source>Click a window of the view.</source>
+        <translation>ビューのウィンドウをクリックしてください。</translation>
+    </message>
+    <message>
+        <source>Homography (window pixel to source view pixel)</source>
+        <translation>ホモグラフィ (ウィンドウの画素から元ビューの画素へ)</translation>
+    </message>
+    <message>
+        <source>Source keyframe</source>
+        <translation>元のキーフレーム</translation>
+    </message>
+    <message>
+        <source>no source</source>
+        <translation>元画像なし</translation>
+    </message>
+    <message>
+        <source>0 points</source>
+        <translation>0 点</translation>
+    </message>
+    <message>
+        <source>%1 points (log scale)</source>
+        <translation>%1 点 (対数目盛)</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>なし</translation>
+    </message>
+    <message>
+        <source>keyframe %1</source>
+        <translation>キーフレーム %1</translation>
+    </message>
+    <message>
+        <source>... (%1 keyframes)</source>
+        <translation>... (%1 キーフレーム)</translation>
+    </message>
+    <message>
+        <source>No generated view.</source>
+        <translation>生成されたビューがありません。</translation>
+    </message>
+    <message>
+        <source>Click a window of the view (%1 windows).</source>
+        <translation>ビューのウィンドウをクリックしてください (%1 ウィンドウ)。</translation>
+    </message>
+    <message>
+        <source>window %1</source>
+        <translation>ウィンドウ %1</translation>
+    </message>
+    <message>
+        <source>rectangle: x %1, y %2, %3 x %4 px</source>
+        <translation>矩形: x %1, y %2, %3 x %4 px</translation>
+    </message>
+    <message>
+        <source>points: %1</source>
+        <translation>点: %1</translation>
+    </message>
+    <message>
+        <source>plane depth: %1 m</source>
+        <translation>平面の奥行き: %1 m</translation>
+    </message>
+    <message>
+        <source>plane depth: none</source>
+        <translation>平面の奥行き: なし</translation>
+    </message>
+    <message>
+        <source>rule: %1</source>
+        <translation>規則: %1</translation>
+    </message>
+    <message>
+        <source>source: keyframe %1</source>
+        <translation>元画像: キーフレーム %1</translation>
+    </message>
+    <message>
+        <source>distance to patch: %1 m</source>
+        <translation>パッチまでの距離: %1 m</translation>
+    </message>
+    <message>
+        <source>patch partly outside the source image</source>
+        <translation>パッチの一部が元画像の外にあります</translation>
+    </message>
+    <message>
+        <source>direction angle: %1 deg</source>
+        <translation>方向の角度: %1 度</translation>
+    </message>
+    <message>
+        <source>source: none</source>
+        <translation>元画像: なし</translation>
+    </message>
+    <message>
+        <source>unfilled pixels: %1</source>
+        <translation>未充填の画素: %1</translation>
+    </message>
+</context>
+<context>
+    <name>LayerPanel</name>
+    <message>
+        <source>Map points</source>
+        <translation>地図の点</translation>
+    </message>
+    <message>
+        <source>Estimated trajectory</source>
+        <translation>推定軌跡</translation>
+    </message>
+    <message>
+        <source>Ground-truth trajectory</source>
+        <translation>真値の軌跡</translation>
+    </message>
+    <message>
+        <source>Keyframes</source>
+        <translation>キーフレーム</translation>
+    </message>
+    <message>
+        <source>World geometry</source>
+        <translation>ワールドの形状</translation>
+    </message>
+    <message>
+        <source>Routes</source>
+        <translation>経路</translation>
+    </message>
+    <message>
+        <source>Locations</source>
+        <translation>地点</translation>
+    </message>
+    <message>
+        <source>Grid</source>
+        <translation>グリッド</translation>
+    </message>
+    <message>
+        <source>Scale bar</source>
+        <translation>縮尺バー</translation>
+    </message>
+    <message>
+        <source>Axes</source>
+        <translation>座標軸</translation>
+    </message>
+    <message>
+        <source>Layers</source>
+        <translation>レイヤー</translation>
+    </message>
+    <message>
+        <source>Show or hide: %1</source>
+        <translation>表示の切り替え: %1</translation>
+    </message>
+    <message>
+        <source>Height</source>
+        <translation>高さ</translation>
+    </message>
+    <message>
+        <source>Observation count</source>
+        <translation>観測回数</translation>
+    </message>
+    <message>
+        <source>Plain (image colour)</source>
+        <translation>そのまま (画像の色)</translation>
+    </message>
+    <message>
+        <source>Point colouring</source>
+        <translation>点の色分け</translation>
+    </message>
+    <message>
+        <source>How map points are coloured</source>
+        <translation>地図の点の色の付け方</translation>
+    </message>
+    <message>
+        <source>Colour by</source>
+        <translation>色分け</translation>
+    </message>
+    <message>
+        <source> px</source>
+        <translation> px</translation>
+    </message>
+    <message>
+        <source>Point size</source>
+        <translation>点の大きさ</translation>
+    </message>
+    <message>
+        <source>Size of map points on screen</source>
+        <translation>画面上の地図の点の大きさ</translation>
+    </message>
+    <message>
+        <source> m</source>
+        <translation> m</translation>
+    </message>
+    <message>
+        <source>Grid spacing</source>
+        <translation>グリッド間隔</translation>
+    </message>
+    <message>
+        <source>Grid spacing, also the step of vertex snapping</source>
+        <translation>グリッド間隔 (頂点スナップの刻みでもあります)</translation>
+    </message>
+</context>
+<context>
+    <name>LivePreview</name>
+    <message>
+        <source>Proposed</source>
+        <translation>提案手法</translation>
+    </message>
+    <message>
+        <source>drag a location on the map</source>
+        <translation>地図上の地点をドラッグしてください</translation>
+    </message>
+    <message>
+        <source>Scaling</source>
+        <translation>スケーリング</translation>
+    </message>
+    <message>
+        <source>preview %1 views/s (generation %2 ms, %3 stale positions skipped)</source>
+        <translation>プレビュー %1 ビュー/秒 (生成 %2 ms、古い位置 %3 件を省略)</translation>
+    </message>
+</context>
+<context>
+    <name>LogPanel</name>
+    <message>
+        <source>Log</source>
+        <translation>ログ</translation>
+    </message>
+    <message>
+        <source>Messages of the engine and of background jobs</source>
+        <translation>エンジンとバックグラウンドジョブのメッセージ</translation>
+    </message>
+</context>
+<context>
+    <name>MainWindow</name>
+    <message>
+        <source>Unsaved changes</source>
+        <translation>未保存の変更</translation>
+    </message>
+    <message>
+        <source>The project has unsaved changes. Save them?</source>
+        <translation>プロジェクトに未保存の変更があります。保存しますか?</translation>
+    </message>
+    <message>
+        <source>Save project</source>
+        <translation>プロジェクトを保存</translation>
+    </message>
+    <message>
+        <source>ViewSeq projects (*.vsproj)</source>
+        <translation>ViewSeq プロジェクト (*.vsproj)</translation>
+    </message>
+    <message>
+        <source>Recover project</source>
+        <translation>プロジェクトの復元</translation>
+    </message>
+    <message>
+        <source>ViewSeq Studio did not exit normally. Restore the autosaved project?</source>
+        <translation>ViewSeq Studio は正常に終了しませんでした。自動保存されたプロジェクトを復元しますか?</translation>
+    </message>
+    <message>
+        <source>Recovery failed</source>
+        <translation>復元に失敗しました</translation>
+    </message>
+    <message>
+        <source>Simulate acquisition</source>
+        <translation>取得走行のシミュレーション</translation>
+    </message>
+    <message>
+        <source>Build map</source>
+        <translation>地図の構築</translation>
+    </message>
+    <message>
+        <source>Open or simulate a dataset first.</source>
+        <translation>先にデータセットを開くかシミュレーションしてください。</translation>
+    </message>
+    <message>
+        <source>campus demo</source>
+        <translation>キャンパスのデモ</translation>
+    </message>
+    <message>
+        <source>Layers</source>
+        <translation>レイヤー</translation>
+    </message>
+    <message>
+        <source>Routes</source>
+        <translation>経路</translation>
+    </message>
+    <message>
+        <source>Log</source>
+        <translation>ログ</translation>
+    </message>
+    <message>
+        <source>Job progress</source>
+        <translation>ジョブの進捗</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>キャンセル</translation>
+    </message>
+    <message>
+        <source>Cancel the running job; the project stays as it was</source>
+        <translation>実行中のジョブをキャンセルします (プロジェクトは元のままです)</translation>
+    </message>
+    <message>
+        <source>Cancel job</source>
+        <translation>ジョブをキャンセル</translation>
+    </message>
+    <message>
+        <source>&amp;New project</source>
+        <translation>新規プロジェクト(&amp;N)</translation>
+    </message>
+    <message>
+        <source>Start an empty project</source>
+        <translation>空のプロジェクトを始めます</translation>
+    </message>
+    <message>
+        <source>&amp;Open...</source>
+        <translation>開く(&amp;O)...</translation>
+    </message>
+    <message>
+        <source>Open a project, a dataset folder or a Strecha scene</source>
+        <translation>プロジェクト、データセットフォルダ、または Strecha シーンを開きます</translation>
+    </message>
+    <message>
+        <source>&amp;Save</source>
+        <translation>保存(&amp;S)</translation>
+    </message>
+    <message>
+        <source>Save the project</source>
+        <translation>プロジェクトを保存します</translation>
+    </message>
+    <message>
+        <source>Save &amp;as...</source>
+        <translation>名前を付けて保存(&amp;A)...</translation>
+    </message>
+    <message>
+        <source>Save the project under a new name</source>
+        <translation>新しい名前でプロジェクトを保存します</translation>
+    </message>
+    <message>
+        <source>&amp;Import routes...</source>
+        <translation>経路の読み込み(&amp;I)...</translation>
+    </message>
+    <message>
+        <source>Add routes from a JSON or CSV file</source>
+        <translation>JSON または CSV ファイルから経路を追加します</translation>
+    </message>
+    <message>
+        <source>Export routes as &amp;JSON...</source>
+        <translation>経路を JSON で書き出す(&amp;J)...</translation>
+    </message>
+    <message>
+        <source>Write the routes in the engine's JSON format</source>
+        <translation>エンジンの JSON 形式で経路を書き出します</translation>
+    </message>
+    <message>
+        <source>Export routes as &amp;CSV...</source>
+        <translation>経路を CSV で書き出す(&amp;C)...</translation>
+    </message>
+    <message>
+        <source>Write the route vertices as CSV</source>
+        <translation>経路の頂点を CSV で書き出します</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>終了(&amp;Q)</translation>
+    </message>
+    <message>
+        <source>Quit ViewSeq Studio</source>
+        <translation>ViewSeq Studio を終了します</translation>
+    </message>
+    <message>
+        <source>&amp;Undo</source>
+        <translation>元に戻す(&amp;U)</translation>
+    </message>
+    <message>
+        <source>&amp;Redo</source>
+        <translation>やり直す(&amp;R)</translation>
+    </message>
+    <message>
+        <source>&amp;Draw route</source>
+        <translation>経路を描く(&amp;D)</translation>
+    </message>
+    <message>
+        <source>Ctrl+R</source>
+        <translation>Ctrl+R</translation>
+    </message>
+    <message>
+        <source>Draw a new route: click to add vertices</source>
+        <translation>新しい経路を描きます: クリックで頂点を追加</translation>
+    </message>
+    <message>
+        <source>&amp;Finish route</source>
+        <translation>経路を確定(&amp;F)</translation>
+    </message>
+    <message>
+        <source>Finish the route being drawn (Enter)</source>
+        <translation>描いている経路を確定します (Enter)</translation>
+    </message>
+    <message>
+        <source>Ca&amp;ncel drawing</source>
+        <translation>描画を取り消す(&amp;N)</translation>
+    </message>
+    <message>
+        <source>Discard the route being drawn (Esc)</source>
+        <translation>描いている経路を破棄します (Esc)</translation>
+    </message>
+    <message>
+        <source>&amp;Snap to grid</source>
+        <translation>グリッドにスナップ(&amp;S)</translation>
+    </message>
+    <message>
+        <source>Ctrl+G</source>
+        <translation>Ctrl+G</translation>
+    </message>
+    <message>
+        <source>Round vertices to the grid</source>
+        <translation>頂点をグリッドに合わせます</translation>
+    </message>
+    <message>
+        <source>&amp;Fit all</source>
+        <translation>全体を表示(&amp;F)</translation>
+    </message>
+    <message>
+        <source>F</source>
+        <translation>F</translation>
+    </message>
+    <message>
+        <source>Show everything</source>
+        <translation>すべてを表示します</translation>
+    </message>
+    <message>
+        <source>&amp;Top view</source>
+        <translation>上面図(&amp;T)</translation>
+    </message>
+    <message>
+        <source>T</source>
+        <translation>T</translation>
+    </message>
+    <message>
+        <source>Orthographic view from above</source>
+        <translation>上からの正射投影ビュー</translation>
+    </message>
+    <message>
+        <source>&amp;3D view</source>
+        <translation>3D ビュー(&amp;3)</translation>
+    </message>
+    <message>
+        <source>3</source>
+        <translation>3</translation>
+    </message>
+    <message>
+        <source>Perspective view; right drag rotates</source>
+        <translation>透視投影ビュー (右ドラッグで回転)</translation>
+    </message>
+    <message>
+        <source>Zoom &amp;in</source>
+        <translation>拡大(&amp;I)</translation>
+    </message>
+    <message>
+        <source>Zoom in</source>
+        <translation>拡大</translation>
+    </message>
+    <message>
+        <source>Zoom &amp;out</source>
+        <translation>縮小(&amp;O)</translation>
+    </message>
+    <message>
+        <source>Zoom out</source>
+        <translation>縮小</translation>
+    </message>
+    <message>
+        <source>&amp;Simulate acquisition</source>
+        <translation>取得走行をシミュレーション(&amp;S)</translation>
+    </message>
+    <message>
+        <source>Render the acquisition route of the world into a dataset</source>
+        <translation>ワールドの取得経路をレンダリングしてデータセットにします</translation>
+    </message>
+    <message>
+        <source>Build &amp;map</source>
+        <translation>地図を構築(&amp;M)</translation>
+    </message>
+    <message>
+        <source>Ctrl+M</source>
+        <translation>Ctrl+M</translation>
+    </message>
+    <message>
+        <source>Build the map from the dataset</source>
+        <translation>データセットから地図を構築します</translation>
+    </message>
+    <message>
+        <source>&amp;Cancel job</source>
+        <translation>ジョブをキャンセル(&amp;C)</translation>
+    </message>
+    <message>
+        <source>Ctrl+.</source>
+        <translation>Ctrl+.</translation>
+    </message>
+    <message>
+        <source>Cancel the running job</source>
+        <translation>実行中のジョブをキャンセルします</translation>
+    </message>
+    <message>
+        <source>&amp;About ViewSeq Studio</source>
+        <translation>ViewSeq Studio について(&amp;A)</translation>
+    </message>
+    <message>
+        <source>Versions and licence</source>
+        <translation>バージョンとライセンス</translation>
+    </message>
+    <message>
+        <source>Open project or dataset</source>
+        <translation>プロジェクトまたはデータセットを開く</translation>
+    </message>
+    <message>
+        <source>Projects and datasets (*.vsproj dataset.json);;All files (*)</source>
+        <translation>プロジェクトとデータセット (*.vsproj dataset.json);;すべてのファイル (*)</translation>
+    </message>
+    <message>
+        <source>Import routes</source>
+        <translation>経路の読み込み</translation>
+    </message>
+    <message>
+        <source>Routes (*.json *.csv)</source>
+        <translation>経路 (*.json *.csv)</translation>
+    </message>
+    <message>
+        <source>Import failed</source>
+        <translation>読み込みに失敗しました</translation>
+    </message>
+    <message>
+        <source>Export routes</source>
+        <translation>経路の書き出し</translation>
+    </message>
+    <message>
+        <source>CSV (*.csv)</source>
+        <translation>CSV (*.csv)</translation>
+    </message>
+    <message>
+        <source>JSON (*.json)</source>
+        <translation>JSON (*.json)</translation>
+    </message>
+    <message>
+        <source>Routes written to %1</source>
+        <translation>経路を %1 に書き出しました</translation>
+    </message>
+    <message>
+        <source>Export failed</source>
+        <translation>書き出しに失敗しました</translation>
+    </message>
+    <message>
+        <source>&amp;File</source>
+        <translation>ファイル(&amp;F)</translation>
+    </message>
+    <message>
+        <source>Open &amp;recent</source>
+        <translation>最近使ったファイル(&amp;R)</translation>
+    </message>
+    <message>
+        <source>&amp;Edit</source>
+        <translation>編集(&amp;E)</translation>
+    </message>
+    <message>
+        <source>&amp;Route</source>
+        <translation>経路(&amp;R)</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>表示(&amp;V)</translation>
+    </message>
+    <message>
+        <source>&amp;Jobs</source>
+        <translation>ジョブ(&amp;J)</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>ヘルプ(&amp;H)</translation>
+    </message>
+    <message>
+        <source>Main</source>
+        <translation>メイン</translation>
+    </message>
+    <message>
+        <source>%1 finished</source>
+        <translation>%1 が完了しました</translation>
+    </message>
+    <message>
+        <source>%1 cancelled; nothing was changed</source>
+        <translation>%1 をキャンセルしました (何も変更されていません)</translation>
+    </message>
+    <message>
+        <source>%1 failed</source>
+        <translation>%1 に失敗しました</translation>
+    </message>
+    <message>
+        <source>Opened %1</source>
+        <translation>%1 を開きました</translation>
+    </message>
+    <message>
+        <source>Cannot open %1</source>
+        <translation>%1 を開けません</translation>
+    </message>
+    <message>
+        <source>Saved %1</source>
+        <translation>%1 を保存しました</translation>
+    </message>
+    <message>
+        <source>Cannot save %1</source>
+        <translation>%1 を保存できません</translation>
+    </message>
+    <message>
+        <source>Generate and compare the route's views</source>
+        <translation>経路のビューを生成して比較します</translation>
+    </message>
+    <message>
+        <source>Open image...</source>
+        <translation>画像を開く...</translation>
+    </message>
+    <message>
+        <source>Save window labels...</source>
+        <translation>ウィンドウラベルを保存...</translation>
+    </message>
+    <message>
+        <source>View comparison</source>
+        <translation>ビューの比較</translation>
+    </message>
+    <message>
+        <source>Homography inspector</source>
+        <translation>ホモグラフィ検査</translation>
+    </message>
+    <message>
+        <source>Live preview</source>
+        <translation>ライブプレビュー</translation>
+    </message>
+    <message>
+        <source>Window labelling</source>
+        <translation>ウィンドウのラベル付け</translation>
+    </message>
+    <message>
+        <source>Evaluation</source>
+        <translation>評価</translation>
+    </message>
+    <message>
+        <source>&amp;Inspect</source>
+        <translation>検査(&amp;I)</translation>
+    </message>
+    <message>
+        <source>Needs a map and a drawn route.</source>
+        <translation>地図と描かれた経路が必要です。</translation>
+    </message>
+    <message>
+        <source>Compare views</source>
+        <translation>ビューを比較</translation>
+    </message>
+    <message>
+        <source>markers: object recogniser</source>
+        <translation>マーカー: 物体認識器</translation>
+    </message>
+    <message>
+        <source>markers: label images (no object model in the project)</source>
+        <translation>マーカー: ラベル画像 (プロジェクトに物体モデルがありません)</translation>
+    </message>
+    <message>
+        <source>window %1: %2 points in its frustum, source keyframe %3</source>
+        <translation>ウィンドウ %1: 視錐台内の点 %2、元のキーフレーム %3</translation>
+    </message>
+    <message>
+        <source>Open image to label</source>
+        <translation>ラベルを付ける画像を開く</translation>
+    </message>
+    <message>
+        <source>Images (*.png *.jpg *.jpeg *.tif)</source>
+        <translation>画像 (*.png *.jpg *.jpeg *.tif)</translation>
+    </message>
+    <message>
+        <source>Save window labels</source>
+        <translation>ウィンドウラベルを保存</translation>
+    </message>
+    <message>
+        <source>Window labels (*.json)</source>
+        <translation>ウィンドウラベル (*.json)</translation>
+    </message>
+</context>
+<context>
+    <name>MapView</name>
+    <message>
+        <source>Nothing picked</source>
+        <translation>何も選択されていません</translation>
+    </message>
+    <message>
+        <source>Map point %1 at %2</source>
+        <translation>地図の点 %1 (%2)</translation>
+    </message>
+    <message>
+        <source>Keyframe %1 at %2</source>
+        <translation>キーフレーム %1 (%2)</translation>
+    </message>
+    <message>
+        <source>Location %1 of route %2 at %3</source>
+        <translation>経路 %2 の地点 %1 (%3)</translation>
+    </message>
+    <message>
+        <source>Vertex %1 of route %2 at %3</source>
+        <translation>経路 %2 の頂点 %1 (%3)</translation>
+    </message>
+    <message>
+        <source>Ground at %1</source>
+        <translation>地面 %1</translation>
+    </message>
+    <message>
+        <source>Map view</source>
+        <translation>地図ビュー</translation>
+    </message>
+    <message>
+        <source>Map: wheel zooms, middle or left drag pans, right drag rotates in 3D view</source>
+        <translation>地図: ホイールで拡大縮小、中または左ドラッグで移動、3D ビューでは右ドラッグで回転</translation>
+    </message>
+    <message>
+        <source>x %1 m, y %2 m</source>
+        <translation>x %1 m, y %2 m</translation>
+    </message>
+</context>
+<context>
+    <name>QObject</name>
+    <message>
+        <source>evaluation cancelled; the previous figures are kept</source>
+        <translation>評価をキャンセルしました (以前の数値を保持しています)</translation>
+    </message>
+    <message>
+        <source>evaluation failed: %1</source>
+        <translation>評価に失敗しました: %1</translation>
+    </message>
+    <message>
+        <source>sky: unmarked</source>
+        <translation>空: マークなし</translation>
+    </message>
+    <message>
+        <source>label window %1</source>
+        <translation>ウィンドウ %1 にラベル付け</translation>
+    </message>
+    <message>
+        <source>label %1 windows</source>
+        <translation>%1 個のウィンドウにラベル付け</translation>
+    </message>
+    <message>
+        <source>training cancelled; nothing was written</source>
+        <translation>学習をキャンセルしました (何も書き込まれていません)</translation>
+    </message>
+    <message>
+        <source>training failed: %1</source>
+        <translation>学習に失敗しました: %1</translation>
+    </message>
+</context>
+<context>
+    <name>RouteDocument</name>
+    <message>
+        <source>Add route %1</source>
+        <translation>経路 %1 を追加</translation>
+    </message>
+    <message>
+        <source>%1 copy</source>
+        <translation>%1 のコピー</translation>
+    </message>
+    <message>
+        <source>Duplicate route %1</source>
+        <translation>経路 %1 を複製</translation>
+    </message>
+    <message>
+        <source>Delete route %1</source>
+        <translation>経路 %1 を削除</translation>
+    </message>
+    <message>
+        <source>Rename route to %1</source>
+        <translation>経路の名前を %1 に変更</translation>
+    </message>
+    <message>
+        <source>Show route</source>
+        <translation>経路を表示</translation>
+    </message>
+    <message>
+        <source>Hide route</source>
+        <translation>経路を隠す</translation>
+    </message>
+    <message>
+        <source>Set spacing to %1 m</source>
+        <translation>間隔を %1 m に設定</translation>
+    </message>
+    <message>
+        <source>Add vertex</source>
+        <translation>頂点を追加</translation>
+    </message>
+    <message>
+        <source>Delete vertex</source>
+        <translation>頂点を削除</translation>
+    </message>
+    <message>
+        <source>Move vertex</source>
+        <translation>頂点を移動</translation>
+    </message>
+</context>
+<context>
+    <name>RouteEditor</name>
+    <message>
+        <source>route %1</source>
+        <translation>経路 %1</translation>
+    </message>
+    <message>
+        <source>Click to add vertices, drag to move, Delete removes, Enter finishes, Esc cancels</source>
+        <translation>クリックで頂点を追加、ドラッグで移動、Delete で削除、Enter で確定、Esc で取り消し</translation>
+    </message>
+    <message>
+        <source>Route finished: %1 m</source>
+        <translation>経路を確定しました: %1 m</translation>
+    </message>
+    <message>
+        <source>Drawing cancelled</source>
+        <translation>描画を取り消しました</translation>
+    </message>
+</context>
+<context>
+    <name>RouteListPanel</name>
+    <message>
+        <source>Route</source>
+        <translation>経路</translation>
+    </message>
+    <message>
+        <source>Length</source>
+        <translation>長さ</translation>
+    </message>
+    <message>
+        <source>Locations</source>
+        <translation>地点</translation>
+    </message>
+    <message>
+        <source>Routes</source>
+        <translation>経路</translation>
+    </message>
+    <message>
+        <source>Routes of the project: tick to show, double-click a name to rename</source>
+        <translation>プロジェクトの経路: チェックで表示、名前をダブルクリックで名前変更</translation>
+    </message>
+    <message>
+        <source>Draw</source>
+        <translation>描く</translation>
+    </message>
+    <message>
+        <source>Draw a new route on the map (Ctrl+R)</source>
+        <translation>地図上に新しい経路を描きます (Ctrl+R)</translation>
+    </message>
+    <message>
+        <source>Draw a new route</source>
+        <translation>新しい経路を描く</translation>
+    </message>
+    <message>
+        <source>Duplicate</source>
+        <translation>複製</translation>
+    </message>
+    <message>
+        <source>Duplicate the selected route</source>
+        <translation>選択した経路を複製します</translation>
+    </message>
+    <message>
+        <source>Duplicate route</source>
+        <translation>経路を複製</translation>
+    </message>
+    <message>
+        <source>Delete</source>
+        <translation>削除</translation>
+    </message>
+    <message>
+        <source>Delete the selected route</source>
+        <translation>選択した経路を削除します</translation>
+    </message>
+    <message>
+        <source>Delete route</source>
+        <translation>経路を削除</translation>
+    </message>
+    <message>
+        <source>Spacing</source>
+        <translation>間隔</translation>
+    </message>
+    <message>
+        <source> m</source>
+        <translation> m</translation>
+    </message>
+    <message>
+        <source>Location spacing</source>
+        <translation>地点の間隔</translation>
+    </message>
+    <message>
+        <source>Distance between locations along the selected route</source>
+        <translation>選択した経路に沿った地点間の距離</translation>
+    </message>
+    <message>
+        <source>Snap to grid</source>
+        <translation>グリッドにスナップ</translation>
+    </message>
+    <message>
+        <source>Round new and moved vertices to the grid</source>
+        <translation>追加・移動した頂点をグリッドに合わせます</translation>
+    </message>
+    <message>
+        <source>%1 m</source>
+        <translation>%1 m</translation>
+    </message>
+    <message>
+        <source>Editable route</source>
+        <translation>編集できる経路</translation>
+    </message>
+    <message>
+        <source>Route of the world (reference)</source>
+        <translation>ワールドの経路 (参照用)</translation>
+    </message>
+</context>
+<context>
+    <name>ViewCanvas</name>
+    <message>
+        <source>no image</source>
+        <translation>画像なし</translation>
+    </message>
+</context>
+<context>
+    <name>ViewComparison</name>
+    <message>
+        <source>no location selected</source>
+        <translation>地点が選択されていません</translation>
+    </message>
+    <message>
+        <source>Object labels</source>
+        <translation>物体ラベル</translation>
+    </message>
+    <message>
+        <source>Actual</source>
+        <translation>実画像</translation>
+    </message>
+    <message>
+        <source>Proposed</source>
+        <translation>提案手法</translation>
+    </message>
+    <message>
+        <source>Scaling</source>
+        <translation>スケーリング</translation>
+    </message>
+    <message>
+        <source>%1 (%2 of %3)</source>
+        <translation>%1 (%3 中 %2)</translation>
+    </message>
+    <message>
+        <source>no actual view</source>
+        <translation>実ビューなし</translation>
+    </message>
+    <message>
+        <source>not generated</source>
+        <translation>未生成</translation>
+    </message>
+    <message>
+        <source>no actual view: no figures</source>
+        <translation>実ビューなし: 数値なし</translation>
+    </message>
+    <message>
+        <source>reference</source>
+        <translation>基準</translation>
+    </message>
+    <message>
+        <source>SSIM %1   labels %2</source>
+        <translation>SSIM %1   ラベル %2</translation>
+    </message>
+</context>
+<context>
+    <name>WindowLabelEditor</name>
+    <message>
+        <source>clear</source>
+        <translation>消去</translation>
+    </message>
+    <message>
+        <source>%1 (key %2)</source>
+        <translation>%1 (キー %2)</translation>
+    </message>
+    <message>
+        <source>Undo</source>
+        <translation>元に戻す</translation>
+    </message>
+    <message>
+        <source>Redo</source>
+        <translation>やり直す</translation>
+    </message>
+    <message>
+        <source>Train recogniser</source>
+        <translation>認識器を学習</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>キャンセル</translation>
+    </message>
+    <message>
+        <source>open an image to label its windows</source>
+        <translation>画像を開いてウィンドウにラベルを付けてください</translation>
+    </message>
+    <message>
+        <source>no image</source>
+        <translation>画像なし</translation>
+    </message>
+    <message>
+        <source>%1 of %2 windows labelled</source>
+        <translation>%2 個中 %1 個のウィンドウにラベル付け済み</translation>
+    </message>
+    <message>
+        <source>   painting: %1</source>
+        <translation>   塗る: %1</translation>
+    </message>
+    <message>
+        <source>Save a window-label file first: training reads the saved labels.</source>
+        <translation>先にウィンドウラベルのファイルを保存してください: 学習は保存されたラベルを読み込みます。</translation>
+    </message>
+    <message>
+        <source>recogniser trained</source>
+        <translation>認識器を学習しました</translation>
+    </message>
+</context>
+</TS>

@@ -1,0 +1,760 @@
+#include "widgets/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QCoreApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <filesystem>
+#include <optional>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/io/dataset_io.h"
+#include "engine/mapping/map_io.h"
+#include "engine/mapping/posed_map.h"
+#include "engine/mapping/visual_odometry.h"
+#include "engine/world/condition.h"
+#include "engine/world/scene.h"
+#include "engine/world/simulator.h"
+#include "widgets/about_dialog.h"
+#include "widgets/job_runner.h"
+#include "widgets/layer_panel.h"
+#include "widgets/log_panel.h"
+#include "widgets/map_scene_builder.h"
+#include "widgets/map_view.h"
+#include "widgets/route_document.h"
+#include "widgets/route_editor.h"
+#include "widgets/route_list_panel.h"
+#include "widgets/studio_project.h"
+
+namespace viewseq::widgets {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kMaxRecentFiles = 8;
+
+fs::path ToPath(const QString& s) { return fs::path(s.toStdString()); }
+QString ToQString(const fs::path& p) { return QString::fromStdString(p.string()); }
+
+}  // namespace
+
+struct MainWindow::Impl {
+  Q_DECLARE_TR_FUNCTIONS(MainWindow)
+
+ public:
+  MainWindow* self = nullptr;
+  StudioOptions options;
+  MapView* view = nullptr;
+  RouteDocument* routes = nullptr;
+  RouteEditor* editor = nullptr;
+  JobRunner* jobs = nullptr;
+  LogPanel* log = nullptr;
+  LayerPanel* layers = nullptr;
+  RouteListPanel* route_list = nullptr;
+  QLabel* status_text = nullptr;
+  QLabel* hover_text = nullptr;
+  QProgressBar* progress = nullptr;
+  QPushButton* cancel = nullptr;
+  QMenu* recent_menu = nullptr;
+  QMenu* view_menu = nullptr;
+  QTimer autosave;
+
+  StudioProject project;
+  bool settings_dirty = false;
+  std::optional<Dataset> dataset;
+  std::optional<Map> map;
+  std::optional<Scene> world;
+  MapScene base_scene;  // everything except routes
+
+  // Actions that depend on state.
+  QAction* save = nullptr;
+  QAction* simulate = nullptr;
+  QAction* build_map = nullptr;
+  QAction* finish_route = nullptr;
+  QAction* cancel_route = nullptr;
+  QAction* top_view = nullptr;
+
+  QString RecoveryFile() const {
+    const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+    return dir + "/recovery.vsproj";
+  }
+  fs::path CampusCacheDir() const {
+    const QString dir = QStandardPaths::writableLocation(QStandardPaths::CacheLocation);
+    const QString key =
+        QStringLiteral("campus-w%1-f%2").arg(options.campus_width).arg(options.campus_frames);
+    return ToPath(dir) / key.toStdString();
+  }
+
+  void UpdateTitle() {
+    const QString name = project.file.empty() ? QString::fromStdString(project.name)
+                                              : QFileInfo(ToQString(project.file)).fileName();
+    self->setWindowTitle(QStringLiteral("%1[*] - ViewSeq Studio").arg(name));
+    self->setWindowModified(self->IsDirty());
+  }
+
+  void RebuildScene(bool fit) {
+    base_scene = MapScene();
+    if (world) AddWorldToScene(*world, &base_scene);
+    if (dataset) AddDatasetToScene(*dataset, !map.has_value(), &base_scene);
+    if (map) AddMapToScene(*map, &base_scene);
+    MapScene scene = base_scene;
+    scene.routes = routes->SceneRoutes();
+    view->SetScene(scene, fit);
+  }
+
+  void SyncProjectFromState() {
+    project.routes = routes->routes();
+    project.settings["route_spacing_m"] = editor->default_spacing();
+    project.settings["snap_to_grid"] = editor->snap_to_grid();
+    project.settings["grid_spacing_m"] = view->grid_spacing();
+    project.settings["point_size_px"] = view->point_size();
+  }
+
+  void ApplyProjectSettings() {
+    const nlohmann::json& s = project.settings;
+    if (s.contains("grid_spacing_m") && s["grid_spacing_m"].is_number()) {
+      view->SetGridSpacing(s["grid_spacing_m"].get<double>());
+    }
+    if (s.contains("point_size_px") && s["point_size_px"].is_number()) {
+      view->SetPointSize(s["point_size_px"].get<double>());
+    }
+    if (s.contains("route_spacing_m") && s["route_spacing_m"].is_number()) {
+      editor->SetDefaultSpacing(s["route_spacing_m"].get<double>());
+    }
+    if (s.contains("snap_to_grid") && s["snap_to_grid"].is_boolean()) {
+      editor->SetSnapToGrid(s["snap_to_grid"].get<bool>());
+    }
+    layers->SyncFromView();
+  }
+
+  QString last_error;
+
+  void ShowError(const QString& title, const QString& message) {
+    LogError((title + ": " + message).toStdString());
+    last_error = title + ": " + message;
+    if (options.restore_state) QMessageBox::critical(self, title, message);
+  }
+
+  // Loads the data a project refers to (dataset, map, world) and shows it.
+  void LoadProjectData() {
+    dataset.reset();
+    map.reset();
+    world.reset();
+    if (!project.world.empty()) world = ResolveWorld(project.world);
+    if (!project.dataset.empty() && fs::exists(project.dataset)) {
+      dataset = ReadDataset(project.dataset);
+    }
+    if (!project.map.empty() && fs::exists(project.map / "map.json")) map = LoadMap(project.map);
+    routes->Reset(project.routes);
+    settings_dirty = false;
+    ApplyProjectSettings();
+    RebuildScene(true);
+    UpdateTitle();
+  }
+
+  void AddRecent(const QString& file) {
+    QSettings settings;
+    QStringList recent = settings.value("recentFiles").toStringList();
+    recent.removeAll(file);
+    recent.prepend(file);
+    while (recent.size() > kMaxRecentFiles) recent.removeLast();
+    settings.setValue("recentFiles", recent);
+    UpdateRecentMenu();
+  }
+
+  void UpdateRecentMenu() {
+    recent_menu->clear();
+    const QStringList recent = QSettings().value("recentFiles").toStringList();
+    for (const QString& file : recent) {
+      QAction* a = recent_menu->addAction(QFileInfo(file).fileName());
+      a->setToolTip(file);
+      QObject::connect(a, &QAction::triggered, self, [this, file] {
+        if (MaybeSave()) self->OpenPath(file);
+      });
+    }
+    recent_menu->setEnabled(!recent.isEmpty());
+  }
+
+  // Asks whether to save a dirty project; false when the user cancelled.
+  bool MaybeSave() {
+    if (!self->IsDirty() || !options.restore_state) return true;
+    const auto answer = QMessageBox::warning(
+        self, tr("Unsaved changes"), tr("The project has unsaved changes. Save them?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) return false;
+    if (answer == QMessageBox::Save) return Save();
+    return true;
+  }
+
+  bool Save() {
+    if (project.file.empty()) return SaveAs();
+    return self->SaveProjectAs(ToQString(project.file));
+  }
+
+  bool SaveAs() {
+    const QString file = QFileDialog::getSaveFileName(self, tr("Save project"), QString(),
+                                                      tr("ViewSeq projects (*.vsproj)"));
+    if (file.isEmpty()) return false;
+    return self->SaveProjectAs(file.endsWith(".vsproj") ? file : file + ".vsproj");
+  }
+
+  void NewProject() {
+    if (!MaybeSave()) return;
+    project = StudioProject();
+    dataset.reset();
+    map.reset();
+    world.reset();
+    routes->Reset({});
+    settings_dirty = false;
+    RebuildScene(true);
+    UpdateTitle();
+  }
+
+  void WriteRecovery() {
+    if (!self->IsDirty()) return;
+    try {
+      SyncProjectFromState();
+      QDir().mkpath(QFileInfo(RecoveryFile()).absolutePath());
+      WriteStudioProject(project, ToPath(RecoveryFile()));
+      LogDebug("autosaved to " + RecoveryFile().toStdString());
+    } catch (const std::exception& e) {
+      LogWarning(std::string("autosave failed: ") + e.what());
+    }
+  }
+
+  void OfferRecovery() {
+    if (!QFileInfo::exists(RecoveryFile())) return;
+    const auto answer = QMessageBox::question(
+        self, tr("Recover project"),
+        tr("ViewSeq Studio did not exit normally. Restore the autosaved project?"));
+    if (answer == QMessageBox::Yes) {
+      try {
+        const fs::path file = project.file;
+        project = ReadStudioProject(ToPath(RecoveryFile()));
+        project.file = file;
+        LoadProjectData();
+        settings_dirty = true;
+        UpdateTitle();
+      } catch (const std::exception& e) {
+        ShowError(tr("Recovery failed"), QString::fromStdString(e.what()));
+      }
+    }
+    QFile::remove(RecoveryFile());
+  }
+
+  // Jobs ----------------------------------------------------------------------------------
+
+  void StartSimulate(bool then_map) {
+    const Scene scene = world ? *world : BuildCampusScene(1);
+    const fs::path out = project.dataset.empty() ? CampusCacheDir() / "dataset" : project.dataset;
+    SimulationOptions sim;
+    sim.camera = Camera::Equirectangular(options.campus_width, options.campus_width / 2);
+    sim.max_frames = options.campus_frames;
+    sim.write_depth = false;
+    const std::string world_name = project.world.empty() ? "campus" : project.world;
+    jobs->Start(tr("Simulate acquisition"),
+                [this, scene, out, sim, then_map, world_name](const Progress& progress) {
+                  SimulateAcquisition(scene, viewseq::SceneRoute(scene, "acquisition"),
+                                      ConditionPreset("acquisition"), sim, out, progress);
+                  Dataset result = ReadDataset(out);
+                  return std::function<void()>([this, result, out, world_name, then_map] {
+                    dataset = result;
+                    project.dataset = out;
+                    if (project.world.empty()) project.world = world_name;
+                    RebuildScene(false);
+                    if (then_map) QTimer::singleShot(0, self, [this] { StartBuildMap(); });
+                  });
+                });
+  }
+
+  void StartBuildMap() {
+    if (!dataset) {
+      ShowError(tr("Build map"), tr("Open or simulate a dataset first."));
+      return;
+    }
+    const Dataset data = *dataset;
+    const fs::path out =
+        project.map.empty()
+            ? (project.dataset.empty() ? CampusCacheDir() : project.dataset.parent_path()) /
+                  (data.name.empty() ? std::string("map") : data.name + "-map")
+            : project.map;
+    jobs->Start(tr("Build map"), [this, data, out](const Progress& progress) {
+      MappingReport report;
+      Map result;
+      if (data.HasOdometry() || data.per_frame_cameras.empty()) {
+        MappingOptions mapping;
+        mapping.camera_height_m = 1.2;
+        result = BuildMapFromSequence(data, mapping, progress, &report);
+      } else {
+        result = BuildPosedMap(data, PosedMapOptions(), progress, &report);
+      }
+      progress.ThrowIfCancelled();
+      SaveMap(result, out);
+      return std::function<void()>([this, result, out] {
+        map = result;
+        project.map = out;
+        RebuildScene(false);
+      });
+    });
+  }
+
+  void StartCampus() {
+    world = BuildCampusScene(1);
+    project = StudioProject();
+    project.name = tr("campus demo").toStdString();
+    project.world = "campus";
+    std::vector<StudioRoute> demo;
+    for (const char* name : {"acquisition", "test"}) {
+      const auto it = world->routes.find(name);
+      if (it == world->routes.end()) continue;
+      StudioRoute r;
+      r.id = static_cast<int>(demo.size()) + 1;
+      r.name = QString::fromLatin1(name);
+      r.vertices = it->second;
+      r.editable = std::string(name) != "acquisition";
+      demo.push_back(r);
+    }
+    project.routes = demo;
+    const fs::path cache = CampusCacheDir();
+    project.dataset = cache / "dataset";
+    project.map = cache / "map";
+    routes->Reset(project.routes);
+    try {
+      if (IsDatasetFolder(project.dataset)) dataset = ReadDataset(project.dataset);
+      if (fs::exists(project.map / "map.json")) map = LoadMap(project.map);
+    } catch (const std::exception& e) {
+      // A damaged cache is rebuilt.
+      LogWarning(std::string("campus cache unusable, rebuilding: ") + e.what());
+      dataset.reset();
+      map.reset();
+    }
+    RebuildScene(true);
+    UpdateTitle();
+    if (!options.build_campus) return;
+    if (!dataset) {
+      StartSimulate(true);
+    } else if (!map) {
+      StartBuildMap();
+    }
+  }
+};
+
+MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
+    : QMainWindow(parent), impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.self = this;
+  d.options = options;
+  setWindowIcon(QIcon(":/viewseq/viewseq-studio.svg"));
+  setObjectName("MainWindow");
+
+  d.view = new MapView(this);
+  setCentralWidget(d.view);
+  d.routes = new RouteDocument(this);
+  d.editor = new RouteEditor(d.view, d.routes, this);
+  d.jobs = new JobRunner(this);
+
+  // Docks.
+  d.layers = new LayerPanel(d.view, this);
+  auto* layer_dock = new QDockWidget(tr("Layers"), this);
+  layer_dock->setObjectName("LayersDock");
+  layer_dock->setWidget(d.layers);
+  addDockWidget(Qt::LeftDockWidgetArea, layer_dock);
+  d.route_list = new RouteListPanel(d.routes, d.editor, this);
+  auto* route_dock = new QDockWidget(tr("Routes"), this);
+  route_dock->setObjectName("RoutesDock");
+  route_dock->setWidget(d.route_list);
+  addDockWidget(Qt::LeftDockWidgetArea, route_dock);
+  d.log = new LogPanel(this);
+  d.log->InstallAsEngineSink();
+  auto* log_dock = new QDockWidget(tr("Log"), this);
+  log_dock->setObjectName("LogDock");
+  log_dock->setWidget(d.log);
+  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+  log_dock->hide();
+
+  // Status bar: message, cursor position, job progress and Cancel.
+  d.status_text = new QLabel(this);
+  d.hover_text = new QLabel(this);
+  d.progress = new QProgressBar(this);
+  d.progress->setRange(0, 1000);
+  d.progress->setMaximumWidth(220);
+  d.progress->setTextVisible(true);
+  d.progress->setAccessibleName(tr("Job progress"));
+  d.progress->hide();
+  d.cancel = new QPushButton(QIcon(":/viewseq/icons/cancel.svg"), tr("Cancel"), this);
+  d.cancel->setToolTip(tr("Cancel the running job; the project stays as it was"));
+  d.cancel->setAccessibleName(tr("Cancel job"));
+  d.cancel->hide();
+  statusBar()->addWidget(d.status_text, 1);
+  statusBar()->addPermanentWidget(d.hover_text);
+  statusBar()->addPermanentWidget(d.progress);
+  statusBar()->addPermanentWidget(d.cancel);
+  connect(d.cancel, &QPushButton::clicked, d.jobs, &JobRunner::Cancel);
+
+  // Actions.
+  auto icon = [](const char* name) {
+    return QIcon(QStringLiteral(":/viewseq/icons/%1.svg").arg(name));
+  };
+  auto make = [this](const QIcon& i, const QString& text, const QKeySequence& key,
+                     const QString& tip) {
+    auto* a = new QAction(i, text, this);
+    if (!key.isEmpty()) a->setShortcut(key);
+    a->setToolTip(key.isEmpty()
+                      ? tip
+                      : QStringLiteral("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
+    a->setStatusTip(tip);
+    return a;
+  };
+  QAction* new_project =
+      make(icon("new"), tr("&New project"), QKeySequence::New, tr("Start an empty project"));
+  QAction* open = make(icon("open"), tr("&Open..."), QKeySequence::Open,
+                       tr("Open a project, a dataset folder or a Strecha scene"));
+  d.save = make(icon("save"), tr("&Save"), QKeySequence::Save, tr("Save the project"));
+  QAction* save_as = make(QIcon(), tr("Save &as..."), QKeySequence::SaveAs,
+                          tr("Save the project under a new name"));
+  QAction* import_routes = make(QIcon(), tr("&Import routes..."), QKeySequence(),
+                                tr("Add routes from a JSON or CSV file"));
+  QAction* export_json = make(QIcon(), tr("Export routes as &JSON..."), QKeySequence(),
+                              tr("Write the routes in the engine's JSON format"));
+  QAction* export_csv = make(QIcon(), tr("Export routes as &CSV..."), QKeySequence(),
+                             tr("Write the route vertices as CSV"));
+  QAction* quit = make(QIcon(), tr("&Quit"), QKeySequence::Quit, tr("Quit ViewSeq Studio"));
+  QAction* undo = d.routes->undo_stack()->createUndoAction(this, tr("&Undo"));
+  undo->setIcon(icon("undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = d.routes->undo_stack()->createRedoAction(this, tr("&Redo"));
+  redo->setIcon(icon("redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  QAction* draw = make(icon("draw_route"), tr("&Draw route"), QKeySequence(tr("Ctrl+R")),
+                       tr("Draw a new route: click to add vertices"));
+  d.finish_route = make(QIcon(), tr("&Finish route"), QKeySequence(),
+                        tr("Finish the route being drawn (Enter)"));
+  d.cancel_route = make(QIcon(), tr("Ca&ncel drawing"), QKeySequence(),
+                        tr("Discard the route being drawn (Esc)"));
+  QAction* snap = make(icon("snap_grid"), tr("&Snap to grid"), QKeySequence(tr("Ctrl+G")),
+                       tr("Round vertices to the grid"));
+  snap->setCheckable(true);
+  QAction* fit =
+      make(icon("fit_all"), tr("&Fit all"), QKeySequence(tr("F")), tr("Show everything"));
+  d.top_view = make(icon("top_view"), tr("&Top view"), QKeySequence(tr("T")),
+                    tr("Orthographic view from above"));
+  QAction* orbit = make(icon("orbit_view"), tr("&3D view"), QKeySequence(tr("3")),
+                        tr("Perspective view; right drag rotates"));
+  QAction* zoom_in = make(QIcon(), tr("Zoom &in"), QKeySequence::ZoomIn, tr("Zoom in"));
+  QAction* zoom_out = make(QIcon(), tr("Zoom &out"), QKeySequence::ZoomOut, tr("Zoom out"));
+  d.simulate = make(icon("simulate"), tr("&Simulate acquisition"), QKeySequence(),
+                    tr("Render the acquisition route of the world into a dataset"));
+  d.build_map = make(icon("build_map"), tr("Build &map"), QKeySequence(tr("Ctrl+M")),
+                     tr("Build the map from the dataset"));
+  QAction* cancel_job = make(icon("cancel"), tr("&Cancel job"), QKeySequence(tr("Ctrl+.")),
+                             tr("Cancel the running job"));
+  QAction* about =
+      make(QIcon(), tr("&About ViewSeq Studio"), QKeySequence(), tr("Versions and licence"));
+
+  connect(new_project, &QAction::triggered, this, [this] { impl_->NewProject(); });
+  connect(open, &QAction::triggered, this, [this] {
+    if (!impl_->MaybeSave()) return;
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Open project or dataset"), QString(),
+        tr("Projects and datasets (*.vsproj dataset.json);;All files (*)"));
+    if (path.isEmpty()) return;
+    OpenPath(QFileInfo(path).fileName() == "dataset.json" ? QFileInfo(path).absolutePath() : path);
+  });
+  connect(d.save, &QAction::triggered, this, [this] { impl_->Save(); });
+  connect(save_as, &QAction::triggered, this, [this] { impl_->SaveAs(); });
+  connect(import_routes, &QAction::triggered, this, [this] {
+    const QString file = QFileDialog::getOpenFileName(this, tr("Import routes"), QString(),
+                                                      tr("Routes (*.json *.csv)"));
+    if (file.isEmpty()) return;
+    try {
+      const auto imported = file.endsWith(".csv", Qt::CaseInsensitive)
+                                ? ReadRoutesCsv(file.toStdString())
+                                : ReadRoutesJson(file.toStdString());
+      impl_->routes->undo_stack()->beginMacro(tr("Import routes"));
+      for (const StudioRoute& r : imported)
+        impl_->routes->AddRoute(r.name, r.vertices, r.spacing_m);
+      impl_->routes->undo_stack()->endMacro();
+    } catch (const std::exception& e) {
+      impl_->ShowError(tr("Import failed"), QString::fromStdString(e.what()));
+    }
+  });
+  auto export_routes = [this](bool csv) {
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Export routes"), QString(), csv ? tr("CSV (*.csv)") : tr("JSON (*.json)"));
+    if (file.isEmpty()) return;
+    try {
+      if (csv) {
+        WriteRoutesCsv(file.toStdString(), impl_->routes->routes());
+      } else {
+        WriteRoutesJson(file.toStdString(), impl_->routes->routes());
+      }
+      impl_->status_text->setText(tr("Routes written to %1").arg(file));
+    } catch (const std::exception& e) {
+      impl_->ShowError(tr("Export failed"), QString::fromStdString(e.what()));
+    }
+  };
+  connect(export_json, &QAction::triggered, this, [export_routes] { export_routes(false); });
+  connect(export_csv, &QAction::triggered, this, [export_routes] { export_routes(true); });
+  connect(quit, &QAction::triggered, this, &QWidget::close);
+  connect(draw, &QAction::triggered, this, [this] { impl_->editor->Start(); });
+  connect(d.finish_route, &QAction::triggered, d.editor, &RouteEditor::Finish);
+  connect(d.cancel_route, &QAction::triggered, d.editor, &RouteEditor::Cancel);
+  connect(snap, &QAction::toggled, this, [this](bool on) {
+    impl_->editor->SetSnapToGrid(on);
+    impl_->settings_dirty = true;
+    impl_->UpdateTitle();
+  });
+  connect(fit, &QAction::triggered, d.view, &MapView::FitAll);
+  connect(d.top_view, &QAction::triggered, this, [this] { impl_->view->SetTopView(true); });
+  connect(orbit, &QAction::triggered, this, [this] { impl_->view->SetTopView(false); });
+  connect(zoom_in, &QAction::triggered, this, [this] { impl_->view->Zoom(1.25); });
+  connect(zoom_out, &QAction::triggered, this, [this] { impl_->view->Zoom(0.8); });
+  connect(d.simulate, &QAction::triggered, this, [this] { impl_->StartSimulate(false); });
+  connect(d.build_map, &QAction::triggered, this, [this] { impl_->StartBuildMap(); });
+  connect(cancel_job, &QAction::triggered, d.jobs, &JobRunner::Cancel);
+  connect(about, &QAction::triggered, this, [this] { AboutDialog(this).exec(); });
+
+  // Menus.
+  QMenu* file_menu = menuBar()->addMenu(tr("&File"));
+  file_menu->addAction(new_project);
+  file_menu->addAction(open);
+  d.recent_menu = file_menu->addMenu(tr("Open &recent"));
+  file_menu->addAction(d.save);
+  file_menu->addAction(save_as);
+  file_menu->addSeparator();
+  file_menu->addAction(import_routes);
+  file_menu->addAction(export_json);
+  file_menu->addAction(export_csv);
+  file_menu->addSeparator();
+  file_menu->addAction(quit);
+  QMenu* edit_menu = menuBar()->addMenu(tr("&Edit"));
+  edit_menu->addAction(undo);
+  edit_menu->addAction(redo);
+  QMenu* route_menu = menuBar()->addMenu(tr("&Route"));
+  route_menu->addAction(draw);
+  route_menu->addAction(d.finish_route);
+  route_menu->addAction(d.cancel_route);
+  route_menu->addAction(snap);
+  d.view_menu = menuBar()->addMenu(tr("&View"));
+  d.view_menu->addAction(fit);
+  d.view_menu->addAction(d.top_view);
+  d.view_menu->addAction(orbit);
+  d.view_menu->addAction(zoom_in);
+  d.view_menu->addAction(zoom_out);
+  d.view_menu->addSeparator();
+  d.view_menu->addAction(layer_dock->toggleViewAction());
+  d.view_menu->addAction(route_dock->toggleViewAction());
+  d.view_menu->addAction(log_dock->toggleViewAction());
+  QMenu* jobs_menu = menuBar()->addMenu(tr("&Jobs"));
+  jobs_menu->addAction(d.simulate);
+  jobs_menu->addAction(d.build_map);
+  jobs_menu->addSeparator();
+  jobs_menu->addAction(cancel_job);
+  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
+  help_menu->addAction(about);
+
+  QToolBar* tools = addToolBar(tr("Main"));
+  tools->setObjectName("MainToolBar");
+  tools->addAction(new_project);
+  tools->addAction(open);
+  tools->addAction(d.save);
+  tools->addSeparator();
+  tools->addAction(undo);
+  tools->addAction(redo);
+  tools->addSeparator();
+  tools->addAction(draw);
+  tools->addAction(snap);
+  tools->addSeparator();
+  tools->addAction(fit);
+  tools->addAction(d.top_view);
+  tools->addAction(orbit);
+  tools->addSeparator();
+  tools->addAction(d.simulate);
+  tools->addAction(d.build_map);
+  tools->addAction(cancel_job);
+
+  // Wiring.
+  connect(d.routes, &RouteDocument::RoutesChanged, this,
+          [this] { impl_->view->SetRoutes(impl_->routes->SceneRoutes()); });
+  connect(d.routes->undo_stack(), &QUndoStack::cleanChanged, this,
+          [this] { impl_->UpdateTitle(); });
+  connect(d.routes->undo_stack(), &QUndoStack::indexChanged, this,
+          [this] { impl_->UpdateTitle(); });
+  connect(d.editor, &RouteEditor::StatusMessage, d.status_text, &QLabel::setText);
+  connect(d.editor, &RouteEditor::ActiveChanged, this, [this](bool active) {
+    impl_->finish_route->setEnabled(active);
+    impl_->cancel_route->setEnabled(active);
+  });
+  d.finish_route->setEnabled(false);
+  d.cancel_route->setEnabled(false);
+  connect(d.view, &MapView::Picked, this,
+          [this](const MapPick& pick) { impl_->status_text->setText(pick.Describe()); });
+  connect(d.view, &MapView::HoverChanged, d.hover_text, &QLabel::setText);
+  connect(d.jobs, &JobRunner::Started, this, [this](const QString& name) {
+    impl_->progress->setValue(0);
+    impl_->progress->setFormat(name + " %p%");
+    impl_->progress->show();
+    impl_->cancel->show();
+    impl_->status_text->setText(name);
+    impl_->simulate->setEnabled(false);
+    impl_->build_map->setEnabled(false);
+  });
+  connect(d.jobs, &JobRunner::ProgressChanged, this, [this](double f, const QString& stage) {
+    impl_->progress->setValue(static_cast<int>(f * 1000));
+    impl_->status_text->setText(impl_->jobs->current_name() + ": " + stage);
+  });
+  connect(d.jobs, &JobRunner::Idle, this, [this] {
+    impl_->progress->hide();
+    impl_->cancel->hide();
+    impl_->simulate->setEnabled(true);
+    impl_->build_map->setEnabled(true);
+    impl_->UpdateTitle();
+  });
+  connect(d.jobs, &JobRunner::Succeeded, this, [this](const QString& name) {
+    impl_->status_text->setText(tr("%1 finished").arg(name));
+    impl_->settings_dirty = true;
+  });
+  connect(d.jobs, &JobRunner::Cancelled, this, [this](const QString& name) {
+    impl_->status_text->setText(tr("%1 cancelled; nothing was changed").arg(name));
+  });
+  connect(d.jobs, &JobRunner::Failed, this, [this](const QString& name, const QString& message) {
+    impl_->status_text->setText(tr("%1 failed").arg(name));
+    impl_->ShowError(tr("%1 failed").arg(name), message);
+  });
+  connect(&d.autosave, &QTimer::timeout, this, [this] { impl_->WriteRecovery(); });
+  d.autosave.start(120 * 1000);
+
+  AddInspectionDocks();
+
+  if (options.restore_state) {
+    QSettings settings;
+    restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
+    restoreState(settings.value("mainWindow/state").toByteArray());
+  } else {
+    resize(1280, 800);
+  }
+  d.UpdateRecentMenu();
+
+  if (options.open_path.isEmpty()) {
+    d.StartCampus();
+  } else {
+    OpenPath(options.open_path);
+  }
+  if (options.restore_state) QTimer::singleShot(0, this, [this] { impl_->OfferRecovery(); });
+}
+
+MainWindow::~MainWindow() {
+  impl_->jobs->Cancel();
+  impl_->jobs->WaitForIdle();
+}
+
+MapView* MainWindow::map_view() const { return impl_->view; }
+RouteDocument* MainWindow::routes() const { return impl_->routes; }
+RouteEditor* MainWindow::route_editor() const { return impl_->editor; }
+JobRunner* MainWindow::jobs() const { return impl_->jobs; }
+
+const StudioProject& MainWindow::project() const {
+  impl_->project.routes = impl_->routes->routes();
+  return impl_->project;
+}
+
+bool MainWindow::IsDirty() const {
+  return impl_->settings_dirty || !impl_->routes->undo_stack()->isClean();
+}
+
+bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
+  Impl& d = *impl_;
+  try {
+    const fs::path p = ToPath(path);
+    if (p.extension() == ".vsproj") {
+      d.project = ReadStudioProject(p);
+      d.LoadProjectData();
+      d.AddRecent(ToQString(d.project.file));
+    } else {
+      Dataset data = ReadDataset(p);
+      d.project = StudioProject();
+      d.project.name = data.name.empty() ? p.filename().string() : data.name;
+      d.project.dataset = fs::absolute(p);
+      if (data.synthetic && !data.world.empty()) d.project.world = data.world;
+      d.LoadProjectData();
+    }
+    d.status_text->setText(tr("Opened %1").arg(path));
+    return true;
+  } catch (const std::exception& e) {
+    if (throw_errors) throw;
+    d.ShowError(tr("Cannot open %1").arg(path), QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool MainWindow::SaveProjectAs(const QString& file) {
+  Impl& d = *impl_;
+  try {
+    d.SyncProjectFromState();
+    WriteStudioProject(d.project, ToPath(file));
+    d.project.file = fs::absolute(ToPath(file));
+    if (d.project.name == "untitled" || d.project.name.empty()) {
+      d.project.name = QFileInfo(file).completeBaseName().toStdString();
+    }
+    d.routes->undo_stack()->setClean();
+    d.settings_dirty = false;
+    QFile::remove(d.RecoveryFile());
+    d.AddRecent(ToQString(d.project.file));
+    d.UpdateTitle();
+    d.status_text->setText(tr("Saved %1").arg(file));
+    return true;
+  } catch (const std::exception& e) {
+    d.ShowError(tr("Cannot save %1").arg(file), QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+void MainWindow::WaitForJobs() {
+  // A finished job may chain the next one (simulate, then map) from a zero timer.
+  for (int quiet = 0; quiet < 3;) {
+    if (impl_->jobs->IsRunning()) {
+      impl_->jobs->WaitForIdle();
+      quiet = 0;
+    } else {
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+      ++quiet;
+    }
+  }
+}
+
+void MainWindow::StartSimulation(bool then_map) { impl_->StartSimulate(then_map); }
+
+void MainWindow::StartMapBuilding() { impl_->StartBuildMap(); }
+
+QString MainWindow::last_error() const { return impl_->last_error; }
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!impl_->MaybeSave()) {
+    event->ignore();
+    return;
+  }
+  impl_->jobs->Cancel();
+  if (impl_->options.restore_state) {
+    QSettings settings;
+    settings.setValue("mainWindow/geometry", saveGeometry());
+    settings.setValue("mainWindow/state", saveState());
+  }
+  QFile::remove(impl_->RecoveryFile());
+  event->accept();
+}
+
+}  // namespace viewseq::widgets

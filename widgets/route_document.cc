@@ -1,0 +1,314 @@
+#include "widgets/route_document.h"
+
+#include <QUndoCommand>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+#include "engine/route/placement.h"
+#include "engine/route/route.h"
+#include "widgets/studio_project.h"
+
+namespace viewseq::widgets {
+namespace {
+
+// One undoable change: the routes before and after. Route lists are small, so whole-state
+// snapshots keep every command trivially correct (and drags merge by keeping the first
+// "before").
+class RouteStateCommand : public QUndoCommand {
+ public:
+  RouteStateCommand(RouteDocument* document, std::vector<StudioRoute> before,
+                    std::vector<StudioRoute> after, const QString& text, int merge_id)
+      : QUndoCommand(text),
+        document_(document),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        merge_id_(merge_id) {}
+
+  void undo() override { document_->ApplyState(before_); }
+  void redo() override { document_->ApplyState(after_); }
+  int id() const override { return merge_id_; }
+  bool mergeWith(const QUndoCommand* other) override {
+    const auto* next = dynamic_cast<const RouteStateCommand*>(other);
+    if (next == nullptr || next->merge_id_ != merge_id_ || merge_id_ < 0 || closed_) return false;
+    after_ = next->after_;
+    return true;
+  }
+  void Close() { closed_ = true; }
+
+ private:
+  RouteDocument* document_;
+  std::vector<StudioRoute> before_, after_;
+  int merge_id_;
+  bool closed_ = false;
+};
+
+constexpr int kMoveMergeId = 1000;
+
+}  // namespace
+
+double StudioRoute::LengthM() const {
+  double length = 0;
+  for (std::size_t i = 1; i < vertices.size(); ++i)
+    length += (vertices[i] - vertices[i - 1]).norm();
+  return length;
+}
+
+std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d>& vertices,
+                                               double spacing_m, double height_m) {
+  std::vector<SceneLocation> out;
+  Route route;
+  route.vertices = vertices;
+  route.camera_height_m = height_m;
+  if (!(spacing_m > 0) || WithoutZeroLengthSegments(route).vertices.size() < 2) return out;
+  PlacementOptions options;
+  options.spacing_m = spacing_m;
+  for (const Location& location : PlaceLocations(route, options)) {
+    SceneLocation s;
+    s.id = static_cast<int>(out.size());
+    s.name = location.id;
+    s.position = Eigen::Vector3d(location.position.x(), location.position.y(), height_m);
+    s.heading_rad = location.heading_rad;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+RouteDocument::RouteDocument(QObject* parent) : QObject(parent) {}
+
+const StudioRoute* RouteDocument::Find(int id) const {
+  const int i = IndexOf(id);
+  return i < 0 ? nullptr : &routes_[i];
+}
+
+int RouteDocument::IndexOf(int id) const {
+  for (std::size_t i = 0; i < routes_.size(); ++i) {
+    if (routes_[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void RouteDocument::ApplyState(const std::vector<StudioRoute>& routes) {
+  routes_ = routes;
+  for (const StudioRoute& r : routes_) next_id_ = std::max(next_id_, r.id + 1);
+  emit RoutesChanged();
+}
+
+void RouteDocument::PushState(const std::vector<StudioRoute>& after, const QString& text,
+                              int merge_id) {
+  if (after == routes_) return;
+  undo_stack_.push(new RouteStateCommand(this, routes_, after, text, merge_id));
+}
+
+int RouteDocument::AddRoute(const QString& name, const std::vector<Eigen::Vector2d>& vertices,
+                            double spacing_m) {
+  std::vector<StudioRoute> after = routes_;
+  StudioRoute r;
+  r.id = NextId();
+  r.name = name;
+  r.vertices = vertices;
+  r.spacing_m = spacing_m;
+  after.push_back(r);
+  PushState(after, tr("Add route %1").arg(name));
+  return r.id;
+}
+
+int RouteDocument::DuplicateRoute(int id) {
+  const StudioRoute* source = Find(id);
+  if (source == nullptr) return -1;
+  std::vector<StudioRoute> after = routes_;
+  StudioRoute r = *source;
+  r.id = NextId();
+  r.name = tr("%1 copy").arg(source->name);
+  r.editable = true;
+  after.push_back(r);
+  PushState(after, tr("Duplicate route %1").arg(source->name));
+  return r.id;
+}
+
+void RouteDocument::RemoveRoute(int id) {
+  const int i = IndexOf(id);
+  if (i < 0) return;
+  std::vector<StudioRoute> after = routes_;
+  const QString name = after[i].name;
+  after.erase(after.begin() + i);
+  PushState(after, tr("Delete route %1").arg(name));
+}
+
+void RouteDocument::RenameRoute(int id, const QString& name) {
+  const int i = IndexOf(id);
+  if (i < 0) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].name = name;
+  PushState(after, tr("Rename route to %1").arg(name));
+}
+
+void RouteDocument::SetRouteVisible(int id, bool visible) {
+  const int i = IndexOf(id);
+  if (i < 0) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].visible = visible;
+  PushState(after, visible ? tr("Show route") : tr("Hide route"));
+}
+
+void RouteDocument::SetSpacing(int id, double spacing_m) {
+  const int i = IndexOf(id);
+  if (i < 0 || !(spacing_m > 0)) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].spacing_m = spacing_m;
+  PushState(after, tr("Set spacing to %1 m").arg(spacing_m));
+}
+
+void RouteDocument::AddVertex(int id, const Eigen::Vector2d& point) {
+  const int i = IndexOf(id);
+  if (i < 0) return;
+  InsertVertex(id, static_cast<int>(routes_[i].vertices.size()), point);
+}
+
+void RouteDocument::InsertVertex(int id, int index, const Eigen::Vector2d& point) {
+  const int i = IndexOf(id);
+  if (i < 0 || index < 0 || index > static_cast<int>(routes_[i].vertices.size())) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].vertices.insert(after[i].vertices.begin() + index, point);
+  PushState(after, tr("Add vertex"));
+}
+
+void RouteDocument::RemoveVertex(int id, int index) {
+  const int i = IndexOf(id);
+  if (i < 0 || index < 0 || index >= static_cast<int>(routes_[i].vertices.size())) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].vertices.erase(after[i].vertices.begin() + index);
+  PushState(after, tr("Delete vertex"));
+}
+
+void RouteDocument::MoveVertex(int id, int index, const Eigen::Vector2d& point) {
+  const int i = IndexOf(id);
+  if (i < 0 || index < 0 || index >= static_cast<int>(routes_[i].vertices.size())) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].vertices[index] = point;
+  if (!move_open_) {
+    // A new drag: close the previous command so this one does not merge into it.
+    if (undo_stack_.count() > 0 && undo_stack_.index() == undo_stack_.count()) {
+      auto* last = const_cast<QUndoCommand*>(undo_stack_.command(undo_stack_.count() - 1));
+      if (auto* cmd = dynamic_cast<RouteStateCommand*>(last)) cmd->Close();
+    }
+    move_open_ = true;
+  }
+  PushState(after, tr("Move vertex"), kMoveMergeId);
+}
+
+void RouteDocument::EndVertexMove() {
+  move_open_ = false;
+  if (undo_stack_.count() > 0 && undo_stack_.index() == undo_stack_.count()) {
+    auto* last = const_cast<QUndoCommand*>(undo_stack_.command(undo_stack_.count() - 1));
+    if (auto* cmd = dynamic_cast<RouteStateCommand*>(last)) cmd->Close();
+  }
+}
+
+void RouteDocument::SetVertices(int id, const std::vector<Eigen::Vector2d>& vertices,
+                                const QString& text) {
+  const int i = IndexOf(id);
+  if (i < 0) return;
+  std::vector<StudioRoute> after = routes_;
+  after[i].vertices = vertices;
+  PushState(after, text);
+}
+
+void RouteDocument::Reset(const std::vector<StudioRoute>& routes) {
+  undo_stack_.clear();
+  move_open_ = false;
+  ApplyState(routes);
+  undo_stack_.setClean();
+}
+
+std::vector<SceneRoute> RouteDocument::SceneRoutes() const {
+  std::vector<SceneRoute> out;
+  for (const StudioRoute& r : routes_) {
+    if (!r.visible) continue;
+    SceneRoute s;
+    s.id = r.id;
+    s.name = r.name.toStdString();
+    s.vertices = r.vertices;
+    s.locations = PlaceRouteLocations(r.vertices, r.spacing_m);
+    s.editable = r.editable;
+    s.color = r.editable ? Rgb{0.98, 0.55, 0.1} : Rgb{0.75, 0.45, 0.95};
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<StudioRoute> ReadRoutesJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot open routes file " + path);
+  nlohmann::json json;
+  try {
+    in >> json;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, 0, "json", e.what());
+  }
+  return RoutesFromJson(json, path);
+}
+
+void WriteRoutesJson(const std::string& path, const std::vector<StudioRoute>& routes) {
+  WriteFileAtomically(path, RoutesToJson(routes).dump(2) + "\n");
+}
+
+std::vector<StudioRoute> ReadRoutesCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot open routes file " + path);
+  std::string line;
+  int line_no = 0;
+  std::vector<StudioRoute> routes;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (line_no == 1 && line.rfind("route", 0) == 0) continue;  // header
+    std::stringstream ss(line);
+    std::string name, xs, ys;
+    if (!std::getline(ss, name, ',') || !std::getline(ss, xs, ',') || !std::getline(ss, ys, ',')) {
+      throw InputError(path, line_no, "route,x,y", "expected three comma-separated fields");
+    }
+    auto number = [&](const std::string& text, const char* field) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+        return v;
+      } catch (const std::exception&) {
+        throw InputError(path, line_no, field, "'" + text + "' is not a finite number");
+      }
+    };
+    const Eigen::Vector2d p(number(xs, "x"), number(ys, "y"));
+    const QString qname = QString::fromStdString(name);
+    if (routes.empty() || routes.back().name != qname) {
+      StudioRoute r;
+      r.id = static_cast<int>(routes.size()) + 1;
+      r.name = qname;
+      routes.push_back(r);
+    }
+    routes.back().vertices.push_back(p);
+  }
+  if (routes.empty()) throw InputError(path, line_no, "route", "no vertices in the file");
+  return routes;
+}
+
+void WriteRoutesCsv(const std::string& path, const std::vector<StudioRoute>& routes) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "route,x,y\n";
+  for (const StudioRoute& r : routes) {
+    QString name = r.name;
+    name.replace(',', ' ');
+    for (const Eigen::Vector2d& v : r.vertices) {
+      out << name.toStdString() << ',' << v.x() << ',' << v.y() << '\n';
+    }
+  }
+  WriteFileAtomically(path, out.str());
+}
+
+}  // namespace viewseq::widgets

@@ -1,0 +1,134 @@
+#include "widgets/route_list_panel.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTreeWidget>
+#include <QVBoxLayout>
+
+#include "widgets/route_editor.h"
+
+namespace viewseq::widgets {
+
+RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWidget* parent)
+    : QWidget(parent), document_(document), editor_(editor) {
+  auto* layout = new QVBoxLayout(this);
+  tree_ = new QTreeWidget(this);
+  tree_->setColumnCount(3);
+  tree_->setHeaderLabels({tr("Route"), tr("Length"), tr("Locations")});
+  tree_->setRootIsDecorated(false);
+  tree_->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+  tree_->setAccessibleName(tr("Routes"));
+  tree_->setToolTip(tr("Routes of the project: tick to show, double-click a name to rename"));
+  layout->addWidget(tree_, 1);
+
+  auto* buttons = new QHBoxLayout();
+  auto* add = new QPushButton(QIcon(":/viewseq/icons/draw_route.svg"), tr("Draw"), this);
+  add->setToolTip(tr("Draw a new route on the map (Ctrl+R)"));
+  add->setAccessibleName(tr("Draw a new route"));
+  auto* duplicate = new QPushButton(tr("Duplicate"), this);
+  duplicate->setToolTip(tr("Duplicate the selected route"));
+  duplicate->setAccessibleName(tr("Duplicate route"));
+  auto* remove = new QPushButton(tr("Delete"), this);
+  remove->setToolTip(tr("Delete the selected route"));
+  remove->setAccessibleName(tr("Delete route"));
+  buttons->addWidget(add);
+  buttons->addWidget(duplicate);
+  buttons->addWidget(remove);
+  layout->addLayout(buttons);
+
+  auto* options = new QHBoxLayout();
+  options->addWidget(new QLabel(tr("Spacing"), this));
+  spacing_ = new QDoubleSpinBox(this);
+  spacing_->setRange(0.5, 100);
+  spacing_->setDecimals(1);
+  spacing_->setValue(10);
+  spacing_->setSuffix(tr(" m"));
+  spacing_->setAccessibleName(tr("Location spacing"));
+  spacing_->setToolTip(tr("Distance between locations along the selected route"));
+  options->addWidget(spacing_);
+  snap_ = new QCheckBox(tr("Snap to grid"), this);
+  snap_->setAccessibleName(tr("Snap to grid"));
+  snap_->setToolTip(tr("Round new and moved vertices to the grid"));
+  options->addWidget(snap_);
+  layout->addLayout(options);
+
+  connect(add, &QPushButton::clicked, this, [this] { editor_->Start(); });
+  connect(duplicate, &QPushButton::clicked, this, [this] {
+    if (SelectedRoute() >= 0) SelectRoute(document_->DuplicateRoute(SelectedRoute()));
+  });
+  connect(remove, &QPushButton::clicked, this, [this] {
+    if (SelectedRoute() >= 0) document_->RemoveRoute(SelectedRoute());
+  });
+  connect(spacing_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+    editor_->SetDefaultSpacing(v);
+    if (rebuilding_) return;
+    const int id = SelectedRoute();
+    const StudioRoute* r = document_->Find(id);
+    if (r != nullptr && r->spacing_m != v) document_->SetSpacing(id, v);
+  });
+  connect(snap_, &QCheckBox::toggled, this, [this](bool on) { editor_->SetSnapToGrid(on); });
+  connect(tree_, &QTreeWidget::itemChanged, this, [this](QTreeWidgetItem* item, int column) {
+    if (rebuilding_ || column != 0) return;
+    const int id = item->data(0, Qt::UserRole).toInt();
+    const StudioRoute* r = document_->Find(id);
+    if (r == nullptr) return;
+    const bool visible = item->checkState(0) == Qt::Checked;
+    if (visible != r->visible) document_->SetRouteVisible(id, visible);
+    r = document_->Find(id);
+    if (r != nullptr && item->text(0) != r->name && !item->text(0).trimmed().isEmpty()) {
+      document_->RenameRoute(id, item->text(0).trimmed());
+    }
+  });
+  connect(tree_, &QTreeWidget::currentItemChanged, this, [this] {
+    if (rebuilding_) return;
+    const int id = SelectedRoute();
+    if (const StudioRoute* r = document_->Find(id)) {
+      const QSignalBlocker block(spacing_);
+      spacing_->setValue(r->spacing_m);
+    }
+    emit SelectionChanged(id);
+  });
+  connect(document_, &RouteDocument::RoutesChanged, this, &RouteListPanel::Rebuild);
+  Rebuild();
+}
+
+int RouteListPanel::SelectedRoute() const {
+  const QTreeWidgetItem* item = tree_->currentItem();
+  return item == nullptr ? -1 : item->data(0, Qt::UserRole).toInt();
+}
+
+void RouteListPanel::SelectRoute(int id) {
+  for (int i = 0; i < tree_->topLevelItemCount(); ++i) {
+    if (tree_->topLevelItem(i)->data(0, Qt::UserRole).toInt() == id) {
+      tree_->setCurrentItem(tree_->topLevelItem(i));
+    }
+  }
+}
+
+void RouteListPanel::Rebuild() {
+  rebuilding_ = true;
+  const int selected = SelectedRoute();
+  tree_->clear();
+  for (const StudioRoute& r : document_->routes()) {
+    auto* item = new QTreeWidgetItem(tree_);
+    item->setData(0, Qt::UserRole, r.id);
+    item->setText(0, r.name);
+    item->setFlags(item->flags() | Qt::ItemIsEditable | Qt::ItemIsUserCheckable);
+    item->setCheckState(0, r.visible ? Qt::Checked : Qt::Unchecked);
+    item->setText(1, tr("%1 m").arg(r.LengthM(), 0, 'f', 1));
+    item->setText(2, QString::number(PlaceRouteLocations(r.vertices, r.spacing_m).size()));
+    item->setToolTip(0, r.editable ? tr("Editable route") : tr("Route of the world (reference)"));
+    if (r.id == selected) tree_->setCurrentItem(item);
+  }
+  if (const StudioRoute* r = document_->Find(SelectedRoute())) {
+    const QSignalBlocker block(spacing_);
+    spacing_->setValue(r->spacing_m);
+  }
+  rebuilding_ = false;
+}
+
+}  // namespace viewseq::widgets
