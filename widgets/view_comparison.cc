@@ -119,6 +119,7 @@ ViewComparison::ViewComparison(QWidget* parent) : QWidget(parent) {
     headers_[c]->setFont(bold);
     canvases_[c] = new ViewCanvas(this);
     canvases_[c]->setFocusPolicy(Qt::NoFocus);
+    canvases_[c]->installEventFilter(this);
     figures_[c] = new QLabel(this);
     figures_[c]->setAlignment(Qt::AlignCenter);
     grid->addWidget(headers_[c], 0, c);
@@ -165,6 +166,21 @@ void ViewComparison::SetOverlayVisible(bool visible) {
   overlay_visible_ = visible;
   if (overlay_box_->isChecked() != visible) overlay_box_->setChecked(visible);
   for (ViewCanvas* canvas : canvases_) canvas->SetMarkersVisible(visible);
+}
+
+bool ViewComparison::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::Resize) SyncDisplaySize();
+  return QWidget::eventFilter(watched, event);
+}
+
+// Column widths may differ by a pixel; all three images are fitted into the smallest box.
+void ViewComparison::SyncDisplaySize() {
+  for (ViewCanvas* canvas : canvases_) {
+    if (!canvas) return;
+  }
+  QSize box = canvases_[0]->size();
+  for (ViewCanvas* canvas : canvases_) box = box.boundedTo(canvas->size());
+  for (ViewCanvas* canvas : canvases_) canvas->SetDisplaySize(box);
 }
 
 void ViewComparison::Next() { SetCurrentIndex(current_ + 1); }

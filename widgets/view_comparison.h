@@ -86,8 +86,10 @@ class ViewComparison : public QWidget {
 
  protected:
   void keyPressEvent(QKeyEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  void SyncDisplaySize();
   void Refresh();
 
   std::vector<ComparisonLocation> locations_;

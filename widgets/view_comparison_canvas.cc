@@ -85,25 +85,22 @@ void ViewCanvas::SetHighlightedWindow(int window) {
 }
 
 void ViewCanvas::SetDisplaySize(std::optional<QSize> size) {
+  if (display_size_ == size) return;
   display_size_ = size;
-  updateGeometry();
   update();
 }
 
 QSize ViewCanvas::sizeHint() const {
-  if (display_size_) return *display_size_;
   if (!image_.isNull()) return image_.size().boundedTo(QSize(640, 480));
   return {320, 240};
 }
 
-QSize ViewCanvas::minimumSizeHint() const {
-  if (display_size_) return *display_size_;
-  return {160, 120};
-}
+QSize ViewCanvas::minimumSizeHint() const { return {160, 120}; }
 
 QRect ViewCanvas::ImageRectInWidget() const {
   if (image_.isNull()) return {};
-  QSize target = image_.size().scaled(size(), Qt::KeepAspectRatio);
+  const QSize box = display_size_ ? display_size_->boundedTo(size()) : size();
+  QSize target = image_.size().scaled(box, Qt::KeepAspectRatio);
   if (target.isEmpty()) return {};
   return QRect(QPoint((width() - target.width()) / 2, (height() - target.height()) / 2), target);
 }

@@ -43,8 +43,8 @@ class ViewCanvas : public QWidget {
   void SetGridVisible(bool visible);
   // The outlined window, or -1 for none.
   void SetHighlightedWindow(int window);
-  // When set, the minimum size the image is drawn at (the comparison draws all three
-  // images at one size).
+  // When set, the box (bounded by the widget) the image is fitted into, centred; the
+  // comparison sets one box on its three canvases so that they draw at exactly one size.
   void SetDisplaySize(std::optional<QSize> size);
 
   bool HasImage() const { return !image_.isNull(); }

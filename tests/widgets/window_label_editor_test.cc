@@ -1,0 +1,195 @@
+// Tests of the window-labelling tool: clicking and painting with the palette, undo, the saved
+// window-label file (read back through engine/recognition) and the training job's report.
+#include "widgets/window_label_editor.h"
+
+#include <QMouseEvent>
+#include <QTest>
+#include <QUndoStack>
+#include <filesystem>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+#include "engine/core/error.h"
+#include "engine/core/rng.h"
+#include "engine/recognition/training_set.h"
+#include "tests/widgets/inspection_test_util.h"
+#include "widgets/view_comparison_canvas.h"
+
+namespace viewseq::widgets {
+namespace {
+
+using testing::TestImage;
+
+std::filesystem::path TempFolder(const std::string& name) {
+  const auto folder = std::filesystem::temp_directory_path() /
+                      ("viewseq_label_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+void MoveWithButton(QWidget* widget, const QPoint& pos) {
+  QMouseEvent move(QEvent::MouseMove, QPointF(pos), widget->mapToGlobal(QPointF(pos)), Qt::NoButton,
+                   Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(widget, &move);
+}
+
+}  // namespace
+
+class WindowLabelEditorTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void ClickingAWindowAndSavingWritesTheExpectedFile() {
+    const auto folder = TempFolder("save");
+    QVERIFY(cv::imwrite((folder / "photo.png").string(), TestImage(100, 60, 0)));
+    WindowLabelEditor editor;
+    editor.SetDefaultWindowPx(20);
+    editor.OpenImage(folder / "photo.png");
+    QVERIFY(editor.grid() == WindowGrid(100, 60, 20));
+    QCOMPARE(static_cast<int>(editor.labels().size()), 15);
+    editor.resize(600, 420);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+
+    editor.SetPaletteClass(ObjectClass::kTree);
+    ViewCanvas* canvas = editor.canvas();
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, canvas->WindowCentreInWidget(7));
+    editor.SetPaletteClass(ObjectClass::kBuilding);
+    QTest::mouseClick(canvas, Qt::LeftButton, {}, canvas->WindowCentreInWidget(0));
+    QVERIFY(editor.labels()[7] == ObjectClass::kTree);
+    QVERIFY(editor.labels()[0] == ObjectClass::kBuilding);
+    QCOMPARE(editor.LabelledCount(), 2);
+
+    const auto label_file = folder / "window_labels.json";
+    editor.Save(label_file);
+    const WindowLabelFile file = WindowLabelFile::Read(label_file);
+    QVERIFY(file.grid == WindowGrid(100, 60, 20));
+    QCOMPARE(static_cast<int>(file.images.size()), 1);
+    QVERIFY(file.images.count("photo.png") == 1);
+    std::vector<ObjectClass> expected(15, ObjectClass::kVoid);
+    expected[7] = ObjectClass::kTree;
+    expected[0] = ObjectClass::kBuilding;
+    QVERIFY(file.images.at("photo.png") == expected);
+    std::filesystem::remove_all(folder);
+  }
+
+  void PaintingIsOneUndoStepAndUndoRestores() {
+    WindowLabelEditor editor;
+    editor.SetImage(TestImage(100, 60, 1), WindowGrid(100, 60, 20), "/tmp/none.png");
+    editor.resize(600, 420);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    editor.SetPaletteClass(ObjectClass::kUniform);
+    ViewCanvas* canvas = editor.canvas();
+    // Drag along the bottom row: windows 10..14.
+    QTest::mousePress(canvas, Qt::LeftButton, {}, canvas->WindowCentreInWidget(10));
+    for (int w = 11; w <= 14; ++w) MoveWithButton(canvas, canvas->WindowCentreInWidget(w));
+    QTest::mouseRelease(canvas, Qt::LeftButton, {}, canvas->WindowCentreInWidget(14));
+    for (int w = 10; w <= 14; ++w) QVERIFY(editor.labels()[w] == ObjectClass::kUniform);
+    QCOMPARE(editor.LabelledCount(), 5);
+    QCOMPARE(editor.undoStack()->count(), 1);
+    editor.AssignWindow(0, ObjectClass::kSky);
+    QCOMPARE(editor.undoStack()->count(), 2);
+    editor.undoStack()->undo();
+    QVERIFY(editor.labels()[0] == ObjectClass::kVoid);
+    editor.undoStack()->undo();
+    QCOMPARE(editor.LabelledCount(), 0);
+    editor.undoStack()->redo();
+    QCOMPARE(editor.LabelledCount(), 5);
+  }
+
+  void SaveKeepsOtherImagesAndRefusesAnotherGrid() {
+    const auto folder = TempFolder("merge");
+    QVERIFY(cv::imwrite((folder / "a.png").string(), TestImage(100, 60, 0)));
+    QVERIFY(cv::imwrite((folder / "b.png").string(), TestImage(100, 60, 1)));
+    const auto label_file = folder / "labels.json";
+    WindowLabelEditor editor;
+    editor.SetDefaultWindowPx(20);
+    editor.OpenImage(folder / "a.png");
+    editor.AssignWindow(3, ObjectClass::kSky);
+    editor.Save(label_file);
+    editor.OpenImage(folder / "b.png");
+    editor.AssignWindow(4, ObjectClass::kOther);
+    editor.Save(label_file);
+    const WindowLabelFile file = WindowLabelFile::Read(label_file);
+    QCOMPARE(static_cast<int>(file.images.size()), 2);
+    QVERIFY(file.images.at("a.png")[3] == ObjectClass::kSky);
+    QVERIFY(file.images.at("b.png")[4] == ObjectClass::kOther);
+    // Loading a's labels back shows them.
+    editor.OpenImage(folder / "a.png");
+    editor.Load(label_file);
+    QVERIFY(editor.labels()[3] == ObjectClass::kSky);
+    QCOMPARE(editor.LabelledCount(), 1);
+    // Another grid is refused and the file is left as it was.
+    editor.SetDefaultWindowPx(10);
+    editor.OpenImage(folder / "a.png");
+    editor.AssignWindow(0, ObjectClass::kTree);
+    QVERIFY_THROWS_EXCEPTION(InputError, editor.Save(label_file));
+    QVERIFY(WindowLabelFile::Read(label_file).images.at("a.png") == file.images.at("a.png"));
+    std::filesystem::remove_all(folder);
+  }
+
+  void TrainingReportsPerClassAccuracy() {
+    const auto folder = TempFolder("train");
+    // Two photographs whose windows are clearly separable: sky above, trees, road below.
+    WindowLabelFile file;
+    file.grid = WindowGrid(120, 80, 20);
+    Rng rng = MakeRng(7);
+    std::uniform_int_distribution<int> noise(-12, 12);
+    for (int k = 0; k < 2; ++k) {
+      cv::Mat image(80, 120, CV_8UC3);
+      for (int y = 0; y < 80; ++y) {
+        for (int x = 0; x < 120; ++x) {
+          cv::Vec3b c = y < 20 ? cv::Vec3b(230, 180, 120)
+                               : (y < 60 ? cv::Vec3b(40, 150, 50) : cv::Vec3b(120, 120, 120));
+          for (int ch = 0; ch < 3; ++ch) c[ch] = cv::saturate_cast<uchar>(c[ch] + noise(rng));
+          image.at<cv::Vec3b>(y, x) = c;
+        }
+      }
+      std::vector<ObjectClass> labels;
+      for (int w = 0; w < file.grid.count(); ++w) {
+        const int row = file.grid.RowOf(w);
+        labels.push_back(row == 0 ? ObjectClass::kSky
+                                  : (row < 3 ? ObjectClass::kTree : ObjectClass::kUniform));
+      }
+      const std::string name = "img" + std::to_string(k) + ".png";
+      QVERIFY(cv::imwrite((folder / name).string(), image));
+      file.images[name] = labels;
+    }
+    file.Write(folder / "labels.json");
+    RecogniserTrainingOptions options;
+    options.recognizer.svm.cross_validate = false;
+    options.model_path = folder / "object_model.svm";
+    const RecogniserTrainingReport report =
+        TrainRecogniserFromLabelFiles({folder / "labels.json"}, options, Progress());
+    QCOMPARE(report.images, 2);
+    QCOMPARE(report.training_windows + report.evaluation_windows, 48);
+    QVERIFY(report.evaluation_windows >= 3);
+    QVERIFY(report.overall_accuracy >= 0.99);
+    QCOMPARE(static_cast<int>(report.classes.size()), 5);
+    int classes_held_out = 0;
+    for (const auto& c : report.classes) {
+      if (c.windows == 0) continue;
+      ++classes_held_out;
+      QVERIFY2(c.accuracy >= 0.99, ObjectClassName(c.object_class).data());
+    }
+    QCOMPARE(classes_held_out, 3);
+    QVERIFY(std::filesystem::exists(options.model_path));
+    QVERIFY(FormatTrainingReport(report).find("tree") != std::string::npos);
+    // The job refuses a file of one class only.
+    WindowLabelFile one = file;
+    for (auto& [name, labels] : one.images) labels.assign(labels.size(), ObjectClass::kTree);
+    one.Write(folder / "one.json");
+    QVERIFY_THROWS_EXCEPTION(ComputationError, TrainRecogniserFromLabelFiles({folder / "one.json"},
+                                                                             options, Progress()));
+    std::filesystem::remove_all(folder);
+  }
+};
+
+}  // namespace viewseq::widgets
+
+QTEST_MAIN(viewseq::widgets::WindowLabelEditorTest)
+#include "window_label_editor_test.moc"
