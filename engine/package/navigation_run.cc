@@ -1,6 +1,7 @@
 #include "engine/package/navigation_run.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>

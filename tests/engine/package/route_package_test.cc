@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <libsvm/svm.h>
+#include <unistd.h>
 #include <zip.h>
 
 #include "engine/core/error.h"

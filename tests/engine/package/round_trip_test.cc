@@ -1,0 +1,156 @@
+// Round trip of the navigation phase: train on rendered campus views with the localization
+// module's own learning and evaluation, export a package, read and verify it, then localise
+// the evaluation traversal from PNG files through the package: the rates and every belief
+// must be those of the in-process evaluation.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+#include "engine/core/rng.h"
+#include "engine/localization/experiment.h"
+#include "engine/localization/experiment_data.h"
+#include "engine/package/navigation_run.h"
+#include "engine/package/package_export.h"
+#include "engine/package/route_navigator.h"
+#include "engine/package/route_package.h"
+#include "engine/route/placement.h"
+#include "engine/world/condition.h"
+#include "engine/world/renderer.h"
+#include "engine/world/scene.h"
+
+namespace viewseq {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Trained {
+  ExperimentReport report;
+  Scene scene;
+};
+
+// The smallest honest equivalent of the campus demo: actual views of the test route's twelve
+// locations (five each), a recogniser trained on labelled renders, three evaluation inputs
+// per location from another day, offset sideways.
+Trained TrainOnRenderedCampus() {
+  Trained t;
+  t.scene = BuildCampusScene(1);
+  const Renderer renderer(t.scene);
+  ExperimentOptions o;
+  o.view_width = 80;
+  o.view_height = 60;
+  o.window_px = 10;
+  o.inputs_per_location = 3;
+  o.recognizer.max_training_samples = 800;
+  o.recognizer.svm.log2_c = {1, 3};
+  o.recognizer.svm.log2_gamma = {-3, -1};
+  ExperimentReport& report = t.report;
+  report.options = o;
+  report.route.name = "test";
+  report.route.vertices = SceneRoute(t.scene, "test");
+  report.locations = PlaceLocations(report.route, o.placement);
+  ExperimentData data;
+  data.camera = Camera::PinholeFromHfov(o.view_width, o.view_height, 80);
+  data.has_method = {true, false, false};
+  const Condition day = ConditionPreset("acquisition");
+  const Condition test_day = ConditionPreset("test-a");
+  const int n = static_cast<int>(report.locations.size());
+  data.views[0].resize(n);
+  Rng rng = MakeRng(7);
+  std::uniform_real_distribution<double> turn(-kPi, kPi);
+  for (int l = 0; l < n; ++l) {
+    const Location& location = report.locations[l];
+    for (const Rigid3d& pose : TrainingViewpoints(report.route, location, o.placement)) {
+      const RenderResult r = renderer.Render(data.camera, pose, day);
+      data.views[0][l].push_back({r.color, r.labels});
+    }
+    for (int k = 0; k < o.inputs_per_location; ++k) {
+      const Eigen::Vector2d forward(std::cos(location.heading_rad), std::sin(location.heading_rad));
+      const Eigen::Vector2d right(forward.y(), -forward.x());
+      const Eigen::Vector2d p = location.position + 0.3 * (k - 1) * forward + 0.3 * right;
+      data.test_inputs.push_back(
+          renderer
+              .Render(data.camera,
+                      WorldFromCamFromHeading(Eigen::Vector3d(p.x(), p.y(), 1.2),
+                                              location.heading_rad + DegToRad(1.5 * (k - 1))),
+                      test_day)
+              .color);
+      data.test_true_location.push_back(l);
+    }
+    const Condition& condition = l % 2 ? day : ConditionPreset("test-b");
+    const RenderResult r = renderer.Render(
+        data.camera,
+        WorldFromCamFromHeading(Eigen::Vector3d(location.position.x(), location.position.y(), 1.2),
+                                turn(rng)),
+        condition);
+    data.recognizer_train.push_back({r.color, r.labels});
+  }
+  RunLearningAndEvaluation(data, o, report, Progress(), [](const std::string&) {});
+  report.complete = true;
+  return t;
+}
+
+TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
+  const Trained trained = TrainOnRenderedCampus();
+  const ExperimentReport& report = trained.report;
+  const MethodResult& in_process = report.Method(ViewMethod::kActual);
+  ASSERT_EQ(in_process.metrics.inputs, 36);
+
+  const fs::path dir =
+      fs::temp_directory_path() / ("viewseq_roundtrip_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "test");
+  const TrainedRoute route = TrainedRouteFromExperiment(report, ViewMethod::kActual, "map-test");
+  const RoutePackageContents contents = BuildRoutePackageContents(route);
+  const std::uint64_t size = WriteRoutePackage(contents, dir / "test.vsroute");
+  EXPECT_GT(size, 1000u);
+
+  // Verify: everything is read back and the models load.
+  const RoutePackageContents package = ReadRoutePackage(dir / "test.vsroute");
+  EXPECT_EQ(package.manifest.locations.size(), 12u);
+  EXPECT_EQ(package.manifest.view_method, "actual");
+  EXPECT_EQ(package.manifest.evaluation["highest_score_rate"].get<double>(),
+            in_process.metrics.highest_score_rate);
+  RouteNavigator navigator(package);
+
+  // The evaluation traversal as files, one folder per location (truth from the folder).
+  for (std::size_t i = 0; i < report.test_inputs.size(); ++i) {
+    const std::string id = report.locations[in_process.true_location[i]].id;
+    fs::create_directories(dir / "test" / id);
+    ASSERT_TRUE(cv::imwrite((dir / "test" / id / (std::to_string(i % 3) + ".png")).string(),
+                            report.test_inputs[i]));
+  }
+  const std::vector<NavigationInput> inputs =
+      ListNavigationInputs(dir / "test", package.manifest, "", "");
+  ASSERT_EQ(inputs.size(), report.test_inputs.size());
+  const LocalizeResult result = LocalizeSequence(navigator, inputs, LocalizeOptions());
+  ASSERT_TRUE(result.metrics.has_value());
+  EXPECT_EQ(result.scored_inputs, 36);
+  EXPECT_DOUBLE_EQ(result.metrics->recognition_rate, in_process.metrics.recognition_rate);
+  EXPECT_DOUBLE_EQ(result.metrics->highest_score_rate, in_process.metrics.highest_score_rate);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    EXPECT_EQ(*inputs[i].true_location, in_process.true_location[i]);
+    for (std::size_t l = 0; l < 12; ++l) {
+      EXPECT_NEAR(result.steps[i].belief[l], in_process.beliefs[i][l], 1e-9) << i << " " << l;
+    }
+  }
+  // Actual views of the same place on another day localise well above chance (1 in 12).
+  EXPECT_GT(result.metrics->highest_score_rate, 50.0);
+
+  WriteLocalizeCsv(dir / "result.csv", result, package.manifest);
+  EXPECT_TRUE(fs::file_size(dir / "result.csv") > 100);
+
+  // An equirectangular input is cut to the package camera.
+  const Renderer renderer(trained.scene);
+  const RenderResult omni =
+      renderer.Render(Camera::Equirectangular(256, 128), report.locations[0].world_from_cam,
+                      ConditionPreset("test-a"));
+  const cv::Mat cut = navigator.PrepareImage(omni.color, 0.3);
+  EXPECT_EQ(cut.cols, 80);
+  EXPECT_EQ(cut.rows, 60);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace viewseq
