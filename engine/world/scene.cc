@@ -335,8 +335,9 @@ Scene ResolveWorld(const std::string& name_or_json_path) {
   if (name_or_json_path == "campus") return BuildCampusScene(1);
   const std::filesystem::path path(name_or_json_path);
   std::error_code error;
-  if (std::filesystem::is_regular_file(path, error) || path.extension() == ".json") {
-    return LoadSceneJson(path);
+  if (std::filesystem::is_regular_file(path, error)) return LoadSceneJson(path);
+  if (path.extension() == ".json") {
+    throw InputError(path.string(), 0, "", "scene file does not exist");
   }
   throw InputError("unknown world '" + name_or_json_path + "' (built-in worlds: " +
                    JoinNames(BuiltInWorldNames()) + "; or give a scene .json file)");

@@ -133,7 +133,7 @@ TEST(SceneJson, SyntaxErrorNamesTheFileAndLine) {
 
 TEST(ResolveWorld, UnknownNamesThrowInputError) {
   EXPECT_THROW(ResolveWorld("atlantis"), InputError);
-  EXPECT_THROW(ResolveWorld("/nonexistent/scene.json"), Error);
+  EXPECT_THROW(ResolveWorld("/nonexistent/scene.json"), InputError);
   const Scene scene = ResolveWorld("campus");
   EXPECT_THROW(SceneRoute(scene, "nowhere"), InputError);
   EXPECT_THROW(ConditionPreset("sunset"), InputError);
