@@ -314,9 +314,14 @@ void MainWindow::AddInspectionDocks() {
   connect(labelling, &WindowLabelEditor::TrainingFinished, this,
           [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
 
-  // Evaluation: runs EvaluateRoute over the project's folders when they are all there.
-  const StudioProject& project = this->project();
-  if (!project.dataset.empty() && !project.map.empty() && !project.views.empty()) {
+  // Evaluation: runs EvaluateRoute over the project's folders when they are all there; the
+  // runner is rebuilt from the current project whenever the dock is shown.
+  auto refresh_evaluation = [evaluation, this] {
+    const StudioProject& project = this->project();
+    if (project.dataset.empty() || project.map.empty() || project.views.empty()) {
+      evaluation->SetRunner({});
+      return;
+    }
     EvaluateRouteOptions options;
     options.dataset_dir = project.dataset;
     options.map_dir = project.map;
@@ -325,7 +330,13 @@ void MainWindow::AddInspectionDocks() {
     options.test_dir = project.views / "test";
     auto [runner, exporter] = MakeEvaluateRouteJob(options);
     evaluation->SetRunner(std::move(runner), std::move(exporter));
+  };
+  if (auto* dock = findChild<QDockWidget*>(QStringLiteral("EvaluationDock"))) {
+    connect(dock, &QDockWidget::visibilityChanged, this, [refresh_evaluation](bool visible) {
+      if (visible) refresh_evaluation();
+    });
   }
+  refresh_evaluation();
 }
 
 }  // namespace viewseq::widgets
