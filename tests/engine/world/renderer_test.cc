@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
 #include "engine/core/rng.h"
@@ -184,6 +185,25 @@ TEST(Renderer, ShadowsDarkenTheGroundBehindABuilding) {
   const RenderResult lit = renderer.Render(camera, down_pose, condition, without);
   const RenderResult shade = renderer.Render(camera, down_pose, condition, with);
   EXPECT_LT(cv::mean(shade.color)[1], 0.8 * cv::mean(lit.color)[1]);
+}
+
+// The textures must give the tracker corners: window grids, bricks, paving joints, foliage.
+TEST(Renderer, FramesHaveCornersToTrack) {
+  const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(-20, 40, 1.2), 0.0);
+  const RenderResult r = CampusRenderer().Render(Camera::Equirectangular(1024, 512), pose,
+                                                 ConditionPreset("acquisition"));
+  cv::Mat gray;
+  cv::cvtColor(r.color, gray, cv::COLOR_BGR2GRAY);
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(gray, corners, 2000, 0.01, 4.0, cv::noArray(), 3, true, 0.04);
+  int on_buildings = 0;
+  for (const auto& c : corners) {
+    on_buildings += r.labels.at<std::uint8_t>(cvRound(c.y), cvRound(c.x)) ==
+                    static_cast<std::uint8_t>(ObjectClass::kBuilding);
+  }
+  std::printf("Harris corners: %zu, on buildings: %d\n", corners.size(), on_buildings);
+  EXPECT_GE(corners.size(), 500u);
+  EXPECT_GE(on_buildings, 150);
 }
 
 TEST(Renderer, BadOptionsThrow) {
