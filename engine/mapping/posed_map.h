@@ -9,7 +9,7 @@ namespace viewseq {
 
 // Options of map building from images with known poses (a Strecha scene).
 struct PosedMapOptions {
-  int max_features = 8000;           // SIFT features per image
+  int max_features = 4000;           // SIFT features per image
   double ratio_test = 0.8;           // Lowe's ratio test on the two nearest neighbours
   int pair_window = 3;               // match each image with the next `pair_window` images
   double max_epipolar_px = 2.0;      // matches farther from the known epipolar line: dropped
