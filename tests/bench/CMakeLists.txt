@@ -17,3 +17,20 @@ if(TARGET viewseq_widgets)
                                                    benchmark::benchmark)
   viewseq_set_warnings(live_preview_bench)
 endif()
+
+add_executable(package_bench package_bench.cc)
+target_link_libraries(package_bench PRIVATE viewseq_package benchmark::benchmark)
+viewseq_set_warnings(package_bench)
+
+add_executable(synthesis_bench synthesis_bench.cc)
+target_link_libraries(synthesis_bench PRIVATE viewseq_synthesis viewseq_world opencv_features2d
+                                              opencv_calib3d benchmark::benchmark)
+target_compile_definitions(synthesis_bench PRIVATE
+  VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+viewseq_set_warnings(synthesis_bench)
+
+add_executable(mapping_bench mapping_bench.cc)
+target_link_libraries(mapping_bench PRIVATE viewseq_mapping viewseq_world benchmark::benchmark)
+target_compile_definitions(mapping_bench PRIVATE
+  VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+viewseq_set_warnings(mapping_bench)
