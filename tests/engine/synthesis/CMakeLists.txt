@@ -1,1 +1,1 @@
-viewseq_add_gtest_dir(NAME synthesis LIBS viewseq_synthesis)
+viewseq_add_gtest_dir(NAME synthesis LIBS viewseq_synthesis viewseq_world)

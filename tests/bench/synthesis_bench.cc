@@ -1,0 +1,316 @@
+// Figures of the window-wise synthesis:
+//   synthesis_bench                      ms per 640x480 view, lookup vs warp, 10k..1M points
+//   synthesis_bench --campus-figures     SSIM / label agreement per location, campus test route
+//   synthesis_bench --strecha-figures    held-out real images (fountain-P11, entry-P10)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/rng.h"
+#include "engine/io/strecha_io.h"
+#include "engine/route/placement.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_quality.h"
+#include "engine/synthesis/view_synthesizer.h"
+#include "engine/world/condition.h"
+#include "engine/world/renderer.h"
+#include "engine/world/scene.h"
+
+namespace viewseq {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Timing: a synthetic 150 m x 150 m map of building facades (points on the walls of random
+// boxes) and 40 equirectangular 1024x512 keyframes along a road; the content of the images
+// does not matter for the cost.
+
+struct TimingScene {
+  Map map;
+  std::shared_ptr<KeyframeImages> images;
+};
+
+const TimingScene& SceneWithPoints(int point_count) {
+  static std::map<int, TimingScene> cache;
+  auto it = cache.find(point_count);
+  if (it != cache.end()) return it->second;
+  TimingScene scene;
+  Rng rng = MakeRng(7, point_count);
+  std::uniform_real_distribution<double> unit(0, 1);
+  struct Box {
+    Eigen::Vector2d lo, hi;
+    double height;
+  };
+  std::vector<Box> boxes;
+  while (boxes.size() < 60) {
+    Box b;
+    b.lo = Eigen::Vector2d(-75 + 140 * unit(rng), -75 + 140 * unit(rng));
+    b.hi = b.lo + Eigen::Vector2d(5 + 20 * unit(rng), 5 + 20 * unit(rng));
+    b.height = 4 + 14 * unit(rng);
+    if (b.lo.y() < 4 && b.hi.y() > -4) continue;  // keep the road y = 0 free
+    boxes.push_back(b);
+  }
+  for (int i = 0; i < point_count; ++i) {
+    const Box& b = boxes[i % boxes.size()];
+    const int side = static_cast<int>(unit(rng) * 4);
+    const double t = unit(rng), z = unit(rng) * b.height;
+    Eigen::Vector2d p;
+    switch (side) {
+      case 0:
+        p = {b.lo.x() + t * (b.hi.x() - b.lo.x()), b.lo.y()};
+        break;
+      case 1:
+        p = {b.lo.x() + t * (b.hi.x() - b.lo.x()), b.hi.y()};
+        break;
+      case 2:
+        p = {b.lo.x(), b.lo.y() + t * (b.hi.y() - b.lo.y())};
+        break;
+      default:
+        p = {b.hi.x(), b.lo.y() + t * (b.hi.y() - b.lo.y())};
+        break;
+    }
+    MapPoint point;
+    point.point_in_world = Eigen::Vector3d(p.x(), p.y(), z);
+    scene.map.points.push_back(point);
+  }
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < 40; ++k) {
+    Keyframe keyframe;
+    keyframe.id = k;
+    keyframe.camera = Camera::Equirectangular(1024, 512);
+    keyframe.world_from_cam = WorldFromCamFromHeading(Eigen::Vector3d(-70 + 3.5 * k, 0, 1.2), 0);
+    scene.map.keyframes.push_back(keyframe);
+    cv::Mat image(512, 1024, CV_8UC3);
+    cv::randu(image, 0, 255);
+    images.push_back(image);
+  }
+  scene.map.bucket_size_m = 2.0;
+  scene.images = std::make_shared<KeyframeImages>(images);
+  return cache.emplace(point_count, std::move(scene)).first->second;
+}
+
+void BM_GenerateView(benchmark::State& state) {
+  const TimingScene& scene = SceneWithPoints(static_cast<int>(state.range(0)));
+  const ViewSynthesizer synthesizer(scene.map, scene.images);
+  // Viewpoints 10 m off the road, looking across the map at various headings.
+  std::vector<Rigid3d> poses;
+  for (int i = 0; i < 16; ++i) {
+    poses.push_back(WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 10, 1.2), 0.4 * i));
+  }
+  double lookup = 0, warp = 0, points = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const GeneratedView view = synthesizer.Generate(poses[n % poses.size()]);
+    benchmark::DoNotOptimize(view.image.data);
+    lookup += view.timings.lookup_ms;
+    warp += view.timings.warp_ms;
+    points += view.points_in_view;
+    ++n;
+  }
+  state.counters["lookup_ms"] = lookup / n;
+  state.counters["warp_ms"] = warp / n;
+  state.counters["points_in_view"] = points / n;
+  state.counters["map_points"] = static_cast<double>(scene.map.points.size());
+}
+BENCHMARK(BM_GenerateView)
+    ->Arg(10000)
+    ->Arg(50000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------------------------------------
+// Campus figures: keyframes rendered every 1 m along the acquisition route (equirectangular
+// 1024x512), map points from their depth images on a sparse grid, actual views rendered at
+// the test route's locations.
+
+int CampusFigures(double keyframe_spacing_m) {
+  const Scene scene = BuildCampusScene(1);
+  const Renderer renderer(scene);
+  const Condition condition = ConditionPreset("acquisition");
+  RenderOptions options;
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  Map map;
+  std::vector<cv::Mat> images, labels;
+  const std::vector<Eigen::Vector2d> acquisition = SceneRoute(scene, "acquisition");
+  for (std::size_t s = 0; s + 1 < acquisition.size(); ++s) {
+    const Eigen::Vector2d d = acquisition[s + 1] - acquisition[s];
+    for (double along = 0; along < d.norm(); along += keyframe_spacing_m) {
+      const Eigen::Vector2d p = acquisition[s] + along * d.normalized();
+      Keyframe keyframe;
+      keyframe.id = static_cast<int>(map.keyframes.size());
+      keyframe.camera = equirect;
+      keyframe.world_from_cam =
+          WorldFromCamFromHeading(Eigen::Vector3d(p.x(), p.y(), 1.2), std::atan2(d.y(), d.x()));
+      const RenderResult r = renderer.Render(equirect, keyframe.world_from_cam, condition, options);
+      for (int v = 6; v < equirect.height(); v += 12) {
+        for (int u = 6; u < equirect.width(); u += 12) {
+          const float depth = r.depth.at<float>(v, u);
+          if (!std::isfinite(depth) || depth > 100) continue;
+          MapPoint point;
+          point.point_in_world =
+              keyframe.world_from_cam * (depth * equirect.Unproject(Eigen::Vector2d(u, v)));
+          map.points.push_back(point);
+        }
+      }
+      images.push_back(r.color);
+      labels.push_back(r.labels);
+      map.keyframes.push_back(keyframe);
+    }
+  }
+  auto sources = std::make_shared<KeyframeImages>(images, labels);
+  const ViewSynthesizer proposed(map, sources);
+  const ScalingSynthesizer scaling(map, sources);
+  Route route;
+  route.name = "test";
+  route.vertices = SceneRoute(scene, "test");
+  const std::vector<Location> locations = PlaceLocations(route, PlacementOptions());
+  std::printf("campus: %zu keyframes every %.1f m, %zu map points, %zu locations\n",
+              map.keyframes.size(), keyframe_spacing_m, map.points.size(), locations.size());
+  std::printf("%-5s %7s %7s %9s %9s %9s %9s %8s\n", "id", "x", "y", "dist_m", "ssim_p", "ssim_s",
+              "label_p", "label_s");
+  for (const Location& l : locations) {
+    const RenderResult actual =
+        renderer.Render(proposed.options().camera, l.world_from_cam, condition, options);
+    const GeneratedView p = proposed.Generate(l.world_from_cam);
+    const GeneratedView s = scaling.Generate(l.world_from_cam);
+    const ViewQuality qp = CompareViews(p.image, actual.color, p.labels, actual.labels, 32);
+    const ViewQuality qs = CompareViews(s.image, actual.color, s.labels, actual.labels, 32);
+    double distance = 1e9;
+    for (const Keyframe& k : map.keyframes) {
+      distance = std::min(distance, (k.world_from_cam.translation.head<2>() - l.position).norm());
+    }
+    std::printf("%-5s %7.1f %7.1f %9.1f %9.3f %9.3f %9.3f %8.3f\n", l.id.c_str(), l.position.x(),
+                l.position.y(), distance, qp.ssim, qs.ssim, qp.label_agreement, qs.label_agreement);
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Real data: a posed map from all images of a Strecha scene but one (SIFT matches between
+// consecutive images, kept when they agree with the known epipolar geometry, triangulated
+// from the true cameras), then the held-out image generated at its true pose and intrinsics.
+
+Map PosedMapWithout(const Dataset& scene, int held_out, std::vector<cv::Mat>* images) {
+  Map map;
+  std::vector<int> used;
+  for (std::size_t i = 0; i < scene.frames.size(); ++i) {
+    if (static_cast<int>(i) != held_out) used.push_back(static_cast<int>(i));
+  }
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(6000);
+  std::vector<std::vector<cv::KeyPoint>> keypoints(used.size());
+  std::vector<cv::Mat> descriptors(used.size());
+  for (std::size_t j = 0; j < used.size(); ++j) {
+    const cv::Mat image = cv::imread(scene.frames[used[j]].image_path.string());
+    images->push_back(image);
+    cv::Mat gray;
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    sift->detectAndCompute(gray, cv::noArray(), keypoints[j], descriptors[j]);
+    Keyframe keyframe;
+    keyframe.id = used[j];
+    keyframe.camera = scene.CameraOf(used[j]);
+    keyframe.world_from_cam = *scene.frames[used[j]].world_from_cam_truth;
+    keyframe.image_path = scene.frames[used[j]].image_path;
+    map.keyframes.push_back(keyframe);
+  }
+  cv::BFMatcher matcher(cv::NORM_L2);
+  for (std::size_t a = 0; a < used.size(); ++a) {
+    for (std::size_t b = a + 1; b < std::min(used.size(), a + 3); ++b) {
+      std::vector<std::vector<cv::DMatch>> knn;
+      matcher.knnMatch(descriptors[a], descriptors[b], knn, 2);
+      const Keyframe& ka = map.keyframes[a];
+      const Keyframe& kb = map.keyframes[b];
+      const Rigid3d a_from_world = ka.world_from_cam.Inverse();
+      const Rigid3d b_from_world = kb.world_from_cam.Inverse();
+      for (const auto& m : knn) {
+        if (m.size() < 2 || m[0].distance > 0.75 * m[1].distance) continue;
+        const cv::Point2f pa = keypoints[a][m[0].queryIdx].pt, pb = keypoints[b][m[0].trainIdx].pt;
+        // Midpoint triangulation of the two true rays.
+        const Eigen::Vector3d ca = ka.world_from_cam.translation,
+                              cb = kb.world_from_cam.translation;
+        const Eigen::Vector3d da = ka.world_from_cam.rotation * ka.camera.Unproject({pa.x, pa.y});
+        const Eigen::Vector3d db = kb.world_from_cam.rotation * kb.camera.Unproject({pb.x, pb.y});
+        const Eigen::Vector3d w = ca - cb;
+        const double aa = da.dot(da), bb = da.dot(db), cc = db.dot(db), dd = da.dot(w),
+                     ee = db.dot(w);
+        const double denom = aa * cc - bb * bb;
+        if (std::abs(denom) < 1e-9) continue;
+        const double s = (bb * ee - cc * dd) / denom, t = (aa * ee - bb * dd) / denom;
+        if (s <= 0 || t <= 0) continue;
+        const Eigen::Vector3d X = 0.5 * ((ca + s * da) + (cb + t * db));
+        const auto ra = ka.camera.Project(a_from_world * X),
+                   rb = kb.camera.Project(b_from_world * X);
+        if (!ra || !rb) continue;
+        if ((*ra - Eigen::Vector2d(pa.x, pa.y)).norm() > 1.5 ||
+            (*rb - Eigen::Vector2d(pb.x, pb.y)).norm() > 1.5) {
+          continue;
+        }
+        MapPoint point;
+        point.point_in_world = X;
+        map.points.push_back(point);
+      }
+    }
+  }
+  map.bucket_size_m = 0.5;
+  return map;
+}
+
+int StrechaFigures() {
+  const std::filesystem::path root = VIEWSEQ_SHARED_DATA_DIR "/strecha";
+  std::printf("%-13s %8s %7s %10s %10s %10s %10s %9s\n", "scene", "held_out", "points", "psnr_p",
+              "ssim_p", "psnr_s", "ssim_s", "filled_p");
+  for (const char* name : {"fountain-P11", "entry-P10"}) {
+    const Dataset scene = ReadStrechaScene(root / name);
+    const int n = static_cast<int>(scene.frames.size());
+    for (int held_out : {2, n / 2, n - 3}) {
+      std::vector<cv::Mat> images;
+      const Map map = PosedMapWithout(scene, held_out, &images);
+      auto sources = std::make_shared<KeyframeImages>(images);
+      const Camera camera = scene.CameraOf(held_out);
+      SynthesisOptions options;
+      options.camera = camera;
+      options.near_m = 0.3;
+      options.far_m = 100;
+      const ViewSynthesizer proposed(map, sources, options);
+      ScalingOptions scaling_options;
+      scaling_options.camera = camera;
+      scaling_options.nominal_depth_m = 10;
+      const ScalingSynthesizer scaling(map, sources, scaling_options);
+      const Rigid3d& pose = *scene.frames[held_out].world_from_cam_truth;
+      const cv::Mat actual = cv::imread(scene.frames[held_out].image_path.string());
+      const GeneratedView p = proposed.Generate(pose);
+      const GeneratedView s = scaling.Generate(pose);
+      std::printf("%-13s %8d %7zu %10.2f %10.3f %10.2f %10.3f %9.3f\n", name, held_out,
+                  map.points.size(), Psnr(p.image, actual), Ssim(p.image, actual),
+                  Psnr(s.image, actual), Ssim(s.image, actual),
+                  1.0 - double(p.unfilled_pixels) / (camera.width() * camera.height()));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace viewseq
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--campus-figures") == 0) {
+      const double spacing = i + 1 < argc ? std::atof(argv[i + 1]) : 0;
+      return viewseq::CampusFigures(spacing > 0 ? spacing : 1.0);
+    }
+    if (std::strcmp(argv[i], "--strecha-figures") == 0) return viewseq::StrechaFigures();
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
