@@ -17,6 +17,7 @@
 #include <QVBoxLayout>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "engine/mapping/map_io.h"
@@ -51,6 +52,23 @@ struct InspectionSession {
   std::shared_ptr<const ScalingSynthesizer> scaling;
   std::shared_ptr<const Renderer> renderer;            // null without a synthetic world
   std::shared_ptr<const ObjectRecognizer> recognizer;  // null without a model
+};
+
+// The current session, read by the preview worker and replaced on the GUI thread.
+class SessionSlot {
+ public:
+  std::shared_ptr<const InspectionSession> Get() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return session_;
+  }
+  void Set(std::shared_ptr<const InspectionSession> session) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    session_ = std::move(session);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::shared_ptr<const InspectionSession> session_;
 };
 
 // The compared location's generated views, kept for the inspector.
@@ -121,7 +139,7 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
 }  // namespace
 
 void MainWindow::AddInspectionDocks() {
-  auto session = std::make_shared<std::shared_ptr<const InspectionSession>>();
+  auto session = std::make_shared<SessionSlot>();
   auto compared = std::make_shared<ComparedRoute>();
 
   auto* comparison = new ViewComparison(this);
@@ -130,7 +148,7 @@ void MainWindow::AddInspectionDocks() {
   auto* evaluation = new EvaluationPanel(this);
   auto* preview = new LivePreview(
       [session](const PreviewRequest& request) {
-        const std::shared_ptr<const InspectionSession> s = *session;
+        const std::shared_ptr<const InspectionSession> s = session->Get();
         if (!s) throw Error("the map is not loaded: compare a route first");
         return MakeSynthesisPreviewGenerator(s->proposed, s->scaling)(request);
       },
@@ -195,7 +213,7 @@ void MainWindow::AddInspectionDocks() {
       return;
     }
     const StudioRoute chosen = *route;
-    std::shared_ptr<const InspectionSession> existing = *session;
+    std::shared_ptr<const InspectionSession> existing = session->Get();
     jobs()->Start(tr("Compare views"), [=](const Progress& progress) -> std::function<void()> {
       std::shared_ptr<const InspectionSession> s = existing;
       if (!s || s->map_dir != project.map) s = LoadSession(project, progress.Sub(0, 0.3));
@@ -233,7 +251,7 @@ void MainWindow::AddInspectionDocks() {
         result->proposed.push_back(std::move(proposed));
       }
       return [=] {
-        *session = s;
+        session->Set(s);
         *compared = std::move(*result);
         compare_note->setText(
             s->recognizer
@@ -245,7 +263,7 @@ void MainWindow::AddInspectionDocks() {
   });
 
   connect(comparison, &ViewComparison::CurrentLocationChanged, this, [=, this](int index) {
-    const std::shared_ptr<const InspectionSession> s = *session;
+    const std::shared_ptr<const InspectionSession> s = session->Get();
     if (!s || index < 0 || index >= static_cast<int>(compared->proposed.size())) return;
     map_view()->SetSelectedLocation(compared->route_id, index);
     inspector->SetView(
@@ -267,7 +285,7 @@ void MainWindow::AddInspectionDocks() {
   // one is regenerated while dragging.
   connect(map_view(), &MapView::VertexDragged, this,
           [=, this](int route_id, int, const Eigen::Vector2d&) {
-            if (!*session || route_id != compared->route_id) return;
+            if (!session->Get() || route_id != compared->route_id) return;
             const StudioRoute* route = routes()->Find(route_id);
             if (!route) return;
             PlacementOptions placement;
