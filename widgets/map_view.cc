@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkAxesActor.h>
@@ -154,6 +155,9 @@ struct MapView::Impl {
   int selected_route = -1, selected_location = -1;
   bool top_view = true;
   bool draw_mode = false;
+  // Until the user moves the camera, a resize fits the scene again (the first fit happens
+  // before the window has its final size).
+  bool auto_fit = true;
   Eigen::Vector3d bounds_min = -Eigen::Vector3d::Ones(), bounds_max = Eigen::Vector3d::Ones();
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
@@ -348,8 +352,8 @@ struct MapView::Impl {
           std::vector<vtkIdType> ring;
           for (int i = 0; i < kSides; ++i) {
             const double a = 2 * 3.14159265358979 * i / kSides;
-            Eigen::Vector3d d;
-            if (plane == 0) d = {std::cos(a), std::sin(a), 0};
+            Eigen::Vector3d d(std::cos(a), std::sin(a), 0);
+
             if (plane == 1) d = {std::cos(a), 0, std::sin(a)};
             if (plane == 2) d = {0, std::cos(a), std::sin(a)};
             ring.push_back(b.Add(centre + t.crown_radius_m * d, crown));
@@ -465,6 +469,7 @@ struct MapView::Impl {
   }
 
   void Fit() {
+    auto_fit = true;
     vtkCamera* cam = renderer->GetActiveCamera();
     const Eigen::Vector3d centre = 0.5 * (bounds_min + bounds_max);
     const Eigen::Vector3d size = (bounds_max - bounds_min).cwiseMax(1e-3);
@@ -612,6 +617,7 @@ struct MapView::Impl {
   }
 
   void Pan(const QPoint& from, const QPoint& to) {
+    auto_fit = false;
     vtkCamera* cam = renderer->GetActiveCamera();
     const auto a = Ground(ToDisplay(from));
     const auto b = Ground(ToDisplay(to));
@@ -630,6 +636,7 @@ struct MapView::Impl {
   }
 
   void ZoomAbout(double factor, const QPointF& logical) {
+    auto_fit = false;
     vtkCamera* cam = renderer->GetActiveCamera();
     const auto before = Ground(ToDisplay(logical));
     if (cam->GetParallelProjection()) {
@@ -820,6 +827,7 @@ void MapView::resizeGL(int, int) {
   impl_->interactor->UpdateSize(wpx, hpx);
   impl_->points.actor->GetProperty()->SetPointSize(
       static_cast<float>(impl_->point_size * impl_->Dpr()));
+  if (impl_->auto_fit) impl_->Fit();
 }
 
 void MapView::paintGL() {
@@ -836,6 +844,12 @@ void MapView::paintGL() {
   w->SetReadyForRendering(true);
   w->Render();
   w->SetReadyForRendering(false);
+  // Copy VTK's display framebuffer into the widget's framebuffer explicitly: VTK may have
+  // rebound framebuffers while rendering, so "the current one" is not reliably Qt's.
+  state->PushFramebufferBindings();
+  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+  w->BlitDisplayFramebuffer();
+  state->PopFramebufferBindings();
   state->Pop();
 }
 
@@ -882,6 +896,7 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
       update();
       break;
     case Impl::Drag::kOrbit:
+      d.auto_fit = false;
       d.ForwardToInteractor(event, vtkCommand::MouseMoveEvent);
       update();
       break;

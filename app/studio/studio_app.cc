@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QLibraryInfo>
 #include <QLocale>
+#include <QPainter>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QTranslator>
@@ -157,7 +158,15 @@ int RunStudio(const StudioArgs& args) {
   if (!window.last_error().isEmpty()) throw std::runtime_error(window.last_error().toStdString());
   for (int i = 0; i < 10; ++i) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
   window.map_view()->update();
-  const QImage image = window.grab().toImage();
+  // The GL view is composed from its own framebuffer: QWidget::grab does not always include
+  // a QOpenGLWidget's content.
+  QImage image = window.grab().toImage();
+  {
+    widgets::MapView* view = window.map_view();
+    const QImage map = view->Snapshot();
+    QPainter painter(&image);
+    painter.drawImage(QRect(view->mapTo(&window, QPoint(0, 0)), view->size()), map);
+  }
   const QFileInfo info(args.screenshot);
   QDir().mkpath(info.absolutePath());
   const QString tmp = info.absoluteFilePath() + ".tmp.png";

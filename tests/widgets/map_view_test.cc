@@ -203,7 +203,7 @@ class MapViewTest : public QObject {
   void GroundAtInvertsProjection() {
     auto view = MakeView();
     QVERIFY(view);
-    for (const Eigen::Vector2d g :
+    for (const Eigen::Vector2d& g :
          {Eigen::Vector2d(0, 0), Eigen::Vector2d(-14, 9), Eigen::Vector2d(12, -10)}) {
       const auto p = view->ProjectToWidget(Eigen::Vector3d(g.x(), g.y(), 0));
       QVERIFY(p.has_value());

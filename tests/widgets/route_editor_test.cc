@@ -120,11 +120,11 @@ class RouteEditorTest : public QObject {
       Click(x, y);
       states.push_back(doc_->routes());
     }
-    QTest::keyClick(view_.get(), Qt::Key_Return);
-    // Drag the middle vertex: many moves, one undo step.
+    // Drag the middle vertex while drawing: many moves, one undo step.
     const int before_drag = stack->count();
     Drag(At(20, 0), At(25, -10));
     QCOMPARE(stack->count(), before_drag + 1);
+    QTest::keyClick(view_.get(), Qt::Key_Return);
     states.push_back(doc_->routes());
     QVERIFY((Route(id).vertices[1] - Eigen::Vector2d(25, -10)).norm() < 1e-9);
     doc_->RenameRoute(id, "renamed");
