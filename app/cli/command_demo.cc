@@ -8,6 +8,8 @@
 #include "engine/io/project_file.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_outputs.h"
+#include "engine/package/package_export.h"
+#include "engine/package/route_package.h"
 #include "engine/route/route.h"
 
 namespace viewseq::cli {
@@ -43,11 +45,20 @@ int RunDemo(const Args& args) {
   project.views_dirs[report.route.name] = out / "views";
   project.settings["demo"] = options.ToJson();
   WriteProject(project);
+  // The test route as a trained package, so that one command gives a newcomer a package.
+  TrainedRoute trained = TrainedRouteFromExperiment(report, ViewMethod::kProposed);
+  trained.generator = std::string("viewseq ") + VIEWSEQ_VERSION;
+  WriteRoutePackageOptions replace;
+  replace.force = true;  // the demo rewrites everything in DIR
+  const std::uint64_t package_size =
+      WriteRoutePackage(BuildRoutePackageContents(trained), out / "test.vsroute", replace);
 
   std::printf("%s", report.TableText().c_str());
   const auto& r = report.recognition;
   std::printf("object recognition on %s: %.1f %% of %d windows\n",
               options.recognizer_test_condition.c_str(), 100 * r.accuracy, r.total);
+  std::printf("route package: %s (%.1f KiB)\n", (out / "test.vsroute").string().c_str(),
+              static_cast<double>(package_size) / 1024.0);
   std::printf("total %.1f s; report: %s\n", report.total_seconds,
               (out / "report.md").string().c_str());
   return 0;
