@@ -199,6 +199,9 @@ struct MapView::Impl {
     window->AddRenderer(axes_renderer);
     renderer->SetBackground(0.13, 0.15, 0.18);
     renderer->SetBackground2(0.24, 0.27, 0.32);
+    // VTK clears with alpha 0 by default; Qt composes the widget's framebuffer with its alpha,
+    // so a transparent background would show the window behind it instead of the map.
+    renderer->SetBackgroundAlpha(1.0);
     renderer->GradientBackgroundOn();
     interactor->SetRenderWindow(window);
     interactor->SetInteractorStyle(style);
