@@ -660,6 +660,10 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
 MainWindow::~MainWindow() {
   impl_->jobs->Cancel();
   impl_->jobs->WaitForIdle();
+  // The route document and its undo stack are children destroyed after impl_; clearing the
+  // stack emits signals whose receivers here would use impl_, so cut them first.
+  impl_->routes->undo_stack()->disconnect(this);
+  impl_->routes->disconnect(this);
 }
 
 MapView* MainWindow::map_view() const { return impl_->view; }
