@@ -1,10 +1,9 @@
 #pragma once
 
-#include <functional>
-#include <memory>
-
 #include <QObject>
 #include <QString>
+#include <functional>
+#include <memory>
 
 #include "engine/core/progress.h"
 
