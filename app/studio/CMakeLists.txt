@@ -1,7 +1,8 @@
 # viewseq-studio: the Qt application, thin wiring over viewseq_widgets.
 add_executable(viewseq-studio main.cc studio_app.cc)
 set_target_properties(viewseq-studio PROPERTIES AUTOMOC ON)
-target_link_libraries(viewseq-studio PRIVATE viewseq_widgets Qt6::Widgets)
+# VTK::RenderingOpenGL2 brings <vtk_glew.h>, which must precede the Qt GL headers in main.
+target_link_libraries(viewseq-studio PRIVATE viewseq_widgets Qt6::Widgets VTK::RenderingOpenGL2)
 target_compile_definitions(viewseq-studio PRIVATE VIEWSEQ_VERSION="${PROJECT_VERSION}")
 viewseq_set_warnings(viewseq-studio)
 

@@ -11,7 +11,8 @@ foreach(source IN LISTS widget_tests)
   set(target test_widgets_${name})
   add_executable(${target} ${source})
   set_target_properties(${target} PROPERTIES AUTOMOC ON)
-  target_link_libraries(${target} PRIVATE viewseq_widgets Qt6::Test)
+  # VTK::RenderingOpenGL2 for <vtk_glew.h>, which GL tests include before Qt GL headers.
+  target_link_libraries(${target} PRIVATE viewseq_widgets Qt6::Test VTK::RenderingOpenGL2)
   target_compile_definitions(${target} PRIVATE
     VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     VIEWSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
