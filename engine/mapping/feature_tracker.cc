@@ -186,7 +186,10 @@ void FeatureTracker::Detect(const cv::Mat& gray) {
       cv::goodFeaturesToTrack(gray(cell), corners, want, options_.quality_level,
                               options_.min_distance_px, cell_mask, options_.block_size, true,
                               options_.harris_k);
-      if (!corners.empty()) {
+      // Sub-pixel refinement needs room for its 3x3 search window (OpenCV asserts on cells
+      // smaller than 2 * 3 + 5 pixels, as in thumbnail-sized panoramas).
+      constexpr int kMinRefineCell = 2 * 3 + 5;
+      if (!corners.empty() && cell.width >= kMinRefineCell && cell.height >= kMinRefineCell) {
         cv::cornerSubPix(
             gray(cell), corners, cv::Size(3, 3), cv::Size(-1, -1),
             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.03));
