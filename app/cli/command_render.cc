@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli/command.h"
+#include "app/cli/pose_argument.h"
 #include "engine/core/error.h"
 #include "engine/core/object_class.h"
 #include "engine/io/atomic_file.h"
@@ -15,28 +16,6 @@
 
 namespace viewseq::cli {
 namespace {
-
-// "x y z qx qy qz qw" (TUM order, world_from_cam).
-Rigid3d ParsePose(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<double> values;
-  std::string token;
-  while (in >> token) {
-    char* end = nullptr;
-    const double value = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size() || !std::isfinite(value)) {
-      throw InputError("--pose: '" + token + "' is not a finite number");
-    }
-    values.push_back(value);
-  }
-  if (values.size() != 7) {
-    throw InputError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
-                     std::to_string(values.size()));
-  }
-  const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
-  if (q.norm() < 1e-9) throw InputError("--pose: the quaternion has zero norm");
-  return Rigid3d(q, Eigen::Vector3d(values[0], values[1], values[2]));
-}
 
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image) {
   std::string extension = path.extension().string();
@@ -65,7 +44,7 @@ cv::Mat ColoredLabels(const cv::Mat& labels) {
 
 int RunRender(const Args& args) {
   const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
-  const Rigid3d world_from_cam = ParsePose(args.Require("pose"));
+  const Rigid3d world_from_cam = ParsePoseArgument(args.Require("pose"));
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
   const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));
   const std::string out = args.Require("out");

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli/command.h"
+#include "app/cli/pose_argument.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/atomic_file.h"
@@ -18,27 +19,6 @@
 
 namespace viewseq::cli {
 namespace {
-
-Rigid3d ParseSynthPose(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<double> values;
-  std::string token;
-  while (in >> token) {
-    char* end = nullptr;
-    const double value = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size() || !std::isfinite(value)) {
-      throw InputError("--pose: '" + token + "' is not a finite number");
-    }
-    values.push_back(value);
-  }
-  if (values.size() != 7) {
-    throw InputError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
-                     std::to_string(values.size()));
-  }
-  const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
-  if (q.norm() < 1e-9) throw InputError("--pose: the quaternion has zero norm");
-  return Rigid3d(q, Eigen::Vector3d(values[0], values[1], values[2]));
-}
 
 void WritePngAtomically(const std::filesystem::path& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
@@ -52,7 +32,7 @@ void WritePngAtomically(const std::filesystem::path& path, const cv::Mat& image)
 
 int RunSynth(const Args& args) {
   const Map map = LoadMap(args.Require("map"));
-  const Rigid3d pose = ParseSynthPose(args.Require("pose"));
+  const Rigid3d pose = ParsePoseArgument(args.Require("pose"));
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
   const std::string method = args.GetOr("method", "proposed");
   std::shared_ptr<KeyframeImages> images;
