@@ -94,6 +94,30 @@ void ExperimentOptions::Check() const {
   filter.Check();
   placement.Check();
   CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
+  // Conditions are world presets; a misspelt name must fail here, before minutes of
+  // simulation, not when the recogniser images are rendered.
+  const std::vector<std::string> presets = ConditionPresetNames();
+  std::string preset_list;
+  for (const std::string& p : presets) preset_list += (preset_list.empty() ? "" : ", ") + p;
+  auto is_preset = [&](const std::string& name) {
+    return std::find(presets.begin(), presets.end(), name) != presets.end();
+  };
+  for (const std::string& c : recognizer_conditions) {
+    CheckOption(is_preset(c), "recognizer_conditions",
+                "'" + c + "' is not a condition preset (" + preset_list + ")");
+    // Training the recogniser on the evaluation traversal's condition would let it see the
+    // test conditions; training on the held-out condition would make the held-out figures
+    // meaningless.
+    CheckOption(c != test_condition, "recognizer_conditions",
+                "must not contain the evaluation condition '" + test_condition + "'");
+    CheckOption(c != recognizer_test_condition, "recognizer_conditions",
+                "must not contain the held-out condition '" + recognizer_test_condition + "'");
+  }
+  CheckOption(
+      is_preset(recognizer_test_condition), "recognizer_test_condition",
+      "'" + recognizer_test_condition + "' is not a condition preset (" + preset_list + ")");
+  CheckOption(is_preset(test_condition), "test_condition",
+              "'" + test_condition + "' is not a condition preset (" + preset_list + ")");
   CheckOption(recognizer_images_per_condition >= 1, "recognizer_images_per_condition",
               "must be at least 1");
   CheckOption(inputs_per_location >= 1, "inputs_per_location", "must be at least 1");

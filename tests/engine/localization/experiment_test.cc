@@ -12,6 +12,36 @@
 namespace viewseq {
 namespace {
 
+// Condition names are world presets, checked before anything runs; the recogniser may not be
+// trained on the evaluation or the held-out condition.
+TEST(Experiment, OptionsRefuseUnknownAndLeakingConditions) {
+  ExperimentOptions o = ExperimentOptions::Quick();
+  EXPECT_NO_THROW(o.Check());
+  for (const std::string& c : o.recognizer_conditions) {
+    EXPECT_NE(c, o.test_condition);
+    EXPECT_NE(c, o.recognizer_test_condition);
+  }
+  o.recognizer_conditions = {"acquisition", "overcast"};
+  EXPECT_THROW(o.Check(), OptionsError);
+  o = ExperimentOptions::Quick();
+  o.recognizer_conditions = {"acquisition", "test-a"};  // the evaluation condition
+  EXPECT_THROW(o.Check(), OptionsError);
+  o = ExperimentOptions::Quick();
+  o.recognizer_test_condition = "acquisition";  // also a training condition
+  EXPECT_THROW(o.Check(), OptionsError);
+  o = ExperimentOptions::Quick();
+  o.test_condition = "evening";
+  EXPECT_THROW(o.Check(), OptionsError);
+  o = ExperimentOptions::Quick();
+  o.recognizer_test_condition = "overcast";
+  EXPECT_THROW(o.Check(), OptionsError);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("viewseq_experiment_options_" + std::to_string(::getpid()));
+  EXPECT_THROW(RunExperiment(o, dir, Progress()), OptionsError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "dataset"));
+  std::filesystem::remove_all(dir);
+}
+
 // The quick experiment end to end, then the same learning from the folders it wrote.
 TEST(Experiment, QuickRunIsCompleteAndSelfConsistent) {
   const auto dir = std::filesystem::temp_directory_path() /
