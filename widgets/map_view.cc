@@ -803,11 +803,15 @@ void MapView::initializeGL() {
   w->SetMultiSamples(0);
   w->SetIsCurrent(true);
   w->InitializeFromCurrentContext();
-  // VTK asks for the context when it releases resources outside paintGL.
+  // VTK asks for the context whenever it allocates textures, including inside paintGL.
+  // QOpenGLWidget::makeCurrent() also rebinds the widget's framebuffer, which would make VTK
+  // attach its own render targets to Qt's framebuffer; so only switch when another context
+  // is current (for example when VTK releases resources outside paintGL).
   vtkNew<vtkCallbackCommand> make_current;
   make_current->SetClientData(this);
   make_current->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
-    static_cast<MapView*>(client)->makeCurrent();
+    auto* self = static_cast<MapView*>(client);
+    if (!IsWidgetContextCurrent(self)) self->makeCurrent();
   });
   w->AddObserver(vtkCommand::WindowMakeCurrentEvent, make_current);
   vtkNew<vtkCallbackCommand> is_current;
@@ -847,12 +851,6 @@ void MapView::paintGL() {
   w->SetReadyForRendering(true);
   w->Render();
   w->SetReadyForRendering(false);
-  // Copy VTK's display framebuffer into the widget's framebuffer explicitly: VTK may have
-  // rebound framebuffers while rendering, so "the current one" is not reliably Qt's.
-  state->PushFramebufferBindings();
-  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  w->BlitDisplayFramebuffer();
-  state->PopFramebufferBindings();
   state->Pop();
 }
 

@@ -118,9 +118,6 @@ class MapViewTest : public QObject {
     const QImage clean = view->Snapshot();
     const auto empty = view->ProjectToWidget(Eigen::Vector3d(2.0, 3.0, 0.0));
     QVERIFY(empty.has_value());
-    // Known bug: under Xvfb/llvmpipe VTK draws nothing into the widget's framebuffer (the
-    // snapshot is fully transparent), so this is marked and the rest of the test still runs.
-    QEXPECT_FAIL("", "VTK renders nothing into the QOpenGLWidget framebuffer (open bug)", Abort);
     QVERIFY(IsBackground(clean, *empty));
     // Hiding the trajectory layer clears its pixels.
     view->SetLayerVisible(MapLayer::kTruthTrajectory, false);
@@ -144,9 +141,7 @@ class MapViewTest : public QObject {
       QSKIP("baseline written");
     }
     QImage baseline(baseline_file);
-    // No baseline is committed while the view renders nothing (a blank baseline would pass
-    // falsely); write one with VIEWSEQ_UPDATE_BASELINES=1 once rendering works.
-    if (baseline.isNull()) QSKIP("no baseline yet: the map view renders nothing (open bug)");
+    QVERIFY2(!baseline.isNull(), qPrintable(baseline_file + " is missing"));
     baseline = baseline.convertToFormat(QImage::Format_RGB32);
     QCOMPARE(image.size(), baseline.size());
     // Tolerance: llvmpipe versions differ in rasterisation of line ends and blending; a pixel
