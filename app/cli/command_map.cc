@@ -29,6 +29,7 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.max_reprojection_px = args.GetDouble("max-reprojection-px", o.max_reprojection_px);
   o.max_point_distance_m = args.GetDouble("max-distance", o.max_point_distance_m);
   o.camera_height_m = args.GetDouble("camera-height", o.camera_height_m);
+  o.planar_motion = !args.Has("no-planar");
   o.user_scale_m = args.GetDouble("scale", o.user_scale_m);
   o.keyframe_every = static_cast<int>(args.GetInt("keyframe-every", o.keyframe_every));
   o.first_frame = static_cast<int>(args.GetInt("first", o.first_frame));
@@ -125,6 +126,7 @@ const CommandRegistrar kMap({
         {"max-reprojection-px", "PX", "reprojection error allowed in every frame", "1.5"},
         {"max-distance", "M", "points farther from the camera are dropped", "80"},
         {"camera-height", "M", "camera height above the ground (odometry is planar)", "1.2"},
+        {"no-planar", "", "with odometry: full 6-DOF poses instead of ground-plane motion", ""},
         {"scale", "M", "without odometry: translation per frame pair (0 = unit, up to scale)", "0"},
         {"keyframe-every", "N", "every N-th frame becomes a keyframe", "1"},
         {"bucket-size", "M", "bucket edge recorded for view synthesis", "2"},

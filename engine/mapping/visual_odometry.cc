@@ -330,7 +330,23 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
             -(cur_from_prev.RotationMatrix().transpose() * cur_from_prev.translation) /
             record.step_m;
       }
-      world_from_cam.push_back(world_from_prev * cur_from_prev.Inverse());
+      Rigid3d world_from_cur = world_from_prev * cur_from_prev.Inverse();
+      if (has_odometry && options.planar_motion) {
+        // On the ground plane: heading and horizontal step direction from the estimate, the
+        // step length kept, height and attitude those of a ground vehicle.
+        Eigen::Vector2d horizontal =
+            (world_from_cur.translation - world_from_prev.translation).head<2>();
+        if (horizontal.norm() > 1e-9 * std::max(1.0, record.step_m)) {
+          horizontal *= record.step_m / horizontal.norm();
+        } else {
+          horizontal.setZero();
+        }
+        const Eigen::Vector2d position = world_from_prev.translation.head<2>() + horizontal;
+        world_from_cur = WorldFromCamFromHeading(
+            Eigen::Vector3d(position.x(), position.y(), options.camera_height_m),
+            HeadingOfCamera(world_from_cur));
+      }
+      world_from_cam.push_back(world_from_cur);
       // A new reference once the baseline is long enough, after a fallback, or when the
       // features shared with the reference run low.
       if (f - reference >= options.pose_reference_frames || record.source != PoseSource::kVisual ||
@@ -507,6 +523,7 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       {"max_reprojection_px", options.max_reprojection_px},
       {"user_scale_m", options.user_scale_m},
       {"camera_height_m", options.camera_height_m},
+      {"planar_motion", options.planar_motion && has_odometry},
       {"min_track_length", options.min_track_length},
       {"min_parallax_deg", options.min_parallax_deg},
       {"max_reprojection_deg", options.max_reprojection_deg},

@@ -34,6 +34,12 @@ struct MappingOptions {
   double user_scale_m = 0;
   // Camera centre height above the ground (odometry is planar; the map's z is up).
   double camera_height_m = 1.2;
+  // With (planar) wheel odometry the vehicle drives on the ground: every pose is kept at
+  // camera_height_m without roll or pitch, its heading and the horizontal direction of its
+  // step from vision, the step length from odometry. Without it, the small pitch bias of
+  // monocular forward motion lets the map climb (full campus route: camera 2.7 m above its
+  // true height and 1.5 degrees of pitch after 150 m). Ignored without odometry.
+  bool planar_motion = true;
   // Triangulation: features tracked over at least this many consecutive frames, from the
   // first and last frame of the track.
   int min_track_length = 5;
