@@ -20,7 +20,9 @@ void ObjectRecognizerOptions::Check() const {
 }
 
 nlohmann::json ObjectRecognizerOptions::ToJson() const {
-  return {{"svm", svm.ToJson()}, {"max_training_samples", max_training_samples}};
+  return {{"svm", svm.ToJson()},
+          {"max_training_samples", max_training_samples},
+          {"group_folds", group_folds}};
 }
 
 ObjectRecognizer ObjectRecognizer::Train(const WindowTrainingSet& set,
@@ -57,11 +59,13 @@ ObjectRecognizer ObjectRecognizer::Train(const WindowTrainingSet& set,
     budget -= take;
   }
   std::vector<std::vector<double>> raw;
-  std::vector<int> labels;
+  std::vector<int> labels, groups;
   for (std::size_t i : chosen) {
     raw.push_back(set.samples[i].features);
     labels.push_back(static_cast<int>(set.samples[i].label));
+    groups.push_back(set.samples[i].group);
   }
+  if (!options.group_folds) groups.clear();
   ObjectRecognizer r;
   r.grid_ = set.grid;
   r.features_ = set.features;
@@ -71,7 +75,7 @@ ObjectRecognizer ObjectRecognizer::Train(const WindowTrainingSet& set,
   for (const auto& row : raw) scaled.push_back(r.scaling_.Apply(row));
   SvmTrainOptions svm_options = options.svm;
   svm_options.probability = true;
-  r.svm_ = SvmClassifier::Train(scaled, labels, svm_options, progress);
+  r.svm_ = SvmClassifier::Train(scaled, labels, svm_options, progress, groups);
   return r;
 }
 
@@ -128,6 +132,7 @@ nlohmann::json ObjectRecognizer::MetadataJson() const {
             {"c", svm_.selection().c},
             {"gamma", svm_.selection().gamma},
             {"cv_accuracy", svm_.selection().cv_accuracy},
+            {"cv_folds", svm_.selection().group_folds ? "one per group" : "stratified"},
             {"labels", svm_.labels()},
             {"classes", classes}}}};
 }

@@ -26,6 +26,10 @@ struct WindowRecognition {
 struct ObjectRecognizerOptions {
   SvmTrainOptions svm;              // RBF C-SVC, C and gamma by cross-validation
   int max_training_samples = 4000;  // random subset per training (class-stratified)
+  // When the samples come from two or more groups (WindowSample::group, e.g. lighting
+  // conditions), cross-validation holds out one group per fold: C and gamma are then chosen
+  // for a condition the model has not seen, which is what the recogniser faces at run time.
+  bool group_folds = true;
 
   void Check() const;
   nlohmann::json ToJson() const;

@@ -183,7 +183,7 @@ void SvmClassifier::CacheLabels() {
 
 SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
                                    const std::vector<int>& labels, const SvmTrainOptions& options,
-                                   const Progress& progress) {
+                                   const Progress& progress, const std::vector<int>& groups) {
   options.Check();
   SilenceLibsvm();
   if (rows.size() != labels.size() || rows.empty()) {
@@ -196,6 +196,15 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
   std::map<int, int> counts;
   for (int l : labels) ++counts[l];
   if (counts.size() < 2) throw ComputationError("SVM training needs at least two classes");
+  if (!groups.empty() && groups.size() != rows.size()) {
+    throw ComputationError("SVM training got " + std::to_string(groups.size()) + " group ids for " +
+                           std::to_string(rows.size()) + " rows");
+  }
+  std::map<int, int> group_fold;  // group id -> fold index
+  for (int g : groups) group_fold.emplace(g, 0);
+  const bool by_group = group_fold.size() >= 2;
+  int next_fold = 0;
+  for (auto& [g, fold] : group_fold) fold = next_fold++;
 
   SvmClassifier result;
   result.dimension_ = static_cast<int>(dim);
@@ -211,11 +220,12 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
     if (static_cast<int>(order.size()) > options.max_cv_samples) {
       order.resize(options.max_cv_samples);
     }
-    // Stratified folds: deal each class's samples round-robin.
+    // Stratified folds: deal each class's samples round-robin; or one fold per group.
     std::map<int, int> dealt;
     std::vector<int> fold_of(order.size());
+    const int folds = by_group ? static_cast<int>(group_fold.size()) : options.folds;
     for (std::size_t i = 0; i < order.size(); ++i) {
-      fold_of[i] = dealt[labels[order[i]]]++ % options.folds;
+      fold_of[i] = by_group ? group_fold[groups[order[i]]] : dealt[labels[order[i]]]++ % folds;
     }
     struct Point {
       double c, gamma, acc = 0;
@@ -228,8 +238,8 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
     std::mutex progress_mutex;
     ParallelFor(grid.size(), [&](std::size_t i) {
       progress.ThrowIfCancelled();
-      grid[i].acc = CrossValidate(rows, labels, order, fold_of, options.folds, options, grid[i].c,
-                                  grid[i].gamma);
+      grid[i].acc =
+          CrossValidate(rows, labels, order, fold_of, folds, options, grid[i].c, grid[i].gamma);
       std::lock_guard<std::mutex> lock(progress_mutex);
       progress.Update(0.8 * (++done) / grid.size(), "svm cross-validation");
     });
@@ -261,7 +271,7 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
   result.model_.reset(svm_train(&prob, &param.p));
   if (!result.model_) throw ComputationError("libsvm training failed");
   result.training_nodes_ = store;
-  result.selection_ = {best_c, best_gamma, best_acc};
+  result.selection_ = {best_c, best_gamma, best_acc, by_group && options.cross_validate};
   result.CacheLabels();
   progress.Update(1.0, "svm training");
   return result;

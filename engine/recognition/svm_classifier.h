@@ -37,7 +37,8 @@ struct SvmTrainOptions {
 struct SvmSelection {
   double c = 0;
   double gamma = 0;
-  double cv_accuracy = 0;  // fraction correct in cross-validation, 0 when not run
+  double cv_accuracy = 0;    // fraction correct in cross-validation, 0 when not run
+  bool group_folds = false;  // folds were whole groups (leave one group out)
 };
 
 // A trained libsvm model (RAII owner of svm_model). Labels are arbitrary integers. Move-only.
@@ -53,10 +54,15 @@ class SvmClassifier {
 
   // Trains on rows (already scaled) with integer labels; needs at least two distinct
   // labels. Throws ComputationError otherwise, OptionsError for bad options,
-  // CancelledError from `progress`.
+  // CancelledError from `progress`. `groups` (empty, or one id per row) says where each row
+  // came from (e.g. the lighting condition of its image): with two or more distinct groups,
+  // cross-validation holds out one group per fold instead of stratified random folds, so
+  // that C and gamma are chosen for data unlike the training data rather than for more of
+  // the same.
   static SvmClassifier Train(const std::vector<std::vector<double>>& rows,
                              const std::vector<int>& labels, const SvmTrainOptions& options,
-                             const Progress& progress = Progress());
+                             const Progress& progress = Progress(),
+                             const std::vector<int>& groups = {});
 
   bool IsTrained() const { return model_ != nullptr; }
   int Dimension() const { return dimension_; }

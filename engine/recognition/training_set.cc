@@ -1,10 +1,14 @@
 #include "engine/recognition/training_set.h"
 
+#include <algorithm>
 #include <array>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options.h"
+#include "engine/core/rng.h"
 #include "engine/recognition/file_util.h"
 
 namespace viewseq {
@@ -24,6 +28,47 @@ void WindowTrainingSet::Append(const WindowTrainingSet& other) {
                      grid.ToString() + " vs " + other.grid.ToString() + ")");
   }
   samples.insert(samples.end(), other.samples.begin(), other.samples.end());
+}
+
+void PhotometricJitter::Check() const {
+  CheckOption(exposure_min > 0 && exposure_min <= exposure_max, "exposure_min/exposure_max",
+              "must satisfy 0 < min <= max");
+  CheckOption(white_balance >= 0 && white_balance < 1, "white_balance", "must be in [0, 1)");
+  CheckOption(saturation_min >= 0 && saturation_min <= saturation_max,
+              "saturation_min/saturation_max", "must satisfy 0 <= min <= max");
+}
+
+nlohmann::json PhotometricJitter::ToJson() const {
+  return {{"exposure", {exposure_min, exposure_max}},
+          {"white_balance", white_balance},
+          {"saturation", {saturation_min, saturation_max}}};
+}
+
+cv::Mat JitterImage(const cv::Mat& image_bgr, const PhotometricJitter& jitter,
+                    unsigned long long seed) {
+  jitter.Check();
+  if (image_bgr.type() != CV_8UC3) throw InputError("jitter needs an 8-bit colour image");
+  Rng rng = MakeRng(seed, 0x717);
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const double gain = uniform(jitter.exposure_min, jitter.exposure_max);
+  std::array<double, 3> balance{};
+  for (double& b : balance) b = gain * uniform(1 - jitter.white_balance, 1 + jitter.white_balance);
+  const double saturation = uniform(jitter.saturation_min, jitter.saturation_max);
+  cv::Mat out(image_bgr.size(), CV_8UC3);
+  for (int y = 0; y < image_bgr.rows; ++y) {
+    const cv::Vec3b* in = image_bgr.ptr<cv::Vec3b>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < image_bgr.cols; ++x) {
+      const double luma = 0.114 * in[x][0] + 0.587 * in[x][1] + 0.299 * in[x][2];
+      for (int c = 0; c < 3; ++c) {
+        const double v = balance[c] * (luma + saturation * (in[x][c] - luma));
+        o[x][c] = cv::saturate_cast<std::uint8_t>(v);
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<ObjectClass> MajorityWindowLabels(const cv::Mat& labels, const WindowGrid& grid,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "engine/core/object_class.h"
@@ -20,6 +21,9 @@ struct WindowSample {
   std::vector<double> features;
   std::string source;  // image it came from, for reports
   int window = 0;      // window index in that image
+  // Where the image came from (e.g. the index of its lighting condition); samples of one
+  // group are held out together in the recogniser's cross-validation.
+  int group = 0;
 };
 
 // Windows for training or evaluating an object recogniser. Every sample was cut with
@@ -46,6 +50,23 @@ std::vector<ObjectClass> MajorityWindowLabels(const cv::Mat& labels, const Windo
 // naming `source` when sizes differ from the set's grid.
 int AddLabelledImage(WindowTrainingSet& set, const cv::Mat& image_bgr, const cv::Mat& labels,
                      const std::string& source, double min_fraction = 0.6);
+
+// A random photometric change of a whole image, for training-set augmentation: the
+// recogniser should not learn the colour of one day's light. Per image: exposure gain,
+// per-channel white balance and saturation (0 = grey, 1 = unchanged), applied as
+// out = gain * balance_c * (luma + saturation * (in_c - luma)), clipped to [0, 255].
+struct PhotometricJitter {
+  double exposure_min = 0.75, exposure_max = 1.3;
+  double white_balance = 0.12;  // each channel's gain in [1 - x, 1 + x]
+  double saturation_min = 0.0, saturation_max = 1.2;
+
+  void Check() const;
+  nlohmann::json ToJson() const;
+};
+
+// Applies one draw of `jitter` (seeded by `seed`) to a CV_8UC3 image.
+cv::Mat JitterImage(const cv::Mat& image_bgr, const PhotometricJitter& jitter,
+                    unsigned long long seed);
 
 // A window-label file: per-window classes of real images, written by the studio's labelling
 // tool next to the images (docs/formats.md, "Window-label file"). Image names are relative

@@ -62,6 +62,39 @@ WindowTrainingSet MakeSet(int images, std::uint64_t seed) {
   return set;
 }
 
+TEST(PhotometricJitter, IdentityGreyAndReproducible) {
+  cv::Mat image, labels;
+  MakeScene(3, image, labels);
+  PhotometricJitter none;
+  none.exposure_min = none.exposure_max = 1.0;
+  none.white_balance = 0;
+  none.saturation_min = none.saturation_max = 1.0;
+  cv::Mat same = JitterImage(image, none, 1);
+  cv::Mat diff;
+  cv::absdiff(same, image, diff);
+  double max_diff = 0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff);
+  EXPECT_LE(max_diff, 1.0);  // rounding only
+  PhotometricJitter grey = none;
+  grey.saturation_max = grey.saturation_min = 0;
+  const cv::Mat g = JitterImage(image, grey, 1);
+  for (int y = 0; y < g.rows; y += 7) {
+    for (int x = 0; x < g.cols; x += 7) {
+      const cv::Vec3b p = g.at<cv::Vec3b>(y, x);
+      EXPECT_LE(std::abs(p[0] - p[2]), 1);
+      EXPECT_LE(std::abs(p[1] - p[2]), 1);
+    }
+  }
+  const PhotometricJitter wide;
+  const cv::Mat a = JitterImage(image, wide, 7), b = JitterImage(image, wide, 7);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
+  EXPECT_GT(cv::norm(a, JitterImage(image, wide, 8), cv::NORM_L1), 0.0);
+  PhotometricJitter bad;
+  bad.exposure_min = 2;
+  bad.exposure_max = 1;
+  EXPECT_THROW(JitterImage(image, bad, 1), OptionsError);
+}
+
 TEST(WindowGrid, TilesFromTheTopLeft) {
   const WindowGrid grid(65, 40, 16);
   EXPECT_EQ(grid.cols(), 4);

@@ -54,6 +54,43 @@ TEST(SvmClassifier, SeparatesBlobsWithCrossValidatedParameters) {
   EXPECT_GT(svm.ProbabilityOf(test[0], test_labels[0]), 0.5);
 }
 
+// Two groups whose classes sit on opposite sides: random folds see both groups and find the
+// pattern, folds by group must predict one group from the other and fail. The choice of folds
+// is what the cross-validated accuracy reports.
+TEST(SvmClassifier, GroupFoldsHoldOutWholeGroups) {
+  Rng rng = MakeRng(5);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::vector<std::vector<double>> rows;
+  std::vector<int> labels, groups;
+  for (int g = 0; g < 2; ++g) {
+    for (int c = 0; c < 2; ++c) {
+      for (int i = 0; i < 40; ++i) {
+        const double side = (c == g) ? -0.7 : 0.7;  // group 1 swaps the sides
+        rows.push_back({side + noise(rng), (g == 0 ? -0.7 : 0.7) + noise(rng)});
+        labels.push_back(c + 1);
+        groups.push_back(g);
+      }
+    }
+  }
+  SvmTrainOptions o;
+  o.probability = false;
+  const SvmClassifier stratified = SvmClassifier::Train(rows, labels, o);
+  EXPECT_FALSE(stratified.selection().group_folds);
+  EXPECT_GT(stratified.selection().cv_accuracy, 0.9);
+  const SvmClassifier grouped = SvmClassifier::Train(rows, labels, o, Progress(), groups);
+  EXPECT_TRUE(grouped.selection().group_folds);
+  EXPECT_LT(grouped.selection().cv_accuracy, 0.6);
+  // The final model is trained on everything either way.
+  int correct = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) correct += grouped.Predict(rows[i]) == labels[i];
+  EXPECT_GT(correct, 0.9 * rows.size());
+  // One group only: ordinary stratified folds; a wrong number of group ids is an error.
+  const SvmClassifier one =
+      SvmClassifier::Train(rows, labels, o, Progress(), std::vector<int>(rows.size(), 3));
+  EXPECT_FALSE(one.selection().group_folds);
+  EXPECT_THROW(SvmClassifier::Train(rows, labels, o, Progress(), {0, 1}), ComputationError);
+}
+
 TEST(SvmClassifier, SaveLoadPredictsTheSame) {
   std::vector<std::vector<double>> rows;
   std::vector<int> labels;
