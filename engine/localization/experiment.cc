@@ -1,6 +1,7 @@
 #include "engine/localization/experiment.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "engine/localization/experiment_data.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/visual_odometry.h"
+#include "engine/recognition/training_set.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_synthesizer.h"
 #include "engine/world/condition.h"
@@ -61,6 +63,70 @@ Rigid3d OffsetPose(const Location& location, double camera_height_m, double alon
   const Eigen::Vector2d p = location.position + along_m * forward + lateral_m * right;
   return WorldFromCamFromHeading(Eigen::Vector3d(p.x(), p.y(), camera_height_m),
                                  location.heading_rad + heading_offset_rad);
+}
+
+// Where the proposed views go wrong, per location and for all views: windows filled by the
+// homography of their map points and windows without points (filled by the sky rule: a
+// rotation-only mapping, right for sky only), split at the horizon, each with the share of
+// windows whose generated label (majority, 60 %) equals the actual view's, and what the
+// empty windows below the horizon really show.
+nlohmann::json DiagnoseProposedViews(const std::vector<std::pair<int, int>>& jobs,
+                                     const std::vector<std::vector<WindowRecord>>& records,
+                                     const ExperimentData& data, const ExperimentReport& report,
+                                     int window_px) {
+  const WindowGrid grid(report.camera.width(), report.camera.height(), window_px);
+  const double horizon_row = report.camera.height() / 2.0;
+  struct Tally {
+    int windows = 0, labelled = 0, agree = 0;
+    std::array<int, kObjectClassCount + 1> truth{};  // actual classes, by ObjectClass id
+    void Add(ObjectClass actual, ObjectClass generated) {
+      ++windows;
+      ++truth[static_cast<int>(actual)];
+      if (actual == ObjectClass::kVoid) return;
+      ++labelled;
+      agree += actual == generated;
+    }
+    nlohmann::json ToJson() const {
+      nlohmann::json classes = nlohmann::json::object();
+      for (int c = 1; c <= kObjectClassCount; ++c) {
+        classes[std::string(ObjectClassName(static_cast<ObjectClass>(c)))] = truth[c];
+      }
+      return {{"windows", windows},
+              {"label_agreement", labelled > 0 ? static_cast<double>(agree) / labelled : 0.0},
+              {"actual_classes", classes}};
+    }
+  };
+  // Index 0: homography above the horizon, 1: homography below, 2: sky rule above, 3: below.
+  const char* kNames[4] = {"points_above_horizon", "points_below_horizon", "empty_above_horizon",
+                           "empty_below_horizon"};
+  std::array<Tally, 4> all;
+  std::vector<std::array<Tally, 4>> per_location(report.locations.size());
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const auto [l, v] = jobs[j];
+    const cv::Mat& actual_labels = data.views[0][l][v].labels;
+    const cv::Mat& generated_labels = data.views[1][l][v].labels;
+    if (actual_labels.empty() || generated_labels.empty()) continue;
+    const auto a = MajorityWindowLabels(actual_labels, grid);
+    const auto g = MajorityWindowLabels(generated_labels, grid);
+    for (std::size_t w = 0; w < records[j].size() && w < a.size(); ++w) {
+      const WindowRecord& r = records[j][w];
+      const bool below = r.rect.y + 0.5 * r.rect.height > horizon_row;
+      const bool empty = r.rule != FillRule::kHomography;
+      const int k = (empty ? 2 : 0) + (below ? 1 : 0);
+      all[k].Add(a[w], g[w]);
+      per_location[l][k].Add(a[w], g[w]);
+    }
+  }
+  nlohmann::json out = nlohmann::json::object();
+  for (int k = 0; k < 4; ++k) out[kNames[k]] = all[k].ToJson();
+  nlohmann::json locations = nlohmann::json::array();
+  for (std::size_t l = 0; l < per_location.size(); ++l) {
+    nlohmann::json lj = {{"id", report.locations[l].id}};
+    for (int k = 0; k < 4; ++k) lj[kNames[k]] = per_location[l][k].ToJson();
+    locations.push_back(lj);
+  }
+  out["per_location"] = locations;
+  return out;
 }
 
 }  // namespace
@@ -118,6 +184,9 @@ void ExperimentOptions::Check() const {
       "'" + recognizer_test_condition + "' is not a condition preset (" + preset_list + ")");
   CheckOption(is_preset(test_condition), "test_condition",
               "'" + test_condition + "' is not a condition preset (" + preset_list + ")");
+  CheckOption(recognizer_jitter_copies >= 0 && recognizer_jitter_copies <= 10,
+              "recognizer_jitter_copies", "must be in [0, 10]");
+  recognizer_jitter.Check();
   CheckOption(recognizer_images_per_condition >= 1, "recognizer_images_per_condition",
               "must be at least 1");
   CheckOption(inputs_per_location >= 1, "inputs_per_location", "must be at least 1");
@@ -150,6 +219,8 @@ nlohmann::json ExperimentOptions::ToJson() const {
           {"recognizer_conditions", recognizer_conditions},
           {"recognizer_test_condition", recognizer_test_condition},
           {"recognizer_images_per_condition", recognizer_images_per_condition},
+          {"recognizer_jitter_copies", recognizer_jitter_copies},
+          {"recognizer_jitter", recognizer_jitter.ToJson()},
           {"test_condition", test_condition},
           {"test_lateral_offset_m", test_lateral_offset_m},
           {"test_heading_jitter_deg", test_heading_jitter_deg},
@@ -263,6 +334,9 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   }
   RenderOptions render;
   render.threads = 1;
+  // Per proposed view and window: the fill rule and whether the window is below the horizon
+  // (views are level, so the horizon is the principal row), for the synthesis diagnosis.
+  std::vector<std::vector<WindowRecord>> proposed_records(jobs.size());
   std::atomic<int> done{0};
   ParallelFor(jobs.size(), [&](std::size_t j) {
     const auto [l, v] = jobs[j];
@@ -273,10 +347,13 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
     data.views[0][l][v] = {actual.color, actual.labels};
     GeneratedView p = proposed.Generate(pose, report.camera);
     data.views[1][l][v] = {p.image, p.labels};
+    proposed_records[j] = std::move(p.windows);
     GeneratedView s = scaling.Generate(pose, report.camera);
     data.views[2][l][v] = {s.image, s.labels};
     progress.Update(0.5 + 0.2 * (++done) / jobs.size(), "views");
   });
+  report.extra["synthesis_diagnosis"] =
+      DiagnoseProposedViews(jobs, proposed_records, data, report, options.window_px);
   clock.Done("views");
 
   // Evaluation traversal: another day, offset sideways, small heading jitter.
@@ -304,7 +381,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   // Recogniser images: pinhole views along the acquisition road with varied headings, under
   // the training conditions; held-out images under another condition at other poses.
   auto recognizer_images = [&](const std::string& condition_name, std::uint64_t stream, int count,
-                               std::vector<LabelledImage>& out) {
+                               int group, std::vector<LabelledImage>& out) {
     const Condition condition = ConditionPreset(condition_name);
     Rng pick = MakeRng(options.seed, stream);
     std::uniform_int_distribution<std::size_t> frame(0, simulation.truth.size() - 1);
@@ -322,16 +399,16 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
       RenderOptions r = render;
       r.noise_seed = HashMix(stream, i);
       RenderResult rr = renderer.Render(report.camera, poses[i], condition, r);
-      out[first + i] = {rr.color, rr.labels};
+      out[first + i] = {rr.color, rr.labels, group};
     });
   };
   for (std::size_t c = 0; c < options.recognizer_conditions.size(); ++c) {
     recognizer_images(options.recognizer_conditions[c], 100 + c,
-                      options.recognizer_images_per_condition, data.recognizer_train);
+                      options.recognizer_images_per_condition, static_cast<int>(c),
+                      data.recognizer_train);
   }
-  // The actual training views are labelled renders too (acquisition condition).
   recognizer_images(options.recognizer_test_condition, 999, options.recognizer_images_per_condition,
-                    data.recognizer_test);
+                    0, data.recognizer_test);
   clock.Done("recogniser images");
   simulation = {};
 

@@ -51,6 +51,11 @@ struct ExperimentOptions {
   std::vector<std::string> recognizer_conditions = {"acquisition", "test-b"};
   std::string recognizer_test_condition = "test-a";
   int recognizer_images_per_condition = 12;
+  // Photometrically jittered copies of every recogniser image added to its training set (0 =
+  // none): the training conditions are only two days, and a recogniser that learns their
+  // colours misreads the light of any other (on test-a, a grey overcast sky as building).
+  int recognizer_jitter_copies = 2;
+  PhotometricJitter recognizer_jitter;
   // The evaluation traversal: condition, lateral offset, heading jitter, inputs per location
   // (spaced `input_spacing_m` along the heading, centred on the location).
   std::string test_condition = "test-a";
@@ -90,6 +95,17 @@ struct MethodResult {
   // Training views per location (five consecutive views) and their window recognitions.
   std::vector<std::vector<cv::Mat>> views;
   std::vector<std::vector<std::vector<WindowRecognition>>> view_windows;
+  // Per location, how alike this method's views are to the actual views at the same
+  // viewpoints (mean over the views, fraction of windows): `recognised_agreement` compares
+  // the recogniser's window classes, `label_agreement` the majority classes of the label
+  // images (the generated labels warped from the keyframes against the renderer's); NaN
+  // when a view has no label image.
+  std::vector<double> recognised_agreement;
+  std::vector<double> label_agreement;
+  // The recogniser's accuracy on this method's views against their own label images
+  // (windows with a 60 % majority; NaN without label images): separates "the view shows the
+  // wrong thing" (label agreement) from "the recogniser misreads what the view shows".
+  double recognizer_accuracy_on_views = 0;
 };
 
 // One row of the sensitivity table.

@@ -18,6 +18,7 @@ namespace viewseq {
 struct LabelledImage {
   cv::Mat image;   // CV_8UC3
   cv::Mat labels;  // CV_8UC1 ObjectClass ids; may be empty
+  int group = 0;   // recogniser images: index of the condition it was rendered under
 };
 
 struct ExperimentData {

@@ -3,12 +3,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/core/parallel.h"
+#include "engine/core/rng.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_data.h"
 
@@ -37,7 +39,15 @@ TrainedRecognizer TrainRecognizer(const ExperimentData& data, const WindowGrid& 
   for (std::size_t i = 0; i < data.recognizer_train.size(); ++i) {
     const LabelledImage& li = data.recognizer_train[i];
     if (li.labels.empty()) continue;
+    const std::size_t first = train.samples.size();
     AddLabelledImage(train, li.image, li.labels, "recogniser image " + std::to_string(i));
+    for (int k = 0; k < options.recognizer_jitter_copies; ++k) {
+      AddLabelledImage(
+          train,
+          JitterImage(li.image, options.recognizer_jitter, HashMix(options.seed, 1000 * i + k)),
+          li.labels, "recogniser image " + std::to_string(i) + " jittered");
+    }
+    for (std::size_t k = first; k < train.samples.size(); ++k) train.samples[k].group = li.group;
   }
   TrainedRecognizer out;
   out.recognizer = std::make_shared<ObjectRecognizer>(
@@ -136,6 +146,51 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
     for (const LabelledImage& li : data.views[m][l]) result.views[l].push_back(li.image);
   }
   result.view_windows = rec.views[m];
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int own_total = 0, own_correct = 0;
+  for (int l = 0; l < n; ++l) {
+    for (std::size_t v = 0; v < data.views[m][l].size() && v < rec.views[m][l].size(); ++v) {
+      const cv::Mat& labels = data.views[m][l][v].labels;
+      if (labels.empty() || labels.size() != data.views[m][l][v].image.size()) continue;
+      const auto truth = MajorityWindowLabels(labels, grid);
+      for (std::size_t w = 0; w < truth.size() && w < rec.views[m][l][v].size(); ++w) {
+        if (truth[w] == ObjectClass::kVoid) continue;
+        ++own_total;
+        own_correct += truth[w] == rec.views[m][l][v][w].label;
+      }
+    }
+  }
+  result.recognizer_accuracy_on_views =
+      own_total > 0 ? static_cast<double>(own_correct) / own_total : nan;
+  for (int l = 0; l < n; ++l) {
+    double recognised = 0, labelled = 0;
+    int views = 0, labelled_views = 0;
+    const std::size_t count = std::min(rec.views[m][l].size(), rec.views[0][l].size());
+    for (std::size_t v = 0; v < count; ++v) {
+      const auto& a = rec.views[0][l][v];
+      const auto& b = rec.views[m][l][v];
+      int same = 0;
+      for (std::size_t w = 0; w < a.size() && w < b.size(); ++w) same += a[w].label == b[w].label;
+      recognised += a.empty() ? 0.0 : static_cast<double>(same) / a.size();
+      ++views;
+      const cv::Mat& la = data.views[0][l][v].labels;
+      const cv::Mat& lb = data.views[m][l][v].labels;
+      if (la.empty() || lb.empty() || la.size() != lb.size()) continue;
+      const auto wa = MajorityWindowLabels(la, grid);
+      const auto wb = MajorityWindowLabels(lb, grid);
+      int both = 0, equal = 0;
+      for (std::size_t w = 0; w < wa.size() && w < wb.size(); ++w) {
+        if (wa[w] == ObjectClass::kVoid) continue;
+        ++both;
+        equal += wa[w] == wb[w];
+      }
+      if (both == 0) continue;
+      labelled += static_cast<double>(equal) / both;
+      ++labelled_views;
+    }
+    result.recognised_agreement.push_back(views > 0 ? recognised / views : nan);
+    result.label_agreement.push_back(labelled_views > 0 ? labelled / labelled_views : nan);
+  }
   return result;
 }
 
@@ -287,6 +342,16 @@ nlohmann::json ExperimentReport::ToJson() const {
       mj["per_location"][k]["id"] = locations[k].id;
     }
     mj["single_view_accuracy"] = r.single_view_accuracy;
+    auto finite_or_null = [](const std::vector<double>& v) {
+      nlohmann::json a = nlohmann::json::array();
+      for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
+      return a;
+    };
+    mj["recognizer_accuracy_on_views"] = std::isfinite(r.recognizer_accuracy_on_views)
+                                             ? nlohmann::json(r.recognizer_accuracy_on_views)
+                                             : nlohmann::json();
+    mj["recognised_agreement_with_actual"] = finite_or_null(r.recognised_agreement);
+    mj["label_agreement_with_actual"] = finite_or_null(r.label_agreement);
     mj["paper_recognition_rate"] = PaperTable::kRecognitionRate[m];
     mj["paper_highest_score_rate"] = PaperTable::kHighestScoreRate[m];
     mj["beliefs"] = r.beliefs;
@@ -303,6 +368,27 @@ nlohmann::json ExperimentReport::ToJson() const {
     table[ViewMethodName(static_cast<ViewMethod>(m))] = mj;
   }
   j["methods"] = table;
+  // The recogniser's window classes of every view and test input, one string per image with
+  // one ObjectClass id digit per window in window order (for comparing views by hand).
+  auto class_string = [](const std::vector<WindowRecognition>& windows) {
+    std::string s;
+    for (const WindowRecognition& w : windows) s.push_back(static_cast<char>('0' + int(w.label)));
+    return s;
+  };
+  nlohmann::json windows = nlohmann::json::object();
+  nlohmann::json tests = nlohmann::json::array();
+  for (const auto& t : test_windows) tests.push_back(class_string(t));
+  windows["test"] = tests;
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    nlohmann::json per_location = nlohmann::json::array();
+    for (const auto& location : methods[m].view_windows) {
+      nlohmann::json views = nlohmann::json::array();
+      for (const auto& v : location) views.push_back(class_string(v));
+      per_location.push_back(views);
+    }
+    windows[ViewMethodName(static_cast<ViewMethod>(m))] = per_location;
+  }
+  j["window_classes"] = windows;
   if (recognizer) j["object_model"] = recognizer->MetadataJson();
   j["picture_locations"] = picture_locations;
   nlohmann::json sens = nlohmann::json::array();
@@ -369,9 +455,17 @@ std::string ExperimentReport::ToMarkdown() const {
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(PaperTable::kHighestScoreRate[m]);
   md << " |\n| Single view, no filter (argmax)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
-  md << " | | | |\n\n## Per location (recognized / highest of " << options.inputs_per_location
-     << " inputs)\n\n| location | actual | proposed | scaling "
-     << "|\n|---|---|---|---|\n";
+  md << " | | | |\n| Recogniser accuracy on the views (vs their label images)";
+  for (int m = 0; m < 3; ++m) md << " | " << Fixed(100 * methods[m].recognizer_accuracy_on_views);
+  md << " | | | |\n\n## Per location\n\nRecognized / highest of " << options.inputs_per_location
+     << " inputs per method; then the agreement of the proposed and scaled views with the "
+        "actual views at the same viewpoints (% of windows): recogniser classes, and label "
+        "images (generated labels warped from the keyframes vs the renderer's).\n\n"
+        "| location | actual | proposed | scaling | proposed rec. agr. | scaling rec. agr. | "
+        "proposed label agr. | scaling label agr. |\n|---|---|---|---|---|---|---|---|\n";
+  auto agreement = [](const std::vector<double>& v, std::size_t l) {
+    return l < v.size() ? Fixed(100 * v[l]) : std::string("-");
+  };
   for (std::size_t l = 0; l < locations.size(); ++l) {
     md << "| " << locations[l].id;
     for (int m = 0; m < 3; ++m) {
@@ -381,6 +475,8 @@ std::string ExperimentReport::ToMarkdown() const {
       else
         md << " | -";
     }
+    for (int m = 1; m < 3; ++m) md << " | " << agreement(methods[m].recognised_agreement, l);
+    for (int m = 1; m < 3; ++m) md << " | " << agreement(methods[m].label_agreement, l);
     md << " |\n";
   }
   md << "\n## Object recognition on the held-out condition (" << options.recognizer_test_condition
