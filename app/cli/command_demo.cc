@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/cli/command.h"
+#include "app/cli/command_demo_args.h"
 #include "engine/core/error.h"
 #include "engine/io/project_file.h"
 #include "engine/localization/experiment.h"
@@ -23,6 +24,7 @@ ExperimentOptions OptionsFromArgs(const Args& args) {
   o.sensitivity = args.Has("sensitivity");
   o.inputs_per_location =
       static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
+  ApplyLearningArgs(args, o);
   return o;
 }
 
@@ -75,7 +77,14 @@ const CommandRegistrar kDemo({
      {"window-px", "PX", "object-recognition window size", "20 (quick: 10)"},
      {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
      {"inputs-per-location", "N", "test inputs around each location", "5"},
-     {"sensitivity", "", "also measure window size, feature set and encoding", ""}},
+     {"sensitivity", "", "also measure window size, feature set and encoding", ""},
+     {"jitter-copies", "N", "photometrically jittered copies per recogniser image", "2"},
+     {"stratified-folds", "", "recogniser cross-validation by random folds, not by condition", ""},
+     {"likelihood", "NAME", "location-SVM output as likelihood: probability or decision",
+      "probability"},
+     {"p-stay", "P", "Markov motion model: probability of staying", "0.6"},
+     {"p-advance", "P", "Markov motion model: probability of moving to the next location", "0.38"},
+     {"epsilon", "E", "belief above which a location counts as non-zero", "0.001"}},
     RunDemo,
 });
 

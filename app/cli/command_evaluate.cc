@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "app/cli/command.h"
+#include "app/cli/command_demo_args.h"
 #include "engine/core/error.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_outputs.h"
@@ -24,6 +25,7 @@ int RunEvaluate(const Args& args) {
   o.experiment.view_hfov_deg = args.GetDouble("hfov", o.experiment.view_hfov_deg);
   if (auto e = args.Get("encoding")) o.experiment.location.encoding = LocationEncodingFromName(*e);
   o.experiment.sensitivity = args.Has("sensitivity");
+  ApplyLearningArgs(args, o.experiment);
   const std::filesystem::path out = args.Require("out");
   const Progress progress = MakeTerminalProgress();
   const ExperimentReport report = EvaluateRoute(o, progress);
@@ -50,7 +52,12 @@ const CommandRegistrar kEvaluate({
      {"hfov", "DEG", "horizontal field of view of the views", "80"},
      {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
      {"quick", "", "the quick preset's learning settings", ""},
-     {"sensitivity", "", "also measure window size, feature set and encoding", ""}},
+     {"sensitivity", "", "also measure window size, feature set and encoding", ""},
+     {"likelihood", "NAME", "location-SVM output as likelihood: probability or decision",
+      "probability"},
+     {"p-stay", "P", "Markov motion model: probability of staying", "0.6"},
+     {"p-advance", "P", "Markov motion model: probability of moving to the next location", "0.38"},
+     {"epsilon", "E", "belief above which a location counts as non-zero", "0.001"}},
     RunEvaluate,
 });
 

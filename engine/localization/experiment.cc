@@ -79,9 +79,12 @@ nlohmann::json DiagnoseProposedViews(const std::vector<std::pair<int, int>>& job
   struct Tally {
     int windows = 0, labelled = 0, agree = 0;
     std::array<int, kObjectClassCount + 1> truth{};  // actual classes, by ObjectClass id
+    // confusion[actual][generated] by ObjectClass id (0 = no 60 % majority)
+    std::array<std::array<int, kObjectClassCount + 1>, kObjectClassCount + 1> confusion{};
     void Add(ObjectClass actual, ObjectClass generated) {
       ++windows;
       ++truth[static_cast<int>(actual)];
+      ++confusion[static_cast<int>(actual)][static_cast<int>(generated)];
       if (actual == ObjectClass::kVoid) return;
       ++labelled;
       agree += actual == generated;
@@ -93,7 +96,8 @@ nlohmann::json DiagnoseProposedViews(const std::vector<std::pair<int, int>>& job
       }
       return {{"windows", windows},
               {"label_agreement", labelled > 0 ? static_cast<double>(agree) / labelled : 0.0},
-              {"actual_classes", classes}};
+              {"actual_classes", classes},
+              {"confusion_actual_by_generated_void_sky_tree_building_uniform_other", confusion}};
     }
   };
   // Index 0: homography above the horizon, 1: homography below, 2: sky rule above, 3: below.
