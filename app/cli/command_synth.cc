@@ -50,6 +50,9 @@ int RunSynth(const Args& args) {
     options.near_m = args.GetDouble("near", options.near_m);
     options.far_m = args.GetDouble("far", options.far_m);
     options.sky_max_angle_deg = args.GetDouble("sky-angle", options.sky_max_angle_deg);
+    options.ground_fallback = !args.Has("no-ground");
+    options.ground_max_source_distance_m =
+        args.GetDouble("ground-distance", options.ground_max_source_distance_m);
     const ViewSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else if (method == "scaling") {
@@ -95,6 +98,8 @@ const CommandRegistrar kRegistrar({
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
+        {"no-ground", "", "no ground-plane mapping of windows without points (proposed)", ""},
+        {"ground-distance", "M", "ground patches need a keyframe this close (proposed)", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula (scaling)", "20"},
         {"dataset", "DIR", "dataset whose label images are warped along", ""},
         {"out", "V.png", "generated image", ""},

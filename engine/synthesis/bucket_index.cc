@@ -12,6 +12,27 @@ namespace {
 
 // Buckets per edge of a block (the coarse level of the index).
 constexpr int kBlockEdge = 8;
+// Octree levels inside a bucket (2^5 = 32 cells per edge at the finest), and the most points
+// a node holds before it is split.
+constexpr int kOctreeLevels = 5;
+constexpr int kLeafPoints = 8;
+
+// Cell code of a point inside its bucket: the bits of the three cell coordinates interleaved
+// from the coarsest level down, so that each octree node is a contiguous range of codes.
+std::uint32_t MortonCode(const Eigen::Vector3d& p, const Eigen::Vector3d& bucket_min,
+                         double bucket_size) {
+  constexpr int cells = 1 << kOctreeLevels;
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(static_cast<int>((p[a] - bucket_min[a]) / bucket_size * cells), 0, cells - 1);
+  }
+  std::uint32_t code = 0;
+  for (int bit = kOctreeLevels - 1; bit >= 0; --bit) {
+    code =
+        (code << 3) | (((c[0] >> bit) & 1) << 2) | (((c[1] >> bit) & 1) << 1) | ((c[2] >> bit) & 1);
+  }
+  return code;
+}
 
 Eigen::Vector4d PlaneInWorld(const Rigid3d& world_from_cam, const Eigen::Vector3d& normal_in_cam,
                              double offset) {
@@ -109,6 +130,28 @@ BucketIndex::BucketIndex(const std::vector<Eigen::Vector3d>& points, double buck
     sorted_[i] = keyed[i].second;
     sorted_points_[i] = points_[keyed[i].second];
   }
+  // Each bucket's points in cell-code order, and its octree.
+  std::vector<std::uint32_t> codes(sorted_.size());
+  std::vector<std::pair<std::uint32_t, int>> order;
+  for (Bucket& bucket : buckets_) {
+    order.clear();
+    for (int i = bucket.begin; i < bucket.end; ++i) {
+      order.push_back({MortonCode(sorted_points_[i], bucket.box_min, bucket_size_m_), sorted_[i]});
+    }
+    std::sort(order.begin(), order.end());
+    for (int i = bucket.begin; i < bucket.end; ++i) {
+      const auto& [code, index] = order[static_cast<std::size_t>(i - bucket.begin)];
+      codes[i] = code;
+      sorted_[i] = index;
+      sorted_points_[i] = points_[index];
+    }
+    Node root;
+    root.begin = bucket.begin;
+    root.end = bucket.end;
+    bucket.root = static_cast<int>(nodes_.size());
+    nodes_.push_back(root);
+    BuildNodes(bucket.root, 0, codes);
+  }
   std::map<std::tuple<int, int, int>, int> block_of;
   for (std::size_t b = 0; b < buckets_.size(); ++b) {
     const Eigen::Vector3i& k = buckets_[b].key;
@@ -124,6 +167,134 @@ BucketIndex::BucketIndex(const std::vector<Eigen::Vector3d>& points, double buck
     }
     blocks_[it->second].buckets.push_back(static_cast<int>(b));
   }
+}
+
+void BucketIndex::BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes) {
+  {
+    Node& n = nodes_[node];
+    n.box_min = n.box_max = sorted_points_[n.begin];
+    n.sum.setZero();
+    for (int i = n.begin; i < n.end; ++i) {
+      n.box_min = n.box_min.cwiseMin(sorted_points_[i]);
+      n.box_max = n.box_max.cwiseMax(sorted_points_[i]);
+      n.sum += sorted_points_[i];
+    }
+    if (n.end - n.begin <= kLeafPoints || depth == kOctreeLevels) return;
+  }
+  const int shift = 3 * (kOctreeLevels - 1 - depth);
+  const int first = static_cast<int>(nodes_.size());
+  const int begin = nodes_[node].begin, end = nodes_[node].end;
+  for (int i = begin; i < end;) {
+    const std::uint32_t octant = (codes[i] >> shift) & 7u;
+    int j = i + 1;
+    while (j < end && ((codes[j] >> shift) & 7u) == octant) ++j;
+    Node child;
+    child.begin = i;
+    child.end = j;
+    nodes_.push_back(child);
+    i = j;
+  }
+  const int count = static_cast<int>(nodes_.size()) - first;
+  nodes_[node].first_child = first;
+  nodes_[node].child_count = count;
+  for (int c = 0; c < count; ++c) BuildNodes(first + c, depth + 1, codes);
+}
+
+namespace {
+
+// Window of a pixel position, as the synthesis bins points.
+struct WindowBinner {
+  double fx, fy, cx, cy;
+  int window_px, cols, rows;
+  int Of(const Eigen::Vector3d& p) const {
+    const double u = fx * p.x() / p.z() + cx, v = fy * p.y() / p.z() + cy;
+    const int col = std::clamp(static_cast<int>(std::floor((u + 0.5) / window_px)), 0, cols - 1);
+    const int row = std::clamp(static_cast<int>(std::floor((v + 0.5) / window_px)), 0, rows - 1);
+    return row * cols + col;
+  }
+};
+
+bool BoxInside(const Frustum& frustum, const Eigen::Vector3d& box_min,
+               const Eigen::Vector3d& box_max) {
+  for (const Eigen::Vector4d& plane : frustum.planes) {
+    // The box corner least far along the plane normal.
+    const Eigen::Vector3d corner(plane.x() >= 0 ? box_min.x() : box_max.x(),
+                                 plane.y() >= 0 ? box_min.y() : box_max.y(),
+                                 plane.z() >= 0 ? box_min.z() : box_max.z());
+    if (plane.head<3>().dot(corner) + plane.w() < 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+template <class Bin>
+void BucketIndex::BinNode(int node, const Frustum& frustum, const Eigen::Matrix3d& R,
+                          const Eigen::Vector3d& t, const Bin& bin, std::vector<int>* counts,
+                          std::vector<double>* depth_sums, int* inside) const {
+  const Node& n = nodes_[node];
+  if (!frustum.MayIntersectBox(n.box_min, n.box_max)) return;
+  const int count = n.end - n.begin;
+  if (count > 1 && BoxInside(frustum, n.box_min, n.box_max)) {
+    // Inside the frustum (so in front of the camera): one window when all corners are.
+    int window = -1;
+    bool one = true;
+    for (int c = 0; c < 8 && one; ++c) {
+      const Eigen::Vector3d corner((c & 1) ? n.box_max.x() : n.box_min.x(),
+                                   (c & 2) ? n.box_max.y() : n.box_min.y(),
+                                   (c & 4) ? n.box_max.z() : n.box_min.z());
+      const int w = bin.Of(R * corner + t);
+      if (window < 0) window = w;
+      one = w == window;
+    }
+    if (one) {
+      (*counts)[window] += count;
+      (*depth_sums)[window] += R.row(2).dot(n.sum) + count * t.z();
+      *inside += count;
+      return;
+    }
+  }
+  if (n.first_child < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      const Eigen::Vector3d& p = sorted_points_[i];
+      if (!frustum.Contains(p)) continue;
+      const Eigen::Vector3d pc = R * p + t;
+      const int w = bin.Of(pc);
+      ++(*counts)[w];
+      (*depth_sums)[w] += pc.z();
+      ++*inside;
+    }
+    return;
+  }
+  for (int c = 0; c < n.child_count; ++c) {
+    BinNode(n.first_child + c, frustum, R, t, bin, counts, depth_sums, inside);
+  }
+}
+
+int BucketIndex::BinIntoWindows(const Frustum& frustum, const Rigid3d& cam_from_world,
+                                const Camera& camera, int window_px, std::vector<int>* counts,
+                                std::vector<double>* depth_sums) const {
+  const WindowBinner bin{camera.fx(),
+                         camera.fy(),
+                         camera.cx(),
+                         camera.cy(),
+                         window_px,
+                         (camera.width() + window_px - 1) / window_px,
+                         (camera.height() + window_px - 1) / window_px};
+  const std::size_t windows = static_cast<std::size_t>(bin.cols) * bin.rows;
+  if (counts->size() != windows || depth_sums->size() != windows) {
+    throw InputError("bucket index: window binning needs one count and depth sum per window");
+  }
+  const Eigen::Matrix3d R = cam_from_world.RotationMatrix();
+  const Eigen::Vector3d& t = cam_from_world.translation;
+  int inside = 0;
+  for (const Block& block : blocks_) {
+    if (!frustum.MayIntersectBox(block.box_min, block.box_max)) continue;
+    for (int b : block.buckets) {
+      BinNode(buckets_[b].root, frustum, R, t, bin, counts, depth_sums, &inside);
+    }
+  }
+  return inside;
 }
 
 std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited) const {

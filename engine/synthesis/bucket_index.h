@@ -49,6 +49,20 @@ class BucketIndex {
   // by point.
   std::vector<int> Query(const Frustum& frustum, int* buckets_visited = nullptr) const;
 
+  // The points inside `frustum` (built by Frustum::ForView for `camera` at the inverse of
+  // `cam_from_world`), binned into the camera's window grid of `window_px` (window column
+  // floor((u + 0.5) / window_px), clamped to the grid, and the same for rows): per window the
+  // number of points and the sum of their depths along the optical axis. The same as
+  // projecting every point of Query(frustum), but a group of points whose bounding box lies
+  // inside the frustum and projects into one window is added at once (its count and the
+  // depth of its coordinate sum, exact since depth is linear in the position), so the cost
+  // grows with the number of groups crossing window borders rather than with the points.
+  // `counts` and `depth_sums` must have one entry per window (row-major); returns the
+  // number of points inside the frustum.
+  int BinIntoWindows(const Frustum& frustum, const Rigid3d& cam_from_world, const Camera& camera,
+                     int window_px, std::vector<int>* counts,
+                     std::vector<double>* depth_sums) const;
+
   std::size_t point_count() const { return points_.size(); }
   std::size_t bucket_count() const { return buckets_.size(); }
   double bucket_size_m() const { return bucket_size_m_; }
@@ -59,7 +73,22 @@ class BucketIndex {
     Eigen::Vector3i key;
     Eigen::Vector3d box_min, box_max;  // of the bucket's cell
     int begin = 0, end = 0;            // range in sorted_
+    int root = -1;                     // its node in nodes_
   };
+  // An octree inside each bucket: the node's points are the range [begin, end) of sorted_,
+  // with their bounding box and coordinate sum; children are contiguous in nodes_.
+  struct Node {
+    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero(),
+                    sum = Eigen::Vector3d::Zero();
+    int begin = 0, end = 0;
+    int first_child = -1, child_count = 0;
+  };
+  void BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes);
+  template <class Bin>
+  void BinNode(int node, const Frustum& frustum, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+               const Bin& bin, std::vector<int>* counts, std::vector<double>* depth_sums,
+               int* inside) const;
+  std::vector<Node> nodes_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<int> sorted_;                     // point indices grouped by bucket
   std::vector<Eigen::Vector3d> sorted_points_;  // the same points, contiguous per bucket

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <limits>
+
 #include "engine/geometry/camera.h"
 
 namespace viewseq {
@@ -28,6 +30,17 @@ struct SynthesisOptions {
   int mapping_grid_px = 8;
   // Colour of unfilled pixels (BGR).
   int unfilled_gray = 0;
+  // Windows without points whose four corner rays all meet the ground plane within far_m are
+  // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
+  // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane
+  // is z = ground_height_m in the map; NaN takes it from the map: the median keyframe height
+  // minus the camera height recorded by visual odometry (map provenance), and no ground
+  // plane for maps without one (posed images).
+  bool ground_fallback = false;
+  double ground_height_m = std::numeric_limits<double>::quiet_NaN();
+  // The ground patch is used only when a keyframe within this distance of it sees it whole:
+  // farther keyframes see it at a grazing angle, often behind hedges and kerbs.
+  double ground_max_source_distance_m = 10.0;
 
   // Throws OptionsError naming the field.
   void Check() const;

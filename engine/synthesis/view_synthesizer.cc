@@ -178,6 +178,9 @@ void SynthesisOptions::Check() const {
   CheckOption(mapping_grid_px >= 1 && mapping_grid_px <= 64, "mapping_grid_px",
               "must be in [1, 64]");
   CheckOption(unfilled_gray >= 0 && unfilled_gray <= 255, "unfilled_gray", "must be in [0, 255]");
+  CheckOption(std::isnan(ground_height_m) || std::isfinite(ground_height_m), "ground_height_m",
+              "must be finite (or NaN: from the map)");
+  CheckOption(ground_max_source_distance_m > 0, "ground_max_source_distance_m", "must be positive");
 }
 
 void ScalingOptions::Check() const {
@@ -191,6 +194,22 @@ void ScalingOptions::Check() const {
 
 // ---------------------------------------------------------------------------------------------
 // The synthesizer
+
+double GroundHeightOfMap(const Map& map) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const nlohmann::json& p = map.provenance;
+  if (map.keyframes.empty() || !p.is_object() || p.value("method", "") != "visual_odometry" ||
+      !p.value("metric_scale", false) || !p.contains("options") || !p["options"].is_object()) {
+    return nan;
+  }
+  const nlohmann::json& height = p["options"].value("camera_height_m", nlohmann::json());
+  if (!height.is_number()) return nan;
+  std::vector<double> z;
+  for (const Keyframe& k : map.keyframes) z.push_back(k.world_from_cam.translation.z());
+  std::nth_element(z.begin(), z.begin() + static_cast<long>(z.size() / 2), z.end());
+  const double ground = z[z.size() / 2] - height.get<double>();
+  return std::isfinite(ground) ? ground : nan;
+}
 
 ViewSynthesizer::ViewSynthesizer(const Map& map, const SynthesisOptions& options)
     : ViewSynthesizer(map, KeyframeImagesForMap(map, nullptr), options) {}
@@ -217,6 +236,13 @@ ViewSynthesizer::ViewSynthesizer(const Map& map, std::shared_ptr<const KeyframeI
                             ? options_.bucket_size_m
                             : (map.bucket_size_m > 0 ? map.bucket_size_m : 2.0);
   index_ = BucketIndex(points, bucket);
+  if (options_.ground_fallback) {
+    if (std::isfinite(options_.ground_height_m)) {
+      ground_z_ = options_.ground_height_m;
+    } else {
+      ground_z_ = GroundHeightOfMap(map);
+    }
+  }
   if (!points.empty()) {
     points_min_ = points_max_ = points.front();
     for (const Eigen::Vector3d& p : points) {
@@ -255,29 +281,17 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   view.camera = camera;
   view.world_from_cam = world_from_cam;
   const int window_px = options_.window_px;
-  const int cols = (camera.width() + window_px - 1) / window_px;
-  const int rows = (camera.height() + window_px - 1) / window_px;
   const std::vector<cv::Rect> rects = WindowGrid(camera.width(), camera.height(), window_px);
 
   // Points of the view, binned by the window they project into.
   const Frustum frustum = Frustum::ForView(camera, world_from_cam, options_.near_m, options_.far_m);
-  const std::vector<int> visible = index_.Query(frustum);
-  view.points_in_view = static_cast<int>(visible.size());
   const Rigid3d cam_from_world = world_from_cam.Inverse();
   const Eigen::Matrix3d R = cam_from_world.RotationMatrix();
-  const Eigen::Vector3d t = cam_from_world.translation;
   std::vector<int> counts(rects.size(), 0);
   std::vector<double> depth_sums(rects.size(), 0.0);
-  const std::vector<Eigen::Vector3d>& points = index_.points();
+  view.points_in_view =
+      index_.BinIntoWindows(frustum, cam_from_world, camera, window_px, &counts, &depth_sums);
   const double fx = camera.fx(), fy = camera.fy(), cx = camera.cx(), cy = camera.cy();
-  for (int i : visible) {
-    const Eigen::Vector3d p = R * points[i] + t;
-    const double u = fx * p.x() / p.z() + cx, v = fy * p.y() / p.z() + cy;
-    const int col = std::clamp(static_cast<int>(std::floor((u + 0.5) / window_px)), 0, cols - 1);
-    const int row = std::clamp(static_cast<int>(std::floor((v + 0.5) / window_px)), 0, rows - 1);
-    ++counts[row * cols + col];
-    depth_sums[row * cols + col] += p.z();
-  }
 
   // Keyframe geometry relative to this view.
   const std::size_t keyframe_count = keyframes_.size();
@@ -328,6 +342,11 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         RadToDeg(std::acos(std::clamp(geometry[k].forward.dot(forward), -1.0, 1.0)));
   };
 
+  // The ground plane n . X = d in this camera's frame (n pointing away from the camera).
+  const bool with_ground = std::isfinite(ground_z_) && world_from_cam.translation.z() > ground_z_;
+  const Eigen::Vector3d ground_normal = -(R * Eigen::Vector3d::UnitZ());
+  const double ground_distance = world_from_cam.translation.z() - ground_z_;
+
   view.windows.resize(rects.size());
   std::vector<double> distance2(keyframe_count);
   std::vector<int> order;
@@ -335,26 +354,42 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     WindowRecord& record = view.windows[w];
     record.rect = rects[w];
     record.point_count = counts[w];
-    if (counts[w] < options_.min_points_per_window) {
+    const cv::Rect& r = rects[w];
+    const double x0 = r.x - 0.5, x1 = r.x + r.width - 0.5, y0 = r.y - 0.5,
+                 y1 = r.y + r.height - 0.5;
+    const Eigen::Vector3d rays[5] = {ray_of(x0, y0), ray_of(x1, y0), ray_of(x1, y1), ray_of(x0, y1),
+                                     ray_of(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
+    // The plane n . X = d of the window: parallel to the image at the mean point depth, or,
+    // without points, the ground when all four corner rays meet it within far_m.
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    double distance = 0;
+    bool ground = false;
+    if (counts[w] >= options_.min_points_per_window) {
+      distance = depth_sums[w] / counts[w];
+      record.plane_depth_m = distance;
+    } else if (with_ground) {
+      ground = true;
+      for (int c = 0; c < 4 && ground; ++c) {
+        const double along = ground_normal.dot(rays[c]);
+        ground = along > 0 && ground_distance / along * rays[c].norm() <= options_.far_m;
+      }
+      normal = ground_normal;
+      distance = ground_distance;
+    }
+    if (counts[w] < options_.min_points_per_window && !ground) {
       fill_rotation(&record, sky_keyframe, sky_within_limit);
       ++view.empty_windows;
       continue;
     }
-    const double depth = depth_sums[w] / counts[w];
-    record.plane_depth_m = depth;
-    const cv::Rect& r = rects[w];
-    const double x0 = r.x - 0.5, x1 = r.x + r.width - 0.5, y0 = r.y - 0.5,
-                 y1 = r.y + r.height - 0.5;
-    // The plane patch: the window's corners and centre on the plane z = depth.
-    const Eigen::Vector3d patch_in_cam[5] = {depth * ray_of(x0, y0), depth * ray_of(x1, y0),
-                                             depth * ray_of(x1, y1), depth * ray_of(x0, y1),
-                                             depth * ray_of(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
+    // The plane patch: the window's corner rays and centre ray cut by the plane.
     Eigen::Vector3d patch_in_world[5];
-    for (int c = 0; c < 5; ++c) patch_in_world[c] = world_from_cam * patch_in_cam[c];
-    // Keyframes that face the patch (in front of the plane) and see all of it.
+    for (int c = 0; c < 5; ++c) {
+      patch_in_world[c] = world_from_cam * (distance / normal.dot(rays[c]) * rays[c]);
+    }
+    // Keyframes on this camera's side of the plane that see the patch (all of it).
     auto sees = [&](int k, bool whole) {
       const Eigen::Vector3d kf_in_new = cam_from_world * geometry[k].centre;
-      if (kf_in_new.z() >= depth) return false;
+      if (normal.dot(kf_in_new) >= distance) return false;
       const Camera& kf_camera = keyframes_[k].camera;
       for (int c = whole ? 0 : 4; c < 5; ++c) {
         const auto pixel = kf_camera.Project(geometry[k].cam_from_world * patch_in_world[c]);
@@ -392,17 +427,23 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         }
       }
     }
+    if (ground && (chosen < 0 || !whole ||
+                   distance2[chosen] > options_.ground_max_source_distance_m *
+                                           options_.ground_max_source_distance_m)) {
+      chosen = -1;
+    }
     if (chosen < 0) {
       // No keyframe sees the patch at all: the rotation rule is the best left.
       fill_rotation(&record, sky_keyframe, sky_within_limit);
       record.patch_fully_visible = false;
+      if (ground) ++view.empty_windows;
       continue;
     }
     const Rigid3d src_from_new = geometry[chosen].cam_from_world * world_from_cam;
     const Eigen::Matrix3d R_sn = src_from_new.RotationMatrix();
-    // Points X on the plane z = depth of the new camera map to R X + t (n^T X) / depth.
+    // Points X on the plane n . X = d of the new camera map to R X + t (n^T X) / d.
     const Eigen::Matrix3d plane_map =
-        R_sn + src_from_new.translation * Eigen::Vector3d::UnitZ().transpose() / depth;
+        R_sn + src_from_new.translation * normal.transpose() / distance;
     VirtualViewOf(keyframes_[chosen].camera, geometry[chosen].cam_from_world * patch_in_world[4],
                   &record.source_from_virtual, &record.virtual_K);
     record.homography =
@@ -410,6 +451,10 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     record.source_keyframe = chosen;
     record.rule = FillRule::kHomography;
     record.patch_fully_visible = whole;
+    record.ground_plane = ground;
+    record.plane_normal = normal;
+    record.plane_distance_m = distance;
+    if (ground) ++view.ground_windows;
     record.source_distance_m = std::sqrt(distance2[chosen]);
     record.direction_angle_deg =
         RadToDeg(std::acos(std::clamp(geometry[chosen].forward.dot(forward), -1.0, 1.0)));
@@ -489,18 +534,22 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
   };
   nlohmann::json windows = nlohmann::json::array();
   for (const WindowRecord& w : view.windows) {
-    windows.push_back({{"rect", {w.rect.x, w.rect.y, w.rect.width, w.rect.height}},
-                       {"point_count", w.point_count},
-                       {"plane_depth_m", w.plane_depth_m},
-                       {"source_keyframe", w.source_keyframe},
-                       {"source_distance_m", w.source_distance_m},
-                       {"direction_angle_deg", w.direction_angle_deg},
-                       {"patch_fully_visible", w.patch_fully_visible},
-                       {"rule", FillRuleName(w.rule)},
-                       {"homography", matrix(w.homography)},
-                       {"source_from_virtual", matrix(w.source_from_virtual)},
-                       {"virtual_K", matrix(w.virtual_K)},
-                       {"unfilled_pixels", w.unfilled_pixels}});
+    windows.push_back(
+        {{"rect", {w.rect.x, w.rect.y, w.rect.width, w.rect.height}},
+         {"point_count", w.point_count},
+         {"plane_depth_m", w.plane_depth_m},
+         {"source_keyframe", w.source_keyframe},
+         {"source_distance_m", w.source_distance_m},
+         {"direction_angle_deg", w.direction_angle_deg},
+         {"patch_fully_visible", w.patch_fully_visible},
+         {"rule", FillRuleName(w.rule)},
+         {"ground_plane", w.ground_plane},
+         {"plane_normal", {w.plane_normal.x(), w.plane_normal.y(), w.plane_normal.z()}},
+         {"plane_distance_m", w.plane_distance_m},
+         {"homography", matrix(w.homography)},
+         {"source_from_virtual", matrix(w.source_from_virtual)},
+         {"virtual_K", matrix(w.virtual_K)},
+         {"unfilled_pixels", w.unfilled_pixels}});
   }
   const Rigid3d& p = view.world_from_cam;
   return {{"format", "viewseq-window-records"},
@@ -511,6 +560,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
             p.rotation.z(), p.rotation.w()}},
           {"points_in_view", view.points_in_view},
           {"empty_windows", view.empty_windows},
+          {"ground_windows", view.ground_windows},
           {"unfilled_pixels", view.unfilled_pixels},
           {"timings_ms",
            {{"lookup", view.timings.lookup_ms},

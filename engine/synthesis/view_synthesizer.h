@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +58,12 @@ struct WindowRecord {
   Eigen::Matrix3d virtual_K = Eigen::Matrix3d::Identity();
   FillRule rule = FillRule::kUnfilled;
   int unfilled_pixels = 0;  // pixels of this window whose source position is outside
+  // A window without points whose corner rays all meet the map's ground plane: filled by the
+  // homography through that plane (rule kHomography, point_count 0, plane_depth_m 0). The
+  // plane is n . X = d in the new camera's frame (X in metres).
+  bool ground_plane = false;
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
+  double plane_distance_m = 0;
 };
 
 // Wall-clock milliseconds of one Generate call by stage.
@@ -76,6 +83,7 @@ struct GeneratedView {
   int unfilled_pixels = 0;
   int points_in_view = 0;  // map points inside the view frustum
   int empty_windows = 0;   // windows filled by a sky rule
+  int ground_windows = 0;  // windows without points filled through the ground plane
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"
 };
@@ -113,6 +121,10 @@ class KeyframeImages {
 // frames whose index equals a keyframe id) when every keyframe has one. Images load lazily.
 std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset);
 
+// World z of the ground plane of a metric visual-odometry map: the median keyframe height
+// minus the camera height the mapping assumed (map provenance). NaN for maps without one.
+double GroundHeightOfMap(const Map& map);
+
 // The paper's window-wise homography view generation. Construction indexes the map points;
 // afterwards Generate is const and safe to call from many threads at once.
 class ViewSynthesizer {
@@ -135,12 +147,16 @@ class ViewSynthesizer {
 
   const SynthesisOptions& options() const { return options_; }
   const BucketIndex& index() const { return index_; }
+  // World z of the ground plane used for windows without points (NaN: none).
+  double ground_z() const { return ground_z_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
   const KeyframeImages& images() const { return *images_; }
   std::shared_ptr<const KeyframeImages> shared_images() const { return images_; }
 
  private:
   SynthesisOptions options_;
+  // Height (world z) of the ground plane used for empty windows; NaN when unknown or off.
+  double ground_z_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<Keyframe> keyframes_;
   std::shared_ptr<const KeyframeImages> images_;
   BucketIndex index_;

@@ -1,10 +1,12 @@
 #include "engine/synthesis/bucket_index.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "engine/core/error.h"
 #include "engine/core/rng.h"
 
 namespace viewseq {
@@ -45,6 +47,59 @@ TEST(BucketIndex, ReturnsExactlyTheBruteForceFrustumPoints) {
     // The index skips most buckets.
     EXPECT_LT(visited_total, 20LL * 5 * static_cast<long long>(index.bucket_count()) / 2);
   }
+}
+
+TEST(BucketIndex, WindowBinningEqualsProjectingEveryPoint) {
+  // Dense clusters (walls of points) so that whole octree nodes fall into one window, and a
+  // uniform spread: the grouped binning must give exactly the per-point counts.
+  Rng rng = MakeRng(DefaultSeed(), 13);
+  std::uniform_real_distribution<double> xy(-40, 40), z(0, 12), unit(0, 1);
+  std::vector<Eigen::Vector3d> points;
+  for (int wall = 0; wall < 40; ++wall) {
+    const Eigen::Vector2d a(xy(rng), xy(rng));
+    const Eigen::Vector2d d = Eigen::Vector2d(unit(rng) - 0.5, unit(rng) - 0.5).normalized();
+    for (int i = 0; i < 5000; ++i) {
+      const Eigen::Vector2d p = a + 15 * unit(rng) * d;
+      points.emplace_back(p.x(), p.y(), z(rng));
+    }
+  }
+  for (int i = 0; i < 20000; ++i) points.emplace_back(xy(rng), xy(rng), z(rng));
+  const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
+  const int window_px = 32, cols = 20, rows = 15;
+  const BucketIndex index(points, 2.0);
+  long long grouped_points = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2),
+                                                 2 * kPi * unit(rng), 0.2 * (unit(rng) - 0.5));
+    const Frustum frustum = Frustum::ForView(camera, pose, 0.5, 200.0);
+    const Rigid3d cam_from_world = pose.Inverse();
+    std::vector<int> counts(cols * rows, 0), expected_counts(cols * rows, 0);
+    std::vector<double> sums(cols * rows, 0.0), expected_sums(cols * rows, 0.0);
+    const int inside =
+        index.BinIntoWindows(frustum, cam_from_world, camera, window_px, &counts, &sums);
+    const std::vector<int> slow = BruteForceFrustumQuery(points, frustum);
+    for (int i : slow) {
+      const Eigen::Vector3d p = cam_from_world * points[i];
+      const double u = camera.fx() * p.x() / p.z() + camera.cx();
+      const double v = camera.fy() * p.y() / p.z() + camera.cy();
+      const int col = std::clamp(static_cast<int>(std::floor((u + 0.5) / window_px)), 0, cols - 1);
+      const int row = std::clamp(static_cast<int>(std::floor((v + 0.5) / window_px)), 0, rows - 1);
+      ++expected_counts[row * cols + col];
+      expected_sums[row * cols + col] += p.z();
+    }
+    ASSERT_EQ(inside, static_cast<int>(slow.size())) << "trial " << trial;
+    ASSERT_EQ(counts, expected_counts) << "trial " << trial;
+    for (int w = 0; w < cols * rows; ++w) {
+      EXPECT_NEAR(sums[w], expected_sums[w], 1e-6 * (1 + expected_sums[w])) << "window " << w;
+    }
+    grouped_points += inside;
+  }
+  EXPECT_GT(grouped_points, 100000);  // the views must see many points
+  std::vector<int> wrong_size(3);
+  std::vector<double> sums(cols * rows);
+  EXPECT_THROW(index.BinIntoWindows(Frustum::ForView(camera, Rigid3d(), 0.5, 10), Rigid3d(), camera,
+                                    window_px, &wrong_size, &sums),
+               InputError);
 }
 
 TEST(BucketIndex, WindowFrustumMatchesProjection) {
