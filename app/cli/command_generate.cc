@@ -53,7 +53,7 @@ int RunGenerate(const Args& args) {
   SynthesisOptions synthesis;
   synthesis.camera = camera;
   synthesis.window_px = static_cast<int>(args.GetInt("window", synthesis.window_px));
-  synthesis.ground_fallback = !args.Has("no-ground");
+  synthesis.ground_fallback = args.Has("ground");
   synthesis.ground_max_source_distance_m =
       args.GetDouble("ground-distance", synthesis.ground_max_source_distance_m);
   ScalingOptions scaling_options;
@@ -110,8 +110,7 @@ const CommandRegistrar kRegistrar({
         {"method", "LIST", "proposed, scaling or both", "proposed,scaling"},
         {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
         {"window", "PX", "window edge", "32"},
-        {"no-ground", "", "windows without points: no ground-plane mapping (rotation rule only)",
-         ""},
+        {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
         {"spacing", "M", "location spacing along the route", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula", "20"},

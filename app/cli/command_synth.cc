@@ -50,7 +50,7 @@ int RunSynth(const Args& args) {
     options.near_m = args.GetDouble("near", options.near_m);
     options.far_m = args.GetDouble("far", options.far_m);
     options.sky_max_angle_deg = args.GetDouble("sky-angle", options.sky_max_angle_deg);
-    options.ground_fallback = !args.Has("no-ground");
+    options.ground_fallback = args.Has("ground");
     options.ground_max_source_distance_m =
         args.GetDouble("ground-distance", options.ground_max_source_distance_m);
     const ViewSynthesizer synthesizer(map, images, options);
@@ -98,7 +98,7 @@ const CommandRegistrar kRegistrar({
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
-        {"no-ground", "", "no ground-plane mapping of windows without points (proposed)", ""},
+        {"ground", "", "map windows without points through the ground plane (proposed)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close (proposed)", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula (scaling)", "20"},
         {"dataset", "DIR", "dataset whose label images are warped along", ""},
