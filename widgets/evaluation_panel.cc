@@ -21,6 +21,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "engine/core/error.h"
+#include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
 namespace {
@@ -160,11 +161,13 @@ struct EvaluationPanel::Job {
 };
 
 EvaluationPanel::EvaluationPanel(QWidget* parent) : QWidget(parent) {
+  EnsureWidgetResources();
   auto* layout = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout();
-  run_button_ =
-      new QPushButton(QIcon(QStringLiteral(":/icons/evaluate.svg")), tr("Evaluate route"), this);
-  cancel_button_ = new QPushButton(QIcon(QStringLiteral(":/icons/cancel.svg")), tr("Cancel"), this);
+  run_button_ = new QPushButton(QIcon(QStringLiteral(":/viewseq/icons/evaluate.svg")),
+                                tr("Evaluate route"), this);
+  cancel_button_ =
+      new QPushButton(QIcon(QStringLiteral(":/viewseq/icons/cancel.svg")), tr("Cancel"), this);
   export_button_ = new QPushButton(tr("Export report..."), this);
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1000);

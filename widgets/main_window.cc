@@ -40,6 +40,7 @@
 #include "widgets/route_editor.h"
 #include "widgets/route_list_panel.h"
 #include "widgets/studio_project.h"
+#include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
 namespace fs = std::filesystem;
@@ -358,6 +359,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   Impl& d = *impl_;
   d.self = this;
   d.options = options;
+  EnsureWidgetResources();
   setWindowIcon(QIcon(":/viewseq/viewseq-studio.svg"));
   setObjectName("MainWindow");
 

@@ -10,11 +10,13 @@
 #include <QVBoxLayout>
 
 #include "widgets/route_editor.h"
+#include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
 
 RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWidget* parent)
     : QWidget(parent), document_(document), editor_(editor) {
+  EnsureWidgetResources();
   auto* layout = new QVBoxLayout(this);
   tree_ = new QTreeWidget(this);
   tree_->setColumnCount(3);

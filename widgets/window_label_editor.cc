@@ -27,6 +27,7 @@
 #include "engine/core/rng.h"
 #include "engine/recognition/training_set.h"
 #include "widgets/view_comparison_canvas.h"
+#include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
 
@@ -82,6 +83,7 @@ QIcon SwatchIcon(const QColor& colour) {
 }  // namespace
 
 WindowLabelEditor::WindowLabelEditor(QWidget* parent) : QWidget(parent) {
+  EnsureWidgetResources();
   undo_ = new QUndoStack(this);
   auto* layout = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout();
@@ -108,10 +110,10 @@ WindowLabelEditor::WindowLabelEditor(QWidget* parent) : QWidget(parent) {
   bar->addSpacing(12);
   auto* undo_button = new QToolButton(this);
   undo_button->setText(tr("Undo"));
-  undo_button->setIcon(QIcon(QStringLiteral(":/icons/undo.svg")));
+  undo_button->setIcon(QIcon(QStringLiteral(":/viewseq/icons/undo.svg")));
   auto* redo_button = new QToolButton(this);
   redo_button->setText(tr("Redo"));
-  redo_button->setIcon(QIcon(QStringLiteral(":/icons/redo.svg")));
+  redo_button->setIcon(QIcon(QStringLiteral(":/viewseq/icons/redo.svg")));
   bar->addWidget(undo_button);
   bar->addWidget(redo_button);
   bar->addStretch(1);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "app/studio/studio_app.h"
+#include "widgets/widget_resources.h"
 
 int main(int argc, char** argv) {
   try {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     QApplication::setApplicationName("viewseq-studio");
     QApplication::setApplicationDisplayName("ViewSeq Studio");
     QApplication::setApplicationVersion(VIEWSEQ_VERSION);
+    viewseq::widgets::EnsureWidgetResources();
     QApplication::setWindowIcon(QIcon(":/viewseq/viewseq-studio.svg"));
     QApplication::setDesktopFileName("viewseq-studio");
     QStringList raw = QApplication::arguments();
