@@ -54,6 +54,7 @@ int RunGenerate(const Args& args) {
   synthesis.camera = camera;
   synthesis.window_px = static_cast<int>(args.GetInt("window", synthesis.window_px));
   synthesis.ground_fallback = args.Has("ground");
+  synthesis.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
   synthesis.ground_max_source_distance_m =
       args.GetDouble("ground-distance", synthesis.ground_max_source_distance_m);
   ScalingOptions scaling_options;
@@ -110,6 +111,7 @@ const CommandRegistrar kRegistrar({
         {"method", "LIST", "proposed, scaling or both", "proposed,scaling"},
         {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
         {"window", "PX", "window edge", "32"},
+        {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
         {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
         {"spacing", "M", "location spacing along the route", "10"},

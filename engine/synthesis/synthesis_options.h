@@ -6,6 +6,12 @@
 
 namespace viewseq {
 
+// Which keyframe a window with a plane patch is mapped from, among those that see it.
+enum class SourceChoice {
+  kNearest,  // the keyframe nearest to the patch (the paper)
+  kAngle,    // the keyframe whose ray to the patch is closest in direction to the new view's
+};
+
 // Options of the window-wise homography synthesis (the paper's Sec. IV-B).
 struct SynthesisOptions {
   // The new view: a pinhole camera without distortion (default 640x480, 70 degrees
@@ -30,6 +36,7 @@ struct SynthesisOptions {
   int mapping_grid_px = 8;
   // Colour of unfilled pixels (BGR).
   int unfilled_gray = 0;
+  SourceChoice source_choice = SourceChoice::kAngle;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

@@ -195,6 +195,12 @@ void ScalingOptions::Check() const {
 // ---------------------------------------------------------------------------------------------
 // The synthesizer
 
+SourceChoice SourceChoiceFromName(const std::string& name) {
+  if (name == "nearest") return SourceChoice::kNearest;
+  if (name == "angle") return SourceChoice::kAngle;
+  throw InputError("unknown source choice '" + name + "' (nearest or angle)");
+}
+
 double GroundHeightOfMap(const Map& map) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const nlohmann::json& p = map.provenance;
@@ -348,7 +354,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   const double ground_distance = world_from_cam.translation.z() - ground_z_;
 
   view.windows.resize(rects.size());
-  std::vector<double> distance2(keyframe_count);
+  std::vector<double> distance2(keyframe_count), score(keyframe_count);
   std::vector<int> order;
   for (std::size_t w = 0; w < rects.size(); ++w) {
     WindowRecord& record = view.windows[w];
@@ -397,11 +403,18 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       }
       return true;
     };
+    const Eigen::Vector3d view_ray = (patch_in_world[4] - world_from_cam.translation).normalized();
     for (std::size_t k = 0; k < keyframe_count; ++k) {
       distance2[k] = (geometry[k].centre - patch_in_world[4]).squaredNorm();
+      if (options_.source_choice == SourceChoice::kNearest) {
+        score[k] = distance2[k];
+      } else {
+        // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
+        score[k] = 1.0 - view_ray.dot((patch_in_world[4] - geometry[k].centre).normalized());
+      }
     }
     const int nearest =
-        static_cast<int>(std::min_element(distance2.begin(), distance2.end()) - distance2.begin());
+        static_cast<int>(std::min_element(score.begin(), score.end()) - score.begin());
     int chosen = -1;
     bool whole = true;
     if (sees(nearest, true)) {
@@ -409,8 +422,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     } else {
       order.resize(keyframe_count);
       for (std::size_t k = 0; k < keyframe_count; ++k) order[k] = static_cast<int>(k);
-      std::sort(order.begin(), order.end(),
-                [&](int a, int b) { return distance2[a] < distance2[b]; });
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return score[a] < score[b]; });
       for (int k : order) {
         if (sees(k, true)) {
           chosen = k;

@@ -121,6 +121,9 @@ class KeyframeImages {
 // frames whose index equals a keyframe id) when every keyframe has one. Images load lazily.
 std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset);
 
+// "nearest" or "angle"; throws InputError for another name.
+SourceChoice SourceChoiceFromName(const std::string& name);
+
 // World z of the ground plane of a metric visual-odometry map: the median keyframe height
 // minus the camera height the mapping assumed (map provenance). NaN for maps without one.
 double GroundHeightOfMap(const Map& map);
@@ -147,6 +150,9 @@ class ViewSynthesizer {
 
   const SynthesisOptions& options() const { return options_; }
   const BucketIndex& index() const { return index_; }
+  // "nearest" or "angle"; throws InputError for another name.
+  SourceChoice SourceChoiceFromName(const std::string& name);
+
   // World z of the ground plane used for windows without points (NaN: none).
   double ground_z() const { return ground_z_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }

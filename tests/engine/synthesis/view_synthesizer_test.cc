@@ -45,7 +45,7 @@ cv::Mat RenderScene(const Camera& camera, const Rigid3d& world_from_cam, bool wi
     for (int u = 0; u < camera.width(); ++u) {
       const Eigen::Vector3d ray = world_from_cam.rotation * camera.Unproject(Eigen::Vector2d(u, v));
       const Eigen::Vector3d& o = world_from_cam.translation;
-      const double s = ray.z() > 1e-9 ? (kPlaneZ - o.z()) / ray.z() : -1;
+      const double s = std::abs(ray.z()) > 1e-9 ? (kPlaneZ - o.z()) / ray.z() : -1;
       const bool hit = with_plane && s > 0;
       if (hit) {
         const Eigen::Vector3d p = o + s * ray;
@@ -260,6 +260,79 @@ TEST(ViewSynthesizer, SkyWindowsUseTheRotationRule) {
   EXPECT_EQ(away.empty_windows, static_cast<int>(away.windows.size()));
   EXPECT_FALSE(away.warnings.empty());
   EXPECT_FALSE(away.image.empty());
+}
+
+TEST(ViewSynthesizer, SourceChoiceNearestOrClosestInDirection) {
+  // Keyframe 0 stands 6 m to the side, near the plane (nearest to the central patches);
+  // keyframe 1 stands 3 m behind the new camera on its axis (farther, same direction).
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const PlaneMap scene =
+      MakePlaneMap({{equirect, Pose(6, 0, 5, 0)}, {equirect, Pose(0, 0, -3, 0)}}, 4000);
+  SynthesisOptions options = SmallOptions();
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  const cv::Mat actual = RenderScene(options.camera, target, true);
+  int central[2] = {0, 0};
+  for (SourceChoice choice : {SourceChoice::kNearest, SourceChoice::kAngle}) {
+    options.source_choice = choice;
+    const ViewSynthesizer synthesizer(scene.map, scene.images, options);
+    const GeneratedView view = synthesizer.Generate(target);
+    int homography = 0, from_side = 0;
+    for (const WindowRecord& w : view.windows) {
+      if (w.rule != FillRule::kHomography) continue;
+      ++homography;
+      from_side += w.source_keyframe == 0;
+    }
+    ASSERT_GT(homography, 200);
+    const int c = choice == SourceChoice::kNearest ? 0 : 1;
+    central[c] = from_side;
+    if (choice == SourceChoice::kAngle) {
+      EXPECT_EQ(from_side, 0);  // every window from the keyframe on the axis
+    }
+    // The plane is exactly planar, so either choice reproduces it.
+    EXPECT_GT(Ssim(view.image, actual), 0.8);
+  }
+  EXPECT_GT(central[0], 50);  // the nearest rule takes many windows from the side keyframe
+  EXPECT_THROW(SourceChoiceFromName("farthest"), InputError);
+  EXPECT_EQ(SourceChoiceFromName("nearest"), SourceChoice::kNearest);
+}
+
+TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
+  // World z up: the textured plane z = kPlaneZ is the ground under cameras at z = 11.5 that
+  // look down 60 degrees. The map has no points, so without the ground plane every window
+  // falls to the rotation rule.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const double h = kPlaneZ + 1.5;
+  auto down = [&](double x, double y) {
+    return WorldFromCamFromHeading(Eigen::Vector3d(x, y, h), 0.0, DegToRad(-60));
+  };
+  PlaneMap scene = MakePlaneMap({{equirect, down(0, 0)}, {equirect, down(3, 1)}}, 0);
+  SynthesisOptions options = SmallOptions();
+  const Rigid3d target = down(1.5, 0.5);
+  const cv::Mat actual = RenderScene(options.camera, target, true);
+  const ViewSynthesizer without(scene.map, scene.images, options);
+  const GeneratedView rotation = without.Generate(target);
+  EXPECT_EQ(rotation.ground_windows, 0);
+  EXPECT_TRUE(std::isnan(without.ground_z()));  // no provenance, no ground
+  options.ground_fallback = true;
+  options.ground_height_m = kPlaneZ;
+  const ViewSynthesizer with(scene.map, scene.images, options);
+  const GeneratedView ground = with.Generate(target);
+  EXPECT_EQ(ground.ground_windows, static_cast<int>(ground.windows.size()));
+  EXPECT_EQ(ground.empty_windows, 0);
+  for (const WindowRecord& w : ground.windows) {
+    EXPECT_TRUE(w.ground_plane);
+    EXPECT_EQ(w.rule, FillRule::kHomography);
+    EXPECT_NEAR(w.plane_distance_m, 1.5, 1e-9);
+  }
+  const double ssim_ground = Ssim(ground.image, actual);
+  const double ssim_rotation = Ssim(rotation.image, actual);
+  EXPECT_GT(ssim_ground, 0.8);
+  EXPECT_GT(ssim_ground, ssim_rotation + 0.2);
+  // A visual-odometry map records the camera height it assumed: ground = keyframes - 1.5 m.
+  scene.map.provenance = {{"method", "visual_odometry"},
+                          {"metric_scale", true},
+                          {"options", {{"camera_height_m", 1.5}}}};
+  EXPECT_NEAR(GroundHeightOfMap(scene.map), kPlaneZ, 1e-9);
 }
 
 TEST(ViewSynthesizer, RefusesNonFinitePoses) {
