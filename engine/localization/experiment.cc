@@ -65,6 +65,29 @@ Rigid3d OffsetPose(const Location& location, double camera_height_m, double alon
                                  location.heading_rad + heading_offset_rad);
 }
 
+// A camera position for a recogniser image: inside the scene, outside buildings (1 m margin),
+// tree crowns and box props, at least `clearance_m` from the test route.
+bool CampusPoseIsFree(const Scene& scene, const Eigen::Vector2d& p,
+                      const std::vector<Eigen::Vector2d>& route, double clearance_m) {
+  if (DistanceToPolyline(p, route) < clearance_m) return false;
+  auto inside = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) {
+    return p.x() > lo.x() - margin && p.x() < hi.x() + margin && p.y() > lo.y() - margin &&
+           p.y() < hi.y() + margin;
+  };
+  for (const SceneBuilding& b : scene.buildings) {
+    if (inside(b.min_xy, b.max_xy, 1.0)) return false;
+  }
+  for (const SceneTree& t : scene.trees) {
+    if ((p - t.trunk_xy).norm() < std::max(t.crown_radii.x(), t.crown_radii.y()) + 0.5) {
+      return false;
+    }
+  }
+  for (const SceneProp& prop : scene.props) {
+    if (prop.kind != PropKind::kPole && inside(prop.min_xy, prop.max_xy, 0.5)) return false;
+  }
+  return true;
+}
+
 // Where the proposed views go wrong, per location and for all views: windows filled by the
 // homography of their map points and windows without points (filled by the sky rule: a
 // rotation-only mapping, right for sky only), split at the horizon, each with the share of
@@ -188,6 +211,10 @@ void ExperimentOptions::Check() const {
       "'" + recognizer_test_condition + "' is not a condition preset (" + preset_list + ")");
   CheckOption(is_preset(test_condition), "test_condition",
               "'" + test_condition + "' is not a condition preset (" + preset_list + ")");
+  CheckOption(recognizer_poses == "acquisition" || recognizer_poses == "campus", "recognizer_poses",
+              "must be \"acquisition\" or \"campus\"");
+  CheckOption(recognizer_route_clearance_m >= 0, "recognizer_route_clearance_m",
+              "must not be negative");
   CheckOption(recognizer_jitter_copies >= 0 && recognizer_jitter_copies <= 10,
               "recognizer_jitter_copies", "must be in [0, 10]");
   recognizer_jitter.Check();
@@ -223,6 +250,8 @@ nlohmann::json ExperimentOptions::ToJson() const {
           {"recognizer_conditions", recognizer_conditions},
           {"recognizer_test_condition", recognizer_test_condition},
           {"recognizer_images_per_condition", recognizer_images_per_condition},
+          {"recognizer_poses", recognizer_poses},
+          {"recognizer_route_clearance_m", recognizer_route_clearance_m},
           {"recognizer_jitter_copies", recognizer_jitter_copies},
           {"recognizer_jitter", recognizer_jitter.ToJson()},
           {"test_condition", test_condition},
@@ -375,10 +404,13 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
     }
   }
   data.test_inputs.resize(test_poses.size());
+  data.test_labels.resize(test_poses.size());
   ParallelFor(test_poses.size(), [&](std::size_t i) {
     RenderOptions r = render;
     r.noise_seed = HashMix(options.seed + 1, i);
-    data.test_inputs[i] = renderer.Render(report.camera, test_poses[i], test_condition, r).color;
+    RenderResult rr = renderer.Render(report.camera, test_poses[i], test_condition, r);
+    data.test_inputs[i] = rr.color;
+    data.test_labels[i] = rr.labels;
   });
   clock.Done("test inputs");
 
@@ -390,12 +422,28 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
     Rng pick = MakeRng(options.seed, stream);
     std::uniform_int_distribution<std::size_t> frame(0, simulation.truth.size() - 1);
     std::uniform_real_distribution<double> turn(-kPi, kPi);
+    std::uniform_real_distribution<double> across_x(scene.min_xy.x(), scene.max_xy.x());
+    std::uniform_real_distribution<double> across_y(scene.min_xy.y(), scene.max_xy.y());
     std::vector<Rigid3d> poses;
     for (int i = 0; i < count; ++i) {
-      const VehiclePose& v = simulation.truth[frame(pick)];
+      Eigen::Vector2d p;
+      double heading = turn(pick);
+      if (options.recognizer_poses == "acquisition") {
+        const VehiclePose& v = simulation.truth[frame(pick)];
+        p = v.position;
+        heading += v.heading_rad;
+      } else {
+        for (int attempt = 0;; ++attempt) {
+          p = {across_x(pick), across_y(pick)};
+          if (CampusPoseIsFree(scene, p, report.route.vertices,
+                               options.recognizer_route_clearance_m)) {
+            break;
+          }
+          if (attempt > 10000) throw ComputationError("no free place for a recogniser image");
+        }
+      }
       poses.push_back(WorldFromCamFromHeading(
-          Eigen::Vector3d(v.position.x(), v.position.y(), sim.drive.camera_height_m),
-          v.heading_rad + turn(pick)));
+          Eigen::Vector3d(p.x(), p.y(), sim.drive.camera_height_m), heading));
     }
     const std::size_t first = out.size();
     out.resize(first + poses.size());

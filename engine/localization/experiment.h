@@ -50,6 +50,13 @@ struct ExperimentOptions {
   // condition on which its precision/recall is reported.
   std::vector<std::string> recognizer_conditions = {"acquisition", "test-b"};
   std::string recognizer_test_condition = "test-a";
+  // Where the recogniser images are taken: "acquisition" (random headings along the
+  // acquisition road only) or "campus" (random positions and headings anywhere on the campus
+  // outside buildings and crowns, but at least `recognizer_route_clearance_m` from the test
+  // route, whose views are never used). The road alone never shows the square's paving up
+  // close, which a road-only recogniser then reads as building.
+  std::string recognizer_poses = "campus";
+  double recognizer_route_clearance_m = 5.0;
   int recognizer_images_per_condition = 12;
   // Photometrically jittered copies of every recogniser image added to its training set (0 =
   // none): the training conditions are only two days, and a recogniser that learns their
@@ -144,6 +151,9 @@ struct ExperimentReport {
   std::filesystem::path map_dir;
   std::filesystem::path views_dir;
   std::filesystem::path route_file;
+  // The recogniser on the evaluation inputs themselves (their renderer labels; never used
+  // for training), when the inputs have labels.
+  RecognitionEvaluation recognition_on_test_inputs;
   nlohmann::json extra = nlohmann::json::object();  // map quality, synthesis figures
 
   const MethodResult& Method(ViewMethod m) const { return methods[static_cast<int>(m)]; }

@@ -28,8 +28,9 @@ struct ExperimentData {
   std::array<bool, kViewMethodCount> has_method = {true, true, true};
   std::vector<cv::Mat> test_inputs;  // in route order
   std::vector<int> test_true_location;
-  std::vector<LabelledImage> recognizer_train;         // label images that train the recogniser
-  std::vector<LabelledImage> recognizer_test;          // held-out condition (may be empty)
+  std::vector<cv::Mat> test_labels;             // renderer labels of the test inputs, or empty
+  std::vector<LabelledImage> recognizer_train;  // label images that train the recogniser
+  std::vector<LabelledImage> recognizer_test;   // held-out condition (may be empty)
   std::shared_ptr<ObjectRecognizer> given_recognizer;  // use instead of training one
   // Distance of each location from the acquisition trajectory (chooses the pictures' A, B,
   // C: nearest, middle, farthest); empty = first, middle, last location.

@@ -239,6 +239,19 @@ void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOption
   stage_done("object recogniser");
 
   const Recognitions rec = RecognizeAll(data, *report.recognizer, progress.Sub(0.4, 0.6));
+  if (data.test_labels.size() == data.test_inputs.size()) {
+    WindowTrainingSet inputs;
+    inputs.grid = report.grid;
+    inputs.features = report.recognizer->features();
+    for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
+      if (data.test_labels[i].empty()) continue;
+      AddLabelledImage(inputs, data.test_inputs[i], data.test_labels[i],
+                       "test input " + std::to_string(i));
+    }
+    if (!inputs.samples.empty()) {
+      report.recognition_on_test_inputs = EvaluateRecognizer(*report.recognizer, inputs);
+    }
+  }
   report.test_inputs = data.test_inputs;
   report.test_windows = rec.tests;
   stage_done("object recognition");
@@ -334,6 +347,7 @@ nlohmann::json ExperimentReport::ToJson() const {
   j["locations"] = locs;
   j["inputs_per_location"] = options.inputs_per_location;
   j["recognition"] = recognition.ToJson();
+  j["recognition_on_test_inputs"] = recognition_on_test_inputs.ToJson();
   nlohmann::json table = nlohmann::json::object();
   for (int m = 0; m < kViewMethodCount; ++m) {
     const MethodResult& r = methods[m];
@@ -480,18 +494,32 @@ std::string ExperimentReport::ToMarkdown() const {
     md << " |\n";
   }
   md << "\n## Object recognition on the held-out condition (" << options.recognizer_test_condition
-     << ")\n\nAccuracy " << Fixed(100 * recognition.accuracy) << " % over " << recognition.total
-     << " windows.\n\n| class | precision | recall | windows |\n|---|---|---|---|\n";
+     << ", images taken like the training images)\n\nAccuracy " << Fixed(100 * recognition.accuracy)
+     << " % over " << recognition.total << " windows; on the evaluation inputs themselves (test "
+     << "route, their renderer labels) " << Fixed(100 * recognition_on_test_inputs.accuracy)
+     << " % over " << recognition_on_test_inputs.total
+     << " windows.\n\n| class | precision | recall | windows | inputs: precision | inputs: "
+        "recall | inputs: windows |\n|---|---|---|---|---|---|---|\n";
+  const RecognitionEvaluation& ti = recognition_on_test_inputs;
   for (int c = 0; c < kObjectClassCount; ++c) {
     md << "| " << ObjectClassName(kObjectClasses[c]) << " | "
        << Fixed(100 * recognition.precision[c]) << " | " << Fixed(100 * recognition.recall[c])
-       << " | " << recognition.support[c] << " |\n";
+       << " | " << recognition.support[c] << " | " << Fixed(100 * ti.precision[c]) << " | "
+       << Fixed(100 * ti.recall[c]) << " | " << ti.support[c] << " |\n";
   }
   md << "\nConfusion matrix (rows true, columns predicted: sky tree building uniform other)\n\n";
   for (int t = 0; t < kObjectClassCount; ++t) {
     md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
     for (int p = 0; p < kObjectClassCount; ++p) md << " " << recognition.confusion[t][p];
     md << "\n";
+  }
+  if (ti.total > 0) {
+    md << "\nOn the evaluation inputs:\n\n";
+    for (int t = 0; t < kObjectClassCount; ++t) {
+      md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
+      for (int p = 0; p < kObjectClassCount; ++p) md << " " << ti.confusion[t][p];
+      md << "\n";
+    }
   }
   if (!sensitivity.empty()) {
     md << "\n## Sensitivity (recognition / highest-score rate, %)\n\n| variable | value | "
