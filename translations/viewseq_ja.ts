@@ -1,8 +1,86 @@
-<?xml version='1.0' encoding='utf-8'?>
+<?xml version="1.0" encoding="utf-8"?>
 <!DOCTYPE TS>
 <TS version="2.1" language="ja_JP" sourcelanguage="en">
 <context>
-    <name>AboutDialog</name>
+    <name>MainWindow</name>
+    <message>
+        <source>Unsaved changes</source>
+        <translation>未保存の変更</translation>
+    </message>
+    <message>
+        <source>The project has unsaved changes. Save them?</source>
+        <translation>プロジェクトに未保存の変更があります。保存しますか?</translation>
+    </message>
+    <message>
+        <source>Save project</source>
+        <translation>プロジェクトを保存</translation>
+    </message>
+    <message>
+        <source>ViewSeq projects (*.vsproj)</source>
+        <translation>ViewSeq プロジェクト (*.vsproj)</translation>
+    </message>
+    <message>
+        <source>Recover project</source>
+        <translation>プロジェクトの復元</translation>
+    </message>
+    <message>
+        <source>ViewSeq Studio did not exit normally. Restore the autosaved project?</source>
+        <translation>ViewSeq Studio は正常に終了しませんでした。自動保存されたプロジェクトを復元しますか?</translation>
+    </message>
+    <message>
+        <source>Recovery failed</source>
+        <translation>復元に失敗しました</translation>
+    </message>
+    <message>
+        <source>Simulate acquisition</source>
+        <translation>取得走行のシミュレーション</translation>
+    </message>
+    <message>
+        <source>Build map</source>
+        <translation>地図の構築</translation>
+    </message>
+    <message>
+        <source>Open or simulate a dataset first.</source>
+        <translation>先にデータセットを開くかシミュレーションしてください。</translation>
+    </message>
+    <message>
+        <source>campus demo</source>
+        <translation>キャンパスのデモ</translation>
+    </message>
+</context>
+<context>
+    <name>QObject</name>
+    <message>
+        <source>evaluation cancelled; the previous figures are kept</source>
+        <translation>評価をキャンセルしました (以前の数値を保持しています)</translation>
+    </message>
+    <message>
+        <source>evaluation failed: %1</source>
+        <translation>評価に失敗しました: %1</translation>
+    </message>
+    <message>
+        <source>sky: unmarked</source>
+        <translation>空: マークなし</translation>
+    </message>
+    <message>
+        <source>label window %1</source>
+        <translation>ウィンドウ %1 にラベル付け</translation>
+    </message>
+    <message>
+        <source>label %1 windows</source>
+        <translation>%1 個のウィンドウにラベル付け</translation>
+    </message>
+    <message>
+        <source>training cancelled; nothing was written</source>
+        <translation>学習をキャンセルしました (何も書き込まれていません)</translation>
+    </message>
+    <message>
+        <source>training failed: %1</source>
+        <translation>学習に失敗しました: %1</translation>
+    </message>
+</context>
+<context>
+    <name>viewseq::widgets::AboutDialog</name>
     <message>
         <source>About ViewSeq Studio</source>
         <translation>ViewSeq Studio について</translation>
@@ -17,7 +95,7 @@
     </message>
 </context>
 <context>
-    <name>EvaluationPanel</name>
+    <name>viewseq::widgets::EvaluationPanel</name>
     <message>
         <source>Evaluate route</source>
         <translation>経路を評価</translation>
@@ -55,7 +133,7 @@
         <translation>信念の時間変化: 行 = 地点、列 = テストフレーム、枠付きのセル = 真の地点</translation>
     </message>
     <message>
-        <source>Generate the route's views first: nothing to evaluate.</source>
+        <source>Generate the route&apos;s views first: nothing to evaluate.</source>
         <translation>先に経路のビューを生成してください: 評価するものがありません。</translation>
     </message>
     <message>
@@ -96,7 +174,7 @@
     </message>
 </context>
 <context>
-    <name>HomographyInspector</name>
+    <name>viewseq::widgets::HomographyInspector</name>
     <message>
         <source>No colouring</source>
         <translation>色分けなし</translation>
@@ -219,7 +297,7 @@
     </message>
 </context>
 <context>
-    <name>LayerPanel</name>
+    <name>viewseq::widgets::LayerPanel</name>
     <message>
         <source>Map points</source>
         <translation>地図の点</translation>
@@ -318,7 +396,7 @@
     </message>
 </context>
 <context>
-    <name>LivePreview</name>
+    <name>viewseq::widgets::LivePreview</name>
     <message>
         <source>Proposed</source>
         <translation>提案手法</translation>
@@ -337,7 +415,7 @@
     </message>
 </context>
 <context>
-    <name>LogPanel</name>
+    <name>viewseq::widgets::LogPanel</name>
     <message>
         <source>Log</source>
         <translation>ログ</translation>
@@ -348,51 +426,7 @@
     </message>
 </context>
 <context>
-    <name>MainWindow</name>
-    <message>
-        <source>Unsaved changes</source>
-        <translation>未保存の変更</translation>
-    </message>
-    <message>
-        <source>The project has unsaved changes. Save them?</source>
-        <translation>プロジェクトに未保存の変更があります。保存しますか?</translation>
-    </message>
-    <message>
-        <source>Save project</source>
-        <translation>プロジェクトを保存</translation>
-    </message>
-    <message>
-        <source>ViewSeq projects (*.vsproj)</source>
-        <translation>ViewSeq プロジェクト (*.vsproj)</translation>
-    </message>
-    <message>
-        <source>Recover project</source>
-        <translation>プロジェクトの復元</translation>
-    </message>
-    <message>
-        <source>ViewSeq Studio did not exit normally. Restore the autosaved project?</source>
-        <translation>ViewSeq Studio は正常に終了しませんでした。自動保存されたプロジェクトを復元しますか?</translation>
-    </message>
-    <message>
-        <source>Recovery failed</source>
-        <translation>復元に失敗しました</translation>
-    </message>
-    <message>
-        <source>Simulate acquisition</source>
-        <translation>取得走行のシミュレーション</translation>
-    </message>
-    <message>
-        <source>Build map</source>
-        <translation>地図の構築</translation>
-    </message>
-    <message>
-        <source>Open or simulate a dataset first.</source>
-        <translation>先にデータセットを開くかシミュレーションしてください。</translation>
-    </message>
-    <message>
-        <source>campus demo</source>
-        <translation>キャンパスのデモ</translation>
-    </message>
+    <name>viewseq::widgets::MainWindow</name>
     <message>
         <source>Layers</source>
         <translation>レイヤー</translation>
@@ -466,7 +500,7 @@
         <translation>経路を JSON で書き出す(&amp;J)...</translation>
     </message>
     <message>
-        <source>Write the routes in the engine's JSON format</source>
+        <source>Write the routes in the engine&apos;s JSON format</source>
         <translation>エンジンの JSON 形式で経路を書き出します</translation>
     </message>
     <message>
@@ -726,7 +760,7 @@
         <translation>%1 を保存できません</translation>
     </message>
     <message>
-        <source>Generate and compare the route's views</source>
+        <source>Generate and compare the route&apos;s views</source>
         <translation>経路のビューを生成して比較します</translation>
     </message>
     <message>
@@ -799,7 +833,7 @@
     </message>
 </context>
 <context>
-    <name>MapView</name>
+    <name>viewseq::widgets::MapView</name>
     <message>
         <source>Nothing picked</source>
         <translation>何も選択されていません</translation>
@@ -838,38 +872,7 @@
     </message>
 </context>
 <context>
-    <name>QObject</name>
-    <message>
-        <source>evaluation cancelled; the previous figures are kept</source>
-        <translation>評価をキャンセルしました (以前の数値を保持しています)</translation>
-    </message>
-    <message>
-        <source>evaluation failed: %1</source>
-        <translation>評価に失敗しました: %1</translation>
-    </message>
-    <message>
-        <source>sky: unmarked</source>
-        <translation>空: マークなし</translation>
-    </message>
-    <message>
-        <source>label window %1</source>
-        <translation>ウィンドウ %1 にラベル付け</translation>
-    </message>
-    <message>
-        <source>label %1 windows</source>
-        <translation>%1 個のウィンドウにラベル付け</translation>
-    </message>
-    <message>
-        <source>training cancelled; nothing was written</source>
-        <translation>学習をキャンセルしました (何も書き込まれていません)</translation>
-    </message>
-    <message>
-        <source>training failed: %1</source>
-        <translation>学習に失敗しました: %1</translation>
-    </message>
-</context>
-<context>
-    <name>RouteDocument</name>
+    <name>viewseq::widgets::RouteDocument</name>
     <message>
         <source>Add route %1</source>
         <translation>経路 %1 を追加</translation>
@@ -916,7 +919,7 @@
     </message>
 </context>
 <context>
-    <name>RouteEditor</name>
+    <name>viewseq::widgets::RouteEditor</name>
     <message>
         <source>route %1</source>
         <translation>経路 %1</translation>
@@ -935,7 +938,7 @@
     </message>
 </context>
 <context>
-    <name>RouteListPanel</name>
+    <name>viewseq::widgets::RouteListPanel</name>
     <message>
         <source>Route</source>
         <translation>経路</translation>
@@ -1030,14 +1033,14 @@
     </message>
 </context>
 <context>
-    <name>ViewCanvas</name>
+    <name>viewseq::widgets::ViewCanvas</name>
     <message>
         <source>no image</source>
         <translation>画像なし</translation>
     </message>
 </context>
 <context>
-    <name>ViewComparison</name>
+    <name>viewseq::widgets::ViewComparison</name>
     <message>
         <source>no location selected</source>
         <translation>地点が選択されていません</translation>
@@ -1084,7 +1087,7 @@
     </message>
 </context>
 <context>
-    <name>WindowLabelEditor</name>
+    <name>viewseq::widgets::WindowLabelEditor</name>
     <message>
         <source>clear</source>
         <translation>消去</translation>

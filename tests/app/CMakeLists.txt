@@ -1,6 +1,21 @@
 # Application-level tests of viewseq-studio, each one command line (the helper below). They
 # open a window and draw with OpenGL: labelled `gl`, run under xvfb-run.
-if(NOT TARGET viewseq-studio OR NOT VIEWSEQ_GL_TESTS)
+if(NOT TARGET viewseq-studio)
+  return()
+endif()
+
+# Every UI string has a Japanese translation (no display needed).
+file(GLOB translated_sources "${PROJECT_SOURCE_DIR}/widgets/*.cc" "${PROJECT_SOURCE_DIR}/widgets/*.h"
+     "${PROJECT_SOURCE_DIR}/app/studio/*.cc")
+add_test(NAME studio/translations_complete
+         COMMAND ${CMAKE_COMMAND} -DLUPDATE=$<TARGET_FILE:Qt6::lupdate>
+                 -DTS=${PROJECT_SOURCE_DIR}/translations/viewseq_ja.ts
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/viewseq_ja_check.ts -DINCLUDE=${PROJECT_SOURCE_DIR}
+                 "-DSOURCES=${translated_sources}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_translations.cmake)
+set_tests_properties(studio/translations_complete PROPERTIES LABELS "app")
+
+if(NOT VIEWSEQ_GL_TESTS)
   return()
 endif()
 
