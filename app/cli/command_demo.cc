@@ -80,6 +80,10 @@ const CommandRegistrar kDemo({
      {"sensitivity", "", "also measure window size, feature set and encoding", ""},
      {"jitter-copies", "N", "photometrically jittered copies per recogniser image", "2"},
      {"stratified-folds", "", "recogniser cross-validation by random folds, not by condition", ""},
+     {"recognizer-poses", "NAME",
+      "recogniser images: campus (anywhere 5 m or more from the test route) or acquisition "
+      "(the acquisition road only)",
+      "campus"},
      {"likelihood", "NAME", "location-SVM output as likelihood: probability or decision",
       "probability"},
      {"p-stay", "P", "Markov motion model: probability of staying", "0.6"},

@@ -10,6 +10,7 @@ void ApplyLearningArgs(const Args& args, ExperimentOptions& o) {
   o.recognizer_jitter_copies =
       static_cast<int>(args.GetInt("jitter-copies", o.recognizer_jitter_copies));
   if (args.Has("stratified-folds")) o.recognizer.group_folds = false;
+  if (auto p = args.Get("recognizer-poses")) o.recognizer_poses = *p;
   if (auto l = args.Get("likelihood")) {
     if (*l == "probability") {
       o.location.likelihood = LikelihoodSource::kProbability;

@@ -6,7 +6,8 @@
 
 namespace viewseq::cli {
 
-// Applies --jitter-copies, --stratified-folds, --likelihood, --p-stay, --p-advance and
+// Applies --jitter-copies, --stratified-folds, --recognizer-poses (demo only), --likelihood,
+// --p-stay, --p-advance and
 // --epsilon to `options` (unset flags keep its values). Throws InputError for an unknown
 // likelihood name; the values are checked by ExperimentOptions::Check().
 void ApplyLearningArgs(const Args& args, ExperimentOptions& options);
