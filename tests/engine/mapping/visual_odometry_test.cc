@@ -1,5 +1,7 @@
 #include "engine/mapping/visual_odometry.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "simulated_run.h"
@@ -49,6 +51,37 @@ TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
   EXPECT_LT(report.visual->rotation_rmse_deg, 0.6);
   EXPECT_GE(report.frames_visual, report.frames * 3 / 4);
   for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
+}
+
+TEST(VisualOdometry, PlanarMotionKeepsTheCameraOnItsHeightWithoutTilt) {
+  const Dataset& dataset = SharedRun();
+  MappingOptions options;
+  MappingReport planar_report, free_report;
+  const Map planar = BuildMapFromSequence(dataset, options, Progress(), &planar_report);
+  options.planar_motion = false;
+  const Map free = BuildMapFromSequence(dataset, options, Progress(), &free_report);
+  double free_height_error = 0, free_tilt_deg = 0;
+  for (std::size_t i = 0; i < planar.keyframes.size(); ++i) {
+    const Rigid3d& p = planar.keyframes[i].world_from_cam;
+    // Height exact, camera x axis horizontal (no roll) and z axis horizontal (no pitch).
+    EXPECT_NEAR(p.translation.z(), options.camera_height_m, 1e-9);
+    EXPECT_NEAR((p.rotation * Eigen::Vector3d::UnitX()).z(), 0.0, 1e-9);
+    EXPECT_NEAR((p.rotation * Eigen::Vector3d::UnitZ()).z(), 0.0, 1e-9);
+    const Rigid3d& f = free.keyframes[i].world_from_cam;
+    free_height_error =
+        std::max(free_height_error, std::abs(f.translation.z() - options.camera_height_m));
+    free_tilt_deg = std::max(
+        free_tilt_deg, RadToDeg(std::asin(std::abs((f.rotation * Eigen::Vector3d::UnitZ()).z()))));
+  }
+  std::printf("6-DOF poses: height error up to %.3f m, pitch up to %.3f deg\n", free_height_error,
+              free_tilt_deg);
+  ASSERT_TRUE(planar_report.visual && free_report.visual);
+  // The constraint holds the true attitude, so it must not make the trajectory worse.
+  EXPECT_LT(planar_report.visual->ate_percent_of_length, 1.0);
+  EXPECT_LE(planar_report.visual->rotation_rmse_deg, free_report.visual->rotation_rmse_deg + 0.05);
+  EXPECT_GT(planar_report.points, 400);
+  EXPECT_EQ(planar.provenance["options"]["planar_motion"], true);
+  EXPECT_EQ(free.provenance["options"]["planar_motion"], false);
 }
 
 TEST(VisualOdometry, TriangulatedPointsLieOnTheTrueSurfaces) {
