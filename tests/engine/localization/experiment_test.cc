@@ -76,8 +76,39 @@ TEST(Experiment, QuickRunIsCompleteAndSelfConsistent) {
   EXPECT_GE(actual.recognition_rate, scaling.recognition_rate);
   EXPECT_GE(actual.highest_score_rate, scaling.highest_score_rate);
   EXPECT_GE(actual.recognition_rate, 80.0);
+  // With jittered training copies the recogniser reads test-a's light (an overcast sky that
+  // neither training condition has) and the actual views localise with the filter.
+  EXPECT_GE(actual.highest_score_rate, 80.0);
   EXPECT_GT(report.recognition.total, 100);
-  EXPECT_GE(report.recognition.accuracy, 0.7);
+  EXPECT_GE(report.recognition.accuracy, 0.85);
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    if (report.recognition.support[c] < 20) continue;
+    EXPECT_GE(report.recognition.recall[c], 0.7) << ObjectClassName(kObjectClasses[c]);
+  }
+  // Agreement with the actual views: one figure per location, the actual views agree with
+  // themselves, generated views are somewhere in [0, 1].
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    const MethodResult& r = report.methods[m];
+    ASSERT_EQ(r.recognised_agreement.size(), static_cast<std::size_t>(n));
+    ASSERT_EQ(r.label_agreement.size(), static_cast<std::size_t>(n));
+    for (int l = 0; l < n; ++l) {
+      if (m == 0) {
+        EXPECT_DOUBLE_EQ(r.recognised_agreement[l], 1.0);
+        EXPECT_DOUBLE_EQ(r.label_agreement[l], 1.0);
+      }
+      EXPECT_GE(r.recognised_agreement[l], 0.0);
+      EXPECT_LE(r.recognised_agreement[l], 1.0);
+    }
+    EXPECT_GT(r.recognizer_accuracy_on_views, 0.5);
+  }
+  // The synthesis diagnosis covers every window of every proposed view once.
+  const nlohmann::json& diagnosis = report.extra.at("synthesis_diagnosis");
+  int windows = 0;
+  for (const char* k : {"points_above_horizon", "points_below_horizon", "empty_above_horizon",
+                        "empty_below_horizon"}) {
+    windows += diagnosis.at(k).at("windows").get<int>();
+  }
+  EXPECT_EQ(windows, n * options.placement.training_views * report.grid.count());
 
   WriteExperimentOutputs(report, dir);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
