@@ -11,10 +11,12 @@
 #include <unistd.h>
 
 #include "engine/core/rng.h"
+#include "engine/io/project_file.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_data.h"
 #include "engine/package/navigation_run.h"
 #include "engine/package/package_export.h"
+#include "engine/package/project_export.h"
 #include "engine/package/route_navigator.h"
 #include "engine/package/route_package.h"
 #include "engine/route/placement.h"
@@ -93,8 +95,14 @@ Trained TrainOnRenderedCampus() {
   return t;
 }
 
+// Trained once for all tests of this file.
+const Trained& TrainedCampus() {
+  static const Trained trained = TrainOnRenderedCampus();
+  return trained;
+}
+
 TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
-  const Trained trained = TrainOnRenderedCampus();
+  const Trained& trained = TrainedCampus();
   const ExperimentReport& report = trained.report;
   const MethodResult& in_process = report.Method(ViewMethod::kActual);
   ASSERT_EQ(in_process.metrics.inputs, 36);
@@ -158,6 +166,63 @@ TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
   EXPECT_EQ(cut.rows, 60);
   // VIEWSEQ_KEEP_PACKAGE=1 keeps the package and the inputs for trying the command line.
   if (!std::getenv("VIEWSEQ_KEEP_PACKAGE")) fs::remove_all(dir);
+}
+
+// A project laid out as the demo leaves it (views/<method>/<id>/NN.png, models/ beside
+// views/): the export reuses its trained models and writes a package that verifies.
+TEST(ProjectExport, ReusesTheProjectsTrainedModels) {
+  const ExperimentReport& report = TrainedCampus().report;
+  const fs::path dir =
+      fs::temp_directory_path() / ("viewseq_project_export_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const TrainedRoute route = TrainedRouteFromExperiment(report, ViewMethod::kActual, "map-test");
+  route.recognizer->Save(dir / "models" / "objects.svm");
+  route.models->Save(dir / "models" / "actual");
+  for (std::size_t l = 0; l < route.locations.size(); ++l) {
+    const fs::path folder = dir / "views" / "actual" / route.locations[l].id;
+    fs::create_directories(folder);
+    for (std::size_t v = 0; v < route.views[l].size(); ++v) {
+      ASSERT_TRUE(
+          cv::imwrite((folder / ("0" + std::to_string(v) + ".png")).string(), route.views[l][v]));
+    }
+  }
+  Project project;
+  project.name = "export test";
+  project.routes.push_back(RouteToJson(report.route));
+  project.views_dirs[report.route.name] = dir / "views";
+  project.settings["demo"] = {{"view_width", report.options.view_width},
+                              {"view_height", report.options.view_height},
+                              {"view_hfov_deg", 80.0},
+                              {"window_px", report.options.window_px}};
+  WriteProject(project, dir / "p.vsproj");
+
+  ProjectExportOptions options;
+  options.project_file = dir / "p.vsproj";
+  options.route_name = report.route.name;
+  options.method = ViewMethod::kActual;
+  options.out = dir / "test.vsroute";
+  const ProjectExportResult result = ExportProjectRoute(options);
+  EXPECT_FALSE(result.trained_now);
+  EXPECT_EQ(result.locations, 12u);
+  EXPECT_EQ(result.bytes, fs::file_size(options.out));
+  const RoutePackageContents package = ReadRoutePackage(options.out);
+  EXPECT_EQ(package.manifest.locations.size(), 12u);
+  EXPECT_EQ(package.manifest.view_method, "actual");
+
+  // An existing package is kept unless forced; an unknown route names the project file.
+  EXPECT_THROW(ExportProjectRoute(options), IoError);
+  options.force = true;
+  EXPECT_NO_THROW(ExportProjectRoute(options));
+  options.route_name = "no such route";
+  try {
+    ExportProjectRoute(options);
+    ADD_FAILURE() << "an unknown route was exported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.vsproj"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no such route"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ViewMethodFromName("drawn"), OptionsError);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,0 +1,176 @@
+#include "engine/package/project_export.h"
+
+#include <algorithm>
+#include <optional>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/io/atomic_file.h"
+#include "engine/io/project_file.h"
+#include "engine/mapping/map_io.h"
+#include "engine/package/package_export.h"
+#include "engine/route/placement.h"
+#include "engine/route/route.h"
+
+namespace viewseq {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The experiment settings the project was made with (settings.demo), over the defaults.
+ExperimentOptions OptionsFromProject(const Project& project) {
+  ExperimentOptions o;
+  const nlohmann::json s = project.settings.value("demo", nlohmann::json::object());
+  if (!s.is_object()) return o;
+  if (s.value("quick", false)) o = ExperimentOptions::Quick();
+  o.seed = s.value("seed", o.seed);
+  o.view_width = s.value("view_width", o.view_width);
+  o.view_height = s.value("view_height", o.view_height);
+  o.view_hfov_deg = s.value("view_hfov_deg", o.view_hfov_deg);
+  o.window_px = s.value("window_px", o.window_px);
+  o.inputs_per_location = s.value("inputs_per_location", o.inputs_per_location);
+  if (s.contains("filter")) o.filter = FilterOptionsFromJson(s["filter"], project.file.string());
+  if (s.contains("location") && s["location"].is_object()) {
+    o.location.encoding =
+        LocationEncodingFromName(s["location"].value("encoding", std::string("onehot")));
+  }
+  if (s.contains("placement") && s["placement"].is_object()) {
+    const nlohmann::json& p = s["placement"];
+    o.placement.spacing_m = p.value("spacing_m", o.placement.spacing_m);
+    o.placement.turn_threshold_deg = p.value("turn_threshold_deg", o.placement.turn_threshold_deg);
+    o.placement.training_views = p.value("training_views", o.placement.training_views);
+    o.placement.training_spacing_m = p.value("training_spacing_m", o.placement.training_spacing_m);
+  }
+  return o;
+}
+
+std::vector<cv::Mat> ReadViews(const fs::path& folder) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(folder)) {
+    for (const auto& e : fs::directory_iterator(folder)) {
+      if (e.path().extension() == ".png") files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<cv::Mat> views;
+  for (const fs::path& f : files) {
+    cv::Mat image = cv::imread(f.string(), cv::IMREAD_COLOR);
+    if (image.empty()) throw InputError(f.string(), 0, "image", "cannot be decoded");
+    views.push_back(image);
+  }
+  if (views.empty()) throw InputError(folder.string(), 0, "views", "no views (NN.png) found");
+  return views;
+}
+
+// The route as a temporary file beside the output, removed afterwards.
+struct RouteFileBeside {
+  RouteFileBeside(const fs::path& out, const Route& route) : path(UniqueSiblingPath(out, "route")) {
+    WriteRoute(path, route);
+  }
+  ~RouteFileBeside() {
+    std::error_code ec;
+    fs::remove(path, ec);
+  }
+  fs::path path;
+};
+
+}  // namespace
+
+ViewMethod ViewMethodFromName(const std::string& name) {
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    if (name == ViewMethodName(static_cast<ViewMethod>(m))) return static_cast<ViewMethod>(m);
+  }
+  throw OptionsError("view method must be actual, proposed or scaling, got '" + name + "'");
+}
+
+ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
+                                       const Progress& progress) {
+  const std::string method_name = ViewMethodName(options.method);
+  if (fs::exists(options.out) && !options.force) {
+    throw IoError(options.out.string() + ": file exists (use --force to replace it)");
+  }
+  const Project project = ReadProject(options.project_file);
+  std::optional<Route> route;
+  for (const nlohmann::json& j : project.routes) {
+    if (j.is_object() && j.value("name", "") == options.route_name) {
+      route = RouteFromJson(j, options.project_file.string(), "routes");
+    }
+  }
+  if (!route) {
+    throw InputError(options.project_file.string(), 0, "routes",
+                     "the project has no route named '" + options.route_name + "'");
+  }
+  auto views_it = project.views_dirs.find(options.route_name);
+  if (views_it == project.views_dirs.end()) {
+    throw InputError(options.project_file.string(), 0, "views." + options.route_name,
+                     "no views were generated for this route (generate them first)");
+  }
+  const fs::path views_dir = views_it->second;
+  const fs::path root = views_dir.parent_path();
+  const fs::path objects_model = root / "models" / "objects.svm";
+  const fs::path location_models = root / "models" / method_name;
+  const ExperimentOptions experiment = OptionsFromProject(project);
+
+  TrainedRoute trained;
+  bool trained_now = false;
+  if (fs::exists(objects_model) && fs::exists(location_models / "locations.json")) {
+    LogInfo("using the trained models in " + (root / "models").string());
+    trained.route = *route;
+    trained.locations = PlaceLocations(*route, experiment.placement);
+    trained.recognizer = std::make_shared<ObjectRecognizer>(ObjectRecognizer::Load(objects_model));
+    trained.models = std::make_shared<LocationModels>(LocationModels::Load(location_models));
+    const WindowGrid& grid = trained.recognizer->grid();
+    trained.camera =
+        Camera::PinholeFromHfov(grid.image_width, grid.image_height, experiment.view_hfov_deg);
+    trained.filter = experiment.filter;
+    for (const Location& l : trained.locations) {
+      trained.views.push_back(ReadViews(views_dir / method_name / l.id));
+    }
+    trained.view_method = method_name;
+    if (fs::exists(root / "report.json")) {
+      const nlohmann::json report = nlohmann::json::parse(ReadFileToString(root / "report.json"));
+      if (report.contains("methods") && report["methods"].contains(method_name)) {
+        const nlohmann::json& r = report["methods"][method_name];
+        trained.evaluation = {{"source", "report.json"},
+                              {"inputs", r.value("inputs", 0)},
+                              {"recognition_rate", r.value("recognition_rate", 0.0)},
+                              {"highest_score_rate", r.value("highest_score_rate", 0.0)},
+                              {"single_view_accuracy", r.value("single_view_accuracy", 0.0)}};
+      }
+    }
+  } else {
+    // Not trained yet: the localization module trains the recogniser (unless one exists)
+    // and the location SVMs from the project's folders, and evaluates them.
+    LogInfo("training the models of route '" + options.route_name + "'");
+    const RouteFileBeside route_file(options.out, *route);
+    EvaluateRouteOptions evaluate;
+    evaluate.dataset_dir = project.dataset_dir;
+    evaluate.map_dir = project.map_dir;
+    evaluate.route_file = route_file.path;
+    evaluate.views_dir = views_dir;
+    evaluate.test_dir = root / "test";
+    if (fs::exists(objects_model)) evaluate.recognizer_model = objects_model;
+    evaluate.experiment = experiment;
+    const ExperimentReport report = EvaluateRoute(evaluate, progress.Sub(0.0, 0.9));
+    trained_now = true;
+    trained = TrainedRouteFromExperiment(report, options.method, "");
+  }
+  if (trained.source_map_id.empty() && !project.map_dir.empty()) {
+    trained.source_map_id = LoadMap(project.map_dir).id;
+  }
+  trained.generator = options.generator;
+  const RoutePackageContents contents = BuildRoutePackageContents(trained, progress.Sub(0.9, 0.95));
+  WriteRoutePackageOptions write;
+  write.force = options.force;
+  ProjectExportResult result;
+  result.out = options.out;
+  result.bytes = WriteRoutePackage(contents, options.out, write, progress.Sub(0.95, 1.0));
+  result.locations = contents.manifest.locations.size();
+  result.trained_now = trained_now;
+  return result;
+}
+
+}  // namespace viewseq
