@@ -53,6 +53,8 @@ int RunGenerate(const Args& args) {
   SynthesisOptions synthesis;
   synthesis.camera = camera;
   synthesis.window_px = static_cast<int>(args.GetInt("window", synthesis.window_px));
+  synthesis.min_points_per_window =
+      static_cast<int>(args.GetInt("min-points", synthesis.min_points_per_window));
   synthesis.ground_fallback = args.Has("ground");
   synthesis.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
   synthesis.ground_max_source_distance_m =
@@ -111,6 +113,7 @@ const CommandRegistrar kRegistrar({
         {"method", "LIST", "proposed, scaling or both", "proposed,scaling"},
         {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
         {"window", "PX", "window edge", "32"},
+        {"min-points", "N", "points a window needs for a plane (fewer: as without points)", "1"},
         {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
         {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
