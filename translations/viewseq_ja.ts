@@ -831,6 +831,42 @@
         <source>Window labels (*.json)</source>
         <translation>ウィンドウラベル (*.json)</translation>
     </message>
+    <message>
+        <source>Export route &amp;package...</source>
+        <translation>経路パッケージの書き出し(&amp;P)...</translation>
+    </message>
+    <message>
+        <source>Write a trained route package (.vsroute) a robot can navigate with</source>
+        <translation>ロボットが走行に使える学習済み経路パッケージ (.vsroute) を書き出します</translation>
+    </message>
+    <message>
+        <source>Export route package</source>
+        <translation>経路パッケージの書き出し</translation>
+    </message>
+    <message>
+        <source>No route of this project has generated views yet: generate the views of a route first (for example with viewseq demo or viewseq generate).</source>
+        <translation>このプロジェクトにはまだ画像を生成した経路がありません。先に経路の画像を生成してください (例: viewseq demo または viewseq generate)。</translation>
+    </message>
+    <message>
+        <source>Route:</source>
+        <translation>経路:</translation>
+    </message>
+    <message>
+        <source>Views to package:</source>
+        <translation>パッケージに入れる画像:</translation>
+    </message>
+    <message>
+        <source>Route packages (*.vsroute)</source>
+        <translation>経路パッケージ (*.vsroute)</translation>
+    </message>
+    <message>
+        <source>Save the project first.</source>
+        <translation>先にプロジェクトを保存してください。</translation>
+    </message>
+    <message>
+        <source>Wrote %1 (%2 KiB, %3 locations)</source>
+        <translation>%1 を書き出しました (%2 KiB、%3 地点)</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::MapView</name>

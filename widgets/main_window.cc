@@ -541,6 +541,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   file_menu->addAction(import_routes);
   file_menu->addAction(export_json);
   file_menu->addAction(export_csv);
+  AddPackageExport(file_menu);
   file_menu->addSeparator();
   file_menu->addAction(quit);
   QMenu* edit_menu = menuBar()->addMenu(tr("&Edit"));
@@ -747,6 +748,10 @@ void MainWindow::StartSimulation(bool then_map) { impl_->StartSimulate(then_map)
 void MainWindow::StartMapBuilding() { impl_->StartBuildMap(); }
 
 QString MainWindow::last_error() const { return impl_->last_error; }
+
+void MainWindow::ReportError(const QString& title, const QString& message) {
+  impl_->ShowError(title, message);
+}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (!impl_->MaybeSave()) {

@@ -5,6 +5,8 @@
 #include <QStringList>
 #include <memory>
 
+class QMenu;
+
 namespace viewseq::widgets {
 
 class MapView;
@@ -48,6 +50,11 @@ class MainWindow : public QMainWindow {
   // dataset (then build the map when `then_map`), build the map from the dataset.
   void StartSimulation(bool then_map = false);
   void StartMapBuilding();
+  // Background job writing the trained route package of `route` (a route of the saved
+  // project with generated views; `method` is proposed, scaling or actual) to `out_file`.
+  // Saves the project first when it has changes. Returns whether the job started.
+  bool StartPackageExport(const QString& route, const QString& method, const QString& out_file,
+                          bool force = false);
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
@@ -57,6 +64,10 @@ class MainWindow : public QMainWindow {
  private:
   // Docks of the inspection tools (mainwindow_docks.cc).
   void AddInspectionDocks();
+  // File > Export route package (mainwindow_export.cc).
+  void AddPackageExport(QMenu* file_menu);
+  // A message box (when the window may show one) and last_error().
+  void ReportError(const QString& title, const QString& message);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

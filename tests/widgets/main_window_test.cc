@@ -11,6 +11,7 @@
 #include <QtTest>
 
 #include "engine/core/error.h"
+#include "engine/package/route_package.h"
 #include "tests/widgets/widget_test_support.h"
 #include "widgets/job_runner.h"
 #include "widgets/map_view.h"
@@ -133,6 +134,43 @@ class MainWindowTest : public QObject {
     MainWindow w(SmallCampus());
     QVERIFY(!w.OpenPath("/no/such/dataset"));
     QVERIFY(w.last_error().contains("/no/such/dataset"));
+  }
+
+  void PackageExportNeedsASavedProjectAndViews() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("test.vsroute");
+    MainWindow w(SmallCampus());
+    QVERIFY(!w.StartPackageExport("test", "proposed", out));
+    QVERIFY(w.last_error().contains("Save the project first"));
+    QVERIFY(w.SaveProjectAs(dir.filePath("campus.vsproj")));
+    QVERIFY(!w.StartPackageExport("test", "drawn", out));
+    QVERIFY(w.last_error().contains("drawn"));
+    // The route has no generated views: the job fails naming the project, writes nothing.
+    QVERIFY(w.StartPackageExport("test", "proposed", out));
+    w.WaitForJobs();
+    QVERIFY2(w.last_error().contains("campus.vsproj"), qPrintable(w.last_error()));
+    QVERIFY(w.last_error().contains("no views were generated"));
+    QVERIFY(!QFileInfo::exists(out));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files).size(), 1);  // the project only
+  }
+
+  // VIEWSEQ_EXPORT_PROJECT=DIR/campus.vsproj (from `viewseq demo --out DIR`) exports its test
+  // route through the window and checks the package; skipped otherwise (the engine's
+  // ProjectExport test covers the export itself in CI).
+  void PackageExportOfADemoProject() {
+    const QString project = qEnvironmentVariable("VIEWSEQ_EXPORT_PROJECT");
+    if (project.isEmpty()) QSKIP("VIEWSEQ_EXPORT_PROJECT not set");
+    QTemporaryDir dir;
+    const QString out = dir.filePath("test.vsroute");
+    StudioOptions options = SmallCampus();
+    options.open_path = project;
+    MainWindow w(options);
+    QVERIFY(w.StartPackageExport("test", "proposed", out));
+    w.WaitForJobs();
+    QVERIFY2(w.last_error().isEmpty(), qPrintable(w.last_error()));
+    const RoutePackageContents package = ReadRoutePackage(out.toStdString());
+    QCOMPARE(package.manifest.view_method, std::string("proposed"));
+    QVERIFY(package.manifest.locations.size() >= 2);
   }
 };
 

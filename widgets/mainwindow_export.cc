@@ -1,0 +1,85 @@
+// File > Export route package: the trained route package (.vsroute) of one of the project's
+// routes, written by a background job through the engine's ExportProjectRoute (the same code
+// as `viewseq export`). The project is saved first, because the export reads it from disk.
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QMenu>
+#include <QStatusBar>
+#include <filesystem>
+
+#include "engine/core/error.h"
+#include "engine/package/project_export.h"
+#include "widgets/job_runner.h"
+#include "widgets/main_window.h"
+#include "widgets/studio_project.h"
+
+namespace viewseq::widgets {
+
+void MainWindow::AddPackageExport(QMenu* file_menu) {
+  QAction* action = file_menu->addAction(tr("Export route &package..."));
+  action->setToolTip(tr("Write a trained route package (.vsroute) a robot can navigate with"));
+  action->setStatusTip(action->toolTip());
+  connect(action, &QAction::triggered, this, [this] {
+    QStringList with_views;
+    for (const auto& [name, folder] : project().views_dirs) {
+      with_views << QString::fromStdString(name);
+    }
+    if (with_views.isEmpty()) {
+      ReportError(tr("Export route package"),
+                  tr("No route of this project has generated views yet: generate the views "
+                     "of a route first (for example with viewseq demo or viewseq generate)."));
+      return;
+    }
+    bool ok = true;
+    const QString route = with_views.size() == 1
+                              ? with_views.front()
+                              : QInputDialog::getItem(this, tr("Export route package"),
+                                                      tr("Route:"), with_views, 0, false, &ok);
+    if (!ok) return;
+    const QStringList methods = {QStringLiteral("proposed"), QStringLiteral("scaling"),
+                                 QStringLiteral("actual")};
+    const QString method = QInputDialog::getItem(this, tr("Export route package"),
+                                                 tr("Views to package:"), methods, 0, false, &ok);
+    if (!ok) return;
+    const QString out = QFileDialog::getSaveFileName(this, tr("Export route package"),
+                                                     route + QStringLiteral(".vsroute"),
+                                                     tr("Route packages (*.vsroute)"));
+    if (out.isEmpty()) return;
+    // The file dialog already asked before replacing an existing file.
+    StartPackageExport(route, method, out, /*force=*/true);
+  });
+}
+
+bool MainWindow::StartPackageExport(const QString& route, const QString& method,
+                                    const QString& out_file, bool force) {
+  if (project().file.empty()) {
+    ReportError(tr("Export route package"), tr("Save the project first."));
+    return false;
+  }
+  if (IsDirty() && !SaveProjectAs(QString::fromStdString(project().file.string()))) return false;
+  ProjectExportOptions options;
+  options.project_file = project().file;
+  options.route_name = route.toStdString();
+  options.out = std::filesystem::absolute(out_file.toStdString());
+  options.force = force;
+  options.generator = std::string("viewseq-studio ") + VIEWSEQ_VERSION;
+  try {
+    options.method = ViewMethodFromName(method.toStdString());
+  } catch (const Error& e) {
+    ReportError(tr("Export route package"), QString::fromStdString(e.what()));
+    return false;
+  }
+  return jobs()->Start(tr("Export route package"), [this, options](const Progress& progress) {
+    const ProjectExportResult result = ExportProjectRoute(options, progress);
+    return std::function<void()>([this, result] {
+      statusBar()->showMessage(tr("Wrote %1 (%2 KiB, %3 locations)")
+                                   .arg(QString::fromStdString(result.out.string()))
+                                   .arg(static_cast<double>(result.bytes) / 1024.0, 0, 'f', 1)
+                                   .arg(result.locations),
+                               10000);
+    });
+  });
+}
+
+}  // namespace viewseq::widgets
