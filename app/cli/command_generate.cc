@@ -56,6 +56,7 @@ int RunGenerate(const Args& args) {
   synthesis.min_points_per_window =
       static_cast<int>(args.GetInt("min-points", synthesis.min_points_per_window));
   synthesis.ground_fallback = args.Has("ground");
+  synthesis.sky_from_nearest_panorama = !args.Has("sky-5deg");
   synthesis.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
   synthesis.ground_max_source_distance_m =
       args.GetDouble("ground-distance", synthesis.ground_max_source_distance_m);
@@ -115,6 +116,8 @@ const CommandRegistrar kRegistrar({
         {"window", "PX", "window edge", "32"},
         {"min-points", "N", "points a window needs for a plane (fewer: as without points)", "1"},
         {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
+        {"sky-5deg", "",
+         "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
         {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
         {"spacing", "M", "location spacing along the route", "10"},

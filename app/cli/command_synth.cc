@@ -51,6 +51,7 @@ int RunSynth(const Args& args) {
     options.far_m = args.GetDouble("far", options.far_m);
     options.sky_max_angle_deg = args.GetDouble("sky-angle", options.sky_max_angle_deg);
     options.ground_fallback = args.Has("ground");
+    options.sky_from_nearest_panorama = !args.Has("sky-5deg");
     options.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
     options.ground_max_source_distance_m =
         args.GetDouble("ground-distance", options.ground_max_source_distance_m);
@@ -100,6 +101,7 @@ const CommandRegistrar kRegistrar({
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
         {"source", "RULE", "keyframe of a window: nearest or angle (proposed)", "angle"},
+        {"sky-5deg", "", "empty windows above the horizon by the 5-degree rule (proposed)", ""},
         {"ground", "", "map windows without points through the ground plane (proposed)", ""},
         {"ground-distance", "M", "ground patches need a keyframe this close (proposed)", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula (scaling)", "20"},

@@ -37,6 +37,10 @@ struct SynthesisOptions {
   // Colour of unfilled pixels (BGR).
   int unfilled_gray = 0;
   SourceChoice source_choice = SourceChoice::kAngle;
+  // Windows without points above the horizon (world z up) are copied, rotation only, from
+  // the equirectangular keyframe nearest to the viewpoint (a panorama sees every direction)
+  // instead of the nearest keyframe whose own axis is within sky_max_angle_deg.
+  bool sky_from_nearest_panorama = true;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

@@ -327,6 +327,19 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   }
   const bool sky_within_limit = sky_keyframe >= 0;
   if (!sky_within_limit) sky_keyframe = closest_direction;
+  // The panorama nearest to the viewpoint: it looks in every direction.
+  int nearest_panorama = -1;
+  double panorama_distance = std::numeric_limits<double>::infinity();
+  if (options_.sky_from_nearest_panorama) {
+    for (std::size_t k = 0; k < keyframe_count; ++k) {
+      if (keyframes_[k].camera.model() != CameraModel::kEquirectangular) continue;
+      const double distance = (geometry[k].centre - world_from_cam.translation).norm();
+      if (distance < panorama_distance) {
+        panorama_distance = distance;
+        nearest_panorama = static_cast<int>(k);
+      }
+    }
+  }
 
   const Eigen::Matrix3d K_new_inv = camera.K().inverse();
   auto ray_of = [&](double u, double v) {
@@ -383,7 +396,12 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       distance = ground_distance;
     }
     if (counts[w] < options_.min_points_per_window && !ground) {
-      fill_rotation(&record, sky_keyframe, sky_within_limit);
+      const bool above_horizon = (world_from_cam.rotation * rays[4]).normalized().z() > 1e-9;
+      if (nearest_panorama >= 0 && above_horizon) {
+        fill_rotation(&record, nearest_panorama, true);
+      } else {
+        fill_rotation(&record, sky_keyframe, sky_within_limit);
+      }
       ++view.empty_windows;
       continue;
     }

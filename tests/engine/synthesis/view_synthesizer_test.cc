@@ -335,6 +335,42 @@ TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   EXPECT_NEAR(GroundHeightOfMap(scene.map), kPlaneZ, 1e-9);
 }
 
+TEST(ViewSynthesizer, SkyAboveTheHorizonFromTheNearestPanorama) {
+  // No map points. Keyframe 0 looks the same way as the new view but stands 30 m away;
+  // keyframe 1 stands 2 m away, turned 90 degrees. Both are panoramas of a directional sky,
+  // so a rotation-only copy from either is exact.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const Rigid3d far_same = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
+  const Rigid3d near_turned = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), kPi / 2);
+  Map map;
+  std::vector<cv::Mat> images;
+  for (const Rigid3d& pose : {far_same, near_turned}) {
+    Keyframe k;
+    k.id = static_cast<int>(map.keyframes.size());
+    k.camera = equirect;
+    k.world_from_cam = pose;
+    map.keyframes.push_back(k);
+    images.push_back(RenderScene(equirect, pose, false));
+  }
+  const auto sources = std::make_shared<KeyframeImages>(images);
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  SynthesisOptions options = SmallOptions();
+  const cv::Mat actual = RenderScene(options.camera, target, false);
+  for (bool panorama : {true, false}) {
+    options.sky_from_nearest_panorama = panorama;
+    const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
+    int above = 0;
+    for (const WindowRecord& w : view.windows) {
+      const bool is_above = w.rect.y + 0.5 * w.rect.height < options.camera.cy();
+      above += is_above;
+      EXPECT_EQ(w.rule, FillRule::kSkyRotation);
+      EXPECT_EQ(w.source_keyframe, panorama && is_above ? 1 : 0) << panorama;
+      EXPECT_GT(Psnr(view.image(w.rect), actual(w.rect)), 35.0);
+    }
+    EXPECT_EQ(above, 7 * 20);  // 16-pixel windows: rows 0-6 of 15 lie above the horizon
+  }
+}
+
 TEST(ViewSynthesizer, RefusesNonFinitePoses) {
   const PlaneMap scene =
       MakePlaneMap({{Camera::PinholeFromHfov(160, 120, 90), Pose(0, 0, -1, 0)}}, 100);
