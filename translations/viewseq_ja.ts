@@ -867,6 +867,30 @@
         <source>Wrote %1 (%2 KiB, %3 locations)</source>
         <translation>%1 を書き出しました (%2 KiB、%3 地点)</translation>
     </message>
+    <message>
+        <source>&amp;Generate views</source>
+        <translation>画像の生成(&amp;G)</translation>
+    </message>
+    <message>
+        <source>Ctrl+Shift+G</source>
+        <translation>Ctrl+Shift+G</translation>
+    </message>
+    <message>
+        <source>Generate and compare the proposed and scaled views of the route</source>
+        <translation>経路の提案手法の画像と拡大縮小の画像を生成して比較します</translation>
+    </message>
+    <message>
+        <source>&amp;Evaluate localization</source>
+        <translation>位置推定の評価(&amp;E)</translation>
+    </message>
+    <message>
+        <source>Ctrl+Shift+E</source>
+        <translation>Ctrl+Shift+E</translation>
+    </message>
+    <message>
+        <source>Train the location SVMs and evaluate localization (Table I)</source>
+        <translation>地点ごとの SVM を学習し、位置推定を評価します (表 I)</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::MapView</name>

@@ -565,7 +565,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   QMenu* jobs_menu = menuBar()->addMenu(tr("&Jobs"));
   jobs_menu->addAction(d.simulate);
   jobs_menu->addAction(d.build_map);
-  jobs_menu->addSeparator();
+  QAction* jobs_separator = jobs_menu->addSeparator();
   jobs_menu->addAction(cancel_job);
   QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
   help_menu->addAction(about);
@@ -641,7 +641,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   connect(&d.autosave, &QTimer::timeout, this, [this] { impl_->WriteRecovery(); });
   d.autosave.start(120 * 1000);
 
-  AddInspectionDocks();
+  AddInspectionDocks(jobs_menu, jobs_separator);
 
   if (options.restore_state) {
     QSettings settings;

@@ -5,6 +5,7 @@
 #include <QStringList>
 #include <memory>
 
+class QAction;
 class QMenu;
 
 namespace viewseq::widgets {
@@ -62,8 +63,9 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  // Docks of the inspection tools (mainwindow_docks.cc).
-  void AddInspectionDocks();
+  // Docks of the inspection tools, and their jobs in `jobs_menu` before `before`
+  // (mainwindow_docks.cc).
+  void AddInspectionDocks(QMenu* jobs_menu, QAction* before);
   // File > Export route package (mainwindow_export.cc).
   void AddPackageExport(QMenu* file_menu);
   // A message box (when the window may show one) and last_error().

@@ -7,12 +7,14 @@
 // and the object recogniser when the project names a model (settings "object_model"). A
 // session job generates the views of a route's locations for the comparison; the inspector
 // follows the comparison's selection; dragging a route vertex previews the selected location.
+#include <QAction>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QPushButton>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QVBoxLayout>
 #include <filesystem>
@@ -21,9 +23,11 @@
 #include <optional>
 
 #include "engine/mapping/map_io.h"
+#include "engine/package/project_export.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/recognition/training_set.h"
 #include "engine/route/placement.h"
+#include "engine/route/route.h"
 #include "engine/world/condition.h"
 #include "engine/world/renderer.h"
 #include "engine/world/scene.h"
@@ -40,6 +44,8 @@
 
 namespace viewseq::widgets {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr int kRecognitionWindowPx = 20;
 
@@ -138,7 +144,7 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
 
 }  // namespace
 
-void MainWindow::AddInspectionDocks() {
+void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   auto session = std::make_shared<SessionSlot>();
   auto compared = std::make_shared<ComparedRoute>();
 
@@ -201,6 +207,30 @@ void MainWindow::AddInspectionDocks() {
     dock->hide();
     menu->addAction(dock->toggleViewAction());
   }
+
+  // Jobs menu: generating a route's views and evaluating localization run in their docks.
+  auto show_dock = [this](const char* name) {
+    if (auto* dock = findChild<QDockWidget*>(QString::fromLatin1(name))) {
+      dock->show();
+      dock->raise();
+    }
+  };
+  auto* generate = new QAction(QIcon(QStringLiteral(":/viewseq/icons/generate_views.svg")),
+                               tr("&Generate views"), this);
+  generate->setObjectName(QStringLiteral("GenerateViewsAction"));
+  generate->setShortcut(QKeySequence(tr("Ctrl+Shift+G")));
+  generate->setToolTip(tr("Generate and compare the proposed and scaled views of the route"));
+  auto* evaluate = new QAction(QIcon(QStringLiteral(":/viewseq/icons/evaluate.svg")),
+                               tr("&Evaluate localization"), this);
+  evaluate->setObjectName(QStringLiteral("EvaluateAction"));
+  evaluate->setShortcut(QKeySequence(tr("Ctrl+Shift+E")));
+  evaluate->setToolTip(tr("Train the location SVMs and evaluate localization (Table I)"));
+  jobs_menu->insertAction(before, generate);
+  jobs_menu->insertAction(before, evaluate);
+  connect(generate, &QAction::triggered, this, [=] {
+    show_dock("ViewComparisonDock");
+    compare_button->click();
+  });
 
   connect(compare_button, &QPushButton::clicked, this, [=, this] {
     const StudioProject project = this->project();
@@ -334,18 +364,45 @@ void MainWindow::AddInspectionDocks() {
 
   // Evaluation: runs EvaluateRoute over the project's folders when they are all there; the
   // runner is rebuilt from the current project whenever the dock is shown.
+  // The folders are laid out as `viewseq demo` leaves them: views/<method>/<id>/ with test/
+  // and models/ beside views/; the route is the project's route those views belong to, and
+  // the experiment settings are the project's.
   auto refresh_evaluation = [evaluation, this] {
     const StudioProject& project = this->project();
-    if (project.dataset.empty() || project.map.empty() || project.views.empty()) {
+    // The route with generated views: the selected views folder's, else the first one.
+    const StudioRoute* route = nullptr;
+    fs::path views;
+    for (const auto& [name, folder] : project.views_dirs) {
+      if (route && folder != project.views) continue;
+      for (const StudioRoute& r : routes()->routes()) {
+        if (r.name.toStdString() == name) {
+          route = &r;
+          views = folder;
+        }
+      }
+    }
+    if (project.dataset.empty() || project.map.empty() || !route) {
       evaluation->SetRunner({});
       return;
     }
     EvaluateRouteOptions options;
     options.dataset_dir = project.dataset;
     options.map_dir = project.map;
-    options.views_dir = project.views;
-    options.route_file = project.views / "route.json";
-    options.test_dir = project.views / "test";
+    options.views_dir = views;
+    options.test_dir = views.parent_path() / "test";
+    const fs::path objects_model = views.parent_path() / "models" / "objects.svm";
+    if (fs::exists(objects_model)) options.recognizer_model = objects_model;
+    try {
+      options.experiment = ExperimentOptionsFromSettings(project.settings, project.file.string());
+      const fs::path cache =
+          QStandardPaths::writableLocation(QStandardPaths::CacheLocation).toStdString();
+      options.route_file = cache / "evaluation" / (route->name.toStdString() + ".json");
+      WriteRoute(options.route_file, EngineRoute(*route));
+    } catch (const std::exception& e) {
+      evaluation->SetRunner({});
+      statusBar()->showMessage(QString::fromUtf8(e.what()), 8000);
+      return;
+    }
     auto [runner, exporter] = MakeEvaluateRouteJob(options);
     evaluation->SetRunner(std::move(runner), std::move(exporter));
   };
@@ -355,6 +412,11 @@ void MainWindow::AddInspectionDocks() {
     });
   }
   refresh_evaluation();
+  connect(evaluate, &QAction::triggered, this, [=] {
+    show_dock("EvaluationDock");
+    refresh_evaluation();  // the dock may have been visible (no visibility change) already
+    evaluation->Run();
+  });
 }
 
 }  // namespace viewseq::widgets

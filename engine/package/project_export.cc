@@ -20,33 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The experiment settings the project was made with (settings.demo), over the defaults.
-ExperimentOptions OptionsFromProject(const Project& project) {
-  ExperimentOptions o;
-  const nlohmann::json s = project.settings.value("demo", nlohmann::json::object());
-  if (!s.is_object()) return o;
-  if (s.value("quick", false)) o = ExperimentOptions::Quick();
-  o.seed = s.value("seed", o.seed);
-  o.view_width = s.value("view_width", o.view_width);
-  o.view_height = s.value("view_height", o.view_height);
-  o.view_hfov_deg = s.value("view_hfov_deg", o.view_hfov_deg);
-  o.window_px = s.value("window_px", o.window_px);
-  o.inputs_per_location = s.value("inputs_per_location", o.inputs_per_location);
-  if (s.contains("filter")) o.filter = FilterOptionsFromJson(s["filter"], project.file.string());
-  if (s.contains("location") && s["location"].is_object()) {
-    o.location.encoding =
-        LocationEncodingFromName(s["location"].value("encoding", std::string("onehot")));
-  }
-  if (s.contains("placement") && s["placement"].is_object()) {
-    const nlohmann::json& p = s["placement"];
-    o.placement.spacing_m = p.value("spacing_m", o.placement.spacing_m);
-    o.placement.turn_threshold_deg = p.value("turn_threshold_deg", o.placement.turn_threshold_deg);
-    o.placement.training_views = p.value("training_views", o.placement.training_views);
-    o.placement.training_spacing_m = p.value("training_spacing_m", o.placement.training_spacing_m);
-  }
-  return o;
-}
-
 std::vector<cv::Mat> ReadViews(const fs::path& folder) {
   std::vector<fs::path> files;
   if (fs::is_directory(folder)) {
@@ -78,6 +51,34 @@ struct RouteFileBeside {
 };
 
 }  // namespace
+
+ExperimentOptions ExperimentOptionsFromSettings(const nlohmann::json& settings,
+                                                const std::string& source) {
+  ExperimentOptions o;
+  const nlohmann::json s = settings.is_object() ? settings.value("demo", nlohmann::json::object())
+                                                : nlohmann::json::object();
+  if (!s.is_object()) return o;
+  if (s.value("quick", false)) o = ExperimentOptions::Quick();
+  o.seed = s.value("seed", o.seed);
+  o.view_width = s.value("view_width", o.view_width);
+  o.view_height = s.value("view_height", o.view_height);
+  o.view_hfov_deg = s.value("view_hfov_deg", o.view_hfov_deg);
+  o.window_px = s.value("window_px", o.window_px);
+  o.inputs_per_location = s.value("inputs_per_location", o.inputs_per_location);
+  if (s.contains("filter")) o.filter = FilterOptionsFromJson(s["filter"], source);
+  if (s.contains("location") && s["location"].is_object()) {
+    o.location.encoding =
+        LocationEncodingFromName(s["location"].value("encoding", std::string("onehot")));
+  }
+  if (s.contains("placement") && s["placement"].is_object()) {
+    const nlohmann::json& p = s["placement"];
+    o.placement.spacing_m = p.value("spacing_m", o.placement.spacing_m);
+    o.placement.turn_threshold_deg = p.value("turn_threshold_deg", o.placement.turn_threshold_deg);
+    o.placement.training_views = p.value("training_views", o.placement.training_views);
+    o.placement.training_spacing_m = p.value("training_spacing_m", o.placement.training_spacing_m);
+  }
+  return o;
+}
 
 ViewMethod ViewMethodFromName(const std::string& name) {
   for (int m = 0; m < kViewMethodCount; ++m) {
@@ -112,7 +113,8 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   const fs::path root = views_dir.parent_path();
   const fs::path objects_model = root / "models" / "objects.svm";
   const fs::path location_models = root / "models" / method_name;
-  const ExperimentOptions experiment = OptionsFromProject(project);
+  const ExperimentOptions experiment =
+      ExperimentOptionsFromSettings(project.settings, options.project_file.string());
 
   TrainedRoute trained;
   bool trained_now = false;

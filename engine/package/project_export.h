@@ -4,11 +4,18 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/progress.h"
 #include "engine/localization/experiment.h"
 #include "engine/package/route_package.h"
 
 namespace viewseq {
+
+// The experiment settings a project was made with (its settings "demo", as `viewseq demo`
+// writes them) over the defaults. Throws InputError naming `source` for a malformed filter.
+ExperimentOptions ExperimentOptionsFromSettings(const nlohmann::json& settings,
+                                                const std::string& source);
 
 // Parses "actual", "proposed" or "scaling". Throws OptionsError naming the others.
 ViewMethod ViewMethodFromName(const std::string& name);

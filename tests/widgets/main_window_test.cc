@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/package/route_package.h"
 #include "tests/widgets/widget_test_support.h"
+#include "widgets/evaluation_panel.h"
 #include "widgets/job_runner.h"
 #include "widgets/map_view.h"
 #include "widgets/route_document.h"
@@ -171,6 +172,16 @@ class MainWindowTest : public QObject {
     const RoutePackageContents package = ReadRoutePackage(out.toStdString());
     QCOMPARE(package.manifest.view_method, std::string("proposed"));
     QVERIFY(package.manifest.locations.size() >= 2);
+
+    // Jobs > Evaluate localization runs on the same folders and shows the figures.
+    auto* evaluate = w.findChild<QAction*>("EvaluateAction");
+    QVERIFY(evaluate);
+    auto* panel = w.findChild<EvaluationPanel*>();
+    QVERIFY(panel);
+    QSignalSpy finished(panel, &EvaluationPanel::Finished);
+    evaluate->trigger();
+    QVERIFY(finished.wait(120 * 1000));
+    QVERIFY2(finished.at(0).at(0).toBool(), qPrintable(finished.at(0).at(1).toString()));
   }
 };
 
