@@ -664,10 +664,6 @@
         <translation>プロジェクトまたはデータセットを開く</translation>
     </message>
     <message>
-        <source>Projects and datasets (*.vsproj dataset.json);;All files (*)</source>
-        <translation>プロジェクトとデータセット (*.vsproj dataset.json);;すべてのファイル (*)</translation>
-    </message>
-    <message>
         <source>Import routes</source>
         <translation>経路の読み込み</translation>
     </message>
@@ -890,6 +886,14 @@
     <message>
         <source>Train the location SVMs and evaluate localization (Table I)</source>
         <translation>地点ごとの SVM を学習し、位置推定を評価します (表 I)</translation>
+    </message>
+    <message>
+        <source>Projects, route packages and datasets (*.vsproj *.vsroute dataset.json);;All files (*)</source>
+        <translation>プロジェクト、経路パッケージ、データセット (*.vsproj *.vsroute dataset.json);;すべてのファイル (*)</translation>
+    </message>
+    <message>
+        <source>Opened route package %1 read-only: %2 locations, %3 views</source>
+        <translation>経路パッケージ %1 を読み取り専用で開きました: %2 地点、%3 の画像</translation>
     </message>
 </context>
 <context>

@@ -64,6 +64,22 @@ QString Number(double v, int digits) { return QString::number(v, 'g', digits); }
 
 }  // namespace
 
+MapOverlay FrustumOverlay(const WindowFrustumGeometry& geometry,
+                          const std::vector<Eigen::Vector3d>& points) {
+  MapOverlay overlay;
+  if (!geometry.valid) return overlay;
+  const auto& far = geometry.far_corners_in_world;
+  for (int i = 0; i < 4; ++i) {
+    overlay.segments.push_back({geometry.apex_in_world, far[i]});
+    overlay.segments.push_back({far[i], far[(i + 1) % 4]});
+  }
+  for (int id : geometry.point_ids) {
+    if (id >= 0 && id < static_cast<int>(points.size())) overlay.points.push_back(points[id]);
+  }
+  if (geometry.has_plane) overlay.patches.push_back(geometry.plane_corners_in_world);
+  return overlay;
+}
+
 std::optional<std::array<Eigen::Vector2d, 4>> ProjectedQuadrilateral(const WindowRecord& record,
                                                                      const Camera& source_camera) {
   if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) return std::nullopt;

@@ -14,6 +14,7 @@
 #include "engine/geometry/rigid3d.h"
 #include "engine/mapping/map.h"
 #include "engine/synthesis/view_synthesizer.h"
+#include "widgets/map_view.h"
 
 class QComboBox;
 class QLabel;
@@ -65,6 +66,12 @@ struct WindowFrustumGeometry {
 // window has no plane (and the minimum length otherwise).
 WindowFrustumGeometry ComputeWindowFrustum(const InspectedView& view, int window,
                                            double far_m = 30.0);
+
+// What the map view draws for a window (the paper's Fig. 6): the pyramid from the camera
+// centre to the far corners, the map points inside it (`points[id]` for each of
+// `geometry.point_ids`), and the virtual plane patch when the window has one.
+MapOverlay FrustumOverlay(const WindowFrustumGeometry& geometry,
+                          const std::vector<Eigen::Vector3d>& points);
 
 // The four corners (TL, TR, BR, BL of the window's outer pixel edges) mapped into the source
 // keyframe image through the record's mapping; nullopt when a corner falls behind it.

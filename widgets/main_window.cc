@@ -27,6 +27,7 @@
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/posed_map.h"
 #include "engine/mapping/visual_odometry.h"
+#include "engine/package/route_package.h"
 #include "engine/world/condition.h"
 #include "engine/world/scene.h"
 #include "engine/world/simulator.h"
@@ -470,9 +471,10 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   connect(new_project, &QAction::triggered, this, [this] { impl_->NewProject(); });
   connect(open, &QAction::triggered, this, [this] {
     if (!impl_->MaybeSave()) return;
-    const QString path = QFileDialog::getOpenFileName(
-        this, tr("Open project or dataset"), QString(),
-        tr("Projects and datasets (*.vsproj dataset.json);;All files (*)"));
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Open project or dataset"), QString(),
+                                     tr("Projects, route packages and datasets (*.vsproj *.vsroute "
+                                        "dataset.json);;All files (*)"));
     if (path.isEmpty()) return;
     OpenPath(QFileInfo(path).fileName() == "dataset.json" ? QFileInfo(path).absolutePath() : path);
   });
@@ -691,6 +693,24 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
       d.project = ReadStudioProject(p);
       d.LoadProjectData();
       d.AddRecent(ToQString(d.project.file));
+    } else if (p.extension() == ".vsroute") {
+      // A route package opens read-only: its route and locations on the map, nothing to save
+      // back into it. Reading validates the whole package (checksums, models, views).
+      const RoutePackageContents package = ReadRoutePackage(p);
+      d.project = StudioProject();
+      d.project.name = package.manifest.route_name + " (" + p.filename().string() + ")";
+      StudioRoute route;
+      route.id = 1;
+      route.name = QString::fromStdString(package.manifest.route_name);
+      route.vertices = package.manifest.route_polyline;
+      route.editable = false;
+      d.project.routes.push_back(route);
+      d.LoadProjectData();
+      d.status_text->setText(tr("Opened route package %1 read-only: %2 locations, %3 views")
+                                 .arg(path)
+                                 .arg(package.manifest.locations.size())
+                                 .arg(QString::fromStdString(package.manifest.view_method)));
+      return true;
     } else {
       Dataset data = ReadDataset(p);
       d.project = StudioProject();

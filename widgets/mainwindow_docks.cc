@@ -302,7 +302,9 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
         [s](int k) { return s->proposed->images().Image(k); });
   });
   connect(inspector, &HomographyInspector::FrustumChanged, this,
-          [this](const WindowFrustumGeometry& g) {
+          [=, this](const WindowFrustumGeometry& g) {
+            const std::shared_ptr<const InspectionSession> s = session->Get();
+            map_view()->SetOverlay(s ? FrustumOverlay(g, s->points) : MapOverlay());
             if (!g.valid) return;
             statusBar()->showMessage(tr("window %1: %2 points in its frustum, source keyframe %3")
                                          .arg(g.window)

@@ -161,7 +161,7 @@ struct MapView::Impl {
   Eigen::Vector3d bounds_min = -Eigen::Vector3d::Ones(), bounds_max = Eigen::Vector3d::Ones();
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
-      grid;
+      grid, overlay, overlay_patches;
   std::vector<vtkSmartPointer<vtkTextActor>> labels;
   vtkNew<vtkPolyDataMapper2D> scale_mapper;
   vtkNew<vtkActor2D> scale_actor;
@@ -209,9 +209,11 @@ struct MapView::Impl {
     visible.fill(true);
 
     for (Layer3d* l : {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes, &handles,
-                       &locations, &selection, &grid}) {
+                       &locations, &selection, &grid, &overlay_patches, &overlay}) {
       renderer->AddActor(l->actor);
     }
+    overlay.Set(PolyBuilder().Build());
+    overlay_patches.Set(PolyBuilder().Build());
     estimated.actor->GetProperty()->SetLineWidth(2.5);
     truth.actor->GetProperty()->SetLineWidth(2);
     cameras.actor->GetProperty()->SetLineWidth(1.5);
@@ -226,6 +228,11 @@ struct MapView::Impl {
     trees.actor->GetProperty()->SetLighting(true);
     trees.actor->GetProperty()->SetAmbient(0.5);
     grid.actor->GetProperty()->SetOpacity(0.35);
+    overlay.actor->GetProperty()->SetLineWidth(2.5);
+    overlay.actor->GetProperty()->SetPointSize(7);
+    overlay.actor->PickableOff();
+    overlay_patches.actor->GetProperty()->SetOpacity(0.4);
+    overlay_patches.actor->PickableOff();
     grid.actor->PickableOff();
 
     scale_mapper->SetColorModeToDirectScalars();
@@ -730,6 +737,21 @@ void MapView::SetPointSize(double pixels) {
 }
 
 double MapView::point_size() const { return impl_->point_size; }
+
+void MapView::SetOverlay(const MapOverlay& overlay) {
+  PolyBuilder lines, patches;
+  const Rgb orange{1.0, 0.6, 0.1}, red{1.0, 0.15, 0.15}, cyan{0.2, 0.85, 0.95};
+  for (const auto& [a, b] : overlay.segments)
+    lines.Line(lines.Add(a, orange), lines.Add(b, orange));
+  for (const Eigen::Vector3d& p : overlay.points) lines.Vertex(lines.Add(p, red));
+  for (const auto& q : overlay.patches) {
+    patches.Polygon({patches.Add(q[0], cyan), patches.Add(q[1], cyan), patches.Add(q[2], cyan),
+                     patches.Add(q[3], cyan)});
+  }
+  impl_->overlay.Set(lines.Build());
+  impl_->overlay_patches.Set(patches.Build());
+  update();
+}
 
 void MapView::SetSelectedLocation(int route_id, int location_index) {
   impl_->selected_route = route_id;

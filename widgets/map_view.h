@@ -3,6 +3,7 @@
 #include <QImage>
 #include <QOpenGLWidget>
 #include <QString>
+#include <array>
 #include <memory>
 #include <optional>
 
@@ -28,6 +29,15 @@ enum class MapLayer {
 constexpr int kMapLayerCount = 10;
 
 enum class PointColoring { kHeight, kObservations, kPlain };
+
+// Highlighted geometry drawn over every layer, e.g. an inspected window's pyramidal frustum,
+// the map points inside it and its virtual plane patch (the paper's Fig. 6).
+struct MapOverlay {
+  std::vector<std::array<Eigen::Vector3d, 2>> segments;  // drawn as orange lines
+  std::vector<Eigen::Vector3d> points;                   // drawn as large red points
+  std::vector<std::array<Eigen::Vector3d, 4>> patches;   // drawn as translucent cyan quads
+  bool empty() const { return segments.empty() && points.empty() && patches.empty(); }
+};
 
 // What a click hit.
 struct MapPick {
@@ -70,6 +80,8 @@ class MapView : public QOpenGLWidget {
   PointColoring point_coloring() const;
   void SetPointSize(double pixels);
   double point_size() const;
+  // Replaces the overlay; an empty one clears it.
+  void SetOverlay(const MapOverlay& overlay);
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
   void SetBackground(const Rgb& color);

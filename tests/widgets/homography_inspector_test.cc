@@ -73,6 +73,29 @@ class HomographyInspectorTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void FrustumOverlayHasThePyramidThePointsAndThePlane() {
+    WindowFrustumGeometry g;
+    QVERIFY(FrustumOverlay(g, {}).empty());  // invalid geometry draws nothing
+    g.valid = true;
+    g.apex_in_world = Eigen::Vector3d(0, 0, 1.2);
+    for (int i = 0; i < 4; ++i) {
+      g.far_corners_in_world[i] = Eigen::Vector3d(10, i, 1.2 + i);
+      g.plane_corners_in_world[i] = Eigen::Vector3d(5, i, 1.2 + i);
+    }
+    g.point_ids = {2, 0, 7};  // 7 is not a map point
+    const std::vector<Eigen::Vector3d> points = {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}};
+    MapOverlay o = FrustumOverlay(g, points);
+    QCOMPARE(static_cast<int>(o.segments.size()), 8);  // 4 edges from the apex, 4 around
+    QVERIFY(o.segments[0][0] == g.apex_in_world);
+    QCOMPARE(static_cast<int>(o.points.size()), 2);
+    QVERIFY(o.points[0] == points[2]);
+    QVERIFY(o.patches.empty());
+    g.has_plane = true;
+    o = FrustumOverlay(g, points);
+    QCOMPARE(static_cast<int>(o.patches.size()), 1);
+    QVERIFY(o.patches[0][3] == g.plane_corners_in_world[3]);
+  }
+
   void ClickShowsExactlyTheEngineRecordOfThatWindow() {
     const Scenario s = MakeScenario();
     QCOMPARE(static_cast<int>(s.view.windows.size()), 20);  // 5 x 4 (last row 24 px high)

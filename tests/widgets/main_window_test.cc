@@ -182,6 +182,26 @@ class MainWindowTest : public QObject {
     evaluate->trigger();
     QVERIFY(finished.wait(120 * 1000));
     QVERIFY2(finished.at(0).at(0).toBool(), qPrintable(finished.at(0).at(1).toString()));
+
+    // The package opens read-only with its route.
+    QVERIFY2(w.OpenPath(out), qPrintable(w.last_error()));
+    QCOMPARE(static_cast<int>(w.routes()->routes().size()), 1);
+    QVERIFY(!w.routes()->routes().front().editable);
+    QCOMPARE(w.routes()->routes().front().vertices.size(), package.manifest.route_polyline.size());
+  }
+
+  void DamagedPackageIsRefusedNamingTheFile() {
+    QTemporaryDir dir;
+    const QString file = dir.filePath("broken.vsroute");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("PK\x03\x04 this is not a route package");
+    f.close();
+    MainWindow w(SmallCampus());
+    const auto routes_before = w.routes()->routes();
+    QVERIFY(!w.OpenPath(file));
+    QVERIFY2(w.last_error().contains("broken.vsroute"), qPrintable(w.last_error()));
+    QCOMPARE(w.routes()->routes(), routes_before);
   }
 };
 

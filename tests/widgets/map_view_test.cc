@@ -200,6 +200,36 @@ class MapViewTest : public QObject {
     QVERIFY((pick.position.head<2>() - Eigen::Vector2d(3.0, 2.0)).norm() < 0.3);
   }
 
+  void OverlayIsDrawnAndCleared() {
+    auto view = MakeView();
+    QVERIFY(view);
+    view->SetLayerVisible(MapLayer::kGrid, false);
+    view->SetLayerVisible(MapLayer::kScaleBar, false);
+    view->SetLayerVisible(MapLayer::kAxes, false);
+    // A frustum-like segment, a highlighted point and a patch in the empty space between the
+    // trajectory and the points.
+    const Eigen::Vector3d a(-4.0, 2.0, 0.5), b(4.0, 2.0, 0.5), point(0.0, 4.0, 0.5);
+    MapOverlay overlay;
+    overlay.segments.push_back({a, b});
+    overlay.points.push_back(point);
+    overlay.patches.push_back({Eigen::Vector3d(8, 2, 0.5), Eigen::Vector3d(10, 2, 0.5),
+                               Eigen::Vector3d(10, 4, 0.5), Eigen::Vector3d(8, 4, 0.5)});
+    const auto mid = view->ProjectToWidget((a + b) / 2);
+    const auto dot = view->ProjectToWidget(point);
+    const auto patch = view->ProjectToWidget(Eigen::Vector3d(9, 3, 0.5));
+    QVERIFY(mid && dot && patch);
+    QVERIFY(IsBackground(view->Snapshot(), *mid));
+    view->SetOverlay(overlay);
+    const QImage drawn = view->Snapshot();
+    QVERIFY(DrawnNear(drawn, *mid));
+    QVERIFY(DrawnNear(drawn, *dot));
+    QVERIFY(!IsBackground(drawn, *patch));
+    view->SetOverlay(MapOverlay());
+    const QImage cleared = view->Snapshot();
+    QVERIFY(IsBackground(cleared, *mid));
+    QVERIFY(IsBackground(cleared, *patch));
+  }
+
   void GroundAtInvertsProjection() {
     auto view = MakeView();
     QVERIFY(view);
