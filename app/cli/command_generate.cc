@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/cli/command.h"
+#include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/dataset_io.h"
@@ -43,28 +44,9 @@ int RunGenerate(const Args& args) {
   const std::vector<Location> locations = PlaceLocations(route, options.placement);
 
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
-  std::shared_ptr<KeyframeImages> images;
-  if (auto dataset_dir = args.Get("dataset")) {
-    const Dataset dataset = ReadDataset(*dataset_dir);
-    images = KeyframeImagesForMap(map, &dataset);
-  } else {
-    images = KeyframeImagesForMap(map, nullptr);
-  }
-  SynthesisOptions synthesis;
-  synthesis.camera = camera;
-  synthesis.window_px = static_cast<int>(args.GetInt("window", synthesis.window_px));
-  synthesis.min_points_per_window =
-      static_cast<int>(args.GetInt("min-points", synthesis.min_points_per_window));
-  synthesis.ground_fallback = args.Has("ground");
-  synthesis.sky_from_nearest_panorama = !args.Has("sky-5deg");
-  synthesis.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
-  synthesis.ground_max_source_distance_m =
-      args.GetDouble("ground-distance", synthesis.ground_max_source_distance_m);
-  ScalingOptions scaling_options;
-  scaling_options.camera = camera;
-  scaling_options.window_px = synthesis.window_px;
-  scaling_options.nominal_depth_m =
-      args.GetDouble("nominal-depth", scaling_options.nominal_depth_m);
+  const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
+  const SynthesisOptions synthesis = SynthesisOptionsFromArgs(args, camera);
+  const ScalingOptions scaling_options = ScalingOptionsFromArgs(args, camera);
   const ViewSynthesizer proposed(map, images, synthesis);
   const ScalingSynthesizer scaling(map, images, scaling_options);
 

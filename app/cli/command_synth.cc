@@ -8,6 +8,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/pose_argument.h"
+#include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/atomic_file.h"
@@ -35,32 +36,14 @@ int RunSynth(const Args& args) {
   const Rigid3d pose = ParsePoseArgument(args.Require("pose"));
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
   const std::string method = args.GetOr("method", "proposed");
-  std::shared_ptr<KeyframeImages> images;
-  if (auto dataset_dir = args.Get("dataset")) {
-    const Dataset dataset = ReadDataset(*dataset_dir);
-    images = KeyframeImagesForMap(map, &dataset);
-  } else {
-    images = KeyframeImagesForMap(map, nullptr);
-  }
+  const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
   GeneratedView view;
   if (method == "proposed") {
-    SynthesisOptions options;
-    options.camera = camera;
-    options.window_px = static_cast<int>(args.GetInt("window", options.window_px));
-    options.near_m = args.GetDouble("near", options.near_m);
-    options.far_m = args.GetDouble("far", options.far_m);
-    options.sky_max_angle_deg = args.GetDouble("sky-angle", options.sky_max_angle_deg);
-    options.ground_fallback = args.Has("ground");
-    options.sky_from_nearest_panorama = !args.Has("sky-5deg");
-    options.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
-    options.ground_max_source_distance_m =
-        args.GetDouble("ground-distance", options.ground_max_source_distance_m);
+    const SynthesisOptions options = SynthesisOptionsFromArgs(args, camera);
     const ViewSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else if (method == "scaling") {
-    ScalingOptions options;
-    options.camera = camera;
-    options.nominal_depth_m = args.GetDouble("nominal-depth", options.nominal_depth_m);
+    const ScalingOptions options = ScalingOptionsFromArgs(args, camera);
     const ScalingSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else {

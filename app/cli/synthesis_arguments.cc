@@ -1,0 +1,39 @@
+#include "app/cli/synthesis_arguments.h"
+
+#include "engine/io/dataset_io.h"
+
+namespace viewseq::cli {
+
+std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map) {
+  if (auto dataset_dir = args.Get("dataset")) {
+    const Dataset dataset = ReadDataset(*dataset_dir);
+    return KeyframeImagesForMap(map, &dataset);
+  }
+  return KeyframeImagesForMap(map, nullptr);
+}
+
+SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera) {
+  SynthesisOptions o;
+  o.camera = camera;
+  o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
+  o.min_points_per_window = static_cast<int>(args.GetInt("min-points", o.min_points_per_window));
+  o.near_m = args.GetDouble("near", o.near_m);
+  o.far_m = args.GetDouble("far", o.far_m);
+  o.sky_max_angle_deg = args.GetDouble("sky-angle", o.sky_max_angle_deg);
+  o.ground_fallback = args.Has("ground");
+  o.sky_from_nearest_panorama = !args.Has("sky-5deg");
+  o.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
+  o.ground_max_source_distance_m =
+      args.GetDouble("ground-distance", o.ground_max_source_distance_m);
+  return o;
+}
+
+ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera) {
+  ScalingOptions o;
+  o.camera = camera;
+  o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
+  o.nominal_depth_m = args.GetDouble("nominal-depth", o.nominal_depth_m);
+  return o;
+}
+
+}  // namespace viewseq::cli

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <memory>
+
+#include "app/cli/command.h"
+#include "engine/geometry/camera.h"
+#include "engine/mapping/map.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_synthesizer.h"
+
+namespace viewseq::cli {
+
+// What `viewseq synth` and `viewseq generate` share: the keyframe images of a map (with the
+// label images of `--dataset` when given) and the synthesis options from their flags
+// (--window, --min-points, --near, --far, --sky-angle, --sky-5deg, --source, --ground,
+// --ground-distance, --nominal-depth); a flag a command does not declare keeps its default.
+std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map);
+SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera);
+ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera);
+
+}  // namespace viewseq::cli
