@@ -53,6 +53,33 @@ TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
   for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
 }
 
+// The same tracker and pose estimation on a pinhole sequence (a forward-looking 90 degree
+// camera), which sees far less of the scene per frame than a panorama.
+TEST(VisualOdometry, PinholeSequenceMeetsTrajectoryBound) {
+  testing::SimulatedRunOptions run;
+  run.camera = Camera::PinholeFromHfov(320, 240, 90);
+  run.frames = 24;
+  run.depth = false;
+  const Dataset dataset = testing::WriteSimulatedRun(TempDir("vo_pinhole") / "dataset", run);
+  MappingOptions options;
+  MappingReport report;
+  const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
+  ASSERT_EQ(map.keyframes.size(), dataset.frames.size());
+  ASSERT_TRUE(report.visual.has_value());
+  ASSERT_TRUE(report.odometry.has_value());
+  std::printf(
+      "pinhole: ATE %.4f m (%.3f %%), odometry %.4f m; rotation rmse %.3f deg (odometry "
+      "%.3f); points %d; visual frames %d/%d\n",
+      report.visual->ate_rmse_m, report.visual->ate_percent_of_length, report.odometry->ate_rmse_m,
+      report.visual->rotation_rmse_deg, report.odometry->rotation_rmse_deg, report.points,
+      report.frames_visual, report.frames);
+  EXPECT_LT(report.visual->ate_percent_of_length, 1.0);
+  EXPECT_LT(report.visual->rotation_rmse_deg, report.odometry->rotation_rmse_deg);
+  EXPECT_GE(report.frames_visual, report.frames * 3 / 4);
+  EXPECT_GT(report.points, 100);
+  for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
+}
+
 TEST(VisualOdometry, PlanarMotionKeepsTheCameraOnItsHeightWithoutTilt) {
   const Dataset& dataset = SharedRun();
   MappingOptions options;
