@@ -1,9 +1,12 @@
 #include "app/cli/command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <mutex>
+
+#include <unistd.h>
 
 namespace viewseq::cli {
 
@@ -104,12 +107,25 @@ extern "C" void HandleInterrupt(int) { InterruptToken().Cancel(); }
 Progress MakeTerminalProgress() {
   std::signal(SIGINT, HandleInterrupt);
   std::signal(SIGTERM, HandleInterrupt);
+  // On a terminal one line is rewritten in place; into a file or pipe (logs, CI) a line is
+  // written per stage and per tenth of the work, so logs stay readable.
+  const bool terminal = ::isatty(::fileno(stderr)) != 0;
   return Progress(
-      [](double fraction, const std::string& stage) {
+      [terminal](double fraction, const std::string& stage) {
         std::lock_guard lock(g_progress_mutex);
-        std::fprintf(stderr, "\r%-40.40s %5.1f %%", stage.c_str(), 100.0 * fraction);
+        if (terminal) {
+          std::fprintf(stderr, "\r%-40.40s %5.1f %%", stage.c_str(), 100.0 * fraction);
+          g_progress_line_open = true;
+        } else {
+          static std::string last_stage;
+          static int last_tenth = -1;
+          const int tenth = static_cast<int>(std::floor(10.0 * std::clamp(fraction, 0.0, 1.0)));
+          if (stage == last_stage && tenth == last_tenth) return;
+          last_stage = stage;
+          last_tenth = tenth;
+          std::fprintf(stderr, "%-40.40s %5.1f %%\n", stage.c_str(), 100.0 * fraction);
+        }
         std::fflush(stderr);
-        g_progress_line_open = true;
       },
       InterruptToken());
 }
