@@ -8,6 +8,8 @@
 #include <QTest>
 
 #include "tests/widgets/inspection_test_util.h"
+#include "widgets/map_scene.h"
+#include "widgets/map_view.h"
 #include "widgets/view_comparison_canvas.h"
 
 namespace viewseq::widgets {
@@ -94,6 +96,70 @@ class HomographyInspectorTest : public QObject {
     o = FrustumOverlay(g, points);
     QCOMPARE(static_cast<int>(o.patches.size()), 1);
     QVERIFY(o.patches[0][3] == g.plane_corners_in_world[3]);
+  }
+
+  // End to end as in the studio: the engine's record of a window -> its frustum -> the map
+  // view, where the points inside the frustum are drawn highlighted (the paper's Fig. 6).
+  void FrustumOfAWindowIsDrawnOnTheMap() {
+    const Scenario s = MakeScenario();
+    const InspectedView view = MakeInspectedView(s.view, s.map.keyframes, &s.points);
+    const int w = FirstHomographyWindow(s.view);
+    QVERIFY(w >= 0);
+    const WindowFrustumGeometry g = ComputeWindowFrustum(view, w);
+    QVERIFY(g.valid);
+    QVERIFY(g.has_plane);
+    QVERIFY(!g.point_ids.empty());
+    MapScene scene;
+    for (const Eigen::Vector3d& p : s.points) {
+      ScenePoint sp;
+      sp.position = p;
+      sp.color = {0.6, 0.6, 0.6};
+      scene.points.push_back(sp);
+    }
+    for (const Keyframe& k : s.map.keyframes) {
+      SceneCamera c;
+      c.id = k.id;
+      c.position = k.world_from_cam.translation;
+      c.forward = k.world_from_cam.rotation * Eigen::Vector3d::UnitZ();
+      scene.cameras.push_back(c);
+    }
+    MapView map;
+    map.setFixedSize(480, 360);
+    map.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&map));
+    map.SetScene(scene, true);
+    map.SetTopView(false);
+    map.SetLayerVisible(MapLayer::kGrid, false);
+    map.SetLayerVisible(MapLayer::kAxes, false);  // its x axis is red too
+    map.SetOverlay(FrustumOverlay(g, s.points));
+    const QImage shot = map.Snapshot();
+    shot.save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/frustum_on_map.png"));
+    // Every highlighted point is drawn red where it projects.
+    const double dpr = shot.devicePixelRatio();
+    int red = 0;
+    for (int id : g.point_ids) {
+      const auto p = map.ProjectToWidget(s.points[id]);
+      QVERIFY(p.has_value());
+      bool found = false;
+      for (int dy = -3; dy <= 3 && !found; ++dy) {
+        for (int dx = -3; dx <= 3 && !found; ++dx) {
+          const QColor c = shot.pixelColor(static_cast<int>(p->x() * dpr) + dx,
+                                           static_cast<int>(p->y() * dpr) + dy);
+          found = c.red() > 200 && c.green() < 90 && c.blue() < 90;
+        }
+      }
+      if (found) ++red;
+    }
+    QCOMPARE(red, static_cast<int>(g.point_ids.size()));
+    // Without the overlay nothing is red.
+    map.SetOverlay(MapOverlay());
+    const QImage plain = map.Snapshot();
+    for (int y = 0; y < plain.height(); y += 2) {
+      for (int x = 0; x < plain.width(); x += 2) {
+        const QColor c = plain.pixelColor(x, y);
+        QVERIFY(!(c.red() > 200 && c.green() < 90 && c.blue() < 90));
+      }
+    }
   }
 
   void ClickShowsExactlyTheEngineRecordOfThatWindow() {
