@@ -9,17 +9,11 @@
 
 #include "engine/core/error.h"
 #include "engine/core/log.h"
+#include "engine/core/statistics.h"
 #include "engine/geometry/alignment.h"
 
 namespace viewseq {
 namespace {
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  auto mid = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 double PathLength(const std::vector<Rigid3d>& poses) {
   double length = 0;

@@ -14,6 +14,7 @@
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/core/options.h"
+#include "engine/core/statistics.h"
 #include "engine/geometry/triangulation.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/relative_pose.h"
@@ -21,13 +22,6 @@
 
 namespace viewseq {
 namespace {
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  auto mid = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 struct ImageFeatures {
   std::vector<cv::KeyPoint> keypoints;

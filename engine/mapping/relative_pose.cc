@@ -13,6 +13,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
+#include "engine/core/statistics.h"
 
 namespace viewseq {
 namespace {
@@ -29,13 +30,6 @@ class SeededProblem : public Problem {
     rng_gen_ = std::make_shared<std::function<int()>>(std::bind(*rng_dist_, rng_alg_));
   }
 };
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  auto mid = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 }  // namespace
 

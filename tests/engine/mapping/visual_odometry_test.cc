@@ -32,14 +32,21 @@ const Dataset& SharedRun() {
   return dataset;
 }
 
-TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
-  const Dataset& dataset = SharedRun();
-  MappingOptions options;
+// Maps `dataset` with the default options; checks that every frame got a finite keyframe and
+// that the report has the visual and the odometry figures.
+MappingReport MapWithDefaults(const Dataset& dataset) {
   MappingReport report;
-  const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
-  ASSERT_EQ(map.keyframes.size(), dataset.frames.size());
-  ASSERT_TRUE(report.visual.has_value());
-  ASSERT_TRUE(report.odometry.has_value());
+  const Map map = BuildMapFromSequence(dataset, MappingOptions(), Progress(), &report);
+  EXPECT_EQ(map.keyframes.size(), dataset.frames.size());
+  for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
+  EXPECT_TRUE(report.visual.has_value());
+  EXPECT_TRUE(report.odometry.has_value());
+  return report;
+}
+
+TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
+  const MappingReport report = MapWithDefaults(SharedRun());
+  ASSERT_TRUE(report.visual && report.odometry);
   std::printf(
       "ATE %.4f m (%.3f %%), odometry %.4f m; rotation rmse %.3f deg; points %d; "
       "visual frames %d/%d; point error median %.2f %%\n",
@@ -50,7 +57,6 @@ TEST(VisualOdometry, ShortSimulatedRunMeetsTrajectoryBound) {
   EXPECT_LT(report.visual->ate_percent_of_length, 1.0);
   EXPECT_LT(report.visual->rotation_rmse_deg, 0.6);
   EXPECT_GE(report.frames_visual, report.frames * 3 / 4);
-  for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
 }
 
 // The same tracker and pose estimation on a pinhole sequence (a forward-looking 90 degree
@@ -60,13 +66,9 @@ TEST(VisualOdometry, PinholeSequenceMeetsTrajectoryBound) {
   run.camera = Camera::PinholeFromHfov(320, 240, 90);
   run.frames = 24;
   run.depth = false;
-  const Dataset dataset = testing::WriteSimulatedRun(TempDir("vo_pinhole") / "dataset", run);
-  MappingOptions options;
-  MappingReport report;
-  const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
-  ASSERT_EQ(map.keyframes.size(), dataset.frames.size());
-  ASSERT_TRUE(report.visual.has_value());
-  ASSERT_TRUE(report.odometry.has_value());
+  const MappingReport report =
+      MapWithDefaults(testing::WriteSimulatedRun(TempDir("vo_pinhole") / "dataset", run));
+  ASSERT_TRUE(report.visual && report.odometry);
   std::printf(
       "pinhole: ATE %.4f m (%.3f %%), odometry %.4f m; rotation rmse %.3f deg (odometry "
       "%.3f); points %d; visual frames %d/%d\n",
@@ -77,7 +79,6 @@ TEST(VisualOdometry, PinholeSequenceMeetsTrajectoryBound) {
   EXPECT_LT(report.visual->rotation_rmse_deg, report.odometry->rotation_rmse_deg);
   EXPECT_GE(report.frames_visual, report.frames * 3 / 4);
   EXPECT_GT(report.points, 100);
-  for (const Keyframe& k : map.keyframes) EXPECT_TRUE(k.world_from_cam.IsFinite());
 }
 
 TEST(VisualOdometry, PlanarMotionKeepsTheCameraOnItsHeightWithoutTilt) {
