@@ -7,7 +7,6 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPainter>
-#include <QPointer>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSplitter>
@@ -21,6 +20,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "engine/core/error.h"
+#include "widgets/job_runner.h"
 #include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
@@ -258,19 +258,7 @@ void EvaluationPanel::Run() {
   status_->setText(tr("evaluating..."));
   delete job_;
   job_ = new Job();
-  QPointer<EvaluationPanel> self(this);
-  Progress progress(
-      [self](double fraction, const std::string& stage) {
-        QMetaObject::invokeMethod(
-            self,
-            [self, fraction, stage] {
-              if (!self) return;
-              self->progress_->setValue(static_cast<int>(1000 * std::clamp(fraction, 0.0, 1.0)));
-              self->progress_->setFormat(QString::fromStdString(stage) + " %p%");
-            },
-            Qt::QueuedConnection);
-      },
-      token_);
+  const Progress progress = ProgressOnBar(progress_, token_);
   Job* job = job_;
   job->watcher = new QFutureWatcher<void>(this);
   connect(job->watcher, &QFutureWatcher<void>::finished, this, &EvaluationPanel::OnJobDone);

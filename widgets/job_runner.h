@@ -1,6 +1,8 @@
 #pragma once
 
 #include <QObject>
+#include <QPointer>
+#include <QProgressBar>
 #include <QString>
 #include <functional>
 #include <memory>
@@ -44,5 +46,10 @@ class JobRunner : public QObject {
   struct State;
   std::shared_ptr<State> state_;
 };
+
+// An engine Progress (callable from any thread) that shows the fraction and stage text on
+// `bar` on the GUI thread (range 0..1000), cancelled through `token`. Safe if the bar is
+// destroyed while the work still runs.
+Progress ProgressOnBar(QProgressBar* bar, CancellationToken token);
 
 }  // namespace viewseq::widgets

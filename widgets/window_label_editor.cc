@@ -6,7 +6,6 @@
 #include <QLabel>
 #include <QMessageBox>
 #include <QPainter>
-#include <QPointer>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QShortcut>
@@ -26,6 +25,7 @@
 #include "engine/core/options.h"
 #include "engine/core/rng.h"
 #include "engine/recognition/training_set.h"
+#include "widgets/job_runner.h"
 #include "widgets/view_comparison_canvas.h"
 #include "widgets/widget_resources.h"
 
@@ -341,19 +341,7 @@ void WindowLabelEditor::StartTraining(const QStringList& label_files, const QStr
   cancel_button_->setEnabled(true);
   progress_->setValue(0);
   progress_->setVisible(true);
-  QPointer<WindowLabelEditor> self(this);
-  Progress progress(
-      [self](double fraction, const std::string& stage) {
-        QMetaObject::invokeMethod(
-            self,
-            [self, fraction, stage] {
-              if (!self) return;
-              self->progress_->setValue(static_cast<int>(1000 * fraction));
-              self->progress_->setFormat(QString::fromStdString(stage) + " %p%");
-            },
-            Qt::QueuedConnection);
-      },
-      training_token_);
+  const Progress progress = ProgressOnBar(progress_, training_token_);
   struct Outcome {
     bool ok = false;
     QString text;
