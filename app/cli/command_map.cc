@@ -18,6 +18,7 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.tracker.features_per_bucket =
       static_cast<int>(args.GetInt("features-per-bucket", o.tracker.features_per_bucket));
   o.tracker.max_features = static_cast<int>(args.GetInt("max-features", o.tracker.max_features));
+  o.tracker.lk_window_px = static_cast<int>(args.GetInt("lk-window", o.tracker.lk_window_px));
   o.tracker.pole_mask_deg = args.GetDouble("pole-mask", o.tracker.pole_mask_deg);
   o.ransac_threshold_px = args.GetDouble("ransac-px", o.ransac_threshold_px);
   o.max_rotation_disagreement_deg =
@@ -115,8 +116,9 @@ const CommandRegistrar kMap({
         {"posed", "", "use the dataset's known poses (Strecha scenes): SIFT matching", ""},
         {"frames", "N", "use N frames (0 = all)", "0"},
         {"first", "N", "first frame to use", "0"},
-        {"features-per-bucket", "N", "corners per detection cell", "12"},
-        {"max-features", "N", "tracked features (posed: SIFT per image) at most", "2000"},
+        {"features-per-bucket", "N", "corners per detection cell", "24"},
+        {"max-features", "N", "tracked features at most (posed: SIFT per image, 4000)", "4000"},
+        {"lk-window", "PX", "Lucas-Kanade window edge", "9"},
         {"pole-mask", "DEG", "equirectangular: latitude band masked at each pole", "45"},
         {"ransac-px", "PX", "RANSAC inlier threshold", "0.5"},
         {"max-rotation-disagreement", "DEG", "visual vs odometry rotation before fallback", "2"},
