@@ -16,12 +16,12 @@ namespace viewseq {
 struct TrackerOptions {
   int bucket_cols = 16;  // detection grid over the image
   int bucket_rows = 8;
-  int features_per_bucket = 24;      // corners kept per cell after detection
-  int max_features = 4000;           // total tracked features kept at most
-  double harris_k = 0.04;            // Harris detector free parameter
-  double quality_level = 0.005;      // relative to the strongest corner of the cell
-  double min_distance_px = 6;        // between corners
-  int block_size = 5;                // Harris window
+  int features_per_bucket = 24;  // corners kept per cell after detection
+  int max_features = 4000;       // total tracked features kept at most
+  double harris_k = 0.04;        // Harris detector free parameter
+  double quality_level = 0.005;  // relative to the strongest corner of the cell
+  double min_distance_px = 6;    // between corners
+  int block_size = 5;            // Harris window
   // Lucas-Kanade window edge. Small: a window that straddles a depth edge, or a ground patch
   // whose perspective changes from frame to frame, drifts and the track then describes a
   // point that does not exist (campus route, true poses: median point error 1.7 % with 9 px,
