@@ -24,8 +24,9 @@ using Problem = opengv::sac_problems::relative_pose::CentralRelativePoseSacProbl
 // reproducible for a given seed, so the sampler is reseeded here.
 class SeededProblem : public Problem {
  public:
-  SeededProblem(opengv::relative_pose::CentralRelativeAdapter& adapter, std::uint64_t seed)
-      : Problem(adapter, Problem::EIGHTPT, false) {
+  SeededProblem(opengv::relative_pose::CentralRelativeAdapter& adapter, Problem::Algorithm solver,
+                std::uint64_t seed)
+      : Problem(adapter, solver, false) {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
     rng_gen_ = std::make_shared<std::function<int()>>(std::bind(*rng_dist_, rng_alg_));
   }
@@ -64,7 +65,9 @@ std::optional<RelativePoseResult> EstimateRelativePose(
   opengv::relative_pose::CentralRelativeAdapter adapter(b1, b2);
 
   opengv::sac::Ransac<Problem> ransac;
-  auto problem = std::make_shared<SeededProblem>(adapter, options.seed);
+  const Problem::Algorithm solver =
+      options.solver == RelativePoseSolver::kFivePoint ? Problem::STEWENIUS : Problem::EIGHTPT;
+  auto problem = std::make_shared<SeededProblem>(adapter, solver, options.seed);
   ransac.sac_model_ = problem;
   const double threshold = 1.0 - std::cos(DegToRad(options.ransac_threshold_deg));
   ransac.threshold_ = threshold;

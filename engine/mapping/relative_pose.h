@@ -10,9 +10,14 @@
 
 namespace viewseq {
 
-// Options of the two-view relative pose from bearing vectors: the eight-point algorithm inside
-// RANSAC (OpenGV's central relative pose problem), then nonlinear refinement on the inliers.
+// The minimal solver inside RANSAC. The eight-point algorithm is degenerate when most points lie
+// on one plane (a facade); the five-point algorithm (Stewenius) is not.
+enum class RelativePoseSolver { kEightPoint, kFivePoint };
+
+// Options of the two-view relative pose from bearing vectors: a minimal solver inside RANSAC
+// (OpenGV's central relative pose problem), then nonlinear refinement on the inliers.
 struct RelativePoseOptions {
+  RelativePoseSolver solver = RelativePoseSolver::kEightPoint;  // what the visual odometry uses
   // Inlier threshold: angle in degrees between an observed bearing and the bearing of the
   // re-triangulated point (0.1 deg is about 0.3 px on a 1024-wide equirectangular image).
   double ransac_threshold_deg = 0.15;
