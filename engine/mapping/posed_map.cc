@@ -6,8 +6,6 @@
 #include <map>
 #include <numeric>
 
-#include <opencv2/features2d.hpp>
-#include <opencv2/flann.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -17,17 +15,12 @@
 #include "engine/core/statistics.h"
 #include "engine/geometry/triangulation.h"
 #include "engine/mapping/map_io.h"
+#include "engine/mapping/pair_front_end.h"
 #include "engine/mapping/relative_pose.h"
 #include "engine/mapping/triangulation.h"
 
 namespace viewseq {
 namespace {
-
-struct ImageFeatures {
-  std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;
-  std::vector<Eigen::Vector3d> bearings;  // in the camera frame
-};
 
 // Union-find over (image, keypoint) observations, to merge pairwise matches into tracks.
 class DisjointSets {
@@ -48,11 +41,6 @@ class DisjointSets {
   std::vector<std::size_t> parent_;
 };
 
-double DegPerPixel(const Camera& camera) {
-  return camera.model() == CameraModel::kEquirectangular ? 360.0 / camera.width()
-                                                         : RadToDeg(std::atan(1.0 / camera.fx()));
-}
-
 }  // namespace
 
 void PosedMapOptions::Check() const {
@@ -65,6 +53,7 @@ void PosedMapOptions::Check() const {
               "must be in [0, 90)");
   CheckOption(min_observations >= 2, "min_observations", "must be at least 2");
   CheckOption(bucket_size_m > 0, "bucket_size_m", "must be positive");
+  front_end.Check();
 }
 
 Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const Progress& progress,
@@ -92,7 +81,6 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
   report.metric_scale = true;
 
   // Features.
-  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features);
   std::vector<ImageFeatures> features(static_cast<std::size_t>(n));
   std::vector<cv::Mat> images(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -105,10 +93,7 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
     cv::Mat gray;
     cv::cvtColor(images[i], gray, cv::COLOR_BGR2GRAY);
     ImageFeatures& f = features[i];
-    sift->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
-    for (const cv::KeyPoint& k : f.keypoints) {
-      f.bearings.push_back(cameras[i].Unproject(Eigen::Vector2d(k.pt.x, k.pt.y)));
-    }
+    f = DetectSiftFeatures(gray, cameras[i], options.max_features);
     if (f.keypoints.size() < 50) {
       report.warnings.push_back(frame.image_path.filename().string() + ": only " +
                                 std::to_string(f.keypoints.size()) + " features (textureless?)");
@@ -131,26 +116,13 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
       progress.Update(0.4 + 0.4 * pairs_done++ / std::max(1, pair_count), "matching");
       const ImageFeatures& a = features[i];
       const ImageFeatures& b = features[j];
-      if (a.descriptors.rows < 2 || b.descriptors.rows < 2) continue;
-      cv::FlannBasedMatcher matcher(cv::makePtr<cv::flann::KDTreeIndexParams>(4),
-                                    cv::makePtr<cv::flann::SearchParams>(64));
-      std::vector<std::vector<cv::DMatch>> knn;
-      matcher.knnMatch(a.descriptors, b.descriptors, knn, 2);
-      std::vector<Eigen::Vector3d> ba, bb;
-      std::vector<std::pair<int, int>> pairs;
-      for (const auto& m : knn) {
-        if (m.size() < 2 || m[0].distance > options.ratio_test * m[1].distance) continue;
-        ba.push_back(a.bearings[static_cast<std::size_t>(m[0].queryIdx)]);
-        bb.push_back(b.bearings[static_cast<std::size_t>(m[0].trainIdx)]);
-        pairs.emplace_back(m[0].queryIdx, m[0].trainIdx);
-      }
       const Rigid3d cam_b_from_cam_a = world_from_cam[j].Inverse() * world_from_cam[i];
       if (j == i + 1) {
-        // The front end on its own: bearing-vector RANSAC against the known relative pose.
-        RelativePoseOptions rp;
-        rp.ransac_threshold_deg = 1.0 * DegPerPixel(cameras[i]);
-        rp.max_iterations = 2000;
-        if (const auto estimate = EstimateRelativePose(ba, bb, rp)) {
+        // The front end on its own (its own, stricter matches) against the known relative pose.
+        const std::vector<FeatureMatch> pose_matches =
+            MatchFeatures(a, b, options.front_end.ratio_test, options.front_end.mutual);
+        if (const auto estimate =
+                EstimatePairPose(a, b, pose_matches, cameras[i], options.front_end)) {
           rotation_errors.push_back(RadToDeg(
               RotationAngleBetween(estimate->cam2_from_cam1.rotation, cam_b_from_cam_a.rotation)));
           const Eigen::Vector3d t_est = estimate->cam2_from_cam1.translation.normalized();
@@ -161,11 +133,19 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
                                     ": relative pose not found from matches");
         }
       }
+      // Matches for the map: the looser ratio test, then the known epipolar geometry.
+      std::vector<Eigen::Vector3d> ba, bb;
+      std::vector<std::pair<int, int>> pairs;
+      for (const FeatureMatch& m : MatchFeatures(a, b, options.ratio_test, false)) {
+        ba.push_back(a.bearings[static_cast<std::size_t>(m.index_a)]);
+        bb.push_back(b.bearings[static_cast<std::size_t>(m.index_b)]);
+        pairs.emplace_back(m.index_a, m.index_b);
+      }
       // Epipolar distance with the known poses: the angle between the ray in b and the
       // epipolar plane of the ray in a, converted to pixels.
       const Eigen::Matrix3d r = cam_b_from_cam_a.RotationMatrix();
       const Eigen::Vector3d t = cam_b_from_cam_a.translation;
-      const double max_angle = DegToRad(options.max_epipolar_px * DegPerPixel(cameras[j]));
+      const double max_angle = DegToRad(options.max_epipolar_px * DegreesPerPixel(cameras[j]));
       for (std::size_t m = 0; m < pairs.size(); ++m) {
         const Eigen::Vector3d normal = t.cross(r * ba[m]);
         if (normal.norm() < 1e-12) continue;

@@ -4,6 +4,7 @@
 #include "engine/io/dataset.h"
 #include "engine/mapping/map.h"
 #include "engine/mapping/mapping_report.h"
+#include "engine/mapping/pair_front_end.h"
 
 namespace viewseq {
 
@@ -17,6 +18,9 @@ struct PosedMapOptions {
   double min_parallax_deg = 2.0;
   int min_observations = 2;  // images that must see a point
   double bucket_size_m = 0.5;
+  // The relative pose of neighbouring images from the images alone, reported against the
+  // given poses (it does not change the map).
+  PairFrontEndOptions front_end;
 
   void Check() const;
 };
@@ -24,7 +28,8 @@ struct PosedMapOptions {
 // Builds a map from posed images: SIFT matching between image pairs, epipolar filtering with
 // the known poses, tracks merged across pairs, multi-view triangulation, reprojection filter.
 // Keyframes take the dataset's poses. Fills `report` with the median reprojection error and
-// the pair relative-pose errors of the bearing-vector RANSAC against the given poses.
+// the relative-pose errors of the pair front end (engine/mapping/pair_front_end.h) on
+// neighbouring images against the given poses.
 // Throws InputError when frames lack poses or images are unreadable, CancelledError when
 // cancelled.
 Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const Progress& progress,

@@ -31,12 +31,31 @@ TEST(PosedMap, FountainPairsAndMap) {
               report.pair_translation_direction_error_median_deg.value_or(-1), report.points,
               report.reprojection_median_px.value_or(-1));
   EXPECT_EQ(report.pairs_evaluated, 5);
-  EXPECT_LT(*report.pair_rotation_error_median_deg, 0.5);
-  EXPECT_LT(*report.pair_translation_direction_error_median_deg, 2.0);
+  EXPECT_LT(*report.pair_rotation_error_median_deg, 0.1);
+  EXPECT_LT(*report.pair_translation_direction_error_median_deg, 0.1);
   ASSERT_TRUE(report.reprojection_median_px.has_value());
   EXPECT_LT(*report.reprojection_median_px, 1.0);
   EXPECT_GT(report.points, 1000);
   EXPECT_EQ(map.keyframes.size(), 6u);
+}
+
+// The two scenes where the eight-point front end missed issue 4's targets (0.5 deg rotation,
+// 2 deg translation direction): the wide baselines of castle-P19, the depth jumps of entry-P10.
+TEST(PosedMap, EntryAndCastleNeighbouringPairs) {
+  for (const char* name : {"entry-P10", "castle-P19"}) {
+    const std::filesystem::path scene = kStrecha / name;
+    if (!std::filesystem::exists(scene)) GTEST_SKIP() << "no " << scene;
+    PosedMapOptions options;
+    options.pair_window = 1;
+    MappingReport report;
+    BuildPosedMap(ReadStrechaScene(scene), options, Progress(), &report);
+    ASSERT_TRUE(report.pair_rotation_error_median_deg.has_value()) << name;
+    std::printf("%s: %d pairs, rotation %.3f deg, direction %.3f deg\n", name,
+                report.pairs_evaluated, *report.pair_rotation_error_median_deg,
+                report.pair_translation_direction_error_median_deg.value_or(-1));
+    EXPECT_LT(*report.pair_rotation_error_median_deg, 0.2) << name;
+    EXPECT_LT(*report.pair_translation_direction_error_median_deg, 0.5) << name;
+  }
 }
 
 TEST(PosedMap, FramesWithoutPosesAreRefused) {
