@@ -895,6 +895,10 @@
         <source>Opened route package %1 read-only: %2 locations, %3 views</source>
         <translation>経路パッケージ %1 を読み取り専用で開きました: %2 地点、%3 の画像</translation>
     </message>
+    <message>
+        <source>Package views</source>
+        <translation>パッケージの画像</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::MapView</name>
@@ -933,6 +937,49 @@
     <message>
         <source>x %1 m, y %2 m</source>
         <translation>x %1 m, y %2 m</translation>
+    </message>
+</context>
+<context>
+    <name>viewseq::widgets::PackageViewsPanel</name>
+    <message>
+        <source>Location</source>
+        <translation>地点</translation>
+    </message>
+    <message>
+        <source>Where</source>
+        <translation>位置</translation>
+    </message>
+    <message>
+        <source>No route package open</source>
+        <translation>経路パッケージが開かれていません</translation>
+    </message>
+    <message>
+        <source>%1 m, %2°</source>
+        <translation>%1 m、%2°</translation>
+    </message>
+    <message>
+        <source>, turn</source>
+        <translation>、曲がり角</translation>
+    </message>
+    <message>
+        <source>%1 m along the route, heading %2 degrees counter-clockwise from east</source>
+        <translation>経路に沿って %1 m、向き: 東から反時計回りに %2 度</translation>
+    </message>
+    <message>
+        <source>view %1</source>
+        <translation>画像 %1</translation>
+    </message>
+    <message>
+        <source>%1: not a readable PNG</source>
+        <translation>%1: 読み込めない PNG です</translation>
+    </message>
+    <message>
+        <source>%1x%2 px</source>
+        <translation>%1x%2 px</translation>
+    </message>
+    <message>
+        <source>Select a view</source>
+        <translation>ビューを選択してください</translation>
     </message>
 </context>
 <context>

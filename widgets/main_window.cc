@@ -37,6 +37,7 @@
 #include "widgets/log_panel.h"
 #include "widgets/map_scene_builder.h"
 #include "widgets/map_view.h"
+#include "widgets/package_views_panel.h"
 #include "widgets/route_document.h"
 #include "widgets/route_editor.h"
 #include "widgets/route_list_panel.h"
@@ -66,6 +67,8 @@ struct MainWindow::Impl {
   JobRunner* jobs = nullptr;
   LogPanel* log = nullptr;
   LayerPanel* layers = nullptr;
+  PackageViewsPanel* package_views = nullptr;  // an opened .vsroute's views
+  QDockWidget* package_dock = nullptr;
   RouteListPanel* route_list = nullptr;
   QLabel* status_text = nullptr;
   QLabel* hover_text = nullptr;
@@ -388,6 +391,12 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   log_dock->setWidget(d.log);
   addDockWidget(Qt::BottomDockWidgetArea, log_dock);
   log_dock->hide();
+  d.package_views = new PackageViewsPanel(this);
+  d.package_dock = new QDockWidget(tr("Package views"), this);
+  d.package_dock->setObjectName("PackageViewsDock");
+  d.package_dock->setWidget(d.package_views);
+  addDockWidget(Qt::RightDockWidgetArea, d.package_dock);
+  d.package_dock->hide();
 
   // Status bar: message, cursor position, job progress and Cancel.
   d.status_text = new QLabel(this);
@@ -564,6 +573,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.view_menu->addAction(layer_dock->toggleViewAction());
   d.view_menu->addAction(route_dock->toggleViewAction());
   d.view_menu->addAction(log_dock->toggleViewAction());
+  d.view_menu->addAction(d.package_dock->toggleViewAction());
   QMenu* jobs_menu = menuBar()->addMenu(tr("&Jobs"));
   jobs_menu->addAction(d.simulate);
   jobs_menu->addAction(d.build_map);
@@ -675,6 +685,7 @@ MapView* MainWindow::map_view() const { return impl_->view; }
 RouteDocument* MainWindow::routes() const { return impl_->routes; }
 RouteEditor* MainWindow::route_editor() const { return impl_->editor; }
 JobRunner* MainWindow::jobs() const { return impl_->jobs; }
+PackageViewsPanel* MainWindow::package_views() const { return impl_->package_views; }
 
 const StudioProject& MainWindow::project() const {
   impl_->project.routes = impl_->routes->routes();
@@ -706,6 +717,9 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
       route.editable = false;
       d.project.routes.push_back(route);
       d.LoadProjectData();
+      d.package_views->ShowPackage(package);
+      d.package_dock->show();
+      d.package_dock->raise();
       d.status_text->setText(tr("Opened route package %1 read-only: %2 locations, %3 views")
                                  .arg(path)
                                  .arg(package.manifest.locations.size())
@@ -719,6 +733,8 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
       if (data.synthetic && !data.world.empty()) d.project.world = data.world;
       d.LoadProjectData();
     }
+    d.package_views->Clear();
+    d.package_dock->hide();
     d.status_text->setText(tr("Opened %1").arg(path));
     return true;
   } catch (const std::exception& e) {

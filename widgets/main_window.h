@@ -11,6 +11,7 @@ class QMenu;
 namespace viewseq::widgets {
 
 class MapView;
+class PackageViewsPanel;
 class RouteDocument;
 class RouteEditor;
 class JobRunner;
@@ -38,6 +39,7 @@ class MainWindow : public QMainWindow {
   RouteDocument* routes() const;
   RouteEditor* route_editor() const;
   JobRunner* jobs() const;
+  PackageViewsPanel* package_views() const;  // the training views of an opened .vsroute
   const StudioProject& project() const;
   bool IsDirty() const;
 

@@ -12,10 +12,12 @@
 
 #include "engine/core/error.h"
 #include "engine/package/route_package.h"
+#include "tests/engine/package/package_fixture.h"
 #include "tests/widgets/widget_test_support.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/job_runner.h"
 #include "widgets/map_view.h"
+#include "widgets/package_views_panel.h"
 #include "widgets/route_document.h"
 #include "widgets/studio_project.h"
 
@@ -188,6 +190,39 @@ class MainWindowTest : public QObject {
     QCOMPARE(static_cast<int>(w.routes()->routes().size()), 1);
     QVERIFY(!w.routes()->routes().front().editable);
     QCOMPARE(w.routes()->routes().front().vertices.size(), package.manifest.route_polyline.size());
+  }
+
+  void PackageOpensWithItsViews() {
+    QTemporaryDir dir;
+    const fs::path file = dir.filePath("test.vsroute").toStdString();
+    const RoutePackageContents contents = test::MakeTestPackageContents();
+    WriteRoutePackage(contents, file);
+    MainWindow w(SmallCampus());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QCOMPARE(w.package_views()->location_count(), 0);
+    QVERIFY2(w.OpenPath(QString::fromStdString(file.string())), qPrintable(w.last_error()));
+    PackageViewsPanel* panel = w.package_views();
+    QVERIFY(panel->isVisible());
+    QCOMPARE(panel->location_count(), 3);
+    QCOMPARE(panel->view_count(), 6);
+    QCOMPARE(panel->decoded_view_count(), 6);
+    // The view shown is the package's own image: its size and its colour.
+    QVERIFY(panel->SelectView(2, 1));
+    const QImage shown = panel->shown_view().toImage();
+    QCOMPARE(shown.size(), QSize(64, 48));
+    const cv::Vec3b expected(40 + 70 * 2, 60 + 90 * 1, 200 - 60 * 2);  // BGR
+    const QColor pixel = shown.pixelColor(10, 10);
+    QCOMPARE(pixel.blue(), int{expected[0]});
+    QCOMPARE(pixel.green(), int{expected[1]});
+    QCOMPARE(pixel.red(), int{expected[2]});
+    QVERIFY(!panel->SelectView(3, 0));
+    QVERIFY(!panel->SelectView(0, 2));
+    // Opening something else empties and hides the panel.
+    QVERIFY(w.OpenPath(QString::fromStdString(
+        (fs::path(VIEWSEQ_SHARED_DATA_DIR) / "strecha" / "fountain-P11").string())));
+    QCOMPARE(w.package_views()->location_count(), 0);
+    QVERIFY(!w.package_views()->isVisible());
   }
 
   void DamagedPackageIsRefusedNamingTheFile() {

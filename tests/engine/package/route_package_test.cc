@@ -4,16 +4,15 @@
 
 #include <cstdio>
 #include <fstream>
-#include <random>
 
 #include <gtest/gtest.h>
-#include <libsvm/svm.h>
 #include <unistd.h>
 #include <zip.h>
 
 #include "engine/core/error.h"
 #include "engine/package/sha256.h"
 #include "engine/package/zip_archive.h"
+#include "tests/engine/package/package_fixture.h"
 
 namespace viewseq {
 namespace {
@@ -38,86 +37,7 @@ void WriteBytes(const fs::path& path, const std::string& bytes) {
   out << bytes;
 }
 
-// Trains a real RBF C-SVC with libsvm on random points labelled by `label_of` and returns its
-// text model.
-template <typename LabelOf>
-std::string TrainLibsvmText(int dimension, int samples, unsigned seed, LabelOf label_of) {
-  svm_set_print_string_function([](const char*) {});
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::vector<std::vector<svm_node>> rows(samples);
-  std::vector<double> labels(samples);
-  std::vector<svm_node*> pointers(samples);
-  for (int i = 0; i < samples; ++i) {
-    std::vector<double> x(dimension);
-    for (int d = 0; d < dimension; ++d) {
-      x[d] = uniform(rng);
-      rows[i].push_back({d + 1, x[d]});
-    }
-    rows[i].push_back({-1, 0});
-    labels[i] = label_of(x);
-    pointers[i] = rows[i].data();
-  }
-  svm_problem problem{samples, labels.data(), pointers.data()};
-  svm_parameter param{};
-  param.svm_type = C_SVC;
-  param.kernel_type = RBF;
-  param.gamma = 1.0 / dimension;
-  param.C = 4;
-  param.cache_size = 10;
-  param.eps = 1e-3;
-  param.shrinking = 1;
-  svm_model* model = svm_train(&problem, &param);
-  const fs::path file = TempDir("model") / "model.svm";
-  EXPECT_EQ(svm_save_model(file.c_str(), model), 0);
-  svm_free_and_destroy_model(&model);
-  const std::string text = ReadBytes(file);
-  fs::remove_all(file.parent_path());
-  return text;
-}
-
-// A small but complete package: three locations with two views each, an object model over
-// four features and location models over the grid's one-hot window labels.
-RoutePackageContents MakeContents() {
-  RoutePackageContents contents;
-  RoutePackageManifest& m = contents.manifest;
-  m.generator = "viewseq test";
-  m.route_name = "test";
-  m.route_polyline = {{0, 0}, {20, 0}, {20, 10}};
-  m.camera = Camera::PinholeFromHfov(64, 48, 80);
-  m.window_grid = {64, 48, 4, 3, 16, 16};
-  m.object_classes.assign(kObjectClasses.begin(), kObjectClasses.end());
-  m.feature_scaling.feature_names = {"r", "g", "b", "edge"};
-  m.feature_scaling.lower = {0, 0, 0, 0};
-  m.feature_scaling.upper = {1, 1, 1, 0.5};
-  m.location_feature_dim = m.window_grid.CellCount() * kObjectClassCount;
-  m.view_method = "proposed";
-  m.source_map_id = "map-1234";
-  m.localization = {{"filter", {{"p_stay", 0.6}}}};
-  m.evaluation = {{"recognition_rate", 100.0}};
-  contents.files[m.object_model_file] = TrainLibsvmText(4, 60, 1, [](const auto& x) {
-    return 1.0 + (x[0] > 0 ? 1 : 0) + (x[1] > 0 ? 2 : 0);  // labels 1..4
-  });
-  for (int l = 0; l < 3; ++l) {
-    PackageLocation location;
-    location.id = l;
-    location.name = "P0" + std::to_string(l);
-    location.position_index = l;
-    location.world_from_cam = WorldFromCamFromHeading(Eigen::Vector3d(10.0 * l, 0, 1.2), 0);
-    location.distance_along_route_m = 10.0 * l;
-    for (int v = 0; v < 2; ++v) {
-      const std::string view = "views/" + location.name + "/" + std::to_string(v) + ".png";
-      location.view_files.push_back(view);
-      contents.files[view] = "\x89PNG fake view " + std::to_string(l) + "/" + std::to_string(v);
-    }
-    location.model_file = "models/location_" + std::to_string(l) + ".svm";
-    contents.files[location.model_file] = TrainLibsvmText(
-        m.location_feature_dim, 30, 10 + l,
-        [l](const auto& x) { return x[static_cast<std::size_t>(l)] > 0 ? 1.0 : -1.0; });
-    m.locations.push_back(location);
-  }
-  return contents;
-}
+RoutePackageContents MakeContents() { return test::MakeTestPackageContents(); }
 
 // Expects `body` to throw InputError whose message contains `needle`.
 template <typename Body>
@@ -208,7 +128,7 @@ TEST(ZipArchive, ZipSlipEntryIsRefused) {
 
 TEST(LibsvmModel, InspectReadsHeaderAndRefusesTruncation) {
   const std::string text =
-      TrainLibsvmText(6, 40, 3, [](const auto& x) { return x[5] > 0 ? 1.0 : -1.0; });
+      test::TrainLibsvmText(6, 40, 3, [](const auto& x) { return x[5] > 0 ? 1.0 : -1.0; });
   const LibsvmModelInfo info = InspectLibsvmModel(text, "m.svm");
   EXPECT_EQ(info.svm_type, "c_svc");
   EXPECT_EQ(info.kernel_type, "rbf");
