@@ -21,6 +21,16 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.tracker.lk_window_px = static_cast<int>(args.GetInt("lk-window", o.tracker.lk_window_px));
   o.tracker.pole_mask_deg = args.GetDouble("pole-mask", o.tracker.pole_mask_deg);
   o.ransac_threshold_px = args.GetDouble("ransac-px", o.ransac_threshold_px);
+  if (args.Has("solver")) {
+    const std::string solver = args.GetOr("solver", "");
+    if (solver == "five") {
+      o.relative_pose.solver = RelativePoseSolver::kFivePoint;
+    } else if (solver == "eight") {
+      o.relative_pose.solver = RelativePoseSolver::kEightPoint;
+    } else {
+      throw UsageError("--solver: '" + solver + "' is not eight or five");
+    }
+  }
   o.max_rotation_disagreement_deg =
       args.GetDouble("max-rotation-disagreement", o.max_rotation_disagreement_deg);
   o.pose_reference_frames =
@@ -121,6 +131,7 @@ const CommandRegistrar kMap({
         {"lk-window", "PX", "Lucas-Kanade window edge", "9"},
         {"pole-mask", "DEG", "equirectangular: latitude band masked at each pole", "45"},
         {"ransac-px", "PX", "RANSAC inlier threshold", "0.5"},
+        {"solver", "NAME", "minimal solver inside RANSAC: eight (point) or five (point)", "eight"},
         {"max-rotation-disagreement", "DEG", "visual vs odometry rotation before fallback", "2"},
         {"reference-frames", "N", "frames between a pose and its reference", "4"},
         {"min-track", "N", "frames a feature must be tracked to be triangulated", "5"},
