@@ -8,6 +8,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/depth_image.h"
 #include "engine/io/json_util.h"
 #include "engine/io/odometry_io.h"
 #include "engine/io/strecha_io.h"
@@ -292,7 +293,7 @@ void DatasetWriter::AddFrame(const DatasetWriterFrame& frame) {
   const fs::path staging = s.directory.staging();
   write(staging / "images" / DatasetImageName(index), frame.image);
   if (labels) write(staging / "labels" / DatasetImageName(index), frame.labels);
-  if (depth) write(staging / "depth" / DatasetDepthName(index), frame.depth);
+  if (depth) WriteDepthImage(staging / "depth" / DatasetDepthName(index), frame.depth);
   s.timestamps.push_back(frame.timestamp);
   if (truth) s.truth.push_back({frame.timestamp, *frame.world_from_cam_truth});
   if (odometry) {
