@@ -118,10 +118,11 @@ TEST(VisualOdometry, TriangulatedPointsLieOnTheTrueSurfaces) {
   MappingReport report;
   const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
   ASSERT_TRUE(report.point_error_median_percent.has_value());
-  EXPECT_GT(report.points, 400);
+  EXPECT_GT(report.points, 700);  // 921 measured with the 9 px tracker
   EXPECT_GT(report.points_evaluated, report.points * 9 / 10);
   // At 512x256 one pixel is 0.7 degrees; the 2 % target is measured at 1024x512 (bench).
-  EXPECT_LT(*report.point_error_median_percent, 6.0);
+  // Measured 2.12 % with the 9 px tracker.
+  EXPECT_LT(*report.point_error_median_percent, 3.5);
 }
 
 }  // namespace
