@@ -47,6 +47,10 @@
         <source>campus demo</source>
         <translation>キャンパスのデモ</translation>
     </message>
+    <message>
+        <source>Build map: %1 frames tracked, %2 points</source>
+        <translation>地図を構築中: %1 フレーム追跡、%2 点</translation>
+    </message>
 </context>
 <context>
     <name>QObject</name>

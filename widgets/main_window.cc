@@ -82,6 +82,9 @@ struct MainWindow::Impl {
   bool settings_dirty = false;
   std::optional<Dataset> dataset;
   std::optional<Map> map;
+  // The map so far while a Build map job runs (shown instead of `map`; dropped when the job
+  // ends, so a cancelled job leaves the view as it was).
+  std::optional<Map> live_map;
   std::optional<Scene> world;
   MapScene base_scene;  // everything except routes
 
@@ -114,8 +117,9 @@ struct MainWindow::Impl {
   void RebuildScene(bool fit) {
     base_scene = MapScene();
     if (world) AddWorldToScene(*world, &base_scene);
-    if (dataset) AddDatasetToScene(*dataset, !map.has_value(), &base_scene);
-    if (map) AddMapToScene(*map, &base_scene);
+    const std::optional<Map>& shown_map = live_map ? live_map : map;
+    if (dataset) AddDatasetToScene(*dataset, !shown_map.has_value(), &base_scene);
+    if (shown_map) AddMapToScene(*shown_map, &base_scene);
     MapScene scene = base_scene;
     scene.routes = routes->SceneRoutes();
     view->SetScene(scene, fit);
@@ -297,13 +301,21 @@ struct MainWindow::Impl {
             ? (project.dataset.empty() ? CampusCacheDir() : project.dataset.parent_path()) /
                   (data.name.empty() ? std::string("map") : data.name + "-map")
             : project.map;
-    jobs->Start(tr("Build map"), [this, data, out](const Progress& progress) {
+    // About twenty views of the growing map per run, drawn on the GUI thread.
+    MappingObserver observer;
+    observer.every_frames = std::max(1, static_cast<int>(data.frames.size()) / 20);
+    observer.on_partial_map = [this](const Map& partial) {
+      auto shared = std::make_shared<const Map>(partial);
+      QMetaObject::invokeMethod(
+          self, [this, shared] { ShowLiveMap(*shared); }, Qt::QueuedConnection);
+    };
+    jobs->Start(tr("Build map"), [this, data, out, observer](const Progress& progress) {
       MappingReport report;
       Map result;
       if (data.HasOdometry() || data.per_frame_cameras.empty()) {
         MappingOptions mapping;
         mapping.camera_height_m = 1.2;
-        result = BuildMapFromSequence(data, mapping, progress, &report);
+        result = BuildMapFromSequence(data, mapping, progress, &report, observer);
       } else {
         result = BuildPosedMap(data, PosedMapOptions(), progress, &report);
       }
@@ -311,10 +323,22 @@ struct MainWindow::Impl {
       SaveMap(result, out);
       return std::function<void()>([this, result, out] {
         map = result;
+        live_map.reset();
         project.map = out;
         RebuildScene(false);
       });
     });
+  }
+
+  void ShowLiveMap(const Map& partial) {
+    if (!jobs->IsRunning()) return;  // arrived after the job ended
+    live_map = partial;
+    RebuildScene(false);
+    status_text->setText(tr("Build map: %1 frames tracked, %2 points")
+                             .arg(partial.keyframes.size())
+                             .arg(partial.points.size()));
+    emit self->LiveMapShown(static_cast<int>(partial.keyframes.size()),
+                            static_cast<int>(partial.points.size()));
   }
 
   void StartCampus() {
@@ -633,6 +657,10 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
     impl_->status_text->setText(impl_->jobs->current_name() + ": " + stage);
   });
   connect(d.jobs, &JobRunner::Idle, this, [this] {
+    if (impl_->live_map) {
+      impl_->live_map.reset();
+      impl_->RebuildScene(false);
+    }
     impl_->progress->hide();
     impl_->cancel->hide();
     impl_->simulate->setEnabled(true);

@@ -61,6 +61,10 @@ class MainWindow : public QMainWindow {
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
+ signals:
+  // A Build map job drew its map so far (frames tracked, points triangulated).
+  void LiveMapShown(int keyframes, int points);
+
  protected:
   void closeEvent(QCloseEvent* event) override;
 

@@ -12,7 +12,6 @@
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/core/options.h"
-#include "engine/geometry/triangulation.h"
 #include "engine/mapping/map_evaluation.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/triangulation.h"
@@ -26,14 +25,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// One observation of a track: the frame (position in the processed sequence) and the bearing.
-struct Observation {
-  int frame = 0;
-  Eigen::Vector3d bearing;
-};
-
 struct Track {
-  std::vector<Observation> observations;
+  std::vector<TrackObservation> observations;  // frames are positions in the processed sequence
   std::uint8_t r = 200, g = 200, b = 200;
 };
 
@@ -85,7 +78,8 @@ void MappingOptions::Check() const {
 }
 
 Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
-                         const Progress& progress, MappingReport* report_out) {
+                         const Progress& progress, MappingReport* report_out,
+                         const MappingObserver& observer) {
   options.Check();
   const Clock::time_point start_time = Clock::now();
   MappingReport report;
@@ -180,8 +174,39 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
   FeatureTracker tracker(camera, options.tracker);
   std::vector<Rigid3d> world_from_cam;
   world_from_cam.reserve(static_cast<std::size_t>(count));
+  std::vector<Eigen::Matrix3d> world_from_cam_rotation;  // of world_from_cam, for triangulation
   std::unordered_map<std::int64_t, Track> tracks;
-  std::vector<Track> finished;
+  // Each track is triangulated when it ends (its poses are final by then), so the map grows
+  // while the sequence is tracked.
+  Map map;
+  TrackTriangulationOptions triangulation;
+  triangulation.min_track_length = options.min_track_length;
+  triangulation.refine_with_all_observations = options.refine_points_with_all_observations;
+  triangulation.min_parallax_deg = options.min_parallax_deg;
+  triangulation.max_reprojection_deg = max_reprojection_deg;
+  triangulation.max_point_distance_m = options.max_point_distance_m;
+  auto triangulate = [&](const Track& track) {
+    const std::optional<Eigen::Vector3d> position = TriangulateTrack(
+        track.observations, world_from_cam, world_from_cam_rotation, triangulation);
+    if (!position) return;
+    MapPoint point;
+    point.point_in_world = *position;
+    point.r = track.r;
+    point.g = track.g;
+    point.b = track.b;
+    point.observations = static_cast<int>(track.observations.size());
+    map.points.push_back(point);
+  };
+  auto keyframe_of = [&](int f) {
+    const DatasetFrame& frame = dataset.frames[options.first_frame + f];
+    Keyframe keyframe;
+    keyframe.id = frame.index;
+    keyframe.timestamp = frame.timestamp;
+    keyframe.world_from_cam = world_from_cam[static_cast<std::size_t>(f)];
+    keyframe.image_path = frame.image_path;
+    keyframe.camera = camera;
+    return keyframe;
+  };
   std::vector<TrackedFeature> previous;
   Eigen::Vector3d last_step_in_prev(0, 0, 1);
   int reference = 0;  // frame the current pose is estimated against
@@ -218,7 +243,7 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       if (continued[i] < 0) continue;
       auto it = tracks.find(features[i].id);
       if (it == tracks.end()) continue;
-      const std::vector<Observation>& observations = it->second.observations;
+      const std::vector<TrackObservation>& observations = it->second.observations;
       const int offset = reference - observations.front().frame;
       if (offset < 0 || offset >= static_cast<int>(observations.size())) continue;
       b1.push_back(observations[static_cast<std::size_t>(offset)].bearing);
@@ -354,6 +379,7 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
         reference = f;
       }
     }
+    world_from_cam_rotation.push_back(world_from_cam.back().RotationMatrix());
     tracking_seconds += Seconds(t0, Clock::now());
     if (record.source == PoseSource::kVisual) ++report.frames_visual;
     if (record.source == PoseSource::kOdometry || record.source == PoseSource::kOdometryRotation) {
@@ -384,12 +410,20 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       track.observations.push_back({f, camera.Unproject(feature.pixel)});
       next_tracks.emplace(feature.id, std::move(track));
     }
-    for (auto& [id, track] : tracks) finished.push_back(std::move(track));
+    for (const auto& [id, track] : tracks) triangulate(track);
     tracks = std::move(next_tracks);
     previous = features;
     report.frame_records.push_back(record);
+    if (observer.on_partial_map && (f + 1) % std::max(1, observer.every_frames) == 0) {
+      Map partial;
+      for (int g = 0; g <= f; g += options.keyframe_every)
+        partial.keyframes.push_back(keyframe_of(g));
+      partial.points = map.points;
+      observer.on_partial_map(partial);
+    }
   }
-  for (auto& [id, track] : tracks) finished.push_back(std::move(track));
+  progress.Update(0.9, "triangulating");
+  for (const auto& [id, track] : tracks) triangulate(track);
   tracks.clear();
 
   if (!standing_frames.empty()) {
@@ -407,72 +441,7 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
     LogWarning(report.warnings.back());
   }
 
-  // Triangulation from the first and the last frame of each long track.
-  Map map;
-  const double max_reprojection_rad = DegToRad(max_reprojection_deg);
-  const double cos_limit = std::cos(max_reprojection_rad);
-  TriangulationOptions triangulation;
-  triangulation.min_parallax_deg = std::max(0.01, options.min_parallax_deg);
-  std::vector<Eigen::Matrix3d> world_from_cam_rotation(world_from_cam.size());
-  for (std::size_t i = 0; i < world_from_cam.size(); ++i) {
-    world_from_cam_rotation[i] = world_from_cam[i].RotationMatrix();
-  }
-  for (std::size_t t = 0; t < finished.size(); ++t) {
-    if (t % 4096 == 0) progress.Update(0.85 + 0.1 * t / finished.size(), "triangulating");
-    const Track& track = finished[t];
-    if (static_cast<int>(track.observations.size()) < options.min_track_length) continue;
-    const Observation& first = track.observations.front();
-    const Observation& last = track.observations.back();
-    Ray a{world_from_cam[first.frame].translation,
-          world_from_cam_rotation[first.frame] * first.bearing};
-    Ray b{world_from_cam[last.frame].translation,
-          world_from_cam_rotation[last.frame] * last.bearing};
-    const std::optional<TriangulatedPoint> p = TriangulateMidpoint(a, b, triangulation);
-    if (!p || p->parallax_deg < options.min_parallax_deg) continue;
-    Eigen::Vector3d position = p->point;
-    if (options.refine_points_with_all_observations) {
-      // The paper's two-view point, refined on every ray of the track: tracking noise
-      // averages out (the first/last pair still decides which tracks qualify).
-      std::vector<Eigen::Vector3d> centers, rays;
-      for (const Observation& o : track.observations) {
-        centers.push_back(world_from_cam[o.frame].translation);
-        rays.push_back(world_from_cam_rotation[o.frame] * o.bearing);
-      }
-      // Rays weighted by distance would be the angular optimum; the nearest-point solution is
-      // close for the short tracks here, and the angular check below guards it.
-      if (const auto refined = TriangulateMultipleRays(centers, rays)) position = *refined;
-    }
-    if (std::min(p->depth1, p->depth2) > options.max_point_distance_m) continue;
-    bool good = true;
-    for (const Observation& o : track.observations) {
-      const Eigen::Vector3d in_cam = world_from_cam_rotation[o.frame].transpose() *
-                                     (position - world_from_cam[o.frame].translation);
-      const double n = in_cam.norm();
-      if (n <= 0 || in_cam.dot(o.bearing) / n < cos_limit) {
-        good = false;
-        break;
-      }
-    }
-    if (!good || !position.allFinite()) continue;
-    MapPoint point;
-    point.point_in_world = position;
-    point.r = track.r;
-    point.g = track.g;
-    point.b = track.b;
-    point.observations = static_cast<int>(track.observations.size());
-    map.points.push_back(point);
-  }
-
-  for (int f = 0; f < count; f += options.keyframe_every) {
-    const DatasetFrame& frame = dataset.frames[options.first_frame + f];
-    Keyframe keyframe;
-    keyframe.id = frame.index;
-    keyframe.timestamp = frame.timestamp;
-    keyframe.world_from_cam = world_from_cam[static_cast<std::size_t>(f)];
-    keyframe.image_path = frame.image_path;
-    keyframe.camera = camera;
-    map.keyframes.push_back(keyframe);
-  }
+  for (int f = 0; f < count; f += options.keyframe_every) map.keyframes.push_back(keyframe_of(f));
   map.bucket_size_m = options.bucket_size_m;
   map.dataset_root = dataset.root;
 

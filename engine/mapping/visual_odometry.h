@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 #include "engine/core/progress.h"
 #include "engine/io/dataset.h"
 #include "engine/mapping/feature_tracker.h"
@@ -58,6 +60,14 @@ struct MappingOptions {
   void Check() const;
 };
 
+// A live view of map building: `on_partial_map` is called on the mapping thread every
+// `every_frames` frames with the map so far (the keyframes tracked so far and the points of
+// the tracks that have ended). The final map is the function's result, not a call.
+struct MappingObserver {
+  std::function<void(const Map& partial)> on_partial_map;
+  int every_frames = 25;
+};
+
 // Builds a map from a sequence: Harris/LK tracking, bearing-vector eight-point RANSAC per
 // frame pair, scale from odometry (or unit/user scale without it), odometry fallback for
 // rotation, triangulation of long tracks. Keyframes carry the estimated poses. Fills `report`
@@ -66,6 +76,7 @@ struct MappingOptions {
 // OptionsError on bad options, ComputationError when fewer than 2 frames can be used,
 // CancelledError when cancelled.
 Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
-                         const Progress& progress, MappingReport* report);
+                         const Progress& progress, MappingReport* report,
+                         const MappingObserver& observer = {});
 
 }  // namespace viewseq

@@ -87,6 +87,45 @@ class MainWindowTest : public QObject {
     QVERIFY(w.last_error().isEmpty());
   }
 
+  // Building a map shows the map growing; a cancelled build leaves the view as it was.
+  void MapGrowsWhileItIsBuiltAndACancelledBuildLeavesNoTrace() {
+    StudioOptions options = SmallCampus();
+    options.campus_frames = 24;
+    options.campus_width = 256;
+    MainWindow w(options);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.StartSimulation(false);
+    w.WaitForJobs();
+    QVERIFY(w.map_view()->scene().estimated_trajectory.empty());
+
+    // Cancelled at its first view of the growing map: the partial map disappears again.
+    QSignalSpy live(&w, &MainWindow::LiveMapShown);
+    QObject::connect(&w, &MainWindow::LiveMapShown, &w, [&w] { w.jobs()->Cancel(); });
+    w.StartMapBuilding();
+    w.WaitForJobs();
+    QVERIFY(live.count() >= 1);
+    QVERIFY(w.map_view()->scene().estimated_trajectory.empty());
+    QVERIFY(w.map_view()->scene().points.empty());
+    QObject::disconnect(&w, &MainWindow::LiveMapShown, &w, nullptr);
+
+    // Run to the end: views with more and more frames, then the whole map.
+    live.clear();
+    QSignalSpy ok(w.jobs(), &JobRunner::Succeeded);
+    w.StartMapBuilding();
+    w.WaitForJobs();
+    QCOMPARE(ok.count(), 1);
+    QVERIFY2(live.count() >= 10, qPrintable(QString::number(live.count())));
+    for (int i = 1; i < live.count(); ++i) {
+      QVERIFY(live.at(i).at(0).toInt() > live.at(i - 1).at(0).toInt());
+      QVERIFY(live.at(i).at(1).toInt() >= live.at(i - 1).at(1).toInt());
+    }
+    QVERIFY(live.last().at(0).toInt() <= 24);
+    QCOMPARE(static_cast<int>(w.map_view()->scene().estimated_trajectory.size()), 24);
+    QVERIFY(w.map_view()->scene().points.size() >=
+            static_cast<std::size_t>(live.last().at(1).toInt()));
+  }
+
   void FailedJobLeavesProjectUnchanged() {
     JobRunner runner;
     QSignalSpy failed(&runner, &JobRunner::Failed);
