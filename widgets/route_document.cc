@@ -3,6 +3,7 @@
 #include <QUndoCommand>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,24 @@ std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d
     out.push_back(std::move(s));
   }
   return out;
+}
+
+std::optional<double> SpacingThatPlaces(const std::vector<Eigen::Vector2d>& vertices,
+                                        const std::vector<Eigen::Vector2d>& positions) {
+  if (positions.size() < 2) return std::nullopt;
+  std::set<long> tried;  // gaps in millimetres
+  for (std::size_t i = 1; i < positions.size(); ++i) {
+    const double gap = (positions[i] - positions[i - 1]).norm();
+    if (gap < 1e-3 || !tried.insert(std::lround(gap * 1000)).second) continue;
+    const std::vector<SceneLocation> placed = PlaceRouteLocations(vertices, gap);
+    if (placed.size() != positions.size()) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < placed.size() && same; ++k) {
+      same = (placed[k].position.head<2>() - positions[k]).norm() < 0.01;
+    }
+    if (same) return gap;
+  }
+  return std::nullopt;
 }
 
 RouteDocument::RouteDocument(QObject* parent) : QObject(parent) {}

@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ struct StudioRoute {
 // two distinct vertices.
 std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d>& vertices,
                                                double spacing_m, double height_m = 1.2);
+
+// The spacing with which PlaceRouteLocations puts locations at `positions` (ground-plane
+// positions of a route's locations in order, e.g. a route package's), tried among the gaps
+// between consecutive positions along the route; nullopt when no spacing reproduces them
+// within 1 cm.
+std::optional<double> SpacingThatPlaces(const std::vector<Eigen::Vector2d>& vertices,
+                                        const std::vector<Eigen::Vector2d>& positions);
 
 // The routes of a project, edited only through the undo stack (every mutating method below
 // pushes a command). Signals RoutesChanged after each change, including undo and redo.

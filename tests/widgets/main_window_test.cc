@@ -255,6 +255,10 @@ class MainWindowTest : public QObject {
     QCOMPARE(pixel.blue(), int{expected[0]});
     QCOMPARE(pixel.green(), int{expected[1]});
     QCOMPARE(pixel.red(), int{expected[2]});
+    // The fixture's three locations are not a placement of its polyline (no spacing puts
+    // them there), so the map shows the route without claiming locations.
+    QCOMPARE(static_cast<int>(w.map_view()->scene().routes.size()), 1);
+    QVERIFY(w.map_view()->scene().routes.front().locations.empty());
     QVERIFY(!panel->SelectView(3, 0));
     QVERIFY(!panel->SelectView(0, 2));
     // Opening something else empties and hides the panel.

@@ -97,6 +97,23 @@ class RouteEditorTest : public QObject {
     QCOMPARE(static_cast<int>(pick.kind), static_cast<int>(MapPick::Kind::kLocation));
   }
 
+  // A route package does not record its placement spacing; it is recovered from the
+  // locations, and nothing is claimed when no spacing reproduces them.
+  void SpacingIsRecoveredFromPlacedLocations() {
+    const std::vector<Eigen::Vector2d> route = {{0, 0}, {23, 0}, {23, 17}};
+    std::vector<Eigen::Vector2d> positions;
+    for (const SceneLocation& l : PlaceRouteLocations(route, 4.0)) {
+      positions.push_back(l.position.head<2>());
+    }
+    QVERIFY(positions.size() > 8);
+    const std::optional<double> spacing = SpacingThatPlaces(route, positions);
+    QVERIFY(spacing.has_value());
+    QVERIFY(std::abs(*spacing - 4.0) < 1e-6);
+    positions[2].x() += 0.5;  // not a placement any more
+    QVERIFY(!SpacingThatPlaces(route, positions).has_value());
+    QVERIFY(!SpacingThatPlaces(route, {{0, 0}}).has_value());
+  }
+
   void WithoutSnapVerticesFollowTheCursor() {
     const int id = editor_->Start();
     Click(3.3, 4.4);
