@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <vtkActor.h>
@@ -310,7 +311,12 @@ struct MapView::Impl {
       PolyBuilder b;
       const double s = std::clamp(Extent() / 80, 0.05, 2.0);
       const Rgb c{1.0, 0.85, 0.3};
+      // A dense sequence (a keyframe every 0.3 m) would pile glyphs into one band that hides
+      // both trajectories: a glyph is drawn only two glyph lengths from the last one drawn.
+      std::optional<Eigen::Vector3d> last_drawn;
       for (const SceneCamera& cam : scene.cameras) {
+        if (last_drawn && (cam.position - *last_drawn).norm() < 2 * s) continue;
+        last_drawn = cam.position;
         const Eigen::Vector3d f = cam.forward.normalized();
         Eigen::Vector3d right = f.cross(cam.up);
         if (right.norm() < 1e-9) right = f.unitOrthogonal();
