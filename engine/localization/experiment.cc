@@ -339,6 +339,9 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   SynthesisOptions synthesis;
   synthesis.camera = report.camera;
   synthesis.window_px = options.window_px;
+  // Empty windows above the horizon from a nearby panorama that sees that direction free of
+  // map points (docs/modules/synthesis.md, method step 6).
+  synthesis.sky_visibility_candidates = 32;
   ScalingOptions scaling_options;
   scaling_options.camera = report.camera;
   scaling_options.window_px = options.window_px;

@@ -41,6 +41,14 @@ struct SynthesisOptions {
   // the equirectangular keyframe nearest to the viewpoint (a panorama sees every direction)
   // instead of the nearest keyframe whose own axis is within sky_max_angle_deg.
   bool sky_from_nearest_panorama = true;
+  // With sky_from_nearest_panorama: the panorama must also see that direction free of map
+  // points. Among the sky_visibility_candidates panoramas nearest to the viewpoint, the
+  // nearest one whose pyramid through the window's corner directions (from its own centre,
+  // near_m to far_m) holds no map point is used; if none does, the nearest. A window without
+  // points tells that the map sees nothing in that direction from the new viewpoint; a
+  // panorama that sees points there shows an object (a wall, a crown beside the road) the new
+  // view does not have. 0 turns the check off.
+  int sky_visibility_candidates = 0;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

@@ -180,6 +180,8 @@ void SynthesisOptions::Check() const {
   CheckOption(unfilled_gray >= 0 && unfilled_gray <= 255, "unfilled_gray", "must be in [0, 255]");
   CheckOption(std::isnan(ground_height_m) || std::isfinite(ground_height_m), "ground_height_m",
               "must be finite (or NaN: from the map)");
+  CheckOption(sky_visibility_candidates >= 0, "sky_visibility_candidates",
+              "must not be negative (0 = off)");
   CheckOption(ground_max_source_distance_m > 0, "ground_max_source_distance_m", "must be positive");
 }
 
@@ -269,6 +271,24 @@ double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
+// True when no map point lies in the pyramid from `apex` through the four corner directions
+// `directions[0..3]` (in order around the window; directions[4] the centre), between
+// near_m and far_m along the centre direction.
+bool DirectionIsFree(const BucketIndex& index, const Eigen::Vector3d& apex,
+                     const Eigen::Vector3d directions[5], double near_m, double far_m) {
+  Frustum frustum;
+  const Eigen::Vector3d axis = directions[4].normalized();
+  for (int c = 0; c < 4; ++c) {
+    Eigen::Vector3d n = directions[c].cross(directions[(c + 1) % 4]).normalized();
+    if (n.dot(axis) < 0) n = -n;
+    frustum.planes.push_back(Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(apex)));
+  }
+  frustum.planes.push_back(Eigen::Vector4d(axis.x(), axis.y(), axis.z(), -axis.dot(apex) - near_m));
+  frustum.planes.push_back(
+      Eigen::Vector4d(-axis.x(), -axis.y(), -axis.z(), axis.dot(apex) + far_m));
+  return index.Query(frustum).empty();
+}
+
 struct KeyframeGeometry {
   Rigid3d cam_from_world;
   Eigen::Vector3d centre;
@@ -340,6 +360,21 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       }
     }
   }
+  // The panoramas nearest to the viewpoint, nearest first, for the visibility check.
+  std::vector<int> panoramas_by_distance;
+  if (nearest_panorama >= 0 && options_.sky_visibility_candidates > 0) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (std::size_t k = 0; k < keyframe_count; ++k) {
+      if (keyframes_[k].camera.model() != CameraModel::kEquirectangular) continue;
+      by_distance.push_back(
+          {(geometry[k].centre - world_from_cam.translation).squaredNorm(), static_cast<int>(k)});
+    }
+    const std::size_t keep =
+        std::min(by_distance.size(), static_cast<std::size_t>(options_.sky_visibility_candidates));
+    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<long>(keep),
+                      by_distance.end());
+    for (std::size_t i = 0; i < keep; ++i) panoramas_by_distance.push_back(by_distance[i].second);
+  }
 
   const Eigen::Matrix3d K_new_inv = camera.K().inverse();
   auto ray_of = [&](double u, double v) {
@@ -398,7 +433,19 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     if (counts[w] < options_.min_points_per_window && !ground) {
       const bool above_horizon = (world_from_cam.rotation * rays[4]).normalized().z() > 1e-9;
       if (nearest_panorama >= 0 && above_horizon) {
-        fill_rotation(&record, nearest_panorama, true);
+        int panorama = nearest_panorama;
+        if (!panoramas_by_distance.empty()) {
+          Eigen::Vector3d directions[5];
+          for (int c = 0; c < 5; ++c) directions[c] = world_from_cam.rotation * rays[c];
+          for (int k : panoramas_by_distance) {
+            if (DirectionIsFree(index_, geometry[k].centre, directions, options_.near_m,
+                                options_.far_m)) {
+              panorama = k;
+              break;
+            }
+          }
+        }
+        fill_rotation(&record, panorama, true);
       } else {
         fill_rotation(&record, sky_keyframe, sky_within_limit);
       }

@@ -371,6 +371,68 @@ TEST(ViewSynthesizer, SkyAboveTheHorizonFromTheNearestPanorama) {
   }
 }
 
+TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
+  // The new view at the origin, no map point in its frustum. Panorama 0 stands 2 m to the
+  // side with a cluster of map points 3 m in front of it, above the horizon; panorama 1
+  // stands 30 m behind with a free view. With the visibility check, an empty window above
+  // the horizon whose directions, seen from panorama 0, hold cluster points is copied from
+  // panorama 1; every other one from panorama 0 (the nearest).
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
+  const Rigid3d far_pose = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  SynthesisOptions options = SmallOptions();
+  Map map;
+  std::vector<cv::Mat> images;
+  for (const Rigid3d& pose : {near_pose, far_pose}) {
+    Keyframe k;
+    k.id = static_cast<int>(map.keyframes.size());
+    k.camera = equirect;
+    k.world_from_cam = pose;
+    map.keyframes.push_back(k);
+    images.push_back(RenderScene(equirect, pose, false));
+  }
+  // A 1 m x 1 m cluster 3 m ahead of panorama 0, 1-2 m above it (off the window borders).
+  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      MapPoint p;
+      p.point_in_world = near_pose.translation + 3.0 * forward + (0.25 * i - 0.37) * left +
+                         Eigen::Vector3d(0, 0, 1.03 + 0.25 * j);
+      map.points.push_back(p);
+    }
+  }
+  const auto sources = std::make_shared<KeyframeImages>(images);
+  const Rigid3d cam_from_world = target.Inverse();
+  // Whether a world point lies in window `rect`'s directions seen from `apex`.
+  auto in_window = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& apex,
+                       const cv::Rect& rect) {
+    const Eigen::Vector3d d = cam_from_world.rotation * (point - apex);
+    if (d.z() <= options.near_m) return false;
+    const auto pixel = options.camera.Project(d);
+    return pixel && pixel->x() >= rect.x - 0.5 && pixel->x() < rect.x + rect.width - 0.5 &&
+           pixel->y() >= rect.y - 0.5 && pixel->y() < rect.y + rect.height - 0.5;
+  };
+  for (int candidates : {0, 4}) {
+    options.sky_visibility_candidates = candidates;
+    const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
+    int switched = 0;
+    for (const WindowRecord& w : view.windows) {
+      const bool is_above = w.rect.y + 0.5 * w.rect.height < options.camera.cy();
+      if (!is_above || w.rule == FillRule::kHomography) continue;
+      bool blocked = false;
+      for (const MapPoint& p : map.points) {
+        blocked |= in_window(p.point_in_world, near_pose.translation, w.rect);
+        EXPECT_FALSE(in_window(p.point_in_world, target.translation, w.rect));
+      }
+      EXPECT_EQ(w.source_keyframe, candidates > 0 && blocked ? 1 : 0);
+      switched += w.source_keyframe == 1;
+    }
+    EXPECT_EQ(switched > 0, candidates > 0);
+  }
+}
+
 TEST(ViewSynthesizer, RefusesNonFinitePoses) {
   const PlaneMap scene =
       MakePlaneMap({{Camera::PinholeFromHfov(160, 120, 90), Pose(0, 0, -1, 0)}}, 100);
