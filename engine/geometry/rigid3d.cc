@@ -49,6 +49,12 @@ double RotationAngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaternion
   return a.angularDistance(b);
 }
 
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 double WrapAngle(double angle_rad) {
   double wrapped = std::remainder(angle_rad, 2.0 * kPi);
   if (wrapped <= -kPi) wrapped += 2.0 * kPi;

@@ -53,6 +53,9 @@ double HeadingOfCamera(const Rigid3d& world_from_cam);
 // Angle in radians of the rotation between two orientations.
 double RotationAngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
+// The cross-product matrix of `v`: Skew(v) * w == v.cross(w).
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
+
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double angle_rad);
 

@@ -11,12 +11,6 @@
 namespace viewseq {
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Shared checks and depths once a candidate point is known.
 std::optional<TriangulatedPoint> Finish(const Ray& ray1, const Ray& ray2,
                                         const Eigen::Vector3d& point,

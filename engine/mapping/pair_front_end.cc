@@ -9,15 +9,10 @@
 
 #include "engine/core/options.h"
 #include "engine/core/statistics.h"
+#include "engine/geometry/rigid3d.h"
 
 namespace viewseq {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& w) {
   const double angle = w.norm();

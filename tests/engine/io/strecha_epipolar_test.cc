@@ -9,16 +9,11 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "engine/geometry/rigid3d.h"
 #include "engine/io/dataset_io.h"
 
 namespace viewseq {
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 // Fundamental matrix x2^T F x1 = 0 from the poses and intrinsics.
 Eigen::Matrix3d FundamentalFromPoses(const Camera& camera1, const Rigid3d& world_from_cam1,
