@@ -335,6 +335,20 @@ TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   EXPECT_NEAR(GroundHeightOfMap(scene.map), kPlaneZ, 1e-9);
 }
 
+// Keyframes at `poses` with rendered panoramas of the test scene, appended to `map` and
+// `images`.
+void AddPanoramaKeyframes(const std::vector<Rigid3d>& poses, const Camera& camera, Map* map,
+                          std::vector<cv::Mat>* images) {
+  for (const Rigid3d& pose : poses) {
+    Keyframe k;
+    k.id = static_cast<int>(map->keyframes.size());
+    k.camera = camera;
+    k.world_from_cam = pose;
+    map->keyframes.push_back(k);
+    images->push_back(RenderScene(camera, pose, false));
+  }
+}
+
 TEST(ViewSynthesizer, SkyAboveTheHorizonFromTheNearestPanorama) {
   // No map points. Keyframe 0 looks the same way as the new view but stands 30 m away;
   // keyframe 1 stands 2 m away, turned 90 degrees. Both are panoramas of a directional sky,
@@ -344,14 +358,7 @@ TEST(ViewSynthesizer, SkyAboveTheHorizonFromTheNearestPanorama) {
   const Rigid3d near_turned = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), kPi / 2);
   Map map;
   std::vector<cv::Mat> images;
-  for (const Rigid3d& pose : {far_same, near_turned}) {
-    Keyframe k;
-    k.id = static_cast<int>(map.keyframes.size());
-    k.camera = equirect;
-    k.world_from_cam = pose;
-    map.keyframes.push_back(k);
-    images.push_back(RenderScene(equirect, pose, false));
-  }
+  AddPanoramaKeyframes({far_same, near_turned}, equirect, &map, &images);
   const auto sources = std::make_shared<KeyframeImages>(images);
   const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
   SynthesisOptions options = SmallOptions();
@@ -384,14 +391,7 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   SynthesisOptions options = SmallOptions();
   Map map;
   std::vector<cv::Mat> images;
-  for (const Rigid3d& pose : {near_pose, far_pose}) {
-    Keyframe k;
-    k.id = static_cast<int>(map.keyframes.size());
-    k.camera = equirect;
-    k.world_from_cam = pose;
-    map.keyframes.push_back(k);
-    images.push_back(RenderScene(equirect, pose, false));
-  }
+  AddPanoramaKeyframes({near_pose, far_pose}, equirect, &map, &images);
   // A 1 m x 1 m cluster 3 m ahead of panorama 0, 1-2 m above it (off the window borders).
   const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
