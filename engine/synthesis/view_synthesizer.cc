@@ -271,24 +271,6 @@ double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-// True when no map point lies in the pyramid from `apex` through the four corner directions
-// `directions[0..3]` (in order around the window; directions[4] the centre), between
-// near_m and far_m along the centre direction.
-bool DirectionIsFree(const BucketIndex& index, const Eigen::Vector3d& apex,
-                     const Eigen::Vector3d directions[5], double near_m, double far_m) {
-  Frustum frustum;
-  const Eigen::Vector3d axis = directions[4].normalized();
-  for (int c = 0; c < 4; ++c) {
-    Eigen::Vector3d n = directions[c].cross(directions[(c + 1) % 4]).normalized();
-    if (n.dot(axis) < 0) n = -n;
-    frustum.planes.push_back(Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(apex)));
-  }
-  frustum.planes.push_back(Eigen::Vector4d(axis.x(), axis.y(), axis.z(), -axis.dot(apex) - near_m));
-  frustum.planes.push_back(
-      Eigen::Vector4d(-axis.x(), -axis.y(), -axis.z(), axis.dot(apex) + far_m));
-  return index.Query(frustum).empty();
-}
-
 struct KeyframeGeometry {
   Rigid3d cam_from_world;
   Eigen::Vector3d centre;
@@ -433,16 +415,16 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     if (counts[w] < options_.min_points_per_window && !ground) {
       const bool above_horizon = (world_from_cam.rotation * rays[4]).normalized().z() > 1e-9;
       if (nearest_panorama >= 0 && above_horizon) {
+        // The nearest candidate that sees the window's directions free of map points: this
+        // window's frustum moved to the panorama's centre holds none.
         int panorama = nearest_panorama;
-        if (!panoramas_by_distance.empty()) {
-          Eigen::Vector3d directions[5];
-          for (int c = 0; c < 5; ++c) directions[c] = world_from_cam.rotation * rays[c];
-          for (int k : panoramas_by_distance) {
-            if (DirectionIsFree(index_, geometry[k].centre, directions, options_.near_m,
-                                options_.far_m)) {
-              panorama = k;
-              break;
-            }
+        for (int k : panoramas_by_distance) {
+          const Rigid3d at_panorama(world_from_cam.rotation, geometry[k].centre);
+          const Frustum directions =
+              Frustum::ForWindow(camera, at_panorama, r, options_.near_m, options_.far_m);
+          if (index_.Query(directions).empty()) {
+            panorama = k;
+            break;
           }
         }
         fill_rotation(&record, panorama, true);
