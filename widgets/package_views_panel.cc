@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/geometry/rigid3d.h"
+
 namespace viewseq::widgets {
 namespace {
 
@@ -70,14 +72,13 @@ void PackageViewsPanel::ShowPackage(const RoutePackageContents& package) {
   for (const PackageLocation& location : package.manifest.locations) {
     auto* row = new QTreeWidgetItem(tree_);
     row->setText(0, QString::fromStdString(location.name));
-    QString where = tr("%1 m, %2\u00b0")
-                        .arg(location.distance_along_route_m, 0, 'f', 1)
-                        .arg(location.heading_rad * 180.0 / M_PI, 0, 'f', 0);
+    const QString metres = QString::number(location.distance_along_route_m, 'f', 1);
+    const QString degrees = QString::number(RadToDeg(location.heading_rad), 'f', 0);
+    QString where = tr("%1 m, %2\u00b0").arg(metres, degrees);
     if (location.at_turn) where += tr(", turn");
     row->setText(1, where);
     row->setToolTip(1, tr("%1 m along the route, heading %2 degrees counter-clockwise from east")
-                           .arg(location.distance_along_route_m, 0, 'f', 1)
-                           .arg(location.heading_rad * 180.0 / M_PI, 0, 'f', 0));
+                           .arg(metres, degrees));
     for (std::size_t v = 0; v < location.view_files.size(); ++v) {
       const std::string& entry = location.view_files[v];
       auto* item = new QTreeWidgetItem(row);
