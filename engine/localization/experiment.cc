@@ -19,6 +19,7 @@
 #include "engine/core/rng.h"
 #include "engine/io/dataset_io.h"
 #include "engine/localization/experiment_data.h"
+#include "engine/localization/experiment_stages.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/recognition/training_set.h"
@@ -53,108 +54,6 @@ class StageClock {
   ExperimentReport& report_;
   Clock::time_point start_;
 };
-
-// A pose `along_m` ahead of and `lateral_m` to the right of a location, turned by
-// `heading_offset_rad`.
-Rigid3d OffsetPose(const Location& location, double camera_height_m, double along_m,
-                   double lateral_m, double heading_offset_rad) {
-  const Eigen::Vector2d forward(std::cos(location.heading_rad), std::sin(location.heading_rad));
-  const Eigen::Vector2d right(forward.y(), -forward.x());
-  const Eigen::Vector2d p = location.position + along_m * forward + lateral_m * right;
-  return WorldFromCamFromHeading(Eigen::Vector3d(p.x(), p.y(), camera_height_m),
-                                 location.heading_rad + heading_offset_rad);
-}
-
-// A camera position for a recogniser image: inside the scene, outside buildings (1 m margin),
-// tree crowns and box props, at least `clearance_m` from the test route.
-bool CampusPoseIsFree(const Scene& scene, const Eigen::Vector2d& p,
-                      const std::vector<Eigen::Vector2d>& route, double clearance_m) {
-  if (DistanceToPolyline(p, route) < clearance_m) return false;
-  auto inside = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) {
-    return p.x() > lo.x() - margin && p.x() < hi.x() + margin && p.y() > lo.y() - margin &&
-           p.y() < hi.y() + margin;
-  };
-  for (const SceneBuilding& b : scene.buildings) {
-    if (inside(b.min_xy, b.max_xy, 1.0)) return false;
-  }
-  for (const SceneTree& t : scene.trees) {
-    if ((p - t.trunk_xy).norm() < std::max(t.crown_radii.x(), t.crown_radii.y()) + 0.5) {
-      return false;
-    }
-  }
-  for (const SceneProp& prop : scene.props) {
-    if (prop.kind != PropKind::kPole && inside(prop.min_xy, prop.max_xy, 0.5)) return false;
-  }
-  return true;
-}
-
-// Where the proposed views go wrong, per location and for all views: windows filled by the
-// homography of their map points and windows without points (filled by the sky rule: a
-// rotation-only mapping, right for sky only), split at the horizon, each with the share of
-// windows whose generated label (majority, 60 %) equals the actual view's, and what the
-// empty windows below the horizon really show.
-nlohmann::json DiagnoseProposedViews(const std::vector<std::pair<int, int>>& jobs,
-                                     const std::vector<std::vector<WindowRecord>>& records,
-                                     const ExperimentData& data, const ExperimentReport& report,
-                                     int window_px) {
-  const WindowGrid grid(report.camera.width(), report.camera.height(), window_px);
-  const double horizon_row = report.camera.height() / 2.0;
-  struct Tally {
-    int windows = 0, labelled = 0, agree = 0;
-    std::array<int, kObjectClassCount + 1> truth{};  // actual classes, by ObjectClass id
-    // confusion[actual][generated] by ObjectClass id (0 = no 60 % majority)
-    std::array<std::array<int, kObjectClassCount + 1>, kObjectClassCount + 1> confusion{};
-    void Add(ObjectClass actual, ObjectClass generated) {
-      ++windows;
-      ++truth[static_cast<int>(actual)];
-      ++confusion[static_cast<int>(actual)][static_cast<int>(generated)];
-      if (actual == ObjectClass::kVoid) return;
-      ++labelled;
-      agree += actual == generated;
-    }
-    nlohmann::json ToJson() const {
-      nlohmann::json classes = nlohmann::json::object();
-      for (int c = 1; c <= kObjectClassCount; ++c) {
-        classes[std::string(ObjectClassName(static_cast<ObjectClass>(c)))] = truth[c];
-      }
-      return {{"windows", windows},
-              {"label_agreement", labelled > 0 ? static_cast<double>(agree) / labelled : 0.0},
-              {"actual_classes", classes},
-              {"confusion_actual_by_generated_void_sky_tree_building_uniform_other", confusion}};
-    }
-  };
-  // Index 0: homography above the horizon, 1: homography below, 2: sky rule above, 3: below.
-  const char* kNames[4] = {"points_above_horizon", "points_below_horizon", "empty_above_horizon",
-                           "empty_below_horizon"};
-  std::array<Tally, 4> all;
-  std::vector<std::array<Tally, 4>> per_location(report.locations.size());
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const auto [l, v] = jobs[j];
-    const cv::Mat& actual_labels = data.views[0][l][v].labels;
-    const cv::Mat& generated_labels = data.views[1][l][v].labels;
-    if (actual_labels.empty() || generated_labels.empty()) continue;
-    const auto a = MajorityWindowLabels(actual_labels, grid);
-    const auto g = MajorityWindowLabels(generated_labels, grid);
-    for (std::size_t w = 0; w < records[j].size() && w < a.size(); ++w) {
-      const WindowRecord& r = records[j][w];
-      const bool below = r.rect.y + 0.5 * r.rect.height > horizon_row;
-      const bool empty = r.rule != FillRule::kHomography;
-      const int k = (empty ? 2 : 0) + (below ? 1 : 0);
-      all[k].Add(a[w], g[w]);
-      per_location[l][k].Add(a[w], g[w]);
-    }
-  }
-  nlohmann::json out = nlohmann::json::object();
-  for (int k = 0; k < 4; ++k) out[kNames[k]] = all[k].ToJson();
-  nlohmann::json locations = nlohmann::json::array();
-  for (std::size_t l = 0; l < per_location.size(); ++l) {
-    nlohmann::json lj = {{"id", report.locations[l].id}};
-    for (int k = 0; k < 4; ++k) lj[kNames[k]] = per_location[l][k].ToJson();
-    locations.push_back(lj);
-  }
-  out["per_location"] = locations;
-  return out;
-}
 
 }  // namespace
 
@@ -336,15 +235,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   report.camera =
       Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
   const auto images = KeyframeImagesForMap(map, &dataset);
-  SynthesisOptions synthesis;
-  synthesis.camera = report.camera;
-  synthesis.window_px = options.window_px;
-  // Empty windows above the horizon from a nearby panorama that sees that direction free of
-  // map points (docs/modules/synthesis.md, method step 6).
-  synthesis.sky_visibility_candidates = 32;
-  ScalingOptions scaling_options;
-  scaling_options.camera = report.camera;
-  scaling_options.window_px = options.window_px;
+  const SynthesisOptions synthesis = ExperimentSynthesisOptions(options, report.camera);
+  const ScalingOptions scaling_options = ExperimentScalingOptions(options, report.camera);
   const ViewSynthesizer proposed(map, images, synthesis);
   const ScalingSynthesizer scaling(map, images, scaling_options);
   images->LoadAll();
@@ -388,82 +280,18 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
     data.views[2][l][v] = {s.image, s.labels};
     progress.Update(0.5 + 0.2 * (++done) / jobs.size(), "views");
   });
-  report.extra["synthesis_diagnosis"] =
-      DiagnoseProposedViews(jobs, proposed_records, data, report, options.window_px);
+  report.extra["synthesis_diagnosis"] = DiagnoseGeneratedViews(
+      jobs, proposed_records, data, 1, report.camera, report.locations, options.window_px);
   clock.Done("views");
 
   // Evaluation traversal: another day, offset sideways, small heading jitter.
-  const Condition test_condition = ConditionPreset(options.test_condition);
-  Rng rng = MakeRng(options.seed, 0x7e57);
-  std::uniform_real_distribution<double> jitter(-options.test_heading_jitter_deg,
-                                                options.test_heading_jitter_deg);
-  std::vector<Rigid3d> test_poses;
-  for (int l = 0; l < n; ++l) {
-    for (int k = 0; k < options.inputs_per_location; ++k) {
-      const double along = (k - 0.5 * (options.inputs_per_location - 1)) * options.input_spacing_m;
-      test_poses.push_back(OffsetPose(report.locations[l], report.route.camera_height_m, along,
-                                      options.test_lateral_offset_m, DegToRad(jitter(rng))));
-      data.test_true_location.push_back(l);
-    }
-  }
-  data.test_inputs.resize(test_poses.size());
-  data.test_labels.resize(test_poses.size());
-  ParallelFor(test_poses.size(), [&](std::size_t i) {
-    RenderOptions r = render;
-    r.noise_seed = HashMix(options.seed + 1, i);
-    RenderResult rr = renderer.Render(report.camera, test_poses[i], test_condition, r);
-    data.test_inputs[i] = rr.color;
-    data.test_labels[i] = rr.labels;
-  });
+  RenderTestTraversal(renderer, report.locations, report.route.camera_height_m, options, 0, data);
   clock.Done("test inputs");
 
-  // Recogniser images: pinhole views along the acquisition road with varied headings, under
-  // the training conditions; held-out images under another condition at other poses.
-  auto recognizer_images = [&](const std::string& condition_name, std::uint64_t stream, int count,
-                               int group, std::vector<LabelledImage>& out) {
-    const Condition condition = ConditionPreset(condition_name);
-    Rng pick = MakeRng(options.seed, stream);
-    std::uniform_int_distribution<std::size_t> frame(0, simulation.truth.size() - 1);
-    std::uniform_real_distribution<double> turn(-kPi, kPi);
-    std::uniform_real_distribution<double> across_x(scene.min_xy.x(), scene.max_xy.x());
-    std::uniform_real_distribution<double> across_y(scene.min_xy.y(), scene.max_xy.y());
-    std::vector<Rigid3d> poses;
-    for (int i = 0; i < count; ++i) {
-      Eigen::Vector2d p;
-      double heading = turn(pick);
-      if (options.recognizer_poses == "acquisition") {
-        const VehiclePose& v = simulation.truth[frame(pick)];
-        p = v.position;
-        heading += v.heading_rad;
-      } else {
-        for (int attempt = 0;; ++attempt) {
-          p = {across_x(pick), across_y(pick)};
-          if (CampusPoseIsFree(scene, p, report.route.vertices,
-                               options.recognizer_route_clearance_m)) {
-            break;
-          }
-          if (attempt > 10000) throw ComputationError("no free place for a recogniser image");
-        }
-      }
-      poses.push_back(WorldFromCamFromHeading(
-          Eigen::Vector3d(p.x(), p.y(), sim.drive.camera_height_m), heading));
-    }
-    const std::size_t first = out.size();
-    out.resize(first + poses.size());
-    ParallelFor(poses.size(), [&](std::size_t i) {
-      RenderOptions r = render;
-      r.noise_seed = HashMix(stream, i);
-      RenderResult rr = renderer.Render(report.camera, poses[i], condition, r);
-      out[first + i] = {rr.color, rr.labels, group};
-    });
-  };
-  for (std::size_t c = 0; c < options.recognizer_conditions.size(); ++c) {
-    recognizer_images(options.recognizer_conditions[c], 100 + c,
-                      options.recognizer_images_per_condition, static_cast<int>(c),
-                      data.recognizer_train);
-  }
-  recognizer_images(options.recognizer_test_condition, 999, options.recognizer_images_per_condition,
-                    0, data.recognizer_test);
+  // Recogniser images: pinhole views under the training conditions, away from the test
+  // route; held-out images under another condition at other poses.
+  RenderRecognizerImages(renderer, simulation.truth, {report.route.vertices},
+                         sim.drive.camera_height_m, options, data);
   clock.Done("recogniser images");
   simulation = {};
 

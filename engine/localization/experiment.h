@@ -96,6 +96,8 @@ struct MethodResult {
   // Belief after each evaluated input (inputs x locations) and each input's true location.
   std::vector<std::vector<double>> beliefs;
   std::vector<int> true_location;
+  // The location SVMs' raw likelihoods of each input (inputs x locations), before the filter.
+  std::vector<std::vector<double>> likelihoods;
   // Per-input argmax of the raw SVM likelihoods, without the filter (for the report).
   double single_view_accuracy = 0;
   std::shared_ptr<LocationModels> models;

@@ -132,6 +132,7 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
         result.models->Likelihoods(EncodeView(rec.tests[i], encoding));
     filter.Step(likelihood);
     result.beliefs.push_back(filter.belief());
+    result.likelihoods.push_back(likelihood);
     const int best = static_cast<int>(std::max_element(likelihood.begin(), likelihood.end()) -
                                       likelihood.begin());
     single_correct += best == data.test_true_location[i];

@@ -1,0 +1,472 @@
+#include "engine/localization/study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/error.h"
+#include "engine/core/log.h"
+#include "engine/core/options.h"
+#include "engine/core/parallel.h"
+#include "engine/core/rng.h"
+#include "engine/io/atomic_file.h"
+#include "engine/io/dataset_io.h"
+#include "engine/localization/experiment_data.h"
+#include "engine/localization/experiment_outputs.h"
+#include "engine/localization/experiment_stages.h"
+#include "engine/localization/study_views.h"
+#include "engine/mapping/visual_odometry.h"
+#include "engine/synthesis/scaling_synthesizer.h"
+#include "engine/synthesis/view_synthesizer.h"
+#include "engine/world/condition.h"
+#include "engine/world/simulator.h"
+
+namespace viewseq {
+
+const char* StudyRungName(StudyRung rung) {
+  switch (rung) {
+    case StudyRung::kActual:
+      return "actual";
+    case StudyRung::kInformationBound:
+      return "information_bound";
+    case StudyRung::kPerfectGeometry:
+      return "perfect_geometry";
+    case StudyRung::kProduct:
+      return "product";
+    case StudyRung::kScaling:
+      return "scaling";
+  }
+  return "actual";
+}
+
+void StudyOptions::Check() const {
+  experiment.Check();
+  CheckOption(!bands_m.empty() || include_test_route, "bands", "must name at least one route");
+  std::set<double> unique;
+  for (double b : bands_m) {
+    CheckOption(std::isfinite(b) && b >= 0 && b <= kMaxBandM, "bands",
+                "a band of " + std::to_string(b) + " m is outside [0, " +
+                    std::to_string(static_cast<int>(kMaxBandM)) +
+                    "] m (the campus square's width)");
+    CheckOption(unique.insert(b).second, "bands", "a band is given twice");
+  }
+  CheckOption(seeds >= 1 && seeds <= 50, "seeds", "must be in [1, 50]");
+  CheckOption(depth_frame_step >= 1, "depth_frame_step", "must be at least 1");
+  CheckOption(depth_width >= 64 && depth_width % 2 == 0, "depth_width", "must be even, >= 64");
+  CheckOption(dense_map_frame_step >= 1, "dense_map_frame_step", "must be at least 1");
+  CheckOption(dense_map_pixel_step >= 1, "dense_map_pixel_step", "must be at least 1");
+  CheckOption(dense_map_max_depth_m > 0, "dense_map_max_depth_m", "must be positive");
+  CheckOption(unseen_gray >= 0 && unseen_gray <= 255, "unseen_gray", "must be in [0, 255]");
+}
+
+nlohmann::json StudyOptions::ToJson() const {
+  return {{"experiment", experiment.ToJson()},
+          {"bands_m", bands_m},
+          {"include_test_route", include_test_route},
+          {"seeds", seeds},
+          {"first_seed", first_seed},
+          {"depth_frame_step", depth_frame_step},
+          {"depth_width", depth_width},
+          {"dense_map_frame_step", dense_map_frame_step},
+          {"dense_map_pixel_step", dense_map_pixel_step},
+          {"dense_map_max_depth_m", dense_map_max_depth_m},
+          {"unseen_gray", unseen_gray}};
+}
+
+StudyOptions StudyOptions::Quick() {
+  StudyOptions o;
+  o.experiment = ExperimentOptions::Quick();
+  o.seeds = 2;
+  o.depth_frame_step = 2;
+  o.depth_width = 192;
+  o.dense_map_frame_step = 1;
+  return o;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The acquisition road offset `lateral_m` to its right (towards the square), corners mitred.
+std::vector<Eigen::Vector2d> BandRoute(const std::vector<Eigen::Vector2d>& road, double lateral_m) {
+  std::vector<Eigen::Vector2d> out;
+  auto right_of = [&](std::size_t s) {
+    const Eigen::Vector2d d = (road[s + 1] - road[s]).normalized();
+    return Eigen::Vector2d(d.y(), -d.x());
+  };
+  for (std::size_t i = 0; i < road.size(); ++i) {
+    Eigen::Vector2d offset;
+    if (i == 0) {
+      offset = right_of(0);
+    } else if (i + 1 == road.size()) {
+      offset = right_of(i - 1);
+    } else {
+      const Eigen::Vector2d a = right_of(i - 1), b = right_of(i);
+      offset = (a + b) / (1.0 + a.dot(b));
+    }
+    out.push_back(road[i] + lateral_m * offset);
+  }
+  return out;
+}
+
+// Recall@k of single views: the true location within one location (route order) of the k
+// most likely; and the area under the precision-recall curve of single-view matching (each
+// input's best match and its likelihood; a match within one location is right).
+void SingleViewFigures(const MethodResult& r, RungFigures* f) {
+  const std::size_t n = r.likelihoods.size();
+  if (n == 0) return;
+  int at1 = 0, at5 = 0;
+  std::vector<std::pair<double, bool>> matches;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<double>& l = r.likelihoods[i];
+    std::vector<int> order(l.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return l[a] > l[b]; });
+    const int truth = r.true_location[i];
+    auto near = [&](int j) { return std::abs(j - truth) <= 1; };
+    at1 += near(order[0]);
+    bool any = false;
+    for (std::size_t k = 0; k < std::min<std::size_t>(5, order.size()); ++k) any |= near(order[k]);
+    at5 += any;
+    matches.push_back({l[order[0]], near(order[0])});
+  }
+  f->recall_at_1 = 100.0 * at1 / n;
+  f->recall_at_5 = 100.0 * at5 / n;
+  std::stable_sort(matches.begin(), matches.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  double area = 0, previous_recall = 0;
+  int right = 0;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    right += matches[i].second;
+    const double precision = static_cast<double>(right) / (i + 1);
+    const double recall = static_cast<double>(right) / n;
+    area += precision * (recall - previous_recall);
+    previous_recall = recall;
+  }
+  f->pr_auc = area;
+}
+
+RungFigures FiguresOf(const MethodResult& r) {
+  RungFigures f;
+  f.recognition_rate = r.metrics.recognition_rate;
+  f.highest_score_rate = r.metrics.highest_score_rate;
+  f.single_view_accuracy = r.single_view_accuracy;
+  double sum = 0;
+  int count = 0;
+  for (double a : r.label_agreement) {
+    if (std::isfinite(a)) {
+      sum += a;
+      ++count;
+    }
+  }
+  f.label_agreement = count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+  for (const LocationResult& l : r.metrics.per_location)
+    f.highest_per_location.push_back(l.highest);
+  SingleViewFigures(r, &f);
+  return f;
+}
+
+// Everything a seed shares between its routes.
+struct SeedContext {
+  const Scene* scene = nullptr;
+  const Renderer* renderer = nullptr;
+  const Map* map = nullptr;
+  std::vector<Rigid3d> truth;
+  const DepthPanoramas* panoramas = nullptr;
+  const ViewSynthesizer* product = nullptr;
+  const ViewSynthesizer* perfect = nullptr;
+  const ScalingSynthesizer* scaling = nullptr;
+  std::shared_ptr<ObjectRecognizer> recognizer;  // trained on the first route
+  ExperimentData recognizer_images;
+};
+
+// Locations of a route where a camera can stand for every training view and test input.
+std::vector<Location> StandableLocations(const Scene& scene, const Route& route,
+                                         const ExperimentOptions& options, int* dropped) {
+  std::vector<Location> kept;
+  *dropped = 0;
+  for (const Location& l : PlaceLocations(route, options.placement)) {
+    bool clear = ViewpointIsClear(scene, l.position);
+    for (const Rigid3d& pose : TrainingViewpoints(route, l, options.placement)) {
+      clear &= ViewpointIsClear(scene, pose.translation.head<2>());
+    }
+    for (int k = 0; k < options.inputs_per_location; ++k) {
+      const double along = (k - 0.5 * (options.inputs_per_location - 1)) * options.input_spacing_m;
+      const Rigid3d pose =
+          OffsetPose(l, route.camera_height_m, along, options.test_lateral_offset_m, 0);
+      clear &= ViewpointIsClear(scene, pose.translation.head<2>());
+    }
+    if (clear) {
+      kept.push_back(l);
+    } else {
+      ++*dropped;
+    }
+  }
+  return kept;
+}
+
+cv::Mat TitledView(const cv::Mat& image, const WindowGrid& grid,
+                   const std::vector<WindowRecognition>& windows, const std::string& title) {
+  cv::Mat labelled = DrawWindowLabels(image, grid, windows);
+  cv::Mat out;
+  cv::vconcat(image, labelled, out);
+  cv::Mat bar(18, out.cols, CV_8UC3, cv::Scalar::all(255));
+  cv::putText(bar, title, cv::Point(3, 13), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  cv::vconcat(bar, out, out);
+  return out;
+}
+
+StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& options,
+                              const std::string& band, double lateral_m,
+                              const std::vector<Eigen::Vector2d>& vertices, std::uint64_t stream,
+                              const StudyOptions& study, cv::Mat* strip, const Progress& progress) {
+  StudyRoute out;
+  out.band = band;
+  out.lateral_m = lateral_m;
+  Route route;
+  route.name = "band-" + band;
+  route.vertices = vertices;
+  route.camera_height_m = 1.2;
+  const std::vector<Location> locations =
+      StandableLocations(*seed.scene, route, options, &out.dropped_locations);
+  out.locations = static_cast<int>(locations.size());
+  if (locations.size() < 2) {
+    throw ComputationError("route " + route.name + " has fewer than two standable locations");
+  }
+  for (const Location& l : locations) out.location_ids.push_back(l.id);
+  const Camera camera =
+      Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
+  // a: actual, product, scaling; b: actual, perfect geometry, information bound.
+  ExperimentData a, b;
+  a.camera = b.camera = camera;
+  const int n = static_cast<int>(locations.size());
+  std::vector<std::vector<Rigid3d>> viewpoints(n);
+  std::vector<std::pair<int, int>> jobs;
+  for (int l = 0; l < n; ++l) {
+    viewpoints[l] = TrainingViewpoints(route, locations[l], options.placement);
+    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
+    double best = std::numeric_limits<double>::infinity();
+    for (const Rigid3d& t : seed.truth) {
+      best = std::min(best, (t.translation.head<2>() - locations[l].position).norm());
+    }
+    out.mean_distance_m += best / n;
+  }
+  for (ExperimentData* d : {&a, &b}) {
+    for (auto& m : d->views) {
+      m.assign(n, {});
+      for (int l = 0; l < n; ++l) m[l].resize(viewpoints[l].size());
+    }
+  }
+  std::vector<std::vector<WindowRecord>> product_records(jobs.size()), perfect_records(jobs.size());
+  std::vector<double> seen_fraction(jobs.size(), 0);
+  const Condition condition = ConditionPreset("acquisition");
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    const auto [l, v] = jobs[j];
+    const Rigid3d& pose = viewpoints[l][v];
+    RenderOptions r;
+    r.threads = 1;
+    r.noise_seed = HashMix(options.seed, HashMix(stream, j));
+    const RenderResult actual = seed.renderer->Render(camera, pose, condition, r);
+    a.views[0][l][v] = b.views[0][l][v] = {actual.color, actual.labels};
+    const cv::Mat seen = SeenMask(*seed.panoramas, camera, pose, actual.depth);
+    seen_fraction[j] = cv::countNonZero(seen) / static_cast<double>(seen.total());
+    LabelledImage bound{actual.color.clone(), actual.labels.clone()};
+    ApplySeenMask(seen, study.unseen_gray, &bound.image, &bound.labels);
+    b.views[2][l][v] = bound;
+    GeneratedView p = seed.product->Generate(pose, camera);
+    a.views[1][l][v] = {p.image, p.labels};
+    product_records[j] = std::move(p.windows);
+    GeneratedView g = seed.perfect->Generate(pose, camera);
+    b.views[1][l][v] = {g.image, g.labels};
+    perfect_records[j] = std::move(g.windows);
+    GeneratedView s = seed.scaling->Generate(pose, camera);
+    a.views[2][l][v] = {s.image, s.labels};
+  });
+  out.seen_fraction = std::accumulate(seen_fraction.begin(), seen_fraction.end(), 0.0) /
+                      static_cast<double>(seen_fraction.size());
+  progress.Update(0.4, "route " + band + ": views");
+  RenderTestTraversal(*seed.renderer, locations, route.camera_height_m, options, stream, a);
+  b.test_inputs = a.test_inputs;
+  b.test_labels = a.test_labels;
+  b.test_true_location = a.test_true_location;
+  if (seed.recognizer) {
+    a.given_recognizer = seed.recognizer;
+  } else {
+    a.recognizer_train = seed.recognizer_images.recognizer_train;
+    a.recognizer_test = seed.recognizer_images.recognizer_test;
+  }
+  ExperimentReport ra, rb;
+  ra.locations = rb.locations = locations;
+  auto no_stage = [](const std::string&) {};
+  RunLearningAndEvaluation(a, options, ra, progress.Sub(0.5, 0.75), no_stage);
+  seed.recognizer = ra.recognizer;
+  b.given_recognizer = seed.recognizer;
+  RunLearningAndEvaluation(b, options, rb, progress.Sub(0.75, 1.0), no_stage);
+  out.rungs[static_cast<int>(StudyRung::kActual)] = FiguresOf(ra.methods[0]);
+  out.rungs[static_cast<int>(StudyRung::kProduct)] = FiguresOf(ra.methods[1]);
+  out.rungs[static_cast<int>(StudyRung::kScaling)] = FiguresOf(ra.methods[2]);
+  out.rungs[static_cast<int>(StudyRung::kPerfectGeometry)] = FiguresOf(rb.methods[1]);
+  out.rungs[static_cast<int>(StudyRung::kInformationBound)] = FiguresOf(rb.methods[2]);
+  out.product_windows =
+      DiagnoseGeneratedViews(jobs, product_records, a, 1, camera, locations, options.window_px);
+  out.perfect_windows =
+      DiagnoseGeneratedViews(jobs, perfect_records, b, 1, camera, locations, options.window_px);
+  out.product_windows.erase("per_location");
+  out.perfect_windows.erase("per_location");
+  if (strip) {
+    // The middle view of the middle location, every rung with its recognised labels.
+    const int l = n / 2;
+    const int v = static_cast<int>(viewpoints[l].size()) / 2;
+    const WindowGrid& grid = ra.grid;
+    std::vector<cv::Mat> columns = {
+        TitledView(a.views[0][l][v].image, grid, ra.methods[0].view_windows[l][v], "actual"),
+        TitledView(b.views[2][l][v].image, grid, rb.methods[2].view_windows[l][v],
+                   "information bound"),
+        TitledView(b.views[1][l][v].image, grid, rb.methods[1].view_windows[l][v],
+                   "perfect geometry"),
+        TitledView(a.views[1][l][v].image, grid, ra.methods[1].view_windows[l][v], "product"),
+        TitledView(a.views[2][l][v].image, grid, ra.methods[2].view_windows[l][v], "scaling")};
+    cv::hconcat(columns, *strip);
+    cv::Mat bar(20, strip->cols, CV_8UC3, cv::Scalar::all(235));
+    cv::putText(bar, "band " + band + " m, location " + locations[l].id, cv::Point(4, 14),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::vconcat(bar, *strip, *strip);
+  }
+  return out;
+}
+
+StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
+                       const std::filesystem::path& work_dir,
+                       std::vector<std::pair<std::string, cv::Mat>>* strips,
+                       const Progress& progress) {
+  const Clock::time_point start = Clock::now();
+  ExperimentOptions options = study.experiment;
+  options.seed = seed_value;
+  StudySeed out;
+  out.seed = seed_value;
+  const Scene scene = BuildCampusScene(seed_value);
+  const Renderer renderer(scene);
+  const std::vector<Eigen::Vector2d> road = SceneRoute(scene, "acquisition");
+  SimulationOptions sim;
+  sim.camera = Camera::Equirectangular(options.acquisition_width, options.acquisition_height);
+  sim.drive.spacing_m = options.acquisition_spacing_m;
+  sim.max_frames = options.acquisition_frames;
+  sim.write_depth = false;
+  sim.seed = seed_value;
+  sim.odometry.seed = seed_value;
+  const std::filesystem::path dataset_dir = work_dir / "dataset";
+  SimulationResult simulation = SimulateAcquisition(scene, road, ConditionPreset("acquisition"),
+                                                    sim, dataset_dir, progress.Sub(0.0, 0.25));
+  const Dataset dataset = ReadDataset(dataset_dir);
+  MappingReport mapping_report;
+  const Map map =
+      BuildMapFromSequence(dataset, MappingOptions(), progress.Sub(0.25, 0.35), &mapping_report);
+  out.map_points = static_cast<int>(map.points.size());
+  SeedContext context;
+  context.scene = &scene;
+  context.renderer = &renderer;
+  context.map = &map;
+  for (const VehiclePose& v : simulation.truth) context.truth.push_back(v.world_from_cam);
+  progress.Update(0.35, "depth panoramas");
+  const DepthPanoramas panoramas =
+      RenderDepthPanoramas(renderer, context.truth, study.depth_frame_step, study.depth_width);
+  context.panoramas = &panoramas;
+  const Map dense =
+      PerfectGeometryMap(map.keyframes, context.truth, panoramas, study.dense_map_frame_step,
+                         study.dense_map_pixel_step, study.dense_map_max_depth_m);
+  out.dense_map_points = static_cast<int>(dense.points.size());
+  const Camera camera =
+      Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
+  const auto images = KeyframeImagesForMap(map, &dataset);
+  images->LoadAll();
+  const ViewSynthesizer product(map, images, ExperimentSynthesisOptions(options, camera));
+  const ViewSynthesizer perfect(dense, images, ExperimentSynthesisOptions(options, camera));
+  const ScalingSynthesizer scaling(map, images, ExperimentScalingOptions(options, camera));
+  context.product = &product;
+  context.perfect = &perfect;
+  context.scaling = &scaling;
+  context.recognizer_images.camera = camera;
+  RenderRecognizerImages(renderer, simulation.truth, {SceneRoute(scene, "test")},
+                         sim.drive.camera_height_m, options, context.recognizer_images);
+  simulation = {};
+
+  std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>> routes;
+  std::vector<double> laterals;
+  for (double b : study.bands_m) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%g", b);
+    routes.push_back({name, BandRoute(road, b)});
+    laterals.push_back(b);
+  }
+  if (study.include_test_route) {
+    routes.push_back({"test", SceneRoute(scene, "test")});
+    laterals.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    const double begin = 0.4 + 0.6 * r / routes.size();
+    const double end = 0.4 + 0.6 * (r + 1) / routes.size();
+    cv::Mat strip;
+    out.routes.push_back(EvaluateStudyRoute(context, options, routes[r].first, laterals[r],
+                                            routes[r].second, r + 1, study,
+                                            strips ? &strip : nullptr, progress.Sub(begin, end)));
+    if (strips) strips->push_back({routes[r].first, strip});
+  }
+  std::filesystem::remove_all(dataset_dir);
+  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  LogInfo("study: seed " + std::to_string(seed_value) + " took " + std::to_string(out.seconds) +
+          " s");
+  return out;
+}
+
+}  // namespace
+
+StudyReport RunStudy(const StudyOptions& options, const std::filesystem::path& out_dir,
+                     const Progress& progress) {
+  options.Check();
+  const Clock::time_point start = Clock::now();
+  StudyReport report;
+  report.options = options;
+  AtomicDirectory out(out_dir);
+  std::vector<std::pair<std::string, cv::Mat>> strips;
+  for (int s = 0; s < options.seeds; ++s) {
+    const std::uint64_t seed = options.first_seed + static_cast<std::uint64_t>(s);
+    const Progress sub = progress.Sub(static_cast<double>(s) / options.seeds,
+                                      static_cast<double>(s + 1) / options.seeds);
+    try {
+      report.seeds.push_back(
+          RunStudySeed(options, seed, out.staging() / "work", s == 0 ? &strips : nullptr, sub));
+    } catch (const CancelledError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ComputationError("study: seed " + std::to_string(seed) + " failed: " + e.what());
+    }
+  }
+  std::filesystem::remove_all(out.staging() / "work");
+  report.total_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  report.complete = true;
+  for (const auto& [band, strip] : strips) {
+    if (strip.empty()) continue;
+    WriteAtomicallyWith(out.staging() / ("strip_" + band + ".png"),
+                        [&](const std::filesystem::path& p) { cv::imwrite(p.string(), strip); });
+  }
+  for (const char* figure : {"highest_score_rate", "recognition_rate", "recall_at_1"}) {
+    const cv::Mat curve = DrawStudyCurve(report, figure);
+    WriteAtomicallyWith(out.staging() / (std::string("curve_") + figure + ".png"),
+                        [&](const std::filesystem::path& p) { cv::imwrite(p.string(), curve); });
+  }
+  const cv::Mat seen = DrawSeenFraction(report);
+  WriteAtomicallyWith(out.staging() / "seen_fraction.png",
+                      [&](const std::filesystem::path& p) { cv::imwrite(p.string(), seen); });
+  WriteFileAtomically(out.staging() / "report.md", report.ToMarkdown());
+  WriteFileAtomically(out.staging() / "report.json", report.ToJson().dump(1));
+  out.Commit();
+  return report;
+}
+
+}  // namespace viewseq
