@@ -41,6 +41,8 @@ QColor RuleColour(FillRule rule) {
       return QColor(230, 30, 30);
     case FillRule::kScaling:
       return QColor(170, 90, 220);
+    case FillRule::kNeighbourDepth:
+      return QColor(190, 220, 60);
   }
   return QColor(230, 30, 30);
 }
@@ -138,7 +140,8 @@ WindowFrustumGeometry ComputeWindowFrustum(const InspectedView& view, int window
   g.valid = true;
   g.window = window;
   g.apex_in_world = view.world_from_cam.translation;
-  g.has_plane = r.rule == FillRule::kHomography && r.plane_depth_m > 0;
+  g.has_plane = (r.rule == FillRule::kHomography || r.rule == FillRule::kNeighbourDepth) &&
+                r.plane_depth_m > 0;
   g.point_ids = w.point_ids;
   g.source_keyframe = r.source_keyframe;
   const double far_depth = g.has_plane ? std::max(far_m, 1.25 * r.plane_depth_m) : far_m;
@@ -278,12 +281,10 @@ void HomographyInspector::UpdateTints() {
     case Colouring::kNone:
       break;
     case Colouring::kByRule:
-      for (FillRule rule :
-           {FillRule::kHomography, FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
-            FillRule::kUnfilled, FillRule::kScaling}) {
+      for (FillRule rule : kAllFillRules) {
         int n = 0;
         for (const InspectedWindow& w : view_.windows) n += w.record.rule == rule ? 1 : 0;
-        if (n == 0 && rule == FillRule::kScaling) continue;
+        if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth)) continue;
         legend +=
             swatch(RuleColour(rule), QStringLiteral("%1 (%2)").arg(FillRuleName(rule)).arg(n));
       }

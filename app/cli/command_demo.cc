@@ -22,6 +22,7 @@ ExperimentOptions OptionsFromArgs(const Args& args) {
   o.window_px = static_cast<int>(args.GetInt("window-px", o.window_px));
   if (auto e = args.Get("encoding")) o.location.encoding = LocationEncodingFromName(*e);
   o.sensitivity = args.Has("sensitivity");
+  o.synthesis_method = SynthesisMethodFromName(args.GetOr("method", "ours"));
   o.inputs_per_location =
       static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
   ApplyLearningArgs(args, o);
@@ -74,6 +75,8 @@ const CommandRegistrar kDemo({
     {{"out", "DIR", "output folder (dataset, map, views, models, report, pictures)", ""},
      {"quick", "", "small images and few frames (about a minute)", ""},
      {"seed", "N", "seed of the world, the noise and the SVMs", "1"},
+     {"method", "NAME", "how the proposed views are made: ours or paper (the paper's rules)",
+      "ours"},
      {"window-px", "PX", "object-recognition window size", "20 (quick: 10)"},
      {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
      {"inputs-per-location", "N", "test inputs around each location", "5"},

@@ -97,6 +97,7 @@ const CommandRegistrar kRegistrar({
         {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
         {"window", "PX", "window edge", "32"},
         {"min-points", "N", "points a window needs for a plane (fewer: as without points)", "1"},
+        {"method", "NAME", "synthesis method: ours or paper (the paper's rules)", "ours"},
         {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
         {"sky-5deg", "",
          "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},

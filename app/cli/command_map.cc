@@ -134,7 +134,7 @@ const CommandRegistrar kMap({
         {"solver", "NAME", "minimal solver inside RANSAC: eight (point) or five (point)", "eight"},
         {"max-rotation-disagreement", "DEG", "visual vs odometry rotation before fallback", "2"},
         {"reference-frames", "N", "frames between a pose and its reference", "4"},
-        {"min-track", "N", "frames a feature must be tracked to be triangulated", "5"},
+        {"min-track", "N", "frames a feature must be tracked to be triangulated", "3"},
         {"min-parallax", "DEG", "parallax angle a point needs", "2"},
         {"max-reprojection-px", "PX", "reprojection error allowed in every frame", "1.5"},
         {"max-distance", "M", "points farther from the camera are dropped", "80"},

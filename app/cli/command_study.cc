@@ -42,6 +42,7 @@ int RunStudyCommand(const Args& args) {
       args.GetInt("first-seed", static_cast<long long>(options.first_seed)));
   if (auto bands = args.Get("bands")) options.bands_m = ParseBands(*bands);
   options.include_test_route = !args.Has("no-test-route");
+  options.experiment.synthesis_method = SynthesisMethodFromName(args.GetOr("method", "ours"));
   ApplyLearningArgs(args, options.experiment);
   try {
     options.Check();
@@ -68,6 +69,7 @@ const CommandRegistrar kStudy({
      {"first-seed", "N", "first seed", "1"},
      {"bands", "LIST", "lateral distances in metres, comma-separated, each in [0, 30]",
       "0,3,6,10,20,30"},
+     {"method", "NAME", "how the generated views are made: ours or paper", "ours"},
      {"no-test-route", "", "leave out the campus test route", ""},
      {"jitter-copies", "N", "photometrically jittered copies per recogniser image", "2"},
      {"stratified-folds", "", "recogniser cross-validation by random folds, not by condition", ""},

@@ -83,6 +83,7 @@ const CommandRegistrar kRegistrar({
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
+        {"method", "NAME", "synthesis method: ours or paper (the paper's rules)", "ours"},
         {"source", "RULE", "keyframe of a window: nearest or angle (proposed)", "angle"},
         {"sky-5deg", "", "empty windows above the horizon by the 5-degree rule (proposed)", ""},
         {"ground", "", "map windows without points through the ground plane (proposed)", ""},

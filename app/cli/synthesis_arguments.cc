@@ -14,15 +14,19 @@ std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const M
 
 SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera) {
   SynthesisOptions o;
+  ApplySynthesisMethod(SynthesisMethodFromName(args.GetOr("method", "ours")), &o);
   o.camera = camera;
   o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
   o.min_points_per_window = static_cast<int>(args.GetInt("min-points", o.min_points_per_window));
   o.near_m = args.GetDouble("near", o.near_m);
   o.far_m = args.GetDouble("far", o.far_m);
   o.sky_max_angle_deg = args.GetDouble("sky-angle", o.sky_max_angle_deg);
-  o.ground_fallback = args.Has("ground");
-  o.sky_from_nearest_panorama = !args.Has("sky-5deg");
-  o.source_choice = SourceChoiceFromName(args.GetOr("source", "angle"));
+  if (args.Has("ground")) o.ground_fallback = true;
+  if (args.Has("sky-5deg")) {
+    o.sky_from_nearest_panorama = false;
+    o.sky_visibility_candidates = 0;
+  }
+  if (auto source = args.Get("source")) o.source_choice = SourceChoiceFromName(*source);
   o.ground_max_source_distance_m =
       args.GetDouble("ground-distance", o.ground_max_source_distance_m);
   return o;

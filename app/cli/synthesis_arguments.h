@@ -12,7 +12,8 @@ namespace viewseq::cli {
 
 // What `viewseq synth` and `viewseq generate` share: the keyframe images of a map (with the
 // label images of `--dataset` when given) and the synthesis options from their flags
-// (--window, --min-points, --near, --far, --sky-angle, --sky-5deg, --source, --ground,
+// (--method, then --window, --min-points, --near, --far, --sky-angle, --sky-5deg, --source,
+// --ground,
 // --ground-distance, --nominal-depth); a flag a command does not declare keeps its default.
 std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map);
 SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera);

@@ -137,6 +137,7 @@ nlohmann::json ExperimentOptions::ToJson() const {
           {"acquisition_height", acquisition_height},
           {"acquisition_spacing_m", acquisition_spacing_m},
           {"acquisition_frames", acquisition_frames},
+          {"synthesis_method", SynthesisMethodName(synthesis_method)},
           {"features", features.ToJson()},
           {"recognizer", recognizer.ToJson()},
           {"location", location.ToJson()},

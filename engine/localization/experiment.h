@@ -19,6 +19,7 @@
 #include "engine/recognition/object_recognizer.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
+#include "engine/synthesis/synthesis_options.h"
 
 namespace viewseq {
 
@@ -41,6 +42,9 @@ struct ExperimentOptions {
   int acquisition_width = 1024;
   int acquisition_height = 512;
   double acquisition_spacing_m = 0.3;
+  // How the proposed views are generated (`--method`): ours (the library defaults) or the
+  // paper's method.
+  SynthesisMethod synthesis_method = SynthesisMethod::kOurs;
   FeatureOptions features;
   ObjectRecognizerOptions recognizer;
   LocationModelsOptions location;

@@ -214,11 +214,9 @@ namespace viewseq {
 SynthesisOptions ExperimentSynthesisOptions(const ExperimentOptions& options,
                                             const Camera& camera) {
   SynthesisOptions synthesis;
+  ApplySynthesisMethod(options.synthesis_method, &synthesis);
   synthesis.camera = camera;
   synthesis.window_px = options.window_px;
-  // Empty windows above the horizon from a nearby panorama that sees that direction free of
-  // map points (docs/modules/synthesis.md, method step 6).
-  synthesis.sky_visibility_candidates = 32;
   return synthesis;
 }
 

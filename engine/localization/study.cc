@@ -365,8 +365,9 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
                                                     sim, dataset_dir, progress.Sub(0.0, 0.25));
   const Dataset dataset = ReadDataset(dataset_dir);
   MappingReport mapping_report;
+  const MappingOptions mapping_options;
   const Map map =
-      BuildMapFromSequence(dataset, MappingOptions(), progress.Sub(0.25, 0.35), &mapping_report);
+      BuildMapFromSequence(dataset, mapping_options, progress.Sub(0.25, 0.35), &mapping_report);
   out.map_points = static_cast<int>(map.points.size());
   SeedContext context;
   context.scene = &scene;

@@ -43,8 +43,10 @@ struct MappingOptions {
   // true height and 1.5 degrees of pitch after 150 m). Ignored without odometry.
   bool planar_motion = true;
   // Triangulation: features tracked over at least this many consecutive frames, from the
-  // first and last frame of the track.
-  int min_track_length = 5;
+  // first and last frame of the track. 3 gives about twice the points of 5 at a slightly
+  // larger point error (docs/modules/mapping.md); the generated views localise better with
+  // them (docs/modules/study.md).
+  int min_track_length = 3;
   // Refine each two-view point on all rays of its track (least squares).
   bool refine_points_with_all_observations = true;
   double min_parallax_deg = 2.0;      // at the point, between the two rays

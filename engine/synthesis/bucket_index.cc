@@ -315,6 +315,21 @@ std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited
   return result;
 }
 
+int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
+  int count = 0;
+  for (const Block& block : blocks_) {
+    if (!frustum.MayIntersectBox(block.box_min, block.box_max)) continue;
+    for (int b : block.buckets) {
+      const Bucket& bucket = buckets_[b];
+      if (!frustum.MayIntersectBox(bucket.box_min, bucket.box_max)) continue;
+      for (int i = bucket.begin; i < bucket.end; ++i) {
+        if (frustum.Contains(sorted_points_[i]) && ++count >= limit) return count;
+      }
+    }
+  }
+  return count;
+}
+
 std::vector<int> BruteForceFrustumQuery(const std::vector<Eigen::Vector3d>& points,
                                         const Frustum& frustum) {
   std::vector<int> result;

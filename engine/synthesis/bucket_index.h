@@ -48,6 +48,9 @@ class BucketIndex {
   // bucket order. `buckets_visited` (optional) receives the number of buckets tested point
   // by point.
   std::vector<int> Query(const Frustum& frustum, int* buckets_visited = nullptr) const;
+  // The number of points inside `frustum`, counting stops at `limit` (a line-of-sight test
+  // asks whether any point blocks a view: limit 1).
+  int CountInside(const Frustum& frustum, int limit) const;
 
   // The points inside `frustum` (built by Frustum::ForView for `camera` at the inverse of
   // `cam_from_world`), binned into the camera's window grid of `window_px` (window column

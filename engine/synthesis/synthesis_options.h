@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <string>
 
 #include "engine/geometry/camera.h"
 
@@ -12,11 +13,42 @@ enum class SourceChoice {
   kAngle,    // the keyframe whose ray to the patch is closest in direction to the new view's
 };
 
+// How the depth of a window's virtual plane comes from the map points in the window.
+enum class WindowDepth {
+  kMean,          // the mean depth of the points (the paper)
+  kFrontSurface,  // the median depth of the nearest group of points (see SynthesisOptions)
+};
+
 // Options of the window-wise homography synthesis (the paper's Sec. IV-B).
 struct SynthesisOptions {
   // The new view: a pinhole camera without distortion (default 640x480, 70 degrees
   // horizontal field of view).
   Camera camera = Camera::PinholeFromHfov(640, 480, 70.0);
+  // Plane depth of windows with points. kFrontSurface sorts the window's point depths, splits
+  // them into groups where one depth exceeds the previous by more than front_surface_gap
+  // (a ratio), and takes the median of the nearest group that holds at least a quarter of
+  // the points: a window that shows a crown in front of a facade shows the crown, which
+  // hides the facade behind it, while the mean puts the plane in the air between them.
+  WindowDepth window_depth = WindowDepth::kFrontSurface;
+  double front_surface_gap = 1.25;
+  // Line of sight for windows with a plane: among the first line_of_sight_candidates
+  // keyframes by the source rule that see the whole patch, the first one whose pyramid
+  // from its centre through the patch (from 0.5 m up to line_of_sight_fraction of the way)
+  // holds no map point: a keyframe that sees another object in front of the patch (from the
+  // acquisition road: the tree rows beside it) pastes that object. 0 turns the check off;
+  // when no candidate is clear the rule's choice stands.
+  int line_of_sight_candidates = 16;
+  double line_of_sight_fraction = 0.85;
+  // A window whose front points (kFrontSurface's group, or all points) number at least
+  // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
+  // more than a line, not seen at a grazing angle) takes that plane instead of a
+  // fronto-parallel one: the ground and oblique facades map exactly. 0 turns it off.
+  int plane_fit_min_points = 0;
+  // A window without points whose neighbours (8-neighbourhood) hold at least
+  // neighbour_depth_min planes whose depths agree within front_surface_gap takes a
+  // fronto-parallel plane at their median depth (rule neighbour_depth): the sparse map
+  // leaves holes inside surfaces it saw. 0 turns it off.
+  int neighbour_depth_min = 0;
   // Window edge in pixels; windows tile the image from the top-left corner (the last row and
   // column may be narrower).
   int window_px = 32;
@@ -48,7 +80,7 @@ struct SynthesisOptions {
   // points tells that the map sees nothing in that direction from the new viewpoint; a
   // panorama that sees points there shows an object (a wall, a crown beside the road) the new
   // view does not have. 0 turns the check off.
-  int sky_visibility_candidates = 0;
+  int sky_visibility_candidates = 256;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane
@@ -64,6 +96,20 @@ struct SynthesisOptions {
   // Throws OptionsError naming the field.
   void Check() const;
 };
+
+// Named settings of the synthesis (`--method`). kPaper is the paper's method: fronto-parallel
+// planes at the mean point depth, the keyframe nearest to the patch, the 5-degree sky rule
+// for windows without points. kOurs is the best measured (docs/modules/synthesis.md): the
+// nearest surface of a window's points, the keyframe closest in direction with a clear line
+// of sight, and sky from a nearby panorama that sees the window's directions free of map
+// points. The defaults of SynthesisOptions are kOurs.
+enum class SynthesisMethod { kPaper, kOurs };
+const char* SynthesisMethodName(SynthesisMethod method);  // "paper", "ours"
+// Throws InputError naming the method for another name.
+SynthesisMethod SynthesisMethodFromName(const std::string& name);
+// Sets the fields the method decides (source rule, plane depth, line of sight, sky rules,
+// ground); leaves the camera, window, depth range, grids and colours.
+void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options);
 
 // Options of the scaling baseline.
 struct ScalingOptions {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <mutex>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,14 +34,14 @@ const char* FillRuleName(FillRule rule) {
       return "unfilled";
     case FillRule::kScaling:
       return "scaling";
+    case FillRule::kNeighbourDepth:
+      return "neighbour_depth";
   }
   return "unfilled";
 }
 
 FillRule FillRuleFromName(const std::string& name) {
-  for (FillRule rule :
-       {FillRule::kHomography, FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
-        FillRule::kUnfilled, FillRule::kScaling}) {
+  for (FillRule rule : kAllFillRules) {
     if (name == FillRuleName(rule)) return rule;
   }
   throw InputError("unknown fill rule '" + name + "'");
@@ -183,6 +184,51 @@ void SynthesisOptions::Check() const {
   CheckOption(sky_visibility_candidates >= 0, "sky_visibility_candidates",
               "must not be negative (0 = off)");
   CheckOption(ground_max_source_distance_m > 0, "ground_max_source_distance_m", "must be positive");
+  CheckFinite(front_surface_gap, "front_surface_gap");
+  CheckOption(front_surface_gap > 1, "front_surface_gap", "must be greater than 1");
+  CheckOption(plane_fit_min_points == 0 || plane_fit_min_points >= 3, "plane_fit_min_points",
+              "must be 0 (off) or at least 3");
+  CheckOption(neighbour_depth_min >= 0 && neighbour_depth_min <= 8, "neighbour_depth_min",
+              "must be in [0, 8] (0 = off)");
+  CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
+              "must not be negative (0 = off)");
+  CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
+              "must be in (0, 1)");
+}
+
+const char* SynthesisMethodName(SynthesisMethod method) {
+  return method == SynthesisMethod::kPaper ? "paper" : "ours";
+}
+
+SynthesisMethod SynthesisMethodFromName(const std::string& name) {
+  if (name == "paper") return SynthesisMethod::kPaper;
+  if (name == "ours") return SynthesisMethod::kOurs;
+  throw InputError("unknown synthesis method '" + name + "' (paper or ours)");
+}
+
+void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
+  const SynthesisOptions ours;
+  SynthesisOptions& o = *options;
+  if (method == SynthesisMethod::kOurs) {
+    o.source_choice = ours.source_choice;
+    o.window_depth = ours.window_depth;
+    o.line_of_sight_candidates = ours.line_of_sight_candidates;
+    o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
+    o.sky_visibility_candidates = ours.sky_visibility_candidates;
+    o.plane_fit_min_points = ours.plane_fit_min_points;
+    o.neighbour_depth_min = ours.neighbour_depth_min;
+    o.ground_fallback = ours.ground_fallback;
+    o.ground_max_source_distance_m = ours.ground_max_source_distance_m;
+    return;
+  }
+  o.source_choice = SourceChoice::kNearest;
+  o.window_depth = WindowDepth::kMean;
+  o.line_of_sight_candidates = 0;
+  o.sky_from_nearest_panorama = false;
+  o.sky_visibility_candidates = 0;
+  o.plane_fit_min_points = 0;
+  o.neighbour_depth_min = 0;
+  o.ground_fallback = false;
 }
 
 void ScalingOptions::Check() const {
@@ -277,6 +323,64 @@ struct KeyframeGeometry {
   Eigen::Vector3d forward;
 };
 
+// The nearest group of the sorted `depths` (split where a depth exceeds the previous one by
+// more than `gap`) holding at least a quarter of them: [begin, end) into `depths`.
+std::pair<std::size_t, std::size_t> FrontGroup(const std::vector<float>& depths, double gap) {
+  const std::size_t n = depths.size();
+  const std::size_t enough = std::max<std::size_t>(1, (n + 3) / 4);
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= n; ++i) {
+    if (i == n || depths[i] > gap * depths[i - 1]) {
+      if (i - begin >= enough) return {begin, i};
+      begin = i;
+    }
+  }
+  return {0, n};
+}
+
+// A plane n . X = d (camera frame, n away from the camera) through `points` when they
+// support one: at least `min_points`, spread over more than a line, residuals within 5 % of
+// their depth, and not seen at a grazing angle along `ray`.
+bool FitPlane(const std::vector<Eigen::Vector3f>& points, int min_points,
+              const Eigen::Vector3d& ray, Eigen::Vector3d* normal, double* distance) {
+  if (min_points <= 0 || static_cast<int>(points.size()) < min_points) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : points) mean += p.cast<double>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
+  const Eigen::Vector3d values = eigen.eigenvalues();           // ascending
+  if (std::sqrt(std::max(0.0, values(1))) < 0.1) return false;  // collinear or one spot
+  if (std::sqrt(std::max(0.0, values(0))) > 0.05 * mean.z() + 0.05) return false;
+  Eigen::Vector3d n = eigen.eigenvectors().col(0).normalized();
+  if (n.dot(mean) < 0) n = -n;
+  if (n.dot(ray.normalized()) < 0.3) return false;
+  *normal = n;
+  *distance = n.dot(mean);
+  return *distance > 0;
+}
+
+// The pyramid from `apex` through the quadrilateral `corners` (in order), from `near_m`
+// beyond the apex up to `far_m` along the direction to `centre`.
+Frustum PyramidTo(const Eigen::Vector3d& apex, const Eigen::Vector3d* corners,
+                  const Eigen::Vector3d& centre, double near_m, double far_m) {
+  Frustum f;
+  const Eigen::Vector3d axis = (centre - apex).normalized();
+  for (int c = 0; c < 4; ++c) {
+    Eigen::Vector3d n = (corners[c] - apex).cross(corners[(c + 1) % 4] - apex);
+    if (n.dot(centre - apex) < 0) n = -n;
+    f.planes.push_back(Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(apex)));
+  }
+  f.planes.push_back(Eigen::Vector4d(axis.x(), axis.y(), axis.z(), -axis.dot(apex) - near_m));
+  f.planes.push_back(Eigen::Vector4d(-axis.x(), -axis.y(), -axis.z(), axis.dot(apex) + far_m));
+  return f;
+}
+
 }  // namespace
 
 GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Camera& camera) const {
@@ -297,9 +401,30 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   const Eigen::Matrix3d R = cam_from_world.RotationMatrix();
   std::vector<int> counts(rects.size(), 0);
   std::vector<double> depth_sums(rects.size(), 0.0);
-  view.points_in_view =
-      index_.BinIntoWindows(frustum, cam_from_world, camera, window_px, &counts, &depth_sums);
   const double fx = camera.fx(), fy = camera.fy(), cx = camera.cx(), cy = camera.cy();
+  // Per-window points in this camera's frame, for the front-surface rule and plane fits.
+  std::vector<std::vector<Eigen::Vector3f>> window_points;
+  if (options_.window_depth == WindowDepth::kFrontSurface || options_.plane_fit_min_points > 0) {
+    const int cols = (camera.width() + window_px - 1) / window_px;
+    const int rows = (camera.height() + window_px - 1) / window_px;
+    window_points.resize(rects.size());
+    const std::vector<int> inside = index_.Query(frustum);
+    for (int i : inside) {
+      const Eigen::Vector3d pc = cam_from_world * index_.points()[i];
+      const int col = std::clamp(
+          static_cast<int>(std::floor((fx * pc.x() / pc.z() + cx + 0.5) / window_px)), 0, cols - 1);
+      const int row = std::clamp(
+          static_cast<int>(std::floor((fy * pc.y() / pc.z() + cy + 0.5) / window_px)), 0, rows - 1);
+      window_points[row * cols + col].push_back(pc.cast<float>());
+    }
+    for (std::size_t w = 0; w < rects.size(); ++w) {
+      counts[w] = static_cast<int>(window_points[w].size());
+    }
+    view.points_in_view = static_cast<int>(inside.size());
+  } else {
+    view.points_in_view =
+        index_.BinIntoWindows(frustum, cam_from_world, camera, window_px, &counts, &depth_sums);
+  }
 
   // Keyframe geometry relative to this view.
   const std::size_t keyframe_count = keyframes_.size();
@@ -383,6 +508,74 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   const Eigen::Vector3d ground_normal = -(R * Eigen::Vector3d::UnitZ());
   const double ground_distance = world_from_cam.translation.z() - ground_z_;
 
+  // Plane depth of every window with points, then of empty windows from their neighbours.
+  const int grid_cols = (camera.width() + window_px - 1) / window_px;
+  const int grid_rows = (camera.height() + window_px - 1) / window_px;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> plane_depth(rects.size(), nan), neighbour_depth(rects.size(), nan);
+  // Fitted planes (n . X = d, camera frame) of windows whose front points support one.
+  std::vector<Eigen::Vector3d> fitted_normal(rects.size(), Eigen::Vector3d::UnitZ());
+  std::vector<double> fitted_distance(rects.size(), nan);
+  std::vector<float> depths;
+  std::vector<Eigen::Vector3f> front;
+  for (std::size_t w = 0; w < rects.size(); ++w) {
+    if (counts[w] < options_.min_points_per_window) continue;
+    if (window_points.empty()) {
+      plane_depth[w] = depth_sums[w] / counts[w];
+      continue;
+    }
+    std::vector<Eigen::Vector3f>& points = window_points[w];
+    std::sort(points.begin(), points.end(),
+              [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
+    depths.clear();
+    for (const Eigen::Vector3f& p : points) depths.push_back(p.z());
+    auto [begin, end] = FrontGroup(depths, options_.front_surface_gap);
+    if (options_.window_depth == WindowDepth::kMean) {
+      begin = 0;
+      end = depths.size();
+      double sum = 0;
+      for (float z : depths) sum += z;
+      plane_depth[w] = sum / static_cast<double>(depths.size());
+    } else {
+      plane_depth[w] = depths[begin + (end - begin) / 2];
+    }
+    front.assign(points.begin() + static_cast<long>(begin),
+                 points.begin() + static_cast<long>(end));
+    const cv::Rect& r = rects[w];
+    const Eigen::Vector3d centre_ray((r.x + 0.5 * (r.width - 1) - cx) / fx,
+                                     (r.y + 0.5 * (r.height - 1) - cy) / fy, 1.0);
+    Eigen::Vector3d n;
+    double d = 0;
+    if (FitPlane(front, options_.plane_fit_min_points, centre_ray, &n, &d)) {
+      fitted_normal[w] = n;
+      fitted_distance[w] = d;
+    }
+  }
+  if (options_.neighbour_depth_min > 0) {
+    std::vector<float> around;
+    for (int row = 0; row < grid_rows; ++row) {
+      for (int col = 0; col < grid_cols; ++col) {
+        const int w = row * grid_cols + col;
+        if (std::isfinite(plane_depth[w])) continue;
+        around.clear();
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int r2 = row + dr, c2 = col + dc;
+            if ((dr == 0 && dc == 0) || r2 < 0 || c2 < 0 || r2 >= grid_rows || c2 >= grid_cols) {
+              continue;
+            }
+            const double d = plane_depth[r2 * grid_cols + c2];
+            if (std::isfinite(d)) around.push_back(static_cast<float>(d));
+          }
+        }
+        if (static_cast<int>(around.size()) < options_.neighbour_depth_min) continue;
+        std::sort(around.begin(), around.end());
+        if (around.back() > options_.front_surface_gap * around.front()) continue;
+        neighbour_depth[w] = around[around.size() / 2];
+      }
+    }
+  }
+
   view.windows.resize(rects.size());
   std::vector<double> distance2(keyframe_count), score(keyframe_count);
   std::vector<int> order;
@@ -400,8 +593,17 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
     double distance = 0;
     bool ground = false;
-    if (counts[w] >= options_.min_points_per_window) {
-      distance = depth_sums[w] / counts[w];
+    const bool from_neighbours =
+        !std::isfinite(plane_depth[w]) && std::isfinite(neighbour_depth[w]);
+    bool fitted = std::isfinite(fitted_distance[w]);
+    for (int c = 0; c < 4 && fitted; ++c)
+      fitted = fitted_normal[w].dot(rays[c].normalized()) > 0.05;
+    if (fitted) {
+      normal = fitted_normal[w];
+      distance = fitted_distance[w];
+      record.plane_depth_m = plane_depth[w];
+    } else if (std::isfinite(plane_depth[w]) || from_neighbours) {
+      distance = from_neighbours ? neighbour_depth[w] : plane_depth[w];
       record.plane_depth_m = distance;
     } else if (with_ground) {
       ground = true;
@@ -412,7 +614,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       normal = ground_normal;
       distance = ground_distance;
     }
-    if (counts[w] < options_.min_points_per_window && !ground) {
+    if (!std::isfinite(plane_depth[w]) && !from_neighbours && !ground) {
       const bool above_horizon = (world_from_cam.rotation * rays[4]).normalized().z() > 1e-9;
       if (nearest_panorama >= 0 && above_horizon) {
         // The nearest candidate that sees the window's directions free of map points: this
@@ -422,7 +624,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
           const Rigid3d at_panorama(world_from_cam.rotation, geometry[k].centre);
           const Frustum directions =
               Frustum::ForWindow(camera, at_panorama, r, options_.near_m, options_.far_m);
-          if (index_.Query(directions).empty()) {
+          if (index_.CountInside(directions, 1) == 0) {
             panorama = k;
             break;
           }
@@ -464,12 +666,37 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         static_cast<int>(std::min_element(score.begin(), score.end()) - score.begin());
     int chosen = -1;
     bool whole = true;
-    if (sees(nearest, true)) {
-      chosen = nearest;
-    } else {
+    auto sort_by_score = [&] {
+      if (!order.empty()) return;
       order.resize(keyframe_count);
       for (std::size_t k = 0; k < keyframe_count; ++k) order[k] = static_cast<int>(k);
       std::sort(order.begin(), order.end(), [&](int a, int b) { return score[a] < score[b]; });
+    };
+    order.clear();
+    if (options_.line_of_sight_candidates > 0) {
+      // The first keyframe by the rule that sees the whole patch with nothing in front of it.
+      sort_by_score();
+      int tried = 0;
+      for (int k : order) {
+        if (tried >= options_.line_of_sight_candidates) break;
+        if (!sees(k, true)) continue;
+        if (chosen < 0) chosen = k;
+        ++tried;
+        const double reach = (patch_in_world[4] - geometry[k].centre).norm();
+        const Frustum line = PyramidTo(geometry[k].centre, patch_in_world, patch_in_world[4], 0.5,
+                                       options_.line_of_sight_fraction * reach);
+        if (reach * options_.line_of_sight_fraction <= 0.5 || index_.CountInside(line, 1) == 0) {
+          chosen = k;
+          break;
+        }
+      }
+    }
+    if (chosen >= 0) {
+      // chosen by the line-of-sight rule
+    } else if (sees(nearest, true)) {
+      chosen = nearest;
+    } else {
+      sort_by_score();
       for (int k : order) {
         if (sees(k, true)) {
           chosen = k;
@@ -508,7 +735,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     record.homography =
         record.virtual_K * record.source_from_virtual.transpose() * plane_map * K_new_inv;
     record.source_keyframe = chosen;
-    record.rule = FillRule::kHomography;
+    record.rule = from_neighbours ? FillRule::kNeighbourDepth : FillRule::kHomography;
     record.patch_fully_visible = whole;
     record.ground_plane = ground;
     record.plane_normal = normal;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -27,7 +28,12 @@ enum class FillRule {
   kSkyRotationBeyond5Deg,  // no points and no keyframe within the limit: the closest one
   kUnfilled,               // nothing to fill it from (no keyframes)
   kScaling,                // the scaling baseline's single mapping (ScalingSynthesizer)
+  kNeighbourDepth,         // no points: the plane depth its neighbouring windows agree on
 };
+// Every rule, in the order of the enum (legends, name lookup).
+constexpr std::array<FillRule, 6> kAllFillRules = {
+    FillRule::kHomography, FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
+    FillRule::kUnfilled,   FillRule::kScaling,     FillRule::kNeighbourDepth};
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
 FillRule FillRuleFromName(const std::string& name);
