@@ -297,8 +297,8 @@ int BucketIndex::BinIntoWindows(const Frustum& frustum, const Rigid3d& cam_from_
   return inside;
 }
 
-std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited) const {
-  std::vector<int> result;
+template <class Visit>
+int BucketIndex::VisitInside(const Frustum& frustum, const Visit& visit) const {
   int visited = 0;
   for (const Block& block : blocks_) {
     if (!frustum.MayIntersectBox(block.box_min, block.box_max)) continue;
@@ -307,26 +307,26 @@ std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited
       if (!frustum.MayIntersectBox(bucket.box_min, bucket.box_max)) continue;
       ++visited;
       for (int i = bucket.begin; i < bucket.end; ++i) {
-        if (frustum.Contains(sorted_points_[i])) result.push_back(sorted_[i]);
+        if (frustum.Contains(sorted_points_[i]) && !visit(sorted_[i])) return visited;
       }
     }
   }
+  return visited;
+}
+
+std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited) const {
+  std::vector<int> result;
+  const int visited = VisitInside(frustum, [&](int i) {
+    result.push_back(i);
+    return true;
+  });
   if (buckets_visited) *buckets_visited = visited;
   return result;
 }
 
 int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
   int count = 0;
-  for (const Block& block : blocks_) {
-    if (!frustum.MayIntersectBox(block.box_min, block.box_max)) continue;
-    for (int b : block.buckets) {
-      const Bucket& bucket = buckets_[b];
-      if (!frustum.MayIntersectBox(bucket.box_min, bucket.box_max)) continue;
-      for (int i = bucket.begin; i < bucket.end; ++i) {
-        if (frustum.Contains(sorted_points_[i]) && ++count >= limit) return count;
-      }
-    }
-  }
+  VisitInside(frustum, [&](int) { return ++count < limit; });
   return count;
 }
 

@@ -87,6 +87,10 @@ class BucketIndex {
     int first_child = -1, child_count = 0;
   };
   void BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes);
+  // Calls visit(point index) for the points inside `frustum` until it returns false;
+  // returns the number of buckets tested point by point.
+  template <class Visit>
+  int VisitInside(const Frustum& frustum, const Visit& visit) const;
   template <class Bin>
   void BinNode(int node, const Frustum& frustum, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                const Bin& bin, std::vector<int>* counts, std::vector<double>* depth_sums,

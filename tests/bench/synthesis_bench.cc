@@ -98,9 +98,23 @@ const TimingScene& SceneWithPoints(int point_count) {
   return cache.emplace(point_count, std::move(scene)).first->second;
 }
 
+// The synthesis settings of a benchmark row: 0 = ours (the defaults), 1 = the paper's method,
+// 2 = the defaults before the study (mean depth, no line of sight, no sky visibility check).
+SynthesisOptions BenchOptions(int variant) {
+  SynthesisOptions o;
+  if (variant == 1) ApplySynthesisMethod(SynthesisMethod::kPaper, &o);
+  if (variant == 2) {
+    o.window_depth = WindowDepth::kMean;
+    o.line_of_sight_candidates = 0;
+    o.sky_visibility_candidates = 0;
+  }
+  return o;
+}
+
 void BM_GenerateView(benchmark::State& state) {
   const TimingScene& scene = SceneWithPoints(static_cast<int>(state.range(0)));
-  const ViewSynthesizer synthesizer(scene.map, scene.images);
+  const ViewSynthesizer synthesizer(scene.map, scene.images,
+                                    BenchOptions(static_cast<int>(state.range(1))));
   // Viewpoints 10 m off the road, looking across the map at various headings.
   std::vector<Rigid3d> poses;
   for (int i = 0; i < 16; ++i) {
@@ -122,10 +136,8 @@ void BM_GenerateView(benchmark::State& state) {
   state.counters["map_points"] = static_cast<double>(scene.map.points.size());
 }
 BENCHMARK(BM_GenerateView)
-    ->Arg(10000)
-    ->Arg(50000)
-    ->Arg(100000)
-    ->Arg(1000000)
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1, 2}})
+    ->ArgNames({"points", "method"})
     ->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
