@@ -1,13 +1,17 @@
 #include "engine/io/atomic_file.h"
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <system_error>
 
+#include <fcntl.h>
+
 #include "engine/core/error.h"
+#include "engine/core/log.h"
 
 namespace viewseq {
 namespace fs = std::filesystem;
@@ -119,6 +123,11 @@ AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
   // A trailing separator would give the staging folder a name inside the target.
   if (!target_.has_filename()) target_ = target_.parent_path();
   EnsureParent(target_);
+  if (const auto recovered = RecoverLeftOverOutput(target_)) {
+    LogWarning("'" + target_.string() +
+               "' was missing after an interrupted replacement; put back '" + recovered->string() +
+               "'");
+  }
   staging_ = UniqueSiblingPath(target_, "partial");
   std::error_code error;
   fs::create_directory(staging_, error);
@@ -151,30 +160,94 @@ AtomicDirectory& AtomicDirectory::operator=(AtomicDirectory&& other) noexcept {
   return *this;
 }
 
+namespace {
+
+// renameat2(2) with `flags`; returns 0 or the errno.
+int Rename2(const fs::path& from, const fs::path& to, unsigned int flags) {
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), flags) == 0) return 0;
+  return errno;
+}
+
+// The file systems that cannot exchange (no RENAME_EXCHANGE support) answer one of these.
+bool ExchangeUnsupported(int error) {
+  return error == EINVAL || error == ENOSYS || error == ENOTSUP;
+}
+
+}  // namespace
+
 void AtomicDirectory::Commit() {
   if (committed_) throw IoError("folder '" + target_.string() + "' was already committed");
   std::error_code error;
-  fs::path previous;
-  if (fs::exists(fs::symlink_status(target_, error))) {
-    previous = UniqueSiblingPath(target_, "old");
-    fs::rename(target_, previous, error);
-    if (error) {
-      throw IoError("cannot move the previous '" + target_.string() +
-                    "' aside: " + error.message());
+  if (!fs::exists(fs::symlink_status(target_, error))) {
+    // Nothing to replace. RENAME_NOREPLACE: a target that appeared meanwhile is exchanged below.
+    int result = Rename2(staging_, target_, RENAME_NOREPLACE);
+    if (ExchangeUnsupported(result)) {
+      fs::rename(staging_, target_, error);
+      result = error ? error.value() : 0;
     }
+    if (result == 0) {
+      committed_ = true;
+      return;
+    }
+    if (result != EEXIST) {
+      throw IoError("cannot move '" + staging_.string() + "' to '" + target_.string() +
+                    "': " + std::generic_category().message(result));
+    }
+  }
+  // One step: the target becomes the new folder and the staging name the previous output, so
+  // that at every moment the target is complete (a kill leaves a deletable `.partial-*`).
+  const int result = Rename2(staging_, target_, RENAME_EXCHANGE);
+  if (result == 0) {
+    committed_ = true;
+    RemoveQuietly(staging_);
+    return;
+  }
+  if (!ExchangeUnsupported(result)) {
+    throw IoError("cannot replace '" + target_.string() + "' by '" + staging_.string() +
+                  "': " + std::generic_category().message(result));
+  }
+  // A file system without RENAME_EXCHANGE: move the previous output aside first. A kill
+  // between the two renames leaves it as `<target>.old-*`, which the next AtomicDirectory for
+  // the same target puts back (RecoverLeftOver).
+  const fs::path previous = UniqueSiblingPath(target_, "old");
+  fs::rename(target_, previous, error);
+  if (error) {
+    throw IoError("cannot move the previous '" + target_.string() + "' aside: " + error.message());
   }
   fs::rename(staging_, target_, error);
   if (error) {
     const std::string message = error.message();
-    if (!previous.empty()) {
-      std::error_code restore_error;
-      fs::rename(previous, target_, restore_error);
-    }
+    std::error_code restore_error;
+    fs::rename(previous, target_, restore_error);
     throw IoError("cannot move '" + staging_.string() + "' to '" + target_.string() +
                   "': " + message);
   }
   committed_ = true;
-  if (!previous.empty()) RemoveQuietly(previous);
+  RemoveQuietly(previous);
+}
+
+std::optional<fs::path> RecoverLeftOverOutput(const fs::path& target) {
+  std::error_code error;
+  if (fs::exists(fs::symlink_status(target, error))) return std::nullopt;
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = target.filename().string() + ".old-";
+  std::optional<fs::path> newest;
+  fs::file_time_type newest_time{};
+  for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::error_code time_error;
+    const fs::file_time_type time = fs::last_write_time(it->path(), time_error);
+    if (time_error) continue;
+    if (!newest || time > newest_time) {
+      newest = it->path();
+      newest_time = time;
+    }
+  }
+  if (!newest) return std::nullopt;
+  fs::rename(*newest, target, error);
+  if (error) return std::nullopt;
+  return newest;
 }
 
 }  // namespace viewseq

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,10 +41,16 @@ std::filesystem::path UniqueSiblingPath(const std::filesystem::path& path, const
 //
 // If destroyed without Commit() (an exception, a cancellation), the staging folder is removed.
 // Not copyable; movable.
+// When `target` is missing but a `<target>.old-*` left by an interrupted replacement exists
+// (only file systems without RENAME_EXCHANGE get there), renames the newest one back to
+// `target` and returns its former path. AtomicDirectory's constructor calls it.
+std::optional<std::filesystem::path> RecoverLeftOverOutput(const std::filesystem::path& target);
+
 class AtomicDirectory {
  public:
   // Creates the staging folder `<target>.partial-<random>` beside `target` (and the parent
-  // folders). Throws IoError when it cannot.
+  // folders), after putting back a `<target>.old-*` (RecoverLeftOverOutput). Throws IoError
+  // when it cannot.
   explicit AtomicDirectory(std::filesystem::path target);
   ~AtomicDirectory();
   AtomicDirectory(const AtomicDirectory&) = delete;
@@ -56,9 +63,12 @@ class AtomicDirectory {
   const std::filesystem::path& target() const { return target_; }
   bool committed() const { return committed_; }
 
-  // Moves the staged folder to the target. An existing target (file or folder) is first moved
-  // aside and removed only after the rename succeeded, so that on failure it is restored.
-  // Throws IoError on failure; calling it twice throws IoError.
+  // Moves the staged folder to the target in one step: an existing target (file or folder)
+  // is exchanged with the staged folder by renameat2(RENAME_EXCHANGE) and then removed, so
+  // the target is complete at every moment, even when the process is killed (what is left
+  // then is a `<target>.partial-*` folder, always safe to delete when no job runs). On file
+  // systems without RENAME_EXCHANGE the previous target is moved aside to `<target>.old-*`
+  // first and restored on failure. Throws IoError on failure; calling it twice throws IoError.
   void Commit();
 
  private:

@@ -1,6 +1,8 @@
 #include "engine/io/atomic_file.h"
 
+#include <atomic>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +92,67 @@ TEST(AtomicDirectory, CommitReplacesAndUncommittedIsRemoved) {
   EXPECT_FALSE(fs::exists(target / "a.txt"));
   EXPECT_EQ(ReadFileToString(target / "c.txt"), "three");
   EXPECT_EQ(CountEntries(folder.path()), 1);
+}
+
+TEST(AtomicDirectory, TheTargetIsNeverMissingWhileBeingReplaced) {
+  // The previous output is exchanged with the staged one in one step: a reader (or a kill)
+  // at any moment finds a complete folder at the target, never none.
+  TestFolder folder;
+  const fs::path target = folder / "map";
+  {
+    AtomicDirectory first(target);
+    WriteFileAtomically(first.staging() / "a.txt", std::string("0"));
+    first.Commit();
+  }
+  std::atomic<bool> done{false};
+  std::atomic<int> missing{0}, looks{0};
+  std::thread watcher([&] {
+    while (!done.load()) {
+      std::error_code error;
+      if (!fs::exists(target / "a.txt", error)) missing.fetch_add(1);
+      looks.fetch_add(1);
+    }
+  });
+  for (int i = 1; i <= 400; ++i) {
+    AtomicDirectory out(target);
+    WriteFileAtomically(out.staging() / "a.txt", std::to_string(i));
+    out.Commit();
+  }
+  done = true;
+  watcher.join();
+  EXPECT_GT(looks.load(), 0);
+  EXPECT_EQ(missing.load(), 0);
+  EXPECT_EQ(ReadFileToString(target / "a.txt"), "400");
+  EXPECT_EQ(CountEntries(folder.path()), 1);
+}
+
+TEST(AtomicDirectory, CommitReplacesAFileInOneStep) {
+  TestFolder folder;
+  const fs::path target = folder / "out";
+  WriteFileAtomically(target, std::string("a file"));
+  AtomicDirectory out(target);
+  WriteFileAtomically(out.staging() / "a.txt", std::string("x"));
+  out.Commit();
+  EXPECT_EQ(ReadFileToString(target / "a.txt"), "x");
+  EXPECT_EQ(CountEntries(folder.path()), 1);
+}
+
+TEST(AtomicDirectory, PutsBackAPreviousOutputLeftAsideByAnInterruptedReplacement) {
+  // A kill between "move the old one aside" and "move the new one in" (an older viewseq, or a
+  // file system without RENAME_EXCHANGE) left no target, only `.old-*` and `.partial-*`.
+  TestFolder folder;
+  const fs::path target = folder / "map";
+  fs::create_directories(folder / "map.old-0123456789abcdef");
+  WriteFileAtomically(folder / "map.old-0123456789abcdef" / "a.txt", std::string("kept"));
+  fs::create_directories(folder / "map.partial-fedcba9876543210");
+  {
+    AtomicDirectory out(target);  // a failed job: nothing committed
+    EXPECT_EQ(ReadFileToString(target / "a.txt"), "kept");
+  }
+  EXPECT_EQ(ReadFileToString(target / "a.txt"), "kept");
+  EXPECT_FALSE(fs::exists(folder / "map.old-0123456789abcdef"));
+  // With the target present nothing is touched.
+  EXPECT_FALSE(RecoverLeftOverOutput(target).has_value());
 }
 
 }  // namespace
