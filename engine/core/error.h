@@ -1,7 +1,9 @@
 #pragma once
 
+#include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace viewseq {
 
@@ -54,5 +56,17 @@ class ComputationError : public Error {
  public:
   using Error::Error;
 };
+
+// Runs `read` (a reader of `file`) and turns std::bad_alloc into an InputError naming the
+// file: whatever bounds a reader checks, an input is what made it ask for the memory.
+template <typename Read>
+auto NameInputOnBadAlloc(const std::string& file, Read&& read) -> decltype(read()) {
+  try {
+    return std::forward<Read>(read)();
+  } catch (const std::bad_alloc&) {
+    throw InputError(file, 0, "",
+                     "not enough memory to read it (it declares more data than fits in memory)");
+  }
+}
 
 }  // namespace viewseq

@@ -85,12 +85,17 @@ Dataset ReadDatasetFolder(const fs::path& root) {
   const bool has_labels = view.BoolOr("has_labels", false);
   const bool has_depth = view.BoolOr("has_depth", false);
 
+  // The declared count is checked against the images really there before anything is
+  // allocated for it: a count of millions with three images fails at the fourth image.
+  for (int i = 0; i < frame_count; ++i) {
+    RequireFile(root / "images" / Numbered(i, image_format.c_str()),
+                "image of frame " + std::to_string(i));
+  }
   dataset.frames.resize(static_cast<std::size_t>(frame_count));
   for (int i = 0; i < frame_count; ++i) {
     DatasetFrame& frame = dataset.frames[static_cast<std::size_t>(i)];
     frame.index = i;
     frame.image_path = root / "images" / Numbered(i, image_format.c_str());
-    RequireFile(frame.image_path, "image of frame " + std::to_string(i));
     if (has_labels) {
       frame.label_path = root / "labels" / DatasetImageName(i);
       RequireFile(*frame.label_path, "label image of frame " + std::to_string(i));
@@ -190,8 +195,13 @@ Dataset ReadDataset(const fs::path& folder) {
   if (!fs::is_directory(root, error)) {
     throw InputError(root.string(), 0, "", "is not a folder (expected a dataset or Strecha scene)");
   }
-  if (IsDatasetFolder(root)) return ReadDatasetFolder(root);
-  if (IsStrechaScene(root)) return ReadStrechaScene(root);
+  if (IsDatasetFolder(root)) {
+    return NameInputOnBadAlloc((root / "dataset.json").string(),
+                               [&] { return ReadDatasetFolder(root); });
+  }
+  if (IsStrechaScene(root)) {
+    return NameInputOnBadAlloc(root.string(), [&] { return ReadStrechaScene(root); });
+  }
   throw InputError(root.string(), 0, "",
                    "is neither a dataset (no dataset.json) nor a Strecha scene (cameras/ and "
                    "images/)");

@@ -144,7 +144,9 @@ void WritePly(const std::filesystem::path& path, const PointCloud& cloud) {
   WriteFileAtomically(path, bytes);
 }
 
-PointCloud ReadPly(const std::filesystem::path& path) {
+namespace {
+
+PointCloud ReadPlyBody(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string data = ReadFileToString(path);
   // Header: text lines up to and including "end_header".
@@ -254,8 +256,15 @@ PointCloud ReadPly(const std::filesystem::path& path) {
   const bool has_colors = index_r >= 0 && index_g >= 0 && index_b >= 0;
 
   PointCloud cloud;
-  cloud.positions.reserve(static_cast<std::size_t>(vertex.count));
-  if (has_colors) cloud.colors.reserve(static_cast<std::size_t>(vertex.count));
+  // Reserve no more than the body can hold: an ASCII vertex takes at least two bytes per
+  // property ("0 "), a binary one its stride. The declared count alone decides nothing.
+  std::size_t min_vertex_bytes = 0;
+  for (const PlyProperty& p : vertex.properties) min_vertex_bytes += ascii ? 2 : SizeOf(p.type);
+  const std::size_t body_bytes = data.size() > position ? data.size() - position : 0;
+  const std::size_t plausible = std::min(static_cast<std::size_t>(vertex.count),
+                                         body_bytes / std::max<std::size_t>(1, min_vertex_bytes));
+  cloud.positions.reserve(plausible);
+  if (has_colors) cloud.colors.reserve(plausible);
   std::vector<double> values(vertex.properties.size());
   auto store = [&](long long i, int line) {
     const Eigen::Vector3d p(values[index_x], values[index_y], values[index_z]);
@@ -340,6 +349,12 @@ PointCloud ReadPly(const std::filesystem::path& path) {
     store(i, 0);
   }
   return cloud;
+}
+
+}  // namespace
+
+PointCloud ReadPly(const std::filesystem::path& path) {
+  return NameInputOnBadAlloc(path.string(), [&] { return ReadPlyBody(path); });
 }
 
 }  // namespace viewseq

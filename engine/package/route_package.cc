@@ -597,36 +597,61 @@ std::uint64_t WriteRoutePackage(const RoutePackageContents& input,
   return std::filesystem::file_size(path);
 }
 
-RoutePackageContents ReadRoutePackage(const std::filesystem::path& path, const Progress& progress) {
+namespace {
+
+RoutePackageContents ReadRoutePackageBody(const std::filesystem::path& path,
+                                          const Progress& progress) {
   const std::string file = path.string();
-  std::vector<ZipEntry> entries = ReadZipArchive(path, progress.Sub(0.0, 0.8));
-  RoutePackageContents contents;
-  const ZipEntry* manifest_entry = nullptr;
-  for (ZipEntry& entry : entries) {
-    if (entry.name == kRoutePackageManifestName) {
-      manifest_entry = &entry;
-    } else if (entry.name.back() != '/') {
-      contents.files[entry.name] = std::move(entry.data);
-    }
-  }
+  // The central directory is checked (entry count, sizes) before anything is inflated, and
+  // the manifest before any other entry: an entry it does not list is refused unread.
+  const ZipReader reader(path);
+  const ZipReader::Entry* manifest_entry = reader.Find(std::string(kRoutePackageManifestName));
   if (!manifest_entry)
     throw InputError(file, 0, "manifest.json", "is missing (not a route package)");
   const std::string manifest_source = file + ":manifest.json";
+  constexpr std::uint64_t kMaxManifestBytes = 64ull << 20;
+  if (manifest_entry->size > kMaxManifestBytes) {
+    throw InputError(manifest_source, 0, "manifest.json",
+                     "declares " + std::to_string(manifest_entry->size) +
+                         " bytes, more than a manifest may have (64 MiB)");
+  }
+  const std::string manifest_text = reader.Read(*manifest_entry);
   json j;
   try {
-    j = json::parse(manifest_entry->data);
+    j = json::parse(manifest_text);
   } catch (const json::parse_error& e) {
-    throw InputError(manifest_source, LineOfOffset(manifest_entry->data, e.byte), "json",
+    throw InputError(manifest_source, LineOfOffset(manifest_text, e.byte), "json",
                      std::string("not valid JSON: ") + e.what());
   }
+  RoutePackageContents contents;
   contents.manifest = ManifestFromJson(j, manifest_source);
   if (contents.manifest.checksums.empty()) {
     throw InputError(manifest_source, 0, "files", "lists no checksums");
+  }
+  for (const ZipReader::Entry& entry : reader.entries()) {
+    if (entry.is_directory() || entry.name == kRoutePackageManifestName) continue;
+    if (!contents.manifest.checksums.count(entry.name)) {
+      throw InputError(file, 0, entry.name,
+                       "entry is not listed in manifest.json files (added after export?)");
+    }
+  }
+  const std::size_t count = reader.entries().size();
+  for (std::size_t i = 0; i < count; ++i) {
+    progress.Update(0.8 * static_cast<double>(i) / static_cast<double>(count), "reading package");
+    const ZipReader::Entry& entry = reader.entries()[i];
+    if (entry.is_directory() || entry.name == kRoutePackageManifestName) continue;
+    contents.files[entry.name] = reader.Read(entry);
   }
   progress.Update(0.8, "validating package");
   ValidateRoutePackage(contents, file);
   progress.Update(1.0, "validating package");
   return contents;
+}
+
+}  // namespace
+
+RoutePackageContents ReadRoutePackage(const std::filesystem::path& path, const Progress& progress) {
+  return NameInputOnBadAlloc(path.string(), [&] { return ReadRoutePackageBody(path, progress); });
 }
 
 std::string DescribeRoutePackage(const RoutePackageContents& contents, std::uint64_t size_bytes) {

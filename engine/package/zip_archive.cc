@@ -1,5 +1,6 @@
 #include "engine/package/zip_archive.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <set>
@@ -190,13 +191,10 @@ void WriteZipArchive(const std::filesystem::path& path, const std::vector<ZipEnt
   }
 }
 
-std::vector<ZipEntry> ReadZipArchive(const std::filesystem::path& path, const Progress& progress,
-                                     std::uint64_t max_entry_bytes) {
-  const std::string file = path.string();
+ZipReader::ZipReader(const std::filesystem::path& path, ZipReadLimits limits)
+    : file_(path.string()) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw IoError(file + ": no such file");
-  }
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(file_ + ": no such file");
   int error_code = 0;
   zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &error_code);
   if (!archive) {
@@ -204,67 +202,117 @@ std::vector<ZipEntry> ReadZipArchive(const std::filesystem::path& path, const Pr
     if (error_code == ZIP_ER_NOZIP || error_code == ZIP_ER_INCONS) {
       why += " (the file is not a zip archive, or it is truncated or corrupted)";
     }
-    throw InputError(file, 0, "zip", why);
+    // libzip's name for two central-directory entries with one name.
+    if (error_code == ZIP_ER_EXISTS) why = "two entries have the same name (duplicate entry name)";
+    throw InputError(file_, 0, "zip", why);
   }
-  struct Closer {
-    zip_t* archive;
-    ~Closer() { zip_discard(archive); }
-  } closer{archive};
-
-  const zip_int64_t count = zip_get_num_entries(archive, 0);
-  std::vector<ZipEntry> entries;
-  std::set<std::string> names;
-  for (zip_int64_t i = 0; i < count; ++i) {
-    progress.Update(static_cast<double>(i) / static_cast<double>(count), "reading package");
-    const auto index = static_cast<zip_uint64_t>(i);
-    zip_stat_t stat;
-    zip_stat_init(&stat);
-    if (zip_stat_index(archive, index, ZIP_FL_ENC_RAW, &stat) != 0 ||
-        !(stat.valid & ZIP_STAT_NAME) || !(stat.valid & ZIP_STAT_SIZE)) {
-      throw InputError(file, 0, "entry " + std::to_string(i),
-                       "cannot read entry header: " + ArchiveErrorText(archive));
+  archive_ = archive;
+  try {
+    const zip_int64_t count = zip_get_num_entries(archive, 0);
+    if (count < 0 || static_cast<std::uint64_t>(count) > limits.max_entries) {
+      throw InputError(file_, 0, "zip",
+                       "has " + std::to_string(count) + " entries, more than the " +
+                           std::to_string(limits.max_entries) + " a package may have");
     }
-    const std::string name(stat.name);
-    CheckArchiveEntryName(file, name);
-    if (!names.insert(name).second) throw InputError(file, 0, name, "duplicate entry name");
-    if ((stat.valid & ZIP_STAT_ENCRYPTION_METHOD) && stat.encryption_method != ZIP_EM_NONE) {
-      throw InputError(file, 0, name, "encrypted entries are not supported");
-    }
-    if (name.back() == '/') {
-      if (stat.size != 0) throw InputError(file, 0, name, "directory entry with content");
-      continue;
-    }
-    if (stat.size > max_entry_bytes) {
-      throw InputError(file, 0, name,
-                       "entry of " + std::to_string(stat.size) + " bytes exceeds the limit");
-    }
-    zip_file_t* handle = zip_fopen_index(archive, index, 0);
-    if (!handle) {
-      throw InputError(file, 0, name, "cannot open entry: " + ArchiveErrorText(archive));
-    }
-    ZipEntry entry{name, std::string(stat.size, '\0')};
-    zip_uint64_t done = 0;
-    bool failed = false;
-    while (done < stat.size) {
-      const zip_int64_t n = zip_fread(handle, entry.data.data() + done, stat.size - done);
-      if (n <= 0) {
-        failed = true;
-        break;
+    std::set<std::string> names;
+    std::uint64_t total = 0;
+    for (zip_int64_t i = 0; i < count; ++i) {
+      const auto index = static_cast<zip_uint64_t>(i);
+      zip_stat_t stat;
+      zip_stat_init(&stat);
+      if (zip_stat_index(archive, index, ZIP_FL_ENC_RAW, &stat) != 0 ||
+          !(stat.valid & ZIP_STAT_NAME) || !(stat.valid & ZIP_STAT_SIZE)) {
+        throw InputError(file_, 0, "entry " + std::to_string(i),
+                         "cannot read entry header: " + ArchiveErrorText(archive));
       }
-      done += static_cast<zip_uint64_t>(n);
+      Entry entry{stat.name, stat.size, index};
+      CheckArchiveEntryName(file_, entry.name);
+      if (!names.insert(entry.name).second) {
+        throw InputError(file_, 0, entry.name, "duplicate entry name");
+      }
+      if ((stat.valid & ZIP_STAT_ENCRYPTION_METHOD) && stat.encryption_method != ZIP_EM_NONE) {
+        throw InputError(file_, 0, entry.name, "encrypted entries are not supported");
+      }
+      if (entry.is_directory() && entry.size != 0) {
+        throw InputError(file_, 0, entry.name, "directory entry with content");
+      }
+      if (entry.size > limits.max_entry_bytes) {
+        throw InputError(file_, 0, entry.name,
+                         "entry of " + std::to_string(entry.size) + " bytes exceeds the limit of " +
+                             std::to_string(limits.max_entry_bytes) + " bytes");
+      }
+      total += entry.size;
+      if (total > limits.max_total_bytes) {
+        throw InputError(file_, 0, entry.name,
+                         "the entries inflate to more than the limit of " +
+                             std::to_string(limits.max_total_bytes) + " bytes together");
+      }
+      entries_.push_back(std::move(entry));
     }
-    // Reading past the end makes libzip verify the CRC of the whole entry.
-    char probe = 0;
-    std::string error;
-    if (!failed && zip_fread(handle, &probe, 1) != 0) failed = true;
-    if (failed) error = zip_error_strerror(zip_file_get_error(handle));
-    zip_fclose(handle);
-    if (failed) {
-      throw InputError(file, 0, name,
-                       "entry is corrupted (" + error + "; " + std::to_string(done) + " of " +
-                           std::to_string(stat.size) + " bytes read)");
+  } catch (...) {
+    zip_discard(archive);
+    archive_ = nullptr;
+    throw;
+  }
+}
+
+ZipReader::~ZipReader() {
+  if (archive_) zip_discard(static_cast<zip_t*>(archive_));
+}
+
+const ZipReader::Entry* ZipReader::Find(const std::string& name) const {
+  for (const Entry& entry : entries_) {
+    if (entry.name == name) return &entry;
+  }
+  return nullptr;
+}
+
+std::string ZipReader::Read(const Entry& entry) const {
+  zip_t* archive = static_cast<zip_t*>(archive_);
+  zip_file_t* handle = zip_fopen_index(archive, entry.index, 0);
+  if (!handle) {
+    throw InputError(file_, 0, entry.name, "cannot open entry: " + ArchiveErrorText(archive));
+  }
+  std::string data;
+  // Grows with what really inflates; the declared size only bounds it.
+  data.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(entry.size, 1u << 20)));
+  char buffer[1 << 16];
+  bool failed = false;
+  while (true) {
+    const zip_int64_t n = zip_fread(handle, buffer, sizeof buffer);
+    if (n < 0) {
+      failed = true;
+      break;
     }
-    entries.push_back(std::move(entry));
+    if (n == 0) break;
+    if (data.size() + static_cast<std::uint64_t>(n) > entry.size) {
+      failed = true;
+      break;
+    }
+    data.append(buffer, static_cast<std::size_t>(n));
+  }
+  std::string error;
+  if (failed) error = zip_error_strerror(zip_file_get_error(handle));
+  zip_fclose(handle);
+  if (failed || data.size() != entry.size) {
+    throw InputError(file_, 0, entry.name,
+                     "entry is corrupted (" + (failed ? error : std::string("short")) + "; " +
+                         std::to_string(data.size()) + " of " + std::to_string(entry.size) +
+                         " bytes read)");
+  }
+  return data;
+}
+
+std::vector<ZipEntry> ReadZipArchive(const std::filesystem::path& path, const Progress& progress,
+                                     ZipReadLimits limits) {
+  const ZipReader reader(path, limits);
+  std::vector<ZipEntry> entries;
+  const std::size_t count = reader.entries().size();
+  for (std::size_t i = 0; i < count; ++i) {
+    progress.Update(static_cast<double>(i) / static_cast<double>(count), "reading package");
+    const ZipReader::Entry& entry = reader.entries()[i];
+    if (entry.is_directory()) continue;
+    entries.push_back({entry.name, reader.Read(entry)});
   }
   progress.Update(1.0, "reading package");
   return entries;

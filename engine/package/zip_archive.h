@@ -31,13 +31,48 @@ void CheckArchiveEntryName(const std::string& archive, std::string_view name);
 void WriteZipArchive(const std::filesystem::path& path, const std::vector<ZipEntry>& entries,
                      bool overwrite, const Progress& progress = {});
 
-// Reads every entry of the zip at `path` with libzip's consistency check, verifying each
-// entry's CRC while reading. Refuses (InputError naming the archive and the entry) unsafe
-// names, duplicate names, directories with content, encrypted entries, entries whose size
-// disagrees with the central directory, and entries larger than `max_entry_bytes`. Throws
-// IoError when the file cannot be opened at all.
+// What a zip may make the reader take, checked against the central directory before any
+// entry is inflated (a few kilobytes of zip can declare gigabytes of zeros).
+struct ZipReadLimits {
+  std::uint64_t max_entries = 100000;          // entries in the archive
+  std::uint64_t max_entry_bytes = 1ull << 30;  // inflated size of one entry
+  std::uint64_t max_total_bytes = 2ull << 30;  // inflated size of all entries together
+};
+
+// A zip opened for reading with libzip's consistency check. The constructor lists the
+// central directory and refuses (InputError naming the archive and the entry) too many
+// entries, unsafe names, duplicate names, directories with content, encrypted entries and
+// declared sizes above the limits, all before inflating anything. Throws IoError when the
+// file cannot be opened at all.
+class ZipReader {
+ public:
+  struct Entry {
+    std::string name;
+    std::uint64_t size = 0;  // inflated size declared by the central directory
+    std::uint64_t index = 0;
+    bool is_directory() const { return !name.empty() && name.back() == '/'; }
+  };
+
+  explicit ZipReader(const std::filesystem::path& path, ZipReadLimits limits = {});
+  ~ZipReader();
+  ZipReader(const ZipReader&) = delete;
+  ZipReader& operator=(const ZipReader&) = delete;
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  const Entry* Find(const std::string& name) const;
+  // Inflates one entry, streaming (memory grows with what really inflates, never beyond
+  // the declared size) and verifying its CRC. InputError when it is corrupted or its size
+  // disagrees with the central directory.
+  std::string Read(const Entry& entry) const;
+
+ private:
+  std::string file_;
+  void* archive_ = nullptr;  // zip_t
+  std::vector<Entry> entries_;
+};
+
+// Reads every entry of the zip at `path` (ZipReader, then Read of each file entry).
 std::vector<ZipEntry> ReadZipArchive(const std::filesystem::path& path,
-                                     const Progress& progress = {},
-                                     std::uint64_t max_entry_bytes = 1ull << 30);
+                                     const Progress& progress = {}, ZipReadLimits limits = {});
 
 }  // namespace viewseq

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
@@ -61,6 +62,16 @@ std::vector<Location> PlaceLocations(const Route& input_route, const PlacementOp
     const Eigen::Vector2d d = route.vertices[i + 1] - route.vertices[i];
     heading[i] = std::atan2(d.y(), d.x());
     length[i] = d.norm();
+  }
+  // Count before placing: the route and the spacing, not memory, decide how many there are.
+  double estimate = 2.0 * static_cast<double>(route.vertices.size());
+  for (double l : length) estimate += std::floor(l / options.spacing_m);
+  if (!(estimate <= static_cast<double>(kMaxLocations))) {
+    char why[160];
+    std::snprintf(why, sizeof why, " (%.1f m) at a spacing of %g m would get about %.0f locations",
+                  route.Length(), options.spacing_m, estimate);
+    throw InputError("route '" + route.name + "'" + why + ", more than " +
+                     std::to_string(kMaxLocations) + "; use a larger spacing or a shorter route");
   }
   const double turn_threshold = DegToRad(options.turn_threshold_deg);
   const double min_gap = options.min_gap_fraction * options.spacing_m;

@@ -44,8 +44,13 @@ struct Location {
   Rigid3d world_from_cam;  // camera at the route's camera height, level, facing heading
 };
 
+// More locations than any route is trained for (the paper's route has twelve); a route and
+// spacing that would place more are refused before any is made.
+inline constexpr std::size_t kMaxLocations = 10000;
+
 // Places locations along `route` (zero-length segments are dropped first). Throws
-// InputError when the route has fewer than two distinct vertices or non-finite numbers,
+// InputError when the route has fewer than two distinct vertices or non-finite numbers or
+// when it would get more than kMaxLocations locations (a long route at a tiny spacing),
 // OptionsError for bad options. Deterministic: the same route and options give the same ids.
 std::vector<Location> PlaceLocations(const Route& route, const PlacementOptions& options);
 

@@ -12,6 +12,13 @@
 
 namespace viewseq {
 
+// The largest image the renderer makes (8192 x 4096, 32 Mpx: colour, labels and depth take
+// about 270 MB); larger cameras are refused before anything is allocated.
+inline constexpr std::int64_t kMaxRenderPixels = 8192LL * 4096LL;
+
+// Throws InputError naming the camera when it has more than kMaxRenderPixels pixels.
+void CheckRenderSize(const Camera& camera);
+
 struct RenderOptions {
   // Cast a shadow ray towards the sun from every lit surface point.
   bool shadows = true;

@@ -10,6 +10,7 @@ namespace viewseq {
 
 void SimulationOptions::Check() const {
   CheckOption(camera.width() > 0 && camera.height() > 0, "camera", "must have a positive size");
+  CheckRenderSize(camera);
   drive.Check();
   odometry.Check();
   render.Check();

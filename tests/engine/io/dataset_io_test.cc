@@ -9,6 +9,7 @@
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_util.h"
 #include "tests/engine/io/test_folder.h"
+#include "tests/memory_cap.h"
 
 namespace viewseq {
 namespace {
@@ -141,6 +142,20 @@ TEST_F(MalformedDataset, FrameCountDiffersFromTheImages) {
   const InputError error = Refusal();
   EXPECT_EQ(error.field(), "frames");
   EXPECT_NE(std::string(error.what()).find("000003.png"), std::string::npos) << error.what();
+}
+
+TEST_F(MalformedDataset, AHugeFrameCountTakesNoMemoryBeforeTheImagesAreChecked) {
+  // Issue 18, defect 3: "frames": 5000000 took 1.5 GB before the missing image was reported
+  // (2e7: std::bad_alloc). The images are checked before anything is allocated for them.
+  Edit("dataset.json", "\"frames\": 4", "\"frames\": 20000000");
+  InputError error("");
+  {
+    const test::MemoryCap cap(256ull << 20);
+    error = Refusal();
+  }
+  EXPECT_EQ(error.file(), (root() / "images" / DatasetImageName(4)).string());
+  EXPECT_NE(std::string(error.what()).find("image of frame 4 is missing"), std::string::npos)
+      << error.what();
 }
 
 TEST_F(MalformedDataset, OdometryRowsDifferFromTheFrames) {

@@ -4,6 +4,7 @@
 
 #include "engine/io/atomic_file.h"
 #include "tests/engine/io/test_folder.h"
+#include "tests/memory_cap.h"
 
 namespace viewseq {
 namespace {
@@ -88,6 +89,28 @@ TEST(Ply, RefusesMalformedInput) {
   expect("ply\nformat ascii 1.0\nelement vertex 1\n" + xyz, 6, "end_header", "no 'end_header'");
   expect("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n", 4, "property x",
          "unknown type 'quad'");
+}
+
+TEST(Ply, AHugeDeclaredVertexCountTakesNoMemoryBeforeTheBodyIsChecked) {
+  // Issue 18, defect 3: 2e9 vertices declared over a two-line body was std::bad_alloc (the
+  // reserve came before the body was read). Now the count is bounded by the body's size.
+  TestFolder folder;
+  const auto file = folder / "huge.ply";
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  for (const std::string format : {"ascii", "binary_little_endian"}) {
+    WriteFileAtomically(file, "ply\nformat " + format + " 1.0\nelement vertex 2000000000\n" + xyz +
+                                  "end_header\n" +
+                                  (format == "ascii" ? "1 2 3\n4 5 6\n" : std::string(24, '\0')));
+    InputError error("");
+    {
+      const test::MemoryCap cap(256ull << 20);
+      error = CatchInputError([&] { ReadPly(file); });
+    }
+    EXPECT_EQ(error.field(), "vertex") << error.what();
+    EXPECT_NE(std::string(error.what()).find("file ends after 2 of 2000000000 vertices"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(Ply, WriteRefusesMismatchedColours) {

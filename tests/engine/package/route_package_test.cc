@@ -126,6 +126,45 @@ TEST(ZipArchive, ZipSlipEntryIsRefused) {
   fs::remove_all(dir);
 }
 
+TEST(ZipArchive, AnUnlistedEntryIsRefusedBeforeItIsInflated) {
+  // Issue 18, defect 3: three unlisted 900 MB entries of zeros (9 MB on disk) were inflated
+  // (2.8 GB) before "not listed in manifest". The manifest is read first now, and an entry it
+  // does not list is refused unread: here one whose data is corrupt, so reading it first
+  // would have reported the corruption instead.
+  const fs::path dir = TempDir("unlisted");
+  const fs::path package = dir / "p.vsroute";
+  WriteRoutePackage(MakeContents(), package);
+  const std::string marker(64, 'Z');
+  Rezip(package, [&](std::vector<ZipEntry>& entries) { entries.push_back({"extra.png", marker}); });
+  std::string bytes = ReadBytes(package);
+  const std::size_t at = bytes.find(marker);  // .png entries are stored, not deflated
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, marker.size(), std::string(64, 'Y'));
+  WriteBytes(package, bytes);
+  ExpectRefused([&] { ReadRoutePackage(package); },
+                "extra.png': entry is not listed in manifest.json files");
+  fs::remove_all(dir);
+}
+
+TEST(ZipArchive, DeclaredSizesAndEntryCountAreCappedBeforeInflating) {
+  const fs::path dir = TempDir("limits");
+  const fs::path file = dir / "x.zip";
+  WriteZipArchive(file, {{"a.bin", std::string(3000, 'a')}, {"b.bin", std::string(3000, 'b')}},
+                  false);
+  ZipReadLimits total;
+  total.max_total_bytes = 5000;
+  ExpectRefused([&] { ReadZipArchive(file, {}, total); },
+                "the entries inflate to more than the limit of 5000 bytes together");
+  ZipReadLimits one;
+  one.max_entry_bytes = 2000;
+  ExpectRefused([&] { ReadZipArchive(file, {}, one); }, "exceeds the limit of 2000 bytes");
+  ZipReadLimits count;
+  count.max_entries = 1;
+  ExpectRefused([&] { ReadZipArchive(file, {}, count); }, "has 2 entries, more than the 1");
+  EXPECT_EQ(ReadZipArchive(file).size(), 2u);
+  fs::remove_all(dir);
+}
+
 TEST(LibsvmModel, InspectReadsHeaderAndRefusesTruncation) {
   const std::string text =
       test::TrainLibsvmText(6, 40, 3, [](const auto& x) { return x[5] > 0 ? 1.0 : -1.0; });

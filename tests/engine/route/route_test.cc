@@ -47,6 +47,28 @@ TEST(Placement, PaperTwelveLocationsOnTenPositions) {
   EXPECT_NEAR(locations[11].position.y(), 30.0, 1e-9);
 }
 
+TEST(Placement, ARouteThatWouldGetMillionsOfLocationsIsRefusedBeforePlacing) {
+  // Issue 18, defect 3: a 1e7 m route, or --spacing 1e-9, made a million locations and
+  // gigabytes. The count is estimated first and capped.
+  Route long_route;
+  long_route.name = "far";
+  long_route.vertices = {{0, 0}, {1e7, 0}};
+  try {
+    PlaceLocations(long_route, PlacementOptions());
+    ADD_FAILURE() << "a million locations were placed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("route 'far'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than 10000"), std::string::npos) << e.what();
+  }
+  PlacementOptions tiny;
+  tiny.spacing_m = 1e-9;
+  EXPECT_THROW(PlaceLocations(TwoTurnRoute(), tiny), InputError);
+  // The paper's route at a fine but sane spacing is still placed.
+  PlacementOptions fine;
+  fine.spacing_m = 0.1;
+  EXPECT_GT(PlaceLocations(TwoTurnRoute(), fine).size(), 800u);
+}
+
 TEST(Placement, TrainingViewpointsAreCentredAndSpaced) {
   const Route route = TwoTurnRoute();
   const PlacementOptions options;

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+namespace viewseq::test {
+
+// Caps this process's address space at what it uses now plus `budget_bytes` for the lifetime
+// of the object, so that a reader that lets a number in a file decide how much it allocates
+// fails (std::bad_alloc) instead of passing on a machine with memory to spare. Restores the
+// previous soft limit afterwards. Use in single-threaded tests only.
+class MemoryCap {
+ public:
+  explicit MemoryCap(std::uint64_t budget_bytes) {
+    getrlimit(RLIMIT_AS, &previous_);
+    std::uint64_t pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const std::uint64_t used = pages * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+    rlimit cap = previous_;
+    cap.rlim_cur = used + budget_bytes;
+    if (previous_.rlim_max != RLIM_INFINITY && cap.rlim_cur > previous_.rlim_max) {
+      cap.rlim_cur = previous_.rlim_max;
+    }
+    setrlimit(RLIMIT_AS, &cap);
+  }
+  ~MemoryCap() { setrlimit(RLIMIT_AS, &previous_); }
+  MemoryCap(const MemoryCap&) = delete;
+  MemoryCap& operator=(const MemoryCap&) = delete;
+
+ private:
+  rlimit previous_{};
+};
+
+}  // namespace viewseq::test
