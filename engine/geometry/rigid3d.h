@@ -1,9 +1,23 @@
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 namespace viewseq {
+
+// The unit quaternion of `q`'s direction, also when its coefficients are so large (1e200)
+// or small that the plain norm overflows or underflows: scaled by the largest coefficient
+// first. A zero or non-finite quaternion gives a non-finite result (callers check IsFinite).
+inline Eigen::Quaterniond NormalizedRotation(const Eigen::Quaterniond& q) {
+  const double scale = q.coeffs().cwiseAbs().maxCoeff();
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    return Eigen::Quaterniond(Eigen::Vector4d::Constant(std::nan("")));
+  }
+  const Eigen::Vector4d unit = (q.coeffs() / scale).normalized();
+  return Eigen::Quaterniond(unit);
+}
 
 // A rigid transform `b_from_a`: maps a point in frame a to frame b as R * p + t. Name
 // variables by the frames they connect (`world_from_cam`, `cam_from_world`).
@@ -13,7 +27,7 @@ struct Rigid3d {
 
   Rigid3d() = default;
   Rigid3d(const Eigen::Quaterniond& r, const Eigen::Vector3d& t)
-      : rotation(r.normalized()), translation(t) {}
+      : rotation(NormalizedRotation(r)), translation(t) {}
   Rigid3d(const Eigen::Matrix3d& r, const Eigen::Vector3d& t)
       : rotation(Eigen::Quaterniond(r).normalized()), translation(t) {}
 

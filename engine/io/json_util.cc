@@ -11,13 +11,27 @@ namespace viewseq {
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadFileToString(path);
   try {
-    return nlohmann::json::parse(text);
+    return NameInputOnBadAlloc(path.string(), [&] { return nlohmann::json::parse(text); });
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t end = std::min<std::size_t>(e.byte, text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
     std::string problem = e.what();
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at ...".
     if (auto pos = problem.find("] "); pos != std::string::npos) problem = problem.substr(pos + 2);
+    throw InputError(path.string(), line, "", "not valid JSON: " + problem);
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double (1e400): out_of_range.406 "number overflow parsing
+    // '1e400'", without a position; the line is the first one with the number.
+    std::string problem = e.what();
+    if (auto pos = problem.find("] "); pos != std::string::npos) problem = problem.substr(pos + 2);
+    int line = 0;
+    const auto open = problem.find('\''), close = problem.rfind('\'');
+    if (open != std::string::npos && close > open) {
+      const auto at = text.find(problem.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) {
+        line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+      }
+    }
     throw InputError(path.string(), line, "", "not valid JSON: " + problem);
   }
 }

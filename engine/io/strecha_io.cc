@@ -10,6 +10,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/image_size.h"
 #include "engine/io/text_fields.h"
 
 namespace viewseq {
@@ -155,6 +156,17 @@ Dataset ReadStrechaScene(const fs::path& folder) {
                        "missing camera file for image '" + images[i].filename().string() + "'");
     }
     const StrechaCamera camera = ReadStrechaCamera(camera_file);
+    // The camera file's image size must be the image's: a calibration of another
+    // resolution would give wrong rays without a word.
+    if (const auto size = ReadImageSize(images[i])) {
+      if (size->width != camera.camera.width() || size->height != camera.camera.height()) {
+        throw InputError(camera_file.string(), 0, "size",
+                         "the camera is " + std::to_string(camera.camera.width()) + "x" +
+                             std::to_string(camera.camera.height()) + " but its image '" +
+                             images[i].filename().string() + "' is " + std::to_string(size->width) +
+                             "x" + std::to_string(size->height));
+      }
+    }
     DatasetFrame frame;
     frame.index = static_cast<int>(i);
     frame.timestamp = static_cast<double>(i);

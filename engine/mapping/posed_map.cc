@@ -131,6 +131,7 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
         } else {
           report.warnings.push_back("images " + std::to_string(i) + "-" + std::to_string(j) +
                                     ": relative pose not found from matches");
+          LogWarning(report.warnings.back());
         }
       }
       // Matches for the map: the looser ratio test, then the known epipolar geometry.

@@ -60,6 +60,7 @@ void MappingOptions::Check() const {
   CheckOption(user_scale_m >= 0 && std::isfinite(user_scale_m), "user_scale_m",
               "must be a finite number >= 0");
   CheckFinite(camera_height_m, "camera_height_m");
+  CheckOption(camera_height_m > 0, "camera_height_m", "must be positive (above the ground)");
   CheckOption(min_track_length >= 2, "min_track_length", "must be at least 2");
   CheckOption(min_parallax_deg >= 0 && min_parallax_deg < 90, "min_parallax_deg",
               "must be in [0, 90)");

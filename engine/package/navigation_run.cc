@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/log.h"
 #include "engine/core/options.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/dataset_io.h"
@@ -186,6 +187,7 @@ LocalizeResult LocalizeSequence(RouteNavigator& navigator,
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::vector<double>> scored_beliefs;
   std::vector<int> scored_truth;
+  bool warned_panorama = false;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     progress.Update(static_cast<double>(i) / inputs.size(), "localizing");
     const NavigationInput& input = inputs[i];
@@ -199,7 +201,26 @@ LocalizeResult LocalizeSequence(RouteNavigator& navigator,
       yaw = WrapAngle(navigator.LocationHeading(result.steps.back().best_location) -
                       input.odometry->yaw);
     }
-    result.steps.push_back(navigator.Step(navigator.PrepareImage(image, yaw)));
+    const Camera& camera = navigator.manifest().camera;
+    if (!warned_panorama && image.cols == 2 * image.rows &&
+        !(image.cols == camera.width() && image.rows == camera.height())) {
+      // A 2:1 image is cut as an equirectangular panorama; say so, once, in case it is a
+      // pinhole image of that shape.
+      LogWarning(input.image_path.string() + ": " + std::to_string(image.cols) + "x" +
+                 std::to_string(image.rows) +
+                 " images are taken as equirectangular panoramas (2:1) and cut to the package "
+                 "camera " +
+                 camera.ToString());
+      warned_panorama = true;
+    }
+    cv::Mat prepared;
+    try {
+      prepared = navigator.PrepareImage(image, yaw);
+    } catch (const InputError& e) {
+      // The navigator knows the image, not its file.
+      throw InputError(input.image_path.string(), 0, "image", e.what());
+    }
+    result.steps.push_back(navigator.Step(prepared));
     if (input.true_location) {
       scored_beliefs.push_back(result.steps.back().belief);
       scored_truth.push_back(*input.true_location);

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "engine/core/error.h"
+#include "engine/io/json_util.h"
 
 namespace viewseq::recognition_internal {
 
@@ -44,13 +45,9 @@ void WriteTextAtomically(const std::filesystem::path& path, const std::string& t
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, "", "file is missing or unreadable");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string(), 0, "", std::string("not valid JSON: ") + e.what());
-  }
+  in.close();
+  // Syntax errors and numbers out of range name the file and the line.
+  return ReadJsonFile(path);
 }
 
 }  // namespace viewseq::recognition_internal

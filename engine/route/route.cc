@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+#include "engine/io/json_util.h"
 
 namespace viewseq {
 namespace {
@@ -30,29 +32,6 @@ void CheckRouteFinite(const Route& route, const std::string& context) {
     if (!route.vertices[i].allFinite()) {
       throw InputError(context, 0, "vertices[" + std::to_string(i) + "]", "must be finite numbers");
     }
-  }
-}
-
-// Writes `text` to a temporary file beside `path` and renames it over `path`.
-void WriteTextAtomically(const std::filesystem::path& path, const std::string& text) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".tmp-route";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError("cannot write '" + tmp.string() + "'");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw IoError("cannot write '" + tmp.string() + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError("cannot rename onto '" + path.string() + "'");
   }
 }
 
@@ -108,27 +87,20 @@ Route RouteFromJson(const nlohmann::json& json, const std::string& file_name,
 }
 
 Route ReadRoute(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot read route file '" + path.string() + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // Line of the byte offset where parsing stopped.
-    const std::size_t offset = std::min<std::size_t>(e.byte, text.size());
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
-    throw InputError(path.string(), line, "", std::string("not valid JSON: ") + e.what());
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw IoError("cannot read route file '" + path.string() + "'");
   }
+  // Syntax errors and numbers out of range (1e400) name the file and the line.
+  const nlohmann::json json = ReadJsonFile(path);
   Route route = RouteFromJson(json, path.string());
   if (route.name.empty()) route.name = path.stem().string();
   return route;
 }
 
 void WriteRoute(const std::filesystem::path& path, const Route& route) {
-  WriteTextAtomically(path, RouteToJson(route).dump(2) + "\n");
+  // A unique temporary name (not a fixed "<path>.tmp-route" two writers would share).
+  WriteFileAtomically(path, RouteToJson(route).dump(2) + "\n");
 }
 
 std::vector<std::string> ValidateRoute(const Route& route) {

@@ -18,6 +18,21 @@ TEST(JsonUtil, SyntaxErrorNamesFileAndLine) {
   EXPECT_NE(std::string(error.what()).find("not valid JSON"), std::string::npos);
 }
 
+TEST(JsonUtil, ANumberTooLargeNamesFileAndLine) {
+  // Issue 18, defect 4: a route vertex of 1e400 ended in nlohmann's raw
+  // "json.exception.out_of_range.406" without the file.
+  TestFolder folder;
+  const auto file = folder / "route.json";
+  WriteFileAtomically(
+      file, std::string("{\n  \"name\": \"r\",\n  \"vertices\": [[0, 0], [1e400, 0]]\n}\n"));
+  const InputError error = CatchInputError([&] { ReadJsonFile(file); });
+  EXPECT_EQ(error.file(), file.string());
+  EXPECT_EQ(error.line(), 3);
+  EXPECT_NE(std::string(error.what()).find("number overflow parsing '1e400'"), std::string::npos)
+      << error.what();
+  EXPECT_EQ(std::string(error.what()).find("json.exception"), std::string::npos) << error.what();
+}
+
 TEST(JsonUtil, WriteReadRoundTrip) {
   TestFolder folder;
   const nlohmann::json value = {{"name", "x"}, {"list", {1, 2, 3}}, {"pi", 3.25}};

@@ -1,6 +1,7 @@
 #include "engine/io/strecha_io.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/atomic_file.h"
 #include "engine/io/dataset_io.h"
@@ -93,6 +94,31 @@ TEST(Strecha, SceneWithoutCameraFileIsRefused) {
   const InputError error = CatchInputError([&] { ReadDataset(folder / "scene"); });
   EXPECT_NE(std::string(error.what()).find("missing camera file"), std::string::npos);
   EXPECT_NE(error.file().find("0000.jpg.camera"), std::string::npos);
+}
+
+TEST(Strecha, ACameraFileOfAnotherSizeThanItsImageIsRefused) {
+  // Issue 18, defect 6: a camera file of 1024x768 beside an image of 768x512 was accepted
+  // and stored, so every ray of that frame was wrong.
+  for (const std::string extension : {".jpg", ".png"}) {
+    TestFolder folder;
+    std::filesystem::create_directories(folder / "scene/images");
+    const std::string image = "0000" + extension;
+    ASSERT_TRUE(cv::imwrite((folder / "scene/images" / image).string(),
+                            cv::Mat(512, 768, CV_8UC3, cv::Scalar(90, 120, 150))));
+    std::string camera = kCamera;
+    camera.replace(camera.find("768 512"), 7, "1024 768");
+    WriteFileAtomically(folder / "scene/cameras" / (image + ".camera"), camera);
+    const InputError error = CatchInputError([&] { ReadDataset(folder / "scene"); });
+    EXPECT_EQ(error.field(), "size");
+    EXPECT_NE(error.file().find(image + ".camera"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what())
+                  .find("the camera is 1024x768 but its image '" + image + "' is 768x512"),
+              std::string::npos)
+        << error.what();
+    // The right size opens.
+    WriteFileAtomically(folder / "scene/cameras" / (image + ".camera"), std::string(kCamera));
+    EXPECT_EQ(ReadDataset(folder / "scene").frames.size(), 1u);
+  }
 }
 
 }  // namespace
