@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <map>
 #include <mutex>
 
 #include <unistd.h>
@@ -80,6 +81,70 @@ Args ParseArgs(const std::vector<OptionSpec>& options, const std::vector<std::st
     args.values_[name] = value;
   }
   return args;
+}
+
+std::string OptionForField(const Command& command, const std::string& field) {
+  // Fields whose option is not their name without a unit: the command line's short names.
+  static const std::map<std::string, std::vector<std::string>> kAliases = {
+      {"max_frames", {"frames"}},
+      {"first_frame", {"first"}},
+      {"lk_window_px", {"lk-window"}},
+      {"ransac_threshold_px", {"ransac-px"}},
+      {"min_track_length", {"min-track"}},
+      {"max_point_distance_m", {"max-distance"}},
+      {"user_scale_m", {"scale"}},
+      {"pose_reference_frames", {"reference-frames"}},
+      {"min_points_per_window", {"min-points"}},
+      {"sky_max_angle_deg", {"sky-angle"}},
+      {"ground_max_source_distance_m", {"ground-distance"}},
+      {"window_px", {"window", "window-px"}},
+      {"view_hfov_deg", {"hfov"}},
+      {"inputs_per_location", {"inputs-per-location"}},
+      {"truth_radius_m", {"truth-radius"}},
+      {"max_features", {"max-features"}},
+      {"features_per_bucket", {"features-per-bucket"}},
+      {"max_rotation_disagreement_deg", {"max-rotation-disagreement"}},
+      {"training_views", {"training-views"}},
+      {"training_spacing_m", {"training-spacing"}},
+      {"turn_threshold_deg", {"turn-threshold"}},
+      {"p_stay", {"p-stay"}},
+      {"p_advance", {"p-advance"}},
+  };
+  std::vector<std::string> candidates;
+  if (auto it = kAliases.find(field); it != kAliases.end()) candidates = it->second;
+  // The field with dashes, without its unit suffix and without a leading "max_".
+  std::string dashed = field;
+  std::replace(dashed.begin(), dashed.end(), '_', '-');
+  candidates.push_back(dashed);
+  for (const char* unit : {"-m", "-deg", "-px"}) {
+    const std::string suffix(unit);
+    if (dashed.size() > suffix.size() &&
+        dashed.compare(dashed.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      candidates.push_back(dashed.substr(0, dashed.size() - suffix.size()));
+    }
+  }
+  for (const std::string& candidate : candidates) {
+    for (const OptionSpec& option : command.options) {
+      if (option.name == candidate) return option.name;
+    }
+  }
+  return "";
+}
+
+std::string UsageMessageForOptionsError(const Command& command, const Args& args,
+                                        const std::string& message) {
+  const std::string prefix = "option '";
+  if (message.rfind(prefix, 0) != 0) return message;
+  const std::size_t close = message.find('\'', prefix.size());
+  if (close == std::string::npos) return message;
+  const std::string field = message.substr(prefix.size(), close - prefix.size());
+  const std::string option = OptionForField(command, field);
+  if (option.empty()) return message;
+  std::string requirement = message.substr(close + 1);
+  while (!requirement.empty() && requirement.front() == ' ') requirement.erase(0, 1);
+  std::string typed = "--" + option;
+  if (auto value = args.Get(option)) typed += " " + *value;
+  return typed + ": " + requirement;
 }
 
 std::vector<Command>& MutableCommands() {

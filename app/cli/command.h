@@ -44,6 +44,17 @@ class Args {
   std::vector<std::string> positional_;
 };
 
+// The option of `command` that sets the Options field `field` ("max_frames" -> "frames",
+// "spacing_m" -> "spacing", "camera_height_m" -> "camera-height"), or "" when none does.
+struct Command;
+std::string OptionForField(const Command& command, const std::string& field);
+
+// Rewrites an OptionsError message ("option 'max_frames' must not be negative") in the
+// terms of the command line ("--frames -1: must not be negative"); unchanged when the field
+// is not one of the command's options.
+std::string UsageMessageForOptionsError(const Command& command, const Args& args,
+                                        const std::string& message);
+
 // Parses `--name value`, `--name=value` and flags; rejects unknown options.
 Args ParseArgs(const std::vector<OptionSpec>& options, const std::vector<std::string>& argv);
 

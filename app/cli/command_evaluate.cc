@@ -5,6 +5,7 @@
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
 #include "engine/core/error.h"
+#include "engine/io/output_guard.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_outputs.h"
 
@@ -27,6 +28,18 @@ int RunEvaluate(const Args& args) {
   o.experiment.sensitivity = args.Has("sensitivity");
   ApplyLearningArgs(args, o.experiment);
   const std::filesystem::path out = args.Require("out");
+  // What the outputs would overwrite: none of it may be an input.
+  const std::vector<NamedPath> inputs = {{o.route_file, "--route"},
+                                         {o.views_dir, "--views"},
+                                         {o.test_dir, "--test"},
+                                         {o.recognizer_model, "--recognizer"},
+                                         {o.window_labels, "--window-labels"},
+                                         {o.dataset_dir, "--dataset"},
+                                         {o.map_dir, "--map"}};
+  for (const char* written :
+       {"views", "test", "models", "report.md", "report.json", "views_abc.png"}) {
+    RefuseOutputOverInputs({out / written, "--out"}, inputs);
+  }
   const Progress progress = MakeTerminalProgress();
   const ExperimentReport report = EvaluateRoute(o, progress);
   FinishTerminalProgress();

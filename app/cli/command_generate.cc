@@ -23,6 +23,14 @@ namespace {
 
 int RunGenerate(const Args& args) {
   const Map map = LoadMap(args.Require("map"));
+  const std::string out = args.Require("out");
+  std::vector<NamedPath> inputs = SynthesisInputs(args, map);
+  inputs.push_back({args.Require("route"), "--route"});
+  if (auto world = args.Get("actual-world"); world && *world != "campus") {
+    inputs.push_back({*world, "--actual-world"});
+  }
+  RefuseOutputOverInputs({out, "--out"}, inputs);
+  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kViews, args.Has("force"));
   const Route route = ReadRoute(args.Require("route"));
   RouteViewsOptions options;
   const std::string methods = args.GetOr("method", "proposed,scaling");
@@ -67,7 +75,6 @@ int RunGenerate(const Args& args) {
 #else
   if (args.Has("actual-world")) throw UsageError("--actual-world: built without engine/world");
 #endif
-  const std::string out = args.Require("out");
   const RouteViewsResult result = GenerateRouteViews(proposed, &scaling, route, locations, options,
                                                      out, actual, MakeTerminalProgress());
   FinishTerminalProgress();
@@ -93,6 +100,7 @@ const CommandRegistrar kRegistrar({
         {"map", "MAP", "map folder", ""},
         {"route", "R.json", "route file", ""},
         {"out", "VIEWS", "output folder (docs/formats.md, Generated views folder)", ""},
+        {"force", "", "replace an existing --out that is not a views folder", ""},
         {"method", "LIST", "proposed, scaling or both", "proposed,scaling"},
         {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
         {"window", "PX", "window edge", "32"},

@@ -6,6 +6,7 @@
 
 #include "app/cli/command.h"
 #include "engine/core/error.h"
+#include "engine/io/output_guard.h"
 #include "engine/package/navigation_run.h"
 #include "engine/package/route_navigator.h"
 #include "engine/package/route_package.h"
@@ -18,6 +19,12 @@ int RunLocalize(const Args& args) {
   const std::filesystem::path images = args.Require("images");
   NavigationInputOptions input_options;
   input_options.truth_radius_m = args.GetDouble("truth-radius", input_options.truth_radius_m);
+  if (auto out = args.Get("out")) {
+    RefuseOutputOverInputs({*out, "--out"}, {{package_path, "--package"},
+                                             {images, "--images"},
+                                             {args.GetOr("odometry", ""), "--odometry"},
+                                             {args.GetOr("truth", ""), "--truth"}});
+  }
   LocalizeOptions options;
   options.cut_along_route = !args.Has("no-route-cut");
 

@@ -6,6 +6,7 @@
 #include "app/cli/command.h"
 #include "engine/core/error.h"
 #include "engine/io/dataset_io.h"
+#include "engine/io/output_guard.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/posed_map.h"
 #include "engine/mapping/visual_odometry.h"
@@ -62,6 +63,8 @@ int RunMap(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("map needs one DATASET folder");
   const std::filesystem::path dataset_dir = std::filesystem::absolute(args.positional()[0]);
   const std::filesystem::path out = std::filesystem::absolute(args.Require("out"));
+  RefuseOutputOverInputs({out, "--out"}, {{dataset_dir, "DATASET"}});
+  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kMap, args.Has("force"));
   const Dataset dataset = ReadDataset(dataset_dir);
   const bool posed = args.Has("posed");
 
@@ -110,9 +113,7 @@ int RunMap(const Args& args) {
         report.pairs_evaluated, *report.pair_rotation_error_median_deg,
         report.pair_translation_direction_error_median_deg.value_or(0));
   }
-  for (const std::string& warning : report.warnings) {
-    std::fprintf(stderr, "warning: %s\n", warning.c_str());
-  }
+  // report.warnings were logged by the engine as they arose (printed once, not again here).
   return 0;
 }
 
@@ -123,6 +124,7 @@ const CommandRegistrar kMap({
     "DATASET",
     {
         {"out", "DIR", "map folder to write (replaced atomically)", ""},
+        {"force", "", "replace an existing --out that is not a map folder", ""},
         {"posed", "", "use the dataset's known poses (Strecha scenes): SIFT matching", ""},
         {"frames", "N", "use N frames (0 = all)", "0"},
         {"first", "N", "first frame to use", "0"},

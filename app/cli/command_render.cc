@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/core/object_class.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/output_guard.h"
 #include "engine/world/condition.h"
 #include "engine/world/renderer.h"
 #include "engine/world/scene.h"
@@ -43,7 +44,22 @@ cv::Mat ColoredLabels(const cv::Mat& labels) {
 }
 
 int RunRender(const Args& args) {
-  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  const std::string world = args.GetOr("world", "campus");
+  const std::vector<NamedPath> outputs = {{args.Require("out"), "--out"},
+                                          {args.GetOr("labels", ""), "--labels"},
+                                          {args.GetOr("depth", ""), "--depth"}};
+  RefuseSameOutputs(outputs);
+  for (const NamedPath& image : outputs) {
+    if (!image.path.empty() && !cv::haveImageWriter(image.path.string())) {
+      throw UsageError(image.name + " " + image.path.string() +
+                       ": no image format has the extension '" + image.path.extension().string() +
+                       "' (use .png, .jpg, .bmp or .tiff)");
+    }
+  }
+  if (world != "campus") {
+    for (const NamedPath& output : outputs) RefuseOutputOverInputs(output, {{world, "--world"}});
+  }
+  const Scene scene = ResolveWorld(world);
   const Rigid3d world_from_cam = ParsePoseArgument(args.Require("pose"));
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
   const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));

@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/json_util.h"
+#include "engine/io/output_guard.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 #if VIEWSEQ_HAS_WORLD
@@ -15,6 +16,8 @@ namespace viewseq::cli {
 namespace {
 
 int RunRoutePlace(const Args& args) {
+  const std::string out = args.Require("out");
+  RefuseOutputOverInputs({out, "--out"}, {{args.Require("route"), "--route"}});
   const Route route = ReadRoute(args.Require("route"));
   for (const std::string& warning : ValidateRoute(route)) LogWarning(warning);
   PlacementOptions options;
@@ -34,7 +37,6 @@ int RunRoutePlace(const Args& args) {
       json["locations"][i]["training_poses"] = poses;
     }
   }
-  const std::string out = args.Require("out");
   WriteJsonFileAtomically(out, json);
   int positions = locations.empty() ? 0 : locations.back().position_index + 1;
   std::printf("%zu locations on %d positions along '%s' (%.1f m) -> %s\n", locations.size(),
@@ -61,12 +63,14 @@ const CommandRegistrar kPlace({
 
 #if VIEWSEQ_HAS_WORLD
 int RunRouteExport(const Args& args) {
-  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  const std::string world = args.GetOr("world", "campus");
+  const std::string out = args.Require("out");
+  if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
+  const Scene scene = ResolveWorld(world);
   Route route;
   route.name = args.GetOr("name", "test");
   route.vertices = SceneRoute(scene, route.name);
   route.camera_height_m = args.GetDouble("camera-height", route.camera_height_m);
-  const std::string out = args.Require("out");
   WriteRoute(out, route);
   std::printf("route '%s' of world '%s' (%zu vertices, %.1f m) -> %s\n", route.name.c_str(),
               scene.name.c_str(), route.vertices.size(), route.Length(), out.c_str());

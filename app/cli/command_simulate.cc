@@ -1,8 +1,12 @@
 // `viewseq simulate`: drive a route of a world and write a synthetic dataset folder.
 #include <cstdio>
+#include <string>
+#include <utility>
 
 #include "app/cli/command.h"
 #include "engine/core/rng.h"
+#include "engine/io/output_guard.h"
+#include "engine/world/renderer.h"
 #include "engine/world/simulator.h"
 
 namespace viewseq::cli {
@@ -15,14 +19,26 @@ int RunSimulate(const Args& args) {
   const auto route = SceneRoute(scene, route_name);
   const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));
   const std::string out = args.Require("out");
+  // A world that is not built in is a scene file.
+  if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
+  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kDataset, args.Has("force"));
 
   SimulationOptions options;
   const long long width = args.GetInt("width", 1024), height = args.GetInt("height", 512);
-  if (width < 1 || height < 1 || width > 65536 || height > 65536) {
-    throw UsageError("--width and --height must be positive");
+  for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}}) {
+    if (value < 1 || value > 16384) {
+      throw UsageError(std::string("--") + name + " " + std::to_string(value) +
+                       ": must be an integer from 1 to 16384");
+    }
+  }
+  if (width * height > kMaxRenderPixels) {
+    throw UsageError("--width " + std::to_string(width) + " --height " + std::to_string(height) +
+                     ": " + std::to_string(width * height) + " pixels, more than the " +
+                     std::to_string(kMaxRenderPixels) + " (8192x4096) a frame may have");
   }
   if (args.Has("camera")) {
     options.camera = Camera::Parse(*args.Get("camera"));
+    CheckRenderSize(options.camera);
   } else {
     options.camera = Camera::Equirectangular(static_cast<int>(width), static_cast<int>(height));
   }
@@ -60,6 +76,7 @@ const CommandRegistrar kRegistrar({
         {"route", "NAME", "route of the world (campus: acquisition, test)", "acquisition"},
         {"condition", "NAME", "acquisition, test-a or test-b", "acquisition"},
         {"out", "DIR", "dataset folder to write (replaced atomically)", ""},
+        {"force", "", "replace an existing --out that is not a dataset folder", ""},
         {"width", "PX", "equirectangular width", "1024"},
         {"height", "PX", "equirectangular height", "512"},
         {"camera", "SPEC", "another camera instead (e.g. pinhole:640x480:hfov=90)", ""},

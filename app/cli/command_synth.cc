@@ -33,6 +33,23 @@ void WritePngAtomically(const std::filesystem::path& path, const cv::Mat& image)
 
 int RunSynth(const Args& args) {
   const Map map = LoadMap(args.Require("map"));
+  const std::string out = args.Require("out");
+  const std::vector<NamedPath> outputs = {{out, "--out"},
+                                          {args.GetOr("labels", ""), "--labels"},
+                                          {args.GetOr("records", ""), "--records"}};
+  RefuseSameOutputs(outputs);
+  // An image format is chosen by the extension; an unknown one is refused before the view is
+  // computed, not by OpenCV's "could not find encoder" after it.
+  for (const NamedPath& image : {outputs[0], outputs[1]}) {
+    if (!image.path.empty() && image.path.has_extension() &&
+        !cv::haveImageWriter(image.path.string())) {
+      throw UsageError(image.name + " " + image.path.string() +
+                       ": no image format has the extension '" + image.path.extension().string() +
+                       "' (use .png, .jpg, .bmp or .tiff)");
+    }
+  }
+  for (const NamedPath& output : outputs)
+    RefuseOutputOverInputs(output, SynthesisInputs(args, map));
   const Rigid3d pose = ParsePoseArgument(args.Require("pose"));
   const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
   const std::string method = args.GetOr("method", "proposed");
@@ -50,7 +67,6 @@ int RunSynth(const Args& args) {
     throw UsageError("--method must be 'proposed' or 'scaling'");
   }
   for (const std::string& warning : view.warnings) LogWarning(warning);
-  const std::string out = args.Require("out");
   WritePngAtomically(out, view.image);
   if (auto labels = args.Get("labels")) {
     if (view.labels.empty()) throw InputError("--labels: the map's keyframes have no label images");

@@ -2,14 +2,17 @@
 #include <cstdio>
 
 #include "app/cli/command.h"
+#include "engine/io/output_guard.h"
 #include "engine/world/scene.h"
 
 namespace viewseq::cli {
 namespace {
 
 int RunWorldExport(const Args& args) {
-  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  const std::string world = args.GetOr("world", "campus");
   const std::string out = args.Require("out");
+  if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
+  const Scene scene = ResolveWorld(world);
   SaveSceneJson(scene, out);
   std::printf("wrote %s (%zu buildings, %zu trees, %zu props, %zu routes)\n", out.c_str(),
               scene.buildings.size(), scene.trees.size(), scene.props.size(), scene.routes.size());

@@ -2,6 +2,7 @@
 // runs one registered command and maps errors to exit codes (0 ok, 1 failure, 2 bad usage).
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -73,7 +74,17 @@ int Run(int argc, char** argv) {
   std::size_t consumed = 0;
   const Command* command = FindCommand(words, &consumed);
   if (!command) {
-    std::cerr << "viewseq: unknown command '" << words[0] << "' (see viewseq --help)\n";
+    // `viewseq route` alone: name the commands it starts.
+    std::string nested;
+    for (const Command& c : Commands()) {
+      if (c.name.rfind(words[0] + " ", 0) == 0) nested += (nested.empty() ? "" : ", ") + c.name;
+    }
+    if (!nested.empty()) {
+      std::cerr << "viewseq: '" << words[0] << "' needs a subcommand: " << nested
+                << " (see viewseq --help)\n";
+    } else {
+      std::cerr << "viewseq: unknown command '" << words[0] << "' (see viewseq --help)\n";
+    }
     return 2;
   }
   std::vector<std::string> rest(words.begin() + consumed, words.end());
@@ -88,24 +99,38 @@ int Run(int argc, char** argv) {
     FinishTerminalProgress();
     std::cerr << "viewseq: " << LogLevelName(level) << ": " << message << "\n";
   });
+  Args args;
   try {
-    const Args args = ParseArgs(command->options, rest);
+    args = ParseArgs(command->options, rest);
     const int code = command->run(args);
     FinishTerminalProgress();
     return code;
+  } catch (const OptionsError& e) {
+    // An option value out of its range is wrong use of the command line: exit 2, named as
+    // the user typed it.
+    FinishTerminalProgress();
+    std::cerr << "viewseq " << command->name << ": "
+              << UsageMessageForOptionsError(*command, args, e.what()) << "\n";
+    return 2;
   } catch (const UsageError& e) {
     FinishTerminalProgress();
     std::cerr << "viewseq " << command->name << ": " << e.what() << "\n";
     return 2;
   } catch (const InputError& e) {
-    // Bad input (a malformed file, an unknown name, an impossible camera) is the caller's to
-    // fix, like bad usage.
+    // Bad input (a malformed file, an unknown name, an output that is an input): exit 1, like
+    // every other failure; 2 is kept for wrong use of the command line.
     FinishTerminalProgress();
     std::cerr << "viewseq " << command->name << ": error: " << e.what() << "\n";
-    return 2;
+    return 1;
   } catch (const CancelledError&) {
     FinishTerminalProgress();
     std::cerr << "viewseq " << command->name << ": cancelled; nothing was written\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    FinishTerminalProgress();
+    std::cerr << "viewseq " << command->name
+              << ": error: out of memory (an input declares more data than fits; see the "
+                 "inputs given)\n";
     return 1;
   } catch (const std::exception& e) {
     FinishTerminalProgress();

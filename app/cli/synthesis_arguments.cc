@@ -32,6 +32,16 @@ SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera
   return o;
 }
 
+std::vector<NamedPath> SynthesisInputs(const Args& args, const Map& map) {
+  std::vector<NamedPath> inputs = {{args.GetOr("map", ""), "--map"},
+                                   {map.dataset_root, "the map's dataset"},
+                                   {args.GetOr("dataset", ""), "--dataset"}};
+  for (const Keyframe& keyframe : map.keyframes) {
+    inputs.push_back({keyframe.image_path, "keyframe image " + std::to_string(keyframe.id)});
+  }
+  return inputs;
+}
+
 ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera) {
   ScalingOptions o;
   o.camera = camera;

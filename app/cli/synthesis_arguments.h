@@ -4,6 +4,7 @@
 
 #include "app/cli/command.h"
 #include "engine/geometry/camera.h"
+#include "engine/io/output_guard.h"
 #include "engine/mapping/map.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_synthesizer.h"
@@ -18,5 +19,8 @@ namespace viewseq::cli {
 std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map);
 SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera);
 ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera);
+// The inputs of a view synthesis, which no output may replace: the --map folder, the
+// dataset it was built from, every keyframe image and the --dataset folder.
+std::vector<NamedPath> SynthesisInputs(const Args& args, const Map& map);
 
 }  // namespace viewseq::cli

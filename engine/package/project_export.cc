@@ -9,6 +9,8 @@
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/json_util.h"
+#include "engine/io/output_guard.h"
 #include "engine/io/project_file.h"
 #include "engine/mapping/map_io.h"
 #include "engine/package/package_export.h"
@@ -55,27 +57,48 @@ struct RouteFileBeside {
 ExperimentOptions ExperimentOptionsFromSettings(const nlohmann::json& settings,
                                                 const std::string& source) {
   ExperimentOptions o;
-  const nlohmann::json s = settings.is_object() ? settings.value("demo", nlohmann::json::object())
-                                                : nlohmann::json::object();
-  if (!s.is_object()) return o;
-  if (s.value("quick", false)) o = ExperimentOptions::Quick();
-  o.seed = s.value("seed", o.seed);
-  o.view_width = s.value("view_width", o.view_width);
-  o.view_height = s.value("view_height", o.view_height);
-  o.view_hfov_deg = s.value("view_hfov_deg", o.view_hfov_deg);
-  o.window_px = s.value("window_px", o.window_px);
-  o.inputs_per_location = s.value("inputs_per_location", o.inputs_per_location);
-  if (s.contains("filter")) o.filter = FilterOptionsFromJson(s["filter"], source);
-  if (s.contains("location") && s["location"].is_object()) {
-    o.location.encoding =
-        LocationEncodingFromName(s["location"].value("encoding", std::string("onehot")));
+  if (!settings.is_object() || !settings.contains("demo")) return o;
+  const JsonView root(settings, source, "settings");
+  const JsonView s = root.Object("demo");
+  if (s.BoolOr("quick", false)) o = ExperimentOptions::Quick();
+  if (s.Has("seed")) {
+    if (!s.value()["seed"].is_number_unsigned()) s.Fail("seed", "must be a non-negative integer");
+    o.seed = s.value()["seed"].get<std::uint64_t>();
   }
-  if (s.contains("placement") && s["placement"].is_object()) {
-    const nlohmann::json& p = s["placement"];
-    o.placement.spacing_m = p.value("spacing_m", o.placement.spacing_m);
-    o.placement.turn_threshold_deg = p.value("turn_threshold_deg", o.placement.turn_threshold_deg);
-    o.placement.training_views = p.value("training_views", o.placement.training_views);
-    o.placement.training_spacing_m = p.value("training_spacing_m", o.placement.training_spacing_m);
+  o.view_width = s.IntOr("view_width", o.view_width);
+  o.view_height = s.IntOr("view_height", o.view_height);
+  o.view_hfov_deg = s.DoubleOr("view_hfov_deg", o.view_hfov_deg);
+  o.window_px = s.IntOr("window_px", o.window_px);
+  o.inputs_per_location = s.IntOr("inputs_per_location", o.inputs_per_location);
+  if (s.Has("filter")) o.filter = FilterOptionsFromJson(s.value()["filter"], source);
+  if (s.Has("location")) {
+    o.location.encoding =
+        LocationEncodingFromName(s.Object("location").StringOr("encoding", "onehot"));
+  }
+  if (s.Has("placement")) {
+    const JsonView p = s.Object("placement");
+    o.placement.spacing_m = p.DoubleOr("spacing_m", o.placement.spacing_m);
+    o.placement.turn_threshold_deg =
+        p.DoubleOr("turn_threshold_deg", o.placement.turn_threshold_deg);
+    o.placement.training_views = p.IntOr("training_views", o.placement.training_views);
+    o.placement.training_spacing_m =
+        p.DoubleOr("training_spacing_m", o.placement.training_spacing_m);
+  }
+  // Values out of range are the project's fault, not an internal one: name the field there
+  // (a hfov of -5 would otherwise make a package that `package verify` refuses).
+  try {
+    o.Check();
+  } catch (const OptionsError& e) {
+    std::string message = e.what(), field;
+    const std::string prefix = "option '";
+    if (message.rfind(prefix, 0) == 0) {
+      const std::size_t close = message.find('\'', prefix.size());
+      if (close != std::string::npos) {
+        field = message.substr(prefix.size(), close - prefix.size());
+        message = message.substr(close + 2);
+      }
+    }
+    throw InputError(source, 0, "settings.demo" + (field.empty() ? "" : "." + field), message);
   }
   return o;
 }
@@ -90,10 +113,20 @@ ViewMethod ViewMethodFromName(const std::string& name) {
 ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
                                        const Progress& progress) {
   const std::string method_name = ViewMethodName(options.method);
+  RefuseOutputOverInputs({options.out, "--out"}, {{options.project_file, "--project"}});
+  const Project project = ReadProject(options.project_file);
+  // Not even --force replaces the project or a folder it reads.
+  std::vector<NamedPath> inputs = {{options.project_file, "--project"},
+                                   {project.dataset_dir, "the project's dataset"},
+                                   {project.map_dir, "the project's map"}};
+  for (const auto& [name, dir] : project.views_dirs) {
+    inputs.push_back({dir, "the views of route '" + name + "'"});
+    inputs.push_back({dir.parent_path() / "models", "the models of route '" + name + "'"});
+  }
+  RefuseOutputOverInputs({options.out, "--out"}, inputs);
   if (fs::exists(options.out) && !options.force) {
     throw IoError(options.out.string() + ": file exists (use --force to replace it)");
   }
-  const Project project = ReadProject(options.project_file);
   std::optional<Route> route;
   for (const nlohmann::json& j : project.routes) {
     if (j.is_object() && j.value("name", "") == options.route_name) {
@@ -133,14 +166,19 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
     }
     trained.view_method = method_name;
     if (fs::exists(root / "report.json")) {
-      const nlohmann::json report = nlohmann::json::parse(ReadFileToString(root / "report.json"));
-      if (report.contains("methods") && report["methods"].contains(method_name)) {
-        const nlohmann::json& r = report["methods"][method_name];
+      // The figures of the evaluation beside the project; a truncated or mistyped report
+      // is refused naming the file and the field.
+      const fs::path report_file = root / "report.json";
+      const nlohmann::json report = ReadJsonFile(report_file);
+      const JsonView view(report, report_file.string());
+      if (!view.IsObject()) view.Fail("must be a JSON object");
+      if (view.Has("methods") && view.Object("methods").Has(method_name)) {
+        const JsonView r = view.Object("methods").Object(method_name);
         trained.evaluation = {{"source", "report.json"},
-                              {"inputs", r.value("inputs", 0)},
-                              {"recognition_rate", r.value("recognition_rate", 0.0)},
-                              {"highest_score_rate", r.value("highest_score_rate", 0.0)},
-                              {"single_view_accuracy", r.value("single_view_accuracy", 0.0)}};
+                              {"inputs", r.IntOr("inputs", 0)},
+                              {"recognition_rate", r.DoubleOr("recognition_rate", 0.0)},
+                              {"highest_score_rate", r.DoubleOr("highest_score_rate", 0.0)},
+                              {"single_view_accuracy", r.DoubleOr("single_view_accuracy", 0.0)}};
       }
     }
   } else {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -156,6 +157,19 @@ TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
   WriteLocalizeCsv(dir / "result.csv", result, package.manifest);
   EXPECT_TRUE(fs::file_size(dir / "result.csv") > 100);
 
+  // Issue 18, defect 7: an input of the wrong aspect is refused naming its file.
+  fs::create_directories(dir / "square");
+  const fs::path square = dir / "square" / "0.png";
+  ASSERT_TRUE(cv::imwrite(square.string(), cv::Mat(50, 50, CV_8UC3, cv::Scalar(1, 2, 3))));
+  try {
+    LocalizeSequence(navigator, ListNavigationInputs(dir / "square", package.manifest, "", ""),
+                     LocalizeOptions());
+    ADD_FAILURE() << "a square image was localised";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), square.string()) << e.what();
+    EXPECT_NE(std::string(e.what()).find("neither equirectangular"), std::string::npos);
+  }
+
   // An equirectangular input is cut to the package camera.
   const Renderer renderer(trained.scene);
   const RenderResult omni =
@@ -222,6 +236,36 @@ TEST(ProjectExport, ReusesTheProjectsTrainedModels) {
     EXPECT_NE(std::string(e.what()).find("no such route"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ViewMethodFromName("drawn"), OptionsError);
+
+  // Issue 18, defects 4 and 6: a mistyped or out-of-range setting and a truncated report.json
+  // are refused naming the file and the field (were nlohmann's raw type_error, or a package
+  // that `package verify` refuses).
+  options.route_name = report.route.name;
+  auto expect_refused = [&](const std::string& file, const std::string& words) {
+    try {
+      ExportProjectRoute(options);
+      ADD_FAILURE() << "exported; expected: " << words;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+    }
+  };
+  for (const auto& [value, words] :
+       {std::pair{nlohmann::json("wide"), std::string("settings.demo.view_hfov_deg")},
+        std::pair{nlohmann::json(-5.0),
+                  std::string("field 'settings.demo.view_hfov_deg': must be in (10, 170)")}}) {
+    Project bad = project;
+    bad.settings["demo"]["view_hfov_deg"] = value;
+    WriteProject(bad, dir / "bad.vsproj");
+    options.project_file = dir / "bad.vsproj";
+    expect_refused("bad.vsproj", words);
+  }
+  options.project_file = dir / "p.vsproj";
+  std::ofstream(dir / "report.json") << "{\"methods\": {\"actual\": {\"inputs\": ";
+  expect_refused("report.json", "not valid JSON");
+  std::ofstream(dir / "report.json") << R"({"methods": {"actual": {"inputs": "many"}}})";
+  expect_refused("report.json", "methods.actual.inputs");
   fs::remove_all(dir);
 }
 

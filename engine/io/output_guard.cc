@@ -1,0 +1,108 @@
+#include "engine/io/output_guard.h"
+
+#include <system_error>
+
+#include "engine/core/error.h"
+
+namespace viewseq {
+namespace fs = std::filesystem;
+namespace {
+
+// The absolute path with symbolic links resolved as far as the path exists.
+fs::path Resolved(const fs::path& path) {
+  std::error_code error;
+  fs::path absolute = fs::absolute(path, error);
+  if (error) absolute = path;
+  fs::path resolved = fs::weakly_canonical(absolute, error);
+  if (error) resolved = absolute.lexically_normal();
+  // "dir/" and "dir" are one folder.
+  if (!resolved.has_filename() && resolved.has_parent_path()) resolved = resolved.parent_path();
+  return resolved;
+}
+
+// True when `inner` is `outer` or lies below it, component by component.
+bool IsWithin(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+bool SameFile(const fs::path& a, const fs::path& b) {
+  std::error_code error;
+  return fs::exists(a, error) && fs::exists(b, error) && fs::equivalent(a, b, error) && !error;
+}
+
+std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+}  // namespace
+
+void RefuseOutputOverInputs(const NamedPath& output, const std::vector<NamedPath>& inputs) {
+  if (output.path.empty()) return;
+  const fs::path out = Resolved(output.path);
+  for (const NamedPath& input : inputs) {
+    if (input.path.empty()) continue;
+    const fs::path in = Resolved(input.path);
+    if (in == out || SameFile(in, out)) {
+      throw InputError(output.path.string(), 0, "",
+                       output.name + " is the input " + input.name + " (" + Quoted(input.path) +
+                           "); writing it would destroy the input, choose another output");
+    }
+    if (IsWithin(in, out)) {
+      throw InputError(output.path.string(), 0, "",
+                       output.name + " contains the input " + input.name + " (" +
+                           Quoted(input.path) +
+                           "); replacing it would delete the input, choose another output");
+    }
+  }
+}
+
+void RefuseSameOutputs(const std::vector<NamedPath>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].path.empty()) continue;
+    for (std::size_t j = i + 1; j < outputs.size(); ++j) {
+      if (outputs[j].path.empty()) continue;
+      if (Resolved(outputs[i].path) == Resolved(outputs[j].path)) {
+        throw InputError(outputs[j].path.string(), 0, "",
+                         outputs[j].name + " is also the output " + outputs[i].name +
+                             "; give each output its own path");
+      }
+    }
+  }
+}
+
+const char* OutputFolderKindName(OutputFolderKind kind) {
+  switch (kind) {
+    case OutputFolderKind::kMap:
+      return "map folder";
+    case OutputFolderKind::kDataset:
+      return "dataset folder";
+    case OutputFolderKind::kViews:
+      return "views folder";
+  }
+  return "folder";
+}
+
+void RefuseReplacingForeignFolder(const NamedPath& folder, OutputFolderKind kind, bool force) {
+  if (force || folder.path.empty()) return;
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(folder.path, error);
+  if (!fs::exists(status)) return;
+  const std::string hint = "; choose another path or pass --force to replace it";
+  if (!fs::is_directory(status)) {
+    throw InputError(folder.path.string(), 0, "",
+                     folder.name + " exists and is not a folder (would be replaced by a " +
+                         OutputFolderKindName(kind) + ")" + hint);
+  }
+  if (fs::is_empty(folder.path, error) && !error) return;
+  const char* marker = kind == OutputFolderKind::kMap       ? "map.json"
+                       : kind == OutputFolderKind::kDataset ? "dataset.json"
+                                                            : "locations.json";
+  if (fs::is_regular_file(folder.path / marker, error)) return;
+  throw InputError(folder.path.string(), 0, "",
+                   folder.name + " exists and is not a " + OutputFolderKindName(kind) + " (no " +
+                       marker + "); replacing it would delete its files" + hint);
+}
+
+}  // namespace viewseq
