@@ -23,6 +23,7 @@ int RunExport(const Args& args) {
   }
   options.out = fs::absolute(args.Require("out"));
   options.force = args.Has("force");
+  options.signing_key = args.GetOr("sign", "");
   options.generator = std::string("viewseq ") + VIEWSEQ_VERSION;
   const ProjectExportResult result = ExportProjectRoute(options, MakeTerminalProgress());
   FinishTerminalProgress();
@@ -40,7 +41,8 @@ const CommandRegistrar kExport({
      {"route", "NAME", "route of the project", ""},
      {"method", "NAME", "views to package: actual, proposed or scaling", "proposed"},
      {"out", "X.vsroute", "package to write", ""},
-     {"force", "", "replace an existing package", ""}},
+     {"force", "", "replace an existing package", ""},
+     {"sign", "KEY", "sign the package with this private key (viewseq package keygen)", ""}},
     RunExport,
 });
 

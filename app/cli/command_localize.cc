@@ -8,6 +8,7 @@
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/package/navigation_run.h"
+#include "engine/package/package_signature.h"
 #include "engine/package/route_navigator.h"
 #include "engine/package/route_package.h"
 
@@ -28,7 +29,10 @@ int RunLocalize(const Args& args) {
   LocalizeOptions options;
   options.cut_along_route = !args.Has("no-route-cut");
 
+  std::vector<std::string> trusted;
+  if (auto keys = args.Get("trusted")) trusted = ReadTrustedKeys(*keys);
   const RoutePackageContents package = ReadRoutePackage(package_path);
+  if (!trusted.empty()) VerifyRoutePackageSignature(package, trusted, package_path.string());
   RouteNavigator navigator(package);
   const std::vector<NavigationInput> inputs = ListNavigationInputs(
       images, package.manifest, args.GetOr("odometry", ""), args.GetOr("truth", ""), input_options);
@@ -52,7 +56,8 @@ const CommandRegistrar kLocalize({
      {"truth", "CSV", "frame,location rows: the true location of frames (scores the rates)", ""},
      {"truth-radius", "M", "dataset ground truth: distance to count a frame at a location", "1.5"},
      {"no-route-cut", "", "cut equirectangular inputs at the image centre, ignoring odometry", ""},
-     {"out", "result.csv", "per-frame most likely location, its belief, the belief vector", ""}},
+     {"out", "result.csv", "per-frame most likely location, its belief, the belief vector", ""},
+     {"trusted", "KEYS", "refuse the package unless signed by one of these public keys", ""}},
     RunLocalize,
 });
 

@@ -14,6 +14,7 @@
 #include "engine/io/project_file.h"
 #include "engine/mapping/map_io.h"
 #include "engine/package/package_export.h"
+#include "engine/package/package_signature.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 
@@ -118,7 +119,8 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   // Not even --force replaces the project or a folder it reads.
   std::vector<NamedPath> inputs = {{options.project_file, "--project"},
                                    {project.dataset_dir, "the project's dataset"},
-                                   {project.map_dir, "the project's map"}};
+                                   {project.map_dir, "the project's map"},
+                                   {options.signing_key, "--sign"}};
   for (const auto& [name, dir] : project.views_dirs) {
     inputs.push_back({dir, "the views of route '" + name + "'"});
     inputs.push_back({dir.parent_path() / "models", "the models of route '" + name + "'"});
@@ -127,6 +129,9 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   if (fs::exists(options.out) && !options.force) {
     throw IoError(options.out.string() + ": file exists (use --force to replace it)");
   }
+  // The key is read before any training, so a wrong path fails at once.
+  const std::string signing_key =
+      options.signing_key.empty() ? std::string() : ReadSigningKey(options.signing_key);
   std::optional<Route> route;
   for (const nlohmann::json& j : project.routes) {
     if (j.is_object() && j.value("name", "") == options.route_name) {
@@ -205,6 +210,8 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   const RoutePackageContents contents = BuildRoutePackageContents(trained, progress.Sub(0.9, 0.95));
   WriteRoutePackageOptions write;
   write.force = options.force;
+  write.signing_key_pem = signing_key;
+  write.signing_key_source = options.signing_key.string();
   ProjectExportResult result;
   result.out = options.out;
   result.bytes = WriteRoutePackage(contents, options.out, write, progress.Sub(0.95, 1.0));

@@ -27,6 +27,8 @@ struct ProjectExportOptions {
   std::filesystem::path out;  // the .vsroute to write
   bool force = false;         // replace an existing package
   std::string generator = "viewseq";
+  // A private Ed25519 key (viewseq package keygen) to sign the package with; empty: unsigned.
+  std::filesystem::path signing_key;
 };
 
 struct ProjectExportResult {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/package/package_signature.h"
 #include "engine/package/sha256.h"
 #include "engine/package/zip_archive.h"
 
@@ -588,7 +589,13 @@ std::uint64_t WriteRoutePackage(const RoutePackageContents& input,
   for (const auto& [name, data] : contents.files) m.checksums[name] = Sha256Hex(data);
 
   std::vector<ZipEntry> entries;
-  entries.push_back({std::string(kRoutePackageManifestName), ManifestToJson(m).dump(2) + "\n"});
+  const std::string manifest_text = ManifestToJson(m).dump(2) + "\n";
+  entries.push_back({std::string(kRoutePackageManifestName), manifest_text});
+  if (!options.signing_key_pem.empty()) {
+    entries.push_back(
+        {std::string(kRoutePackageSignatureName),
+         SignManifest(manifest_text, options.signing_key_pem, options.signing_key_source)});
+  }
   entries.push_back({readme_name, contents.files[readme_name]});
   for (auto& [name, data] : contents.files) {
     if (name != readme_name) entries.push_back({name, data});
@@ -625,11 +632,21 @@ RoutePackageContents ReadRoutePackageBody(const std::filesystem::path& path,
   }
   RoutePackageContents contents;
   contents.manifest = ManifestFromJson(j, manifest_source);
+  contents.manifest_text = manifest_text;
   if (contents.manifest.checksums.empty()) {
     throw InputError(manifest_source, 0, "files", "lists no checksums");
   }
+  constexpr std::uint64_t kMaxSignatureBytes = 64ull << 10;
   for (const ZipReader::Entry& entry : reader.entries()) {
     if (entry.is_directory() || entry.name == kRoutePackageManifestName) continue;
+    if (entry.name == kRoutePackageSignatureName) {
+      // Signs the manifest, so it cannot be listed in it.
+      if (entry.size > kMaxSignatureBytes) {
+        throw InputError(file, 0, entry.name, "is too large for a signature");
+      }
+      contents.signature = reader.Read(entry);
+      continue;
+    }
     if (!contents.manifest.checksums.count(entry.name)) {
       throw InputError(file, 0, entry.name,
                        "entry is not listed in manifest.json files (added after export?)");
@@ -639,7 +656,10 @@ RoutePackageContents ReadRoutePackageBody(const std::filesystem::path& path,
   for (std::size_t i = 0; i < count; ++i) {
     progress.Update(0.8 * static_cast<double>(i) / static_cast<double>(count), "reading package");
     const ZipReader::Entry& entry = reader.entries()[i];
-    if (entry.is_directory() || entry.name == kRoutePackageManifestName) continue;
+    if (entry.is_directory() || entry.name == kRoutePackageManifestName ||
+        entry.name == kRoutePackageSignatureName) {
+      continue;
+    }
     contents.files[entry.name] = reader.Read(entry);
   }
   progress.Update(0.8, "validating package");
@@ -652,6 +672,12 @@ RoutePackageContents ReadRoutePackageBody(const std::filesystem::path& path,
 
 RoutePackageContents ReadRoutePackage(const std::filesystem::path& path, const Progress& progress) {
   return NameInputOnBadAlloc(path.string(), [&] { return ReadRoutePackageBody(path, progress); });
+}
+
+std::string VerifyRoutePackageSignature(const RoutePackageContents& contents,
+                                        const std::vector<std::string>& trusted_keys,
+                                        const std::string& package) {
+  return VerifyManifestSignature(contents.manifest_text, contents.signature, trusted_keys, package);
 }
 
 std::string DescribeRoutePackage(const RoutePackageContents& contents, std::uint64_t size_bytes) {

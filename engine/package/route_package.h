@@ -98,6 +98,10 @@ struct RoutePackageManifest {
 struct RoutePackageContents {
   RoutePackageManifest manifest;
   std::map<std::string, std::string> files;  // entry name -> bytes
+  // Filled by ReadRoutePackage: the exact bytes of manifest.json and of manifest.sig (empty
+  // for an unsigned package), for VerifyRoutePackageSignature.
+  std::string manifest_text;
+  std::string signature;
 };
 
 // What the header of a libsvm text model says, enough to check it against the manifest.
@@ -130,6 +134,10 @@ std::string RoutePackageReadme(const RoutePackageManifest& manifest);
 
 struct WriteRoutePackageOptions {
   bool force = false;  // replace an existing file
+  // A private Ed25519 key (PEM, package_signature.h) to sign manifest.json with; the
+  // signature is written as the entry manifest.sig. Empty: an unsigned package.
+  std::string signing_key_pem;
+  std::string signing_key_source;  // the key's file, for messages
   void Check() const {}
 };
 
@@ -147,6 +155,13 @@ std::uint64_t WriteRoutePackage(const RoutePackageContents& contents,
 // Throws InputError naming the file and what is wrong; IoError when it cannot be opened.
 RoutePackageContents ReadRoutePackage(const std::filesystem::path& path,
                                       const Progress& progress = {});
+
+// Checks the package's manifest.sig against the trusted public keys (package_signature.h):
+// throws InputError naming `package` when it is unsigned, signed by an untrusted key, or its
+// manifest changed after signing. Returns the signer's key fingerprint.
+std::string VerifyRoutePackageSignature(const RoutePackageContents& contents,
+                                        const std::vector<std::string>& trusted_keys,
+                                        const std::string& package);
 
 // A multi-line human summary (route, locations, camera, grid, method, sizes, evaluation).
 std::string DescribeRoutePackage(const RoutePackageContents& contents, std::uint64_t size_bytes);

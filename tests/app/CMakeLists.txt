@@ -19,9 +19,9 @@ if(NOT VIEWSEQ_GL_TESTS)
   return()
 endif()
 
-# viewseq_add_studio_test(NAME name ARGS arg... [CHECK_PNG file])
+# viewseq_add_studio_test(NAME name ARGS arg... [CHECK_PNG file] [EXIT_CODE n])
 function(viewseq_add_studio_test)
-  cmake_parse_arguments(ARG "" "NAME;CHECK_PNG" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;CHECK_PNG;EXIT_CODE" "ARGS" ${ARGN})
   set(env "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/cache-${ARG_NAME}"
           "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config-${ARG_NAME}"
           "XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data-${ARG_NAME}")
@@ -29,6 +29,11 @@ function(viewseq_add_studio_test)
     add_test(NAME studio/${ARG_NAME}
              COMMAND ${CMAKE_COMMAND} -DSTUDIO=$<TARGET_FILE:viewseq-studio> "-DARGS=${ARG_ARGS}"
                      -DPNG=${ARG_CHECK_PNG} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.cmake)
+  elseif(DEFINED ARG_EXIT_CODE)
+    # An exact exit code, not "any failure".
+    add_test(NAME studio/${ARG_NAME}
+             COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:viewseq-studio> "-DARGS=${ARG_ARGS}"
+                     -DEXPECTED=${ARG_EXIT_CODE} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit_code.cmake)
   else()
     add_test(NAME studio/${ARG_NAME} COMMAND viewseq-studio ${ARG_ARGS})
   endif()
@@ -49,8 +54,6 @@ viewseq_add_studio_test(NAME screenshot_japanese
   CHECK_PNG ${out}/campus_ja.png)
 viewseq_add_studio_test(NAME help ARGS --help)
 # Bad usage exits with code 2, an unreadable path with 1.
-viewseq_add_studio_test(NAME bad_option ARGS --no-such-option)
-set_tests_properties(studio/bad_option PROPERTIES WILL_FAIL TRUE)
+viewseq_add_studio_test(NAME bad_option ARGS --no-such-option EXIT_CODE 2)
 viewseq_add_studio_test(NAME missing_path_fails
-  ARGS ${out}/does-not-exist --screenshot ${out}/never.png)
-set_tests_properties(studio/missing_path_fails PROPERTIES WILL_FAIL TRUE)
+  ARGS ${out}/does-not-exist --screenshot ${out}/never.png EXIT_CODE 1)
