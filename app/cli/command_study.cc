@@ -7,6 +7,7 @@
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
 #include "engine/core/error.h"
+#include "engine/io/output_guard.h"
 #include "engine/localization/study.h"
 
 namespace viewseq::cli {
@@ -36,6 +37,7 @@ std::vector<double> ParseBands(const std::string& text) {
 
 int RunStudyCommand(const Args& args) {
   const std::filesystem::path out = std::filesystem::absolute(args.Require("out"));
+  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kStudy, args.Has("force"));
   StudyOptions options = args.Has("quick") ? StudyOptions::Quick() : StudyOptions();
   options.seeds = static_cast<int>(args.GetInt("seeds", options.seeds));
   options.first_seed = static_cast<std::uint64_t>(
@@ -63,6 +65,7 @@ const CommandRegistrar kStudy({
     "distances, five rungs from actual views to scaling, means over seeds with intervals",
     "",
     {{"out", "DIR", "output folder (report.json, report.md, curves, strips)", ""},
+     {"force", "", "replace an existing --out that is not a study folder", ""},
      {"quick", "", "small images, few frames, two seeds (about two minutes)", ""},
      {"seeds", "N", "number of seeds (each a new world, acquisition, map and traversal)",
       "5 (quick: 2)"},

@@ -2,7 +2,10 @@
 
 #include <system_error>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
 
 namespace viewseq {
 namespace fs = std::filesystem;
@@ -80,6 +83,8 @@ const char* OutputFolderKindName(OutputFolderKind kind) {
       return "dataset folder";
     case OutputFolderKind::kViews:
       return "views folder";
+    case OutputFolderKind::kStudy:
+      return "study folder";
   }
   return "folder";
 }
@@ -98,8 +103,17 @@ void RefuseReplacingForeignFolder(const NamedPath& folder, OutputFolderKind kind
   if (fs::is_empty(folder.path, error) && !error) return;
   const char* marker = kind == OutputFolderKind::kMap       ? "map.json"
                        : kind == OutputFolderKind::kDataset ? "dataset.json"
-                                                            : "locations.json";
-  if (fs::is_regular_file(folder.path / marker, error)) return;
+                       : kind == OutputFolderKind::kViews   ? "locations.json"
+                                                            : "report.json";
+  if (fs::is_regular_file(folder.path / marker, error)) {
+    if (kind != OutputFolderKind::kStudy) return;
+    // A demo folder has a report.json too; a study's says so.
+    try {
+      const nlohmann::json report = nlohmann::json::parse(ReadFileToString(folder.path / marker));
+      if (report.is_object() && report.value("format", "") == "viewseq-study-report") return;
+    } catch (const std::exception&) {
+    }
+  }
   throw InputError(folder.path.string(), 0, "",
                    folder.name + " exists and is not a " + OutputFolderKindName(kind) + " (no " +
                        marker + "); replacing it would delete its files" + hint);

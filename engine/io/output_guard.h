@@ -25,8 +25,9 @@ void RefuseSameOutputs(const std::vector<NamedPath>& outputs);
 
 // The kinds of folder a command replaces as a whole, each recognised by the file it always
 // writes at its top: a map folder (map.json), a dataset folder (dataset.json), a generated
-// views folder (locations.json).
-enum class OutputFolderKind { kMap, kDataset, kViews };
+// views folder (locations.json), a study folder (report.json of format
+// "viewseq-study-report").
+enum class OutputFolderKind { kMap, kDataset, kViews, kStudy };
 const char* OutputFolderKindName(OutputFolderKind kind);
 
 // Refuses to replace what exists at `folder` unless it is an empty folder or a folder of

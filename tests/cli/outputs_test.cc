@@ -103,6 +103,16 @@ TEST_F(CliOutputs, EvaluateOverItsViewsIsRefused) {
       root_ / "views", "is the input --views");
 }
 
+TEST_F(CliOutputs, StudyOntoAFolderOfUserFilesNeedsForce) {
+  // `study` replaces its --out as a whole; a demo folder (its report.json is not a study's)
+  // or user files are not replaced without --force.
+  const fs::path user = root_ / "notes";
+  WriteFileAtomically(user / "thesis.txt", std::string("months of work"));
+  WriteFileAtomically(user / "report.json", std::string(R"({"format": "viewseq-report"})"));
+  ExpectRefused({"study", "--out", user.string(), "--quick"}, user,
+                "--out exists and is not a study folder");
+}
+
 TEST_F(CliOutputs, SimulateReplacesADatasetButNotUserFilesWithoutForce) {
   const fs::path user = root_ / "notes";
   WriteFileAtomically(user / "thesis.txt", std::string("months of work"));
