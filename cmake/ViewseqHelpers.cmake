@@ -2,8 +2,12 @@
 
 # Warnings for every project target; -Werror when VIEWSEQ_WERROR (the dev preset) is on.
 function(viewseq_set_warnings target)
-  # -Wrestrict is off: GCC 12 reports false positives inside std::string at -O2 (GCC PR 105329).
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
+  # -Wrestrict is off: GCC 12 reports false positives inside std::string at -O2 (GCC PR 105329);
+  # clang (the fuzz preset) has no such option.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(VIEWSEQ_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
