@@ -453,8 +453,10 @@ StudyReport RunStudy(const StudyOptions& options, const std::filesystem::path& o
   report.complete = true;
   for (const auto& [band, strip] : strips) {
     if (strip.empty()) continue;
+    // A named reference: clang 14 (the fuzz preset) cannot capture a structured binding.
+    const cv::Mat& image = strip;
     WriteAtomicallyWith(out.staging() / ("strip_" + band + ".png"),
-                        [&](const std::filesystem::path& p) { cv::imwrite(p.string(), strip); });
+                        [&](const std::filesystem::path& p) { cv::imwrite(p.string(), image); });
   }
   for (const char* figure : {"highest_score_rate", "recognition_rate", "recall_at_1"}) {
     const cv::Mat curve = DrawStudyCurve(report, figure);
