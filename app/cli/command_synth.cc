@@ -55,7 +55,7 @@ int RunSynth(const Args& args) {
   const std::string method = args.GetOr("method", "proposed");
   const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
   GeneratedView view;
-  if (method == "proposed") {
+  if (method == "proposed" || method == "ours" || method == "paper") {
     const SynthesisOptions options = SynthesisOptionsFromArgs(args, camera);
     const ViewSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
@@ -64,7 +64,7 @@ int RunSynth(const Args& args) {
     const ScalingSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else {
-    throw UsageError("--method must be 'proposed' or 'scaling'");
+    throw UsageError("--method must be 'proposed' (= ours), 'ours', 'paper' or 'scaling'");
   }
   for (const std::string& warning : view.warnings) LogWarning(warning);
   WritePngAtomically(out, view.image);
@@ -94,12 +94,12 @@ const CommandRegistrar kRegistrar({
         {"pose", "\"x y z qx qy qz qw\"", "world_from_cam in TUM order (camera z forward)", ""},
         {"camera", "SPEC", "pinhole:WxH:hfov=DEG or pinhole:WxH:fx=..,fy=..,cx=..,cy=..",
          "pinhole:640x480:hfov=70"},
-        {"method", "NAME", "proposed or scaling", "proposed"},
+        {"method", "NAME",
+         "proposed (our rules, also 'ours'), paper (the paper's rules) or scaling", "proposed"},
         {"window", "PX", "window edge (proposed)", "32"},
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
-        {"method", "NAME", "synthesis method: ours or paper (the paper's rules)", "ours"},
         {"source", "RULE", "keyframe of a window: nearest or angle (proposed)", "angle"},
         {"sky-5deg", "", "empty windows above the horizon by the 5-degree rule (proposed)", ""},
         {"ground", "", "map windows without points through the ground plane (proposed)", ""},

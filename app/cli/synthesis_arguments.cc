@@ -14,7 +14,9 @@ std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const M
 
 SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera) {
   SynthesisOptions o;
-  ApplySynthesisMethod(SynthesisMethodFromName(args.GetOr("method", "ours")), &o);
+  // `viewseq synth --method proposed` means our rules too.
+  const std::string method = args.GetOr("method", "ours");
+  ApplySynthesisMethod(SynthesisMethodFromName(method == "proposed" ? "ours" : method), &o);
   o.camera = camera;
   o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
   o.min_points_per_window = static_cast<int>(args.GetInt("min-points", o.min_points_per_window));
