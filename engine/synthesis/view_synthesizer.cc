@@ -691,11 +691,9 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         }
       }
     }
-    if (chosen >= 0) {
-      // chosen by the line-of-sight rule
-    } else if (sees(nearest, true)) {
+    if (chosen < 0 && sees(nearest, true)) {
       chosen = nearest;
-    } else {
+    } else if (chosen < 0) {
       sort_by_score();
       for (int k : order) {
         if (sees(k, true)) {
