@@ -66,7 +66,7 @@ const CommandRegistrar kStudy({
     "",
     {{"out", "DIR", "output folder (report.json, report.md, curves, strips)", ""},
      {"force", "", "replace an existing --out that is not a study folder", ""},
-     {"quick", "", "small images, few frames, two seeds (about two minutes)", ""},
+     {"quick", "", "small images, few frames, two seeds (2-4 minutes)", ""},
      {"seeds", "N", "number of seeds (each a new world, acquisition, map and traversal)",
       "5 (quick: 2)"},
      {"first-seed", "N", "first seed", "1"},
