@@ -177,6 +177,7 @@ struct SeedContext {
   const Renderer* renderer = nullptr;
   const Map* map = nullptr;
   std::vector<Rigid3d> truth;
+  double camera_height_m = 1.2;  // of the acquisition camera, and so of every route
   const DepthPanoramas* panoramas = nullptr;
   const ViewSynthesizer* product = nullptr;
   const ViewSynthesizer* perfect = nullptr;
@@ -232,7 +233,7 @@ StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& option
   Route route;
   route.name = "band-" + band;
   route.vertices = vertices;
-  route.camera_height_m = 1.2;
+  route.camera_height_m = seed.camera_height_m;
   const std::vector<Location> locations =
       StandableLocations(*seed.scene, route, options, &out.dropped_locations);
   out.locations = static_cast<int>(locations.size());
@@ -374,6 +375,7 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
   context.renderer = &renderer;
   context.map = &map;
   for (const VehiclePose& v : simulation.truth) context.truth.push_back(v.world_from_cam);
+  context.camera_height_m = sim.drive.camera_height_m;
   progress.Update(0.35, "depth panoramas");
   const DepthPanoramas panoramas =
       RenderDepthPanoramas(renderer, context.truth, study.depth_frame_step, study.depth_width);
