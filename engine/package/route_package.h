@@ -14,6 +14,7 @@
 #include "engine/core/progress.h"
 #include "engine/geometry/camera.h"
 #include "engine/geometry/rigid3d.h"
+#include "engine/recognition/libsvm_model_text.h"
 
 namespace viewseq {
 
@@ -103,20 +104,6 @@ struct RoutePackageContents {
   std::string manifest_text;
   std::string signature;
 };
-
-// What the header of a libsvm text model says, enough to check it against the manifest.
-struct LibsvmModelInfo {
-  std::string svm_type;
-  std::string kernel_type;
-  int nr_class = 0;
-  int total_sv = 0;
-  std::vector<int> labels;
-  int max_feature_index = 0;  // largest index used by any support vector (1-based)
-};
-
-// Parses a libsvm text model (header and support vectors). Throws InputError naming `source`,
-// the line and the field when it is malformed.
-LibsvmModelInfo InspectLibsvmModel(std::string_view text, const std::string& source);
 
 // manifest.json <-> manifest. ManifestFromJson checks the format name and the version rule
 // first, then every field; it throws InputError naming `source` and the field.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -16,6 +17,7 @@
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
 #include "engine/recognition/file_util.h"
+#include "engine/recognition/libsvm_model_text.h"
 
 namespace viewseq {
 namespace {
@@ -323,14 +325,18 @@ void SvmClassifier::Save(const std::filesystem::path& path) const {
 
 SvmClassifier SvmClassifier::Load(const std::filesystem::path& path, int dimension) {
   SilenceLibsvm();
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, "", "SVM model file is missing or unreadable");
   std::string first;
   in >> first;
   if (first != "svm_type") {
     throw InputError(path.string(), 1, "svm_type", "not a libsvm model file");
   }
+  in.seekg(0);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.close();
+  // libsvm's reader trusts the file: a truncated model crashes it.
+  InspectLibsvmModel(text, path.string());
   SvmClassifier result;
   result.model_.reset(svm_load_model(path.c_str()));
   if (!result.model_) {

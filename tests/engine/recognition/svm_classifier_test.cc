@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -107,6 +108,36 @@ TEST(SvmClassifier, SaveLoadPredictsTheSame) {
     EXPECT_NEAR(loaded.Probabilities(r)[0], svm.Probabilities(r)[0], 1e-5);
   }
   std::filesystem::remove(path);
+}
+
+// libsvm's own reader crashed on a model cut short (the fuzzer's finding in
+// tests/fuzz/findings/object_model); every cut of a real model is refused with the file named.
+TEST(SvmClassifier, ATruncatedModelIsRefusedBeforeLibsvmReadsIt) {
+  std::vector<std::vector<double>> rows;
+  std::vector<int> labels;
+  MakeBlobs(30, 3, rows, labels);
+  SvmTrainOptions options;
+  options.cross_validate = false;
+  const auto path = TempPath("whole.svm");
+  SvmClassifier::Train(rows, labels, options).Save(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 200u);
+  const auto cut = TempPath("cut.svm");
+  for (const double fraction : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    {
+      std::ofstream out(cut, std::ios::binary);
+      out << text.substr(0, static_cast<std::size_t>(fraction * text.size()));
+    }
+    try {
+      SvmClassifier::Load(cut, 4);
+      ADD_FAILURE() << "a model cut at " << fraction << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("cut.svm"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(cut);
 }
 
 TEST(SvmClassifier, BinaryDecisionValueFavoursPositiveLabel) {
