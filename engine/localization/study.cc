@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <set>
 
@@ -49,8 +50,10 @@ void StudyOptions::Check() const {
   CheckOption(!bands_m.empty() || include_test_route, "bands", "must name at least one route");
   std::set<double> unique;
   for (double b : bands_m) {
+    char band[32];
+    std::snprintf(band, sizeof(band), "%g", b);
     CheckOption(std::isfinite(b) && b >= 0 && b <= kMaxBandM, "bands",
-                "a band of " + std::to_string(b) + " m is outside [0, " +
+                std::string("a band of ") + band + " m is outside [0, " +
                     std::to_string(static_cast<int>(kMaxBandM)) +
                     "] m (the campus square's width)");
     CheckOption(unique.insert(b).second, "bands", "a band is given twice");
