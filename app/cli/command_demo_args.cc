@@ -25,4 +25,21 @@ void ApplyLearningArgs(const Args& args, ExperimentOptions& o) {
   o.filter.nonzero_epsilon = args.GetDouble("epsilon", o.filter.nonzero_epsilon);
 }
 
+std::vector<OptionSpec> WithLearningOptions(std::vector<OptionSpec> own) {
+  const std::vector<OptionSpec> learning = {
+      {"jitter-copies", "N", "photometrically jittered copies per recogniser image", "2"},
+      {"stratified-folds", "", "recogniser cross-validation by random folds, not by condition", ""},
+      {"recognizer-poses", "NAME",
+       "recogniser images: campus (anywhere 5 m or more from the test route) or acquisition "
+       "(the acquisition road only)",
+       "campus"},
+      {"likelihood", "NAME", "location-SVM output as likelihood: probability or decision",
+       "probability"},
+      {"p-stay", "P", "Markov motion model: probability of staying", "0.6"},
+      {"p-advance", "P", "Markov motion model: probability of moving to the next location", "0.38"},
+      {"epsilon", "E", "belief above which a location counts as non-zero", "0.001"}};
+  own.insert(own.end(), learning.begin(), learning.end());
+  return own;
+}
+
 }  // namespace viewseq::cli
