@@ -92,13 +92,18 @@ TEST(SvmClassifier, GroupFoldsHoldOutWholeGroups) {
   EXPECT_THROW(SvmClassifier::Train(rows, labels, o, Progress(), {0, 1}), ComputationError);
 }
 
-TEST(SvmClassifier, SaveLoadPredictsTheSame) {
-  std::vector<std::vector<double>> rows;
+// A model of three blobs with fixed parameters (no cross-validation), and its training rows.
+SvmClassifier BlobModel(std::vector<std::vector<double>>* rows) {
   std::vector<int> labels;
-  MakeBlobs(30, 3, rows, labels);
+  MakeBlobs(30, 3, *rows, labels);
   SvmTrainOptions options;
   options.cross_validate = false;
-  const SvmClassifier svm = SvmClassifier::Train(rows, labels, options);
+  return SvmClassifier::Train(*rows, labels, options);
+}
+
+TEST(SvmClassifier, SaveLoadPredictsTheSame) {
+  std::vector<std::vector<double>> rows;
+  const SvmClassifier svm = BlobModel(&rows);
   const auto path = TempPath("model.svm");
   svm.Save(path);
   const SvmClassifier loaded = SvmClassifier::Load(path, 4);
@@ -114,12 +119,8 @@ TEST(SvmClassifier, SaveLoadPredictsTheSame) {
 // tests/fuzz/findings/object_model); every cut of a real model is refused with the file named.
 TEST(SvmClassifier, ATruncatedModelIsRefusedBeforeLibsvmReadsIt) {
   std::vector<std::vector<double>> rows;
-  std::vector<int> labels;
-  MakeBlobs(30, 3, rows, labels);
-  SvmTrainOptions options;
-  options.cross_validate = false;
   const auto path = TempPath("whole.svm");
-  SvmClassifier::Train(rows, labels, options).Save(path);
+  BlobModel(&rows).Save(path);
   std::ifstream in(path, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 200u);
