@@ -43,6 +43,8 @@ QColor RuleColour(FillRule rule) {
       return QColor(170, 90, 220);
     case FillRule::kNeighbourDepth:
       return QColor(190, 220, 60);
+    case FillRule::kPlaneOnGround:
+      return QColor(20, 150, 140);
   }
   return QColor(230, 30, 30);
 }
@@ -140,7 +142,8 @@ WindowFrustumGeometry ComputeWindowFrustum(const InspectedView& view, int window
   g.valid = true;
   g.window = window;
   g.apex_in_world = view.world_from_cam.translation;
-  g.has_plane = (r.rule == FillRule::kHomography || r.rule == FillRule::kNeighbourDepth) &&
+  g.has_plane = (r.rule == FillRule::kHomography || r.rule == FillRule::kNeighbourDepth ||
+                 r.rule == FillRule::kPlaneOnGround) &&
                 r.plane_depth_m > 0;
   g.point_ids = w.point_ids;
   g.source_keyframe = r.source_keyframe;
@@ -284,7 +287,10 @@ void HomographyInspector::UpdateTints() {
       for (FillRule rule : kAllFillRules) {
         int n = 0;
         for (const InspectedWindow& w : view_.windows) n += w.record.rule == rule ? 1 : 0;
-        if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth)) continue;
+        if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth ||
+                       rule == FillRule::kPlaneOnGround)) {
+          continue;
+        }
         legend +=
             swatch(RuleColour(rule), QStringLiteral("%1 (%2)").arg(FillRuleName(rule)).arg(n));
       }

@@ -26,6 +26,7 @@ ExperimentOptions OptionsFromArgs(const Args& args) {
   o.inputs_per_location =
       static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
   ApplyLearningArgs(args, o);
+  ApplyExperimentBuildArgs(args, o);
   return o;
 }
 
@@ -72,7 +73,7 @@ const CommandRegistrar kDemo({
     "run the paper's experiment from nothing (simulate, map, generate views, train, localise) "
     "and print Table I",
     "",
-    WithLearningOptions(
+    WithExperimentBuildOptions(WithLearningOptions(
         {{"out", "DIR", "output folder (dataset, map, views, models, report, pictures)", ""},
          {"quick", "", "small images and few frames (about a minute)", ""},
          {"seed", "N", "seed of the world, the noise and the SVMs", "1"},
@@ -81,7 +82,7 @@ const CommandRegistrar kDemo({
          {"window-px", "PX", "object-recognition window size", "20 (quick: 10)"},
          {"encoding", "NAME", "location-SVM input: onehot or probabilities", "onehot"},
          {"inputs-per-location", "N", "test inputs around each location", "5"},
-         {"sensitivity", "", "also measure window size, feature set and encoding", ""}}),
+         {"sensitivity", "", "also measure window size, feature set and encoding", ""}})),
     RunDemo,
 });
 

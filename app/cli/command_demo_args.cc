@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 
 namespace viewseq::cli {
@@ -40,6 +41,27 @@ std::vector<OptionSpec> WithLearningOptions(std::vector<OptionSpec> own) {
       {"epsilon", "E", "belief above which a location counts as non-zero", "0.001"}};
   own.insert(own.end(), learning.begin(), learning.end());
   return own;
+}
+
+void ApplyExperimentBuildArgs(const Args& args, ExperimentOptions& o) {
+  ApplySynthesisRuleArgs(args, &o.synthesis);
+  MappingOptions& m = o.mapping;
+  m.min_track_length = static_cast<int>(args.GetInt("min-track", m.min_track_length));
+  m.tracker.features_per_bucket =
+      static_cast<int>(args.GetInt("features-per-bucket", m.tracker.features_per_bucket));
+  m.tracker.max_features = static_cast<int>(args.GetInt("max-features", m.tracker.max_features));
+  m.min_parallax_deg = args.GetDouble("min-parallax", m.min_parallax_deg);
+}
+
+std::vector<OptionSpec> WithExperimentBuildOptions(std::vector<OptionSpec> own) {
+  const std::vector<OptionSpec> mapping = {
+      {"min-track", "N", "map: frames a feature must be tracked to be triangulated", "3"},
+      {"features-per-bucket", "N", "map: corners per detection cell", "24"},
+      {"max-features", "N", "map: tracked features at most", "4000"},
+      {"min-parallax", "DEG", "map: parallax a point needs between its two rays", "2"},
+  };
+  own.insert(own.end(), mapping.begin(), mapping.end());
+  return WithSynthesisRuleOptions(std::move(own));
 }
 
 }  // namespace viewseq::cli

@@ -96,7 +96,7 @@ const CommandRegistrar kRegistrar({
     "generate",
     "generate the views of every location of a route (proposed and scaling)",
     "",
-    {
+    WithSynthesisRuleOptions({
         {"map", "MAP", "map folder", ""},
         {"route", "R.json", "route file", ""},
         {"out", "VIEWS", "output folder (docs/formats.md, Generated views folder)", ""},
@@ -106,11 +106,6 @@ const CommandRegistrar kRegistrar({
         {"window", "PX", "window edge", "32"},
         {"min-points", "N", "points a window needs for a plane (fewer: as without points)", "1"},
         {"method", "NAME", "synthesis method: ours or paper (the paper's rules)", "ours"},
-        {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
-        {"sky-5deg", "",
-         "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
-        {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
-        {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
         {"spacing", "M", "location spacing along the route", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula", "20"},
         {"training", "", "also generate the five training viewpoints per location", ""},
@@ -118,7 +113,7 @@ const CommandRegistrar kRegistrar({
         {"actual-world", "NAME|FILE", "render actual views from this world and compare", ""},
         {"condition", "NAME", "condition of the actual views", "acquisition"},
         {"threads", "N", "worker threads (0 = all cores)", "0"},
-    },
+    }),
     RunGenerate,
 });
 

@@ -46,6 +46,7 @@ int RunStudyCommand(const Args& args) {
   options.include_test_route = !args.Has("no-test-route");
   options.experiment.synthesis_method = SynthesisMethodFromName(args.GetOr("method", "ours"));
   ApplyLearningArgs(args, options.experiment);
+  ApplyExperimentBuildArgs(args, options.experiment);
   try {
     options.Check();
   } catch (const OptionsError& e) {
@@ -64,7 +65,7 @@ const CommandRegistrar kStudy({
     "measure how far from the acquisition road generated views localise: routes at lateral "
     "distances, five rungs from actual views to scaling, means over seeds with intervals",
     "",
-    WithLearningOptions(
+    WithExperimentBuildOptions(WithLearningOptions(
         {{"out", "DIR", "output folder (report.json, report.md, curves, strips)", ""},
          {"force", "", "replace an existing --out that is not a study folder", ""},
          {"quick", "", "small images, few frames, two seeds (2-4 minutes)", ""},
@@ -74,7 +75,7 @@ const CommandRegistrar kStudy({
          {"bands", "LIST", "lateral distances in metres, comma-separated, each in [0, 30]",
           "0,3,6,10,20,30"},
          {"method", "NAME", "how the generated views are made: ours or paper", "ours"},
-         {"no-test-route", "", "leave out the campus test route", ""}}),
+         {"no-test-route", "", "leave out the campus test route", ""}})),
     RunStudyCommand,
 });
 

@@ -89,7 +89,7 @@ const CommandRegistrar kRegistrar({
     "synth",
     "generate the view of a map at a pose (window-wise homographies or scaling)",
     "",
-    {
+    WithSynthesisRuleOptions({
         {"map", "MAP", "map folder", ""},
         {"pose", "\"x y z qx qy qz qw\"", "world_from_cam in TUM order (camera z forward)", ""},
         {"camera", "SPEC", "pinhole:WxH:hfov=DEG or pinhole:WxH:fx=..,fy=..,cx=..,cy=..",
@@ -100,16 +100,12 @@ const CommandRegistrar kRegistrar({
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},
-        {"source", "RULE", "keyframe of a window: nearest or angle (proposed)", "angle"},
-        {"sky-5deg", "", "empty windows above the horizon by the 5-degree rule (proposed)", ""},
-        {"ground", "", "map windows without points through the ground plane (proposed)", ""},
-        {"ground-distance", "M", "ground patches need a keyframe this close (proposed)", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula (scaling)", "20"},
         {"dataset", "DIR", "dataset whose label images are warped along", ""},
         {"out", "V.png", "generated image", ""},
         {"labels", "PNG", "generated label image (needs --dataset with labels)", ""},
         {"records", "records.json", "per-window records (docs/formats.md)", ""},
-    },
+    }),
     RunSynth,
 });
 

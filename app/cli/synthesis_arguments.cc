@@ -23,7 +23,14 @@ SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera
   o.near_m = args.GetDouble("near", o.near_m);
   o.far_m = args.GetDouble("far", o.far_m);
   o.sky_max_angle_deg = args.GetDouble("sky-angle", o.sky_max_angle_deg);
+  ApplySynthesisRuleArgs(args, &o);
+  return o;
+}
+
+void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
+  SynthesisOptions& o = *options;
   if (args.Has("ground")) o.ground_fallback = true;
+  if (args.Has("ground-under-planes")) o.ground_under_planes = true;
   if (args.Has("sky-5deg")) {
     o.sky_from_nearest_panorama = false;
     o.sky_visibility_candidates = 0;
@@ -31,7 +38,23 @@ SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera
   if (auto source = args.Get("source")) o.source_choice = SourceChoiceFromName(*source);
   o.ground_max_source_distance_m =
       args.GetDouble("ground-distance", o.ground_max_source_distance_m);
-  return o;
+  o.line_of_sight_candidates =
+      static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
+}
+
+std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
+  const std::vector<OptionSpec> rules = {
+      {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
+      {"sky-5deg", "",
+       "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
+      {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
+      {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
+      {"ground-under-planes", "",
+       "windows with a plane stand on the ground plane: per pixel the nearer of the two", ""},
+      {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "16"},
+  };
+  own.insert(own.end(), rules.begin(), rules.end());
+  return own;
 }
 
 std::vector<NamedPath> SynthesisInputs(const Args& args, const Map& map) {

@@ -18,6 +18,11 @@ namespace viewseq::cli {
 // --ground-distance, --nominal-depth); a flag a command does not declare keeps its default.
 std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map);
 SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera);
+// The rule flags every synthesising command shares (--source, --sky-5deg, --ground,
+// --ground-distance, --ground-under-planes, --line-of-sight), applied onto `options`, and their
+// `own` options followed by their help lines.
+void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options);
+std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own);
 ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera);
 // The inputs of a view synthesis, which no output may replace: the --map folder, the
 // dataset it was built from, every keyframe image and the --dataset folder.

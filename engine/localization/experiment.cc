@@ -85,6 +85,8 @@ void ExperimentOptions::Check() const {
   location.Check();
   filter.Check();
   placement.Check();
+  mapping.Check();
+  synthesis.Check();
   CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
   // Conditions are world presets; a misspelt name must fail here, before minutes of
   // simulation, not when the recogniser images are rendered.
@@ -138,6 +140,12 @@ nlohmann::json ExperimentOptions::ToJson() const {
           {"acquisition_spacing_m", acquisition_spacing_m},
           {"acquisition_frames", acquisition_frames},
           {"synthesis_method", SynthesisMethodName(synthesis_method)},
+          {"synthesis", SynthesisOptionsToJson(synthesis)},
+          {"mapping",
+           {{"min_track_length", mapping.min_track_length},
+            {"features_per_bucket", mapping.tracker.features_per_bucket},
+            {"max_features", mapping.tracker.max_features},
+            {"min_parallax_deg", mapping.min_parallax_deg}}},
           {"features", features.ToJson()},
           {"recognizer", recognizer.ToJson()},
           {"location", location.ToJson()},
@@ -210,9 +218,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   // Map by visual odometry (not the ground-truth poses).
   report.map_dir = work_dir / "map";
   const Dataset dataset = ReadDataset(report.dataset_dir);
-  MappingOptions mapping;
   MappingReport mapping_report;
-  Map map = BuildMapFromSequence(dataset, mapping, progress.Sub(0.3, 0.5), &mapping_report);
+  Map map = BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.3, 0.5), &mapping_report);
   SaveMap(map, report.map_dir);
   report.extra["mapping"] = mapping_report.ToJson();
   report.extra["mapping"].erase("frame_records");

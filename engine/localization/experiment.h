@@ -16,6 +16,7 @@
 #include "engine/localization/localization_metrics.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
+#include "engine/mapping/visual_odometry.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
@@ -45,6 +46,12 @@ struct ExperimentOptions {
   // How the proposed views are generated (`--method`): ours (the library defaults) or the
   // paper's method.
   SynthesisMethod synthesis_method = SynthesisMethod::kOurs;
+  // The synthesis settings of `ours` (the library defaults, changed by the synthesis flags of
+  // demo and study); `paper` applies the paper's rules over them. The camera and window size
+  // always come from the view fields above.
+  SynthesisOptions synthesis;
+  // Map building of the acquisition (the library defaults, changed by the mapping flags).
+  MappingOptions mapping;
   FeatureOptions features;
   ObjectRecognizerOptions recognizer;
   LocationModelsOptions location;

@@ -213,8 +213,10 @@ namespace viewseq {
 
 SynthesisOptions ExperimentSynthesisOptions(const ExperimentOptions& options,
                                             const Camera& camera) {
-  SynthesisOptions synthesis;
-  ApplySynthesisMethod(options.synthesis_method, &synthesis);
+  SynthesisOptions synthesis = options.synthesis;
+  if (options.synthesis_method == SynthesisMethod::kPaper) {
+    ApplySynthesisMethod(SynthesisMethod::kPaper, &synthesis);
+  }
   synthesis.camera = camera;
   synthesis.window_px = options.window_px;
   return synthesis;

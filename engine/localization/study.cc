@@ -369,9 +369,8 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
                                                     sim, dataset_dir, progress.Sub(0.0, 0.25));
   const Dataset dataset = ReadDataset(dataset_dir);
   MappingReport mapping_report;
-  const MappingOptions mapping_options;
   const Map map =
-      BuildMapFromSequence(dataset, mapping_options, progress.Sub(0.25, 0.35), &mapping_report);
+      BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.25, 0.35), &mapping_report);
   out.map_points = static_cast<int>(map.points.size());
   SeedContext context;
   context.scene = &scene;

@@ -115,7 +115,8 @@ Map PerfectGeometryMap(const std::vector<Keyframe>& keyframes, const std::vector
   for (Keyframe& k : map.keyframes) {
     if (k.id >= 0 && k.id < static_cast<int>(truth.size())) k.world_from_cam = truth[k.id];
   }
-  map.provenance = {{"method", "rendered_depth_true_poses"}};
+  // The campus ground is the plane z = 0.
+  map.provenance = {{"method", "rendered_depth_true_poses"}, {"ground_height_m", 0.0}};
   for (std::size_t k = 0; k < panoramas.depth.size(); k += static_cast<std::size_t>(frame_step)) {
     const cv::Mat& depth = panoramas.depth[k];
     for (int v = pixel_step / 2; v < depth.rows; v += pixel_step) {

@@ -3,6 +3,8 @@
 #include <limits>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/geometry/camera.h"
 
 namespace viewseq {
@@ -92,6 +94,11 @@ struct SynthesisOptions {
   // The ground patch is used only when a keyframe within this distance of it sees it whole:
   // farther keyframes see it at a grazing angle, often behind hedges and kerbs.
   double ground_max_source_distance_m = 10.0;
+  // Windows with a plane stand on the ground: each pixel takes the nearer of the window's
+  // plane and the ground plane (rule plane_on_ground), so the paving in front of a trunk or a
+  // wall is mapped as ground, not pasted at the depth of what stands behind it. Needs the
+  // ground plane (ground_height_m or the map's); off without one.
+  bool ground_under_planes = false;
 
   // Throws OptionsError naming the field.
   void Check() const;
@@ -110,6 +117,11 @@ SynthesisMethod SynthesisMethodFromName(const std::string& name);
 // Sets the fields the method decides (source rule, plane depth, line of sight, sky rules,
 // ground); leaves the camera, window, depth range, grids and colours.
 void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options);
+
+// "nearest" or "angle"; throws InputError for another name.
+SourceChoice SourceChoiceFromName(const std::string& name);
+// The method-deciding fields and the window grid, for reports (not read back).
+nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& options);
 
 // Options of the scaling baseline.
 struct ScalingOptions {

@@ -36,8 +36,18 @@ const char* FillRuleName(FillRule rule) {
       return "scaling";
     case FillRule::kNeighbourDepth:
       return "neighbour_depth";
+    case FillRule::kPlaneOnGround:
+      return "plane_on_ground";
   }
   return "unfilled";
+}
+
+const Eigen::Matrix3d& HomographyAt(const WindowRecord& record, double x, double y) {
+  if (record.rule != FillRule::kPlaneOnGround) return record.homography;
+  const Eigen::Vector3d pixel(x, y, 1.0);
+  return record.ground_inverse_depth.dot(pixel) > record.plane_inverse_depth.dot(pixel)
+             ? record.ground_homography
+             : record.homography;
 }
 
 FillRule FillRuleFromName(const std::string& name) {
@@ -159,99 +169,15 @@ std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Datas
 }
 
 // ---------------------------------------------------------------------------------------------
-// Options
-
-void SynthesisOptions::Check() const {
-  CheckOption(camera.model() == CameraModel::kPinhole, "camera", "must be a pinhole camera");
-  CheckOption(!camera.HasDistortion(), "camera", "must have no distortion");
-  CheckOption(camera.width() > 0 && camera.height() > 0, "camera", "must have a size");
-  CheckOption(window_px >= 1 && window_px <= 4096, "window_px", "must be in [1, 4096]");
-  CheckFinite(near_m, "near_m");
-  CheckFinite(far_m, "far_m");
-  CheckOption(near_m > 0, "near_m", "must be positive");
-  CheckOption(far_m > near_m, "far_m", "must be greater than near_m");
-  CheckOption(min_points_per_window >= 1, "min_points_per_window", "must be at least 1");
-  CheckFinite(sky_max_angle_deg, "sky_max_angle_deg");
-  CheckOption(sky_max_angle_deg >= 0 && sky_max_angle_deg <= 180, "sky_max_angle_deg",
-              "must be in [0, 180]");
-  CheckFinite(bucket_size_m, "bucket_size_m");
-  CheckOption(bucket_size_m >= 0, "bucket_size_m", "must not be negative (0 = the map's)");
-  CheckOption(mapping_grid_px >= 1 && mapping_grid_px <= 64, "mapping_grid_px",
-              "must be in [1, 64]");
-  CheckOption(unfilled_gray >= 0 && unfilled_gray <= 255, "unfilled_gray", "must be in [0, 255]");
-  CheckOption(std::isnan(ground_height_m) || std::isfinite(ground_height_m), "ground_height_m",
-              "must be finite (or NaN: from the map)");
-  CheckOption(sky_visibility_candidates >= 0, "sky_visibility_candidates",
-              "must not be negative (0 = off)");
-  CheckOption(ground_max_source_distance_m > 0, "ground_max_source_distance_m", "must be positive");
-  CheckFinite(front_surface_gap, "front_surface_gap");
-  CheckOption(front_surface_gap > 1, "front_surface_gap", "must be greater than 1");
-  CheckOption(plane_fit_min_points == 0 || plane_fit_min_points >= 3, "plane_fit_min_points",
-              "must be 0 (off) or at least 3");
-  CheckOption(neighbour_depth_min >= 0 && neighbour_depth_min <= 8, "neighbour_depth_min",
-              "must be in [0, 8] (0 = off)");
-  CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
-              "must not be negative (0 = off)");
-  CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
-              "must be in (0, 1)");
-}
-
-const char* SynthesisMethodName(SynthesisMethod method) {
-  return method == SynthesisMethod::kPaper ? "paper" : "ours";
-}
-
-SynthesisMethod SynthesisMethodFromName(const std::string& name) {
-  if (name == "paper") return SynthesisMethod::kPaper;
-  if (name == "ours") return SynthesisMethod::kOurs;
-  throw InputError("unknown synthesis method '" + name + "' (paper or ours)");
-}
-
-void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
-  const SynthesisOptions ours;
-  SynthesisOptions& o = *options;
-  if (method == SynthesisMethod::kOurs) {
-    o.source_choice = ours.source_choice;
-    o.window_depth = ours.window_depth;
-    o.line_of_sight_candidates = ours.line_of_sight_candidates;
-    o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
-    o.sky_visibility_candidates = ours.sky_visibility_candidates;
-    o.plane_fit_min_points = ours.plane_fit_min_points;
-    o.neighbour_depth_min = ours.neighbour_depth_min;
-    o.ground_fallback = ours.ground_fallback;
-    o.ground_max_source_distance_m = ours.ground_max_source_distance_m;
-    return;
-  }
-  o.source_choice = SourceChoice::kNearest;
-  o.window_depth = WindowDepth::kMean;
-  o.line_of_sight_candidates = 0;
-  o.sky_from_nearest_panorama = false;
-  o.sky_visibility_candidates = 0;
-  o.plane_fit_min_points = 0;
-  o.neighbour_depth_min = 0;
-  o.ground_fallback = false;
-}
-
-void ScalingOptions::Check() const {
-  CheckOption(camera.model() == CameraModel::kPinhole && !camera.HasDistortion(), "camera",
-              "must be a pinhole camera without distortion");
-  CheckFinite(nominal_depth_m, "nominal_depth_m");
-  CheckOption(nominal_depth_m > 0, "nominal_depth_m", "must be positive");
-  CheckFinite(max_scale, "max_scale");
-  CheckOption(max_scale >= 1, "max_scale", "must be at least 1");
-}
-
-// ---------------------------------------------------------------------------------------------
 // The synthesizer
-
-SourceChoice SourceChoiceFromName(const std::string& name) {
-  if (name == "nearest") return SourceChoice::kNearest;
-  if (name == "angle") return SourceChoice::kAngle;
-  throw InputError("unknown source choice '" + name + "' (nearest or angle)");
-}
 
 double GroundHeightOfMap(const Map& map) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const nlohmann::json& p = map.provenance;
+  if (p.is_object() && p.contains("ground_height_m") && p["ground_height_m"].is_number()) {
+    const double given = p["ground_height_m"].get<double>();
+    return std::isfinite(given) ? given : nan;
+  }
   if (map.keyframes.empty() || !p.is_object() || p.value("method", "") != "visual_odometry" ||
       !p.value("metric_scale", false) || !p.contains("options") || !p["options"].is_object()) {
     return nan;
@@ -290,7 +216,7 @@ ViewSynthesizer::ViewSynthesizer(const Map& map, std::shared_ptr<const KeyframeI
                             ? options_.bucket_size_m
                             : (map.bucket_size_m > 0 ? map.bucket_size_m : 2.0);
   index_ = BucketIndex(points, bucket);
-  if (options_.ground_fallback) {
+  if (options_.ground_fallback || options_.ground_under_planes) {
     if (std::isfinite(options_.ground_height_m)) {
       ground_z_ = options_.ground_height_m;
     } else {
@@ -504,7 +430,9 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   };
 
   // The ground plane n . X = d in this camera's frame (n pointing away from the camera).
-  const bool with_ground = std::isfinite(ground_z_) && world_from_cam.translation.z() > ground_z_;
+  const bool ground_known = std::isfinite(ground_z_) && world_from_cam.translation.z() > ground_z_;
+  const bool with_ground = ground_known && options_.ground_fallback;
+  const bool planes_on_ground = ground_known && options_.ground_under_planes;
   const Eigen::Vector3d ground_normal = -(R * Eigen::Vector3d::UnitZ());
   const double ground_distance = world_from_cam.translation.z() - ground_z_;
 
@@ -516,6 +444,8 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   // Fitted planes (n . X = d, camera frame) of windows whose front points support one.
   std::vector<Eigen::Vector3d> fitted_normal(rects.size(), Eigen::Vector3d::UnitZ());
   std::vector<double> fitted_distance(rects.size(), nan);
+  // Windows whose front points lie on the ground plane (ground_under_planes): mapped through it.
+  std::vector<char> front_on_ground(rects.size(), 0);
   std::vector<float> depths;
   std::vector<Eigen::Vector3f> front;
   for (std::size_t w = 0; w < rects.size(); ++w) {
@@ -544,6 +474,14 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     const cv::Rect& r = rects[w];
     const Eigen::Vector3d centre_ray((r.x + 0.5 * (r.width - 1) - cx) / fx,
                                      (r.y + 0.5 * (r.height - 1) - cy) / fy, 1.0);
+    if (planes_on_ground) {
+      std::size_t on = 0;
+      for (const Eigen::Vector3f& p : front) {
+        const double off = std::abs(ground_normal.dot(p.cast<double>()) - ground_distance);
+        on += off < std::max(0.25, 0.03 * p.z()) ? 1 : 0;
+      }
+      front_on_ground[w] = 4 * on >= 3 * front.size();
+    }
     Eigen::Vector3d n;
     double d = 0;
     if (FitPlane(front, options_.plane_fit_min_points, centre_ray, &n, &d)) {
@@ -598,7 +536,14 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     bool fitted = std::isfinite(fitted_distance[w]);
     for (int c = 0; c < 4 && fitted; ++c)
       fitted = fitted_normal[w].dot(rays[c].normalized()) > 0.05;
-    if (fitted) {
+    bool points_on_ground = front_on_ground[w];
+    for (int c = 0; c < 4 && points_on_ground; ++c)
+      points_on_ground = ground_normal.dot(rays[c].normalized()) > 0.05;
+    if (points_on_ground) {
+      normal = ground_normal;
+      distance = ground_distance;
+      record.plane_depth_m = plane_depth[w];
+    } else if (fitted) {
       normal = fitted_normal[w];
       distance = fitted_distance[w];
       record.plane_depth_m = plane_depth[w];
@@ -636,10 +581,22 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       ++view.empty_windows;
       continue;
     }
-    // The plane patch: the window's corner rays and centre ray cut by the plane.
+    // A plane standing on the ground: where the ground is nearer along a ray, the ray ends
+    // there.
+    bool on_ground = false;
+    if (planes_on_ground && !ground && !points_on_ground) {
+      for (int c = 0; c < 5 && !on_ground; ++c) {
+        on_ground = ground_normal.dot(rays[c]) / ground_distance > normal.dot(rays[c]) / distance;
+      }
+    }
+    // The plane patch: the window's corner rays and centre ray cut by the plane (or by the
+    // ground where it is nearer).
     Eigen::Vector3d patch_in_world[5];
     for (int c = 0; c < 5; ++c) {
-      patch_in_world[c] = world_from_cam * (distance / normal.dot(rays[c]) * rays[c]);
+      double inverse_depth = normal.dot(rays[c]) / distance;
+      if (on_ground)
+        inverse_depth = std::max(inverse_depth, ground_normal.dot(rays[c]) / ground_distance);
+      patch_in_world[c] = world_from_cam * (rays[c] / inverse_depth);
     }
     // Keyframes on this camera's side of the plane that see the patch (all of it).
     auto sees = [&](int k, bool whole) {
@@ -732,10 +689,21 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
                   &record.source_from_virtual, &record.virtual_K);
     record.homography =
         record.virtual_K * record.source_from_virtual.transpose() * plane_map * K_new_inv;
+    if (on_ground) {
+      record.ground_homography =
+          record.virtual_K * record.source_from_virtual.transpose() *
+          (R_sn + src_from_new.translation * ground_normal.transpose() / ground_distance) *
+          K_new_inv;
+      record.plane_inverse_depth = K_new_inv.transpose() * normal / distance;
+      record.ground_inverse_depth = K_new_inv.transpose() * ground_normal / ground_distance;
+      ++view.plane_on_ground_windows;
+    }
     record.source_keyframe = chosen;
-    record.rule = from_neighbours ? FillRule::kNeighbourDepth : FillRule::kHomography;
+    record.rule = on_ground         ? FillRule::kPlaneOnGround
+                  : from_neighbours ? FillRule::kNeighbourDepth
+                                    : FillRule::kHomography;
     record.patch_fully_visible = whole;
-    record.ground_plane = ground;
+    record.ground_plane = ground || points_on_ground;
     record.plane_normal = normal;
     record.plane_distance_m = distance;
     if (ground) ++view.ground_windows;
@@ -794,7 +762,8 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
 std::optional<Eigen::Vector2d> SourcePixelOf(const WindowRecord& record,
                                              const Camera& source_camera,
                                              const Eigen::Vector2d& pixel) {
-  const Eigen::Vector3d q = record.homography * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
+  const Eigen::Vector3d q =
+      HomographyAt(record, pixel.x(), pixel.y()) * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
   const Eigen::Vector3d ray = record.source_from_virtual * record.virtual_K.inverse() * q;
   return source_camera.Project(ray);
 }
@@ -831,6 +800,11 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
          {"plane_normal", {w.plane_normal.x(), w.plane_normal.y(), w.plane_normal.z()}},
          {"plane_distance_m", w.plane_distance_m},
          {"homography", matrix(w.homography)},
+         {"ground_homography", matrix(w.ground_homography)},
+         {"plane_inverse_depth",
+          {w.plane_inverse_depth.x(), w.plane_inverse_depth.y(), w.plane_inverse_depth.z()}},
+         {"ground_inverse_depth",
+          {w.ground_inverse_depth.x(), w.ground_inverse_depth.y(), w.ground_inverse_depth.z()}},
          {"source_from_virtual", matrix(w.source_from_virtual)},
          {"virtual_K", matrix(w.virtual_K)},
          {"unfilled_pixels", w.unfilled_pixels}});
@@ -845,6 +819,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
           {"points_in_view", view.points_in_view},
           {"empty_windows", view.empty_windows},
           {"ground_windows", view.ground_windows},
+          {"plane_on_ground_windows", view.plane_on_ground_windows},
           {"unfilled_pixels", view.unfilled_pixels},
           {"timings_ms",
            {{"lookup", view.timings.lookup_ms},

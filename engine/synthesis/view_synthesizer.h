@@ -29,11 +29,13 @@ enum class FillRule {
   kUnfilled,               // nothing to fill it from (no keyframes)
   kScaling,                // the scaling baseline's single mapping (ScalingSynthesizer)
   kNeighbourDepth,         // no points: the plane depth its neighbouring windows agree on
+  kPlaneOnGround,          // a plane standing on the ground: per pixel the nearer of the two
 };
 // Every rule, in the order of the enum (legends, name lookup).
-constexpr std::array<FillRule, 6> kAllFillRules = {
-    FillRule::kHomography, FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
-    FillRule::kUnfilled,   FillRule::kScaling,     FillRule::kNeighbourDepth};
+constexpr std::array<FillRule, 7> kAllFillRules = {
+    FillRule::kHomography,   FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
+    FillRule::kUnfilled,     FillRule::kScaling,     FillRule::kNeighbourDepth,
+    FillRule::kPlaneOnGround};
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
 FillRule FillRuleFromName(const std::string& name);
@@ -70,7 +72,18 @@ struct WindowRecord {
   bool ground_plane = false;
   Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
   double plane_distance_m = 0;
+  // Rule kPlaneOnGround: the window's plane stands on the ground plane. A pixel x (homogeneous,
+  // full-image coordinates) is mapped by `ground_homography` when the ground is nearer along its
+  // ray, i.e. when ground_inverse_depth . x > plane_inverse_depth . x (inverse depth of each
+  // plane at x, K^-T n / d), else by `homography`; both lead to the same virtual view.
+  Eigen::Matrix3d ground_homography = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d plane_inverse_depth = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ground_inverse_depth = Eigen::Vector3d::Zero();
 };
+
+// The homography of `record` at the window pixel (x, y): ground_homography where a
+// kPlaneOnGround record's ground is nearer, homography everywhere else.
+const Eigen::Matrix3d& HomographyAt(const WindowRecord& record, double x, double y);
 
 // Wall-clock milliseconds of one Generate call by stage.
 struct SynthesisTimings {
@@ -87,9 +100,10 @@ struct GeneratedView {
   cv::Mat labels;  // CV_8UC1 ObjectClass ids, warped from keyframe labels; empty without them
   std::vector<WindowRecord> windows;  // row-major over the window grid
   int unfilled_pixels = 0;
-  int points_in_view = 0;  // map points inside the view frustum
-  int empty_windows = 0;   // windows filled by a sky rule
-  int ground_windows = 0;  // windows without points filled through the ground plane
+  int points_in_view = 0;           // map points inside the view frustum
+  int empty_windows = 0;            // windows filled by a sky rule
+  int ground_windows = 0;           // windows without points filled through the ground plane
+  int plane_on_ground_windows = 0;  // windows with a plane standing on the ground
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"
 };
@@ -127,9 +141,6 @@ class KeyframeImages {
 // frames whose index equals a keyframe id) when every keyframe has one. Images load lazily.
 std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset);
 
-// "nearest" or "angle"; throws InputError for another name.
-SourceChoice SourceChoiceFromName(const std::string& name);
-
 // World z of the ground plane of a metric visual-odometry map: the median keyframe height
 // minus the camera height the mapping assumed (map provenance). NaN for maps without one.
 double GroundHeightOfMap(const Map& map);
@@ -156,8 +167,6 @@ class ViewSynthesizer {
 
   const SynthesisOptions& options() const { return options_; }
   const BucketIndex& index() const { return index_; }
-  // "nearest" or "angle"; throws InputError for another name.
-  SourceChoice SourceChoiceFromName(const std::string& name);
 
   // World z of the ground plane used for windows without points (NaN: none).
   double ground_z() const { return ground_z_; }

@@ -38,9 +38,9 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Exact source position of a view pixel through the record's mapping.
-bool ExactPosition(const Eigen::Matrix3d& H, const Eigen::Matrix3d& ray_from_virtual_pixel,
+bool ExactPosition(const WindowRecord& record, const Eigen::Matrix3d& ray_from_virtual_pixel,
                    const Camera& source, double x, double y, Eigen::Vector2d* pixel) {
-  const Eigen::Vector3d q = H * Eigen::Vector3d(x, y, 1.0);
+  const Eigen::Vector3d q = HomographyAt(record, x, y) * Eigen::Vector3d(x, y, 1.0);
   const Eigen::Vector3d ray = ray_from_virtual_pixel * q;
   const auto p = source.Project(ray);
   if (!p) return false;
@@ -55,11 +55,11 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
   const cv::Rect& r = record.rect;
   positions->assign(static_cast<std::size_t>(r.area()), Eigen::Vector2f(kNaN, kNaN));
   if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) return;
-  const Eigen::Matrix3d& H = record.homography;
   if (IsPlainPinhole(source)) {
     for (int y = 0; y < r.height; ++y) {
       for (int x = 0; x < r.width; ++x) {
-        const Eigen::Vector3d q = H * Eigen::Vector3d(r.x + x, r.y + y, 1.0);
+        const Eigen::Vector3d q =
+            HomographyAt(record, r.x + x, r.y + y) * Eigen::Vector3d(r.x + x, r.y + y, 1.0);
         if (q.z() <= 1e-12) continue;
         (*positions)[y * r.width + x] =
             Eigen::Vector2f(static_cast<float>(q.x() / q.z()), static_cast<float>(q.y() / q.z()));
@@ -85,7 +85,8 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
   for (std::size_t j = 0; j < ny.size(); ++j) {
     for (std::size_t i = 0; i < nx.size(); ++i) {
       Eigen::Vector2d p;
-      if (!ExactPosition(H, ray_from_virtual_pixel, source, r.x + nx[i], r.y + ny[j], &p)) continue;
+      if (!ExactPosition(record, ray_from_virtual_pixel, source, r.x + nx[i], r.y + ny[j], &p))
+        continue;
       if (equirect) {
         // Keep the longitude continuous inside the window.
         if (std::isnan(reference_u)) {
@@ -96,7 +97,11 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
         }
       }
       grid[j * nx.size() + i] = p;
-      valid[j * nx.size() + i] = 1;
+      // 1: the window's homography, 2: the ground's (kPlaneOnGround); a cell whose nodes
+      // differ crosses the line where the plane meets the ground and is computed per pixel.
+      const bool ground =
+          &HomographyAt(record, r.x + nx[i], r.y + ny[j]) == &record.ground_homography;
+      valid[j * nx.size() + i] = ground ? 2 : 1;
     }
   }
   for (std::size_t j = 0; j + 1 < std::max<std::size_t>(ny.size(), 2); ++j) {
@@ -107,7 +112,8 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
       const int x_begin = nx[i], x_end = nx.size() == 1 ? nx[i] : nx[i1];
       const std::size_t a = j * nx.size() + i, b = j * nx.size() + i1, c = j1 * nx.size() + i,
                         d = j1 * nx.size() + i1;
-      const bool all_valid = valid[a] && valid[b] && valid[c] && valid[d];
+      const bool all_valid =
+          valid[a] && valid[a] == valid[b] && valid[a] == valid[c] && valid[a] == valid[d];
       for (int y = y_begin; y <= y_end; ++y) {
         const double ty = y_end > y_begin ? double(y - y_begin) / (y_end - y_begin) : 0.0;
         for (int x = x_begin; x <= x_end; ++x) {
@@ -116,7 +122,7 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
           if (all_valid) {
             p = (1 - ty) * ((1 - tx) * grid[a] + tx * grid[b]) +
                 ty * ((1 - tx) * grid[c] + tx * grid[d]);
-          } else if (!ExactPosition(H, ray_from_virtual_pixel, source, r.x + x, r.y + y, &p)) {
+          } else if (!ExactPosition(record, ray_from_virtual_pixel, source, r.x + x, r.y + y, &p)) {
             continue;
           }
           (*positions)[y * r.width + x] = p.cast<float>();

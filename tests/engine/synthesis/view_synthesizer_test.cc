@@ -335,6 +335,123 @@ TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   EXPECT_NEAR(GroundHeightOfMap(scene.map), kPlaneZ, 1e-9);
 }
 
+TEST(ViewSynthesizer, PlanesStandOnTheGround) {
+  // The ground of the previous test with sparse points on it. A window whose points lie on
+  // the ground is mapped through the ground plane; a window straddling the edge of the points
+  // keeps its fronto-parallel plane where that is nearer and takes the ground elsewhere.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const double h = kPlaneZ + 1.5;
+  auto down = [&](double x, double y) {
+    return WorldFromCamFromHeading(Eigen::Vector3d(x, y, h), 0.0, DegToRad(-60));
+  };
+  const PlaneMap scene = MakePlaneMap({{equirect, down(0, 0)}, {equirect, down(3, 1)}}, 40000);
+  SynthesisOptions options = SmallOptions();
+  options.ground_height_m = kPlaneZ;
+  const Rigid3d target = down(1.5, 0.5);
+  const cv::Mat actual = RenderScene(options.camera, target, true);
+  const GeneratedView planes = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+  EXPECT_EQ(planes.plane_on_ground_windows, 0);
+  options.ground_under_planes = true;
+  const ViewSynthesizer synthesizer(scene.map, scene.images, options);
+  const GeneratedView on_ground = synthesizer.Generate(target);
+  int rule_windows = 0, ground_windows = 0;
+  double max_pixel_error = 0;
+  for (const WindowRecord& w : on_ground.windows) {
+    if (w.point_count > 0 && w.ground_plane) ++ground_windows;
+    if (w.rule != FillRule::kPlaneOnGround && !(w.point_count > 0 && w.ground_plane)) continue;
+    rule_windows += w.rule == FillRule::kPlaneOnGround ? 1 : 0;
+    // The records still tell where every pixel was sampled.
+    const Camera& source = scene.map.keyframes[w.source_keyframe].camera;
+    const std::vector<Eigen::Vector2d> engine =
+        EngineSamplePositions(w, source, options.mapping_grid_px);
+    for (int y = 0; y < w.rect.height; ++y) {
+      for (int x = 0; x < w.rect.width; ++x) {
+        const auto exact = SourcePixelOf(w, source, Eigen::Vector2d(w.rect.x + x, w.rect.y + y));
+        ASSERT_TRUE(exact.has_value());
+        Eigen::Vector2d e = engine[y * w.rect.width + x];
+        e.x() -= source.width() * std::round((e.x() - exact->x()) / source.width());
+        max_pixel_error = std::max(max_pixel_error, (e - *exact).norm());
+      }
+    }
+  }
+  EXPECT_EQ(rule_windows, on_ground.plane_on_ground_windows);
+  EXPECT_GT(ground_windows, static_cast<int>(on_ground.windows.size()) / 3);
+  EXPECT_LT(max_pixel_error, 0.05);
+  const double ssim_planes = Ssim(planes.image, actual);
+  const double ssim_on_ground = Ssim(on_ground.image, actual);
+  EXPECT_GT(ssim_on_ground, ssim_planes + 0.02) << ssim_planes << " " << ssim_on_ground;
+  std::printf("SSIM planes %.3f, on the ground %.3f; %d ground windows, %d plane-on-ground\n",
+              ssim_planes, ssim_on_ground, ground_windows, rule_windows);
+  EXPECT_EQ(FillRuleFromName("plane_on_ground"), FillRule::kPlaneOnGround);
+}
+
+TEST(ViewSynthesizer, PlaneOnGroundTakesTheNearerSurfacePerPixel) {
+  // Points of a wall 8 m ahead of a camera 1.98 m above the ground, looking level: the windows
+  // at the foot of the wall hold wall points above the line where wall and ground meet and
+  // the ground below it. Every pixel of those windows must be sampled where the nearer of the
+  // two surfaces along its ray projects into the source.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  // The wall's foot is then seen 56.5 px below the centre of the 320x240 view, in the middle of
+  // a row of 32-pixel windows.
+  const double h = kPlaneZ + 1.98;
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, h), 0.0, 0.0);
+  const Rigid3d source_pose = WorldFromCamFromHeading(Eigen::Vector3d(-1.0, 0.7, h), 0.0, 0.0);
+  PlaneMap scene = MakePlaneMap({{equirect, source_pose}}, 0);
+  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d right = target.rotation * Eigen::Vector3d::UnitX();
+  const double wall_m = 8.0;
+  for (double a = -5; a <= 5; a += 0.1) {
+    for (double b = 0.02; b <= 3; b += 0.1) {
+      MapPoint p;
+      p.point_in_world = target.translation + wall_m * forward + a * right +
+                         (kPlaneZ + b - h) * Eigen::Vector3d::UnitZ();
+      scene.map.points.push_back(p);
+    }
+  }
+  SynthesisOptions options = SmallOptions();
+  options.window_px = 32;
+  options.ground_height_m = kPlaneZ;
+  options.ground_under_planes = true;
+  options.line_of_sight_candidates = 0;
+  const GeneratedView view = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+  const Eigen::Matrix3d K_inv = options.camera.K().inverse();
+  int rule_windows = 0, ground_pixels = 0, wall_pixels = 0;
+  double max_error = 0;
+  for (const WindowRecord& w : view.windows) {
+    if (w.rule != FillRule::kPlaneOnGround) continue;
+    ++rule_windows;
+    EXPECT_NEAR(w.plane_depth_m, wall_m, 0.01);
+    for (int y = 0; y < w.rect.height; ++y) {
+      for (int x = 0; x < w.rect.width; ++x) {
+        const Eigen::Vector2d pixel(w.rect.x + x, w.rect.y + y);
+        const Eigen::Vector3d ray = K_inv * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
+        const Eigen::Vector3d ray_in_world = target.rotation * ray;
+        double depth = wall_m;  // along the optical axis (ray.z() == 1)
+        if (ray_in_world.z() < 0) {
+          const double to_ground = (kPlaneZ - h) / ray_in_world.z();
+          if (to_ground < depth) {
+            depth = to_ground;
+            ++ground_pixels;
+          } else {
+            ++wall_pixels;
+          }
+        } else {
+          ++wall_pixels;
+        }
+        const Eigen::Vector3d point = target * (depth * ray);
+        const auto expected = equirect.Project(source_pose.Inverse() * point);
+        const auto sampled = SourcePixelOf(w, equirect, pixel);
+        ASSERT_TRUE(expected && sampled);
+        max_error = std::max(max_error, (*expected - *sampled).norm());
+      }
+    }
+  }
+  EXPECT_GT(rule_windows, 0);
+  EXPECT_GT(ground_pixels, 0);
+  EXPECT_GT(wall_pixels, 0);
+  EXPECT_LT(max_error, 1e-3);
+}
+
 // Keyframes at `poses` with rendered panoramas of the test scene, appended to `map` and
 // `images`.
 void AddPanoramaKeyframes(const std::vector<Rigid3d>& poses, const Camera& camera, Map* map,

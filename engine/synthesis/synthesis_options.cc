@@ -1,0 +1,111 @@
+#include "engine/synthesis/synthesis_options.h"
+
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/core/options.h"
+
+namespace viewseq {
+
+void SynthesisOptions::Check() const {
+  CheckOption(camera.model() == CameraModel::kPinhole, "camera", "must be a pinhole camera");
+  CheckOption(!camera.HasDistortion(), "camera", "must have no distortion");
+  CheckOption(camera.width() > 0 && camera.height() > 0, "camera", "must have a size");
+  CheckOption(window_px >= 1 && window_px <= 4096, "window_px", "must be in [1, 4096]");
+  CheckFinite(near_m, "near_m");
+  CheckFinite(far_m, "far_m");
+  CheckOption(near_m > 0, "near_m", "must be positive");
+  CheckOption(far_m > near_m, "far_m", "must be greater than near_m");
+  CheckOption(min_points_per_window >= 1, "min_points_per_window", "must be at least 1");
+  CheckFinite(sky_max_angle_deg, "sky_max_angle_deg");
+  CheckOption(sky_max_angle_deg >= 0 && sky_max_angle_deg <= 180, "sky_max_angle_deg",
+              "must be in [0, 180]");
+  CheckFinite(bucket_size_m, "bucket_size_m");
+  CheckOption(bucket_size_m >= 0, "bucket_size_m", "must not be negative (0 = the map's)");
+  CheckOption(mapping_grid_px >= 1 && mapping_grid_px <= 64, "mapping_grid_px",
+              "must be in [1, 64]");
+  CheckOption(unfilled_gray >= 0 && unfilled_gray <= 255, "unfilled_gray", "must be in [0, 255]");
+  CheckOption(std::isnan(ground_height_m) || std::isfinite(ground_height_m), "ground_height_m",
+              "must be finite (or NaN: from the map)");
+  CheckOption(sky_visibility_candidates >= 0, "sky_visibility_candidates",
+              "must not be negative (0 = off)");
+  CheckOption(ground_max_source_distance_m > 0, "ground_max_source_distance_m", "must be positive");
+  CheckFinite(front_surface_gap, "front_surface_gap");
+  CheckOption(front_surface_gap > 1, "front_surface_gap", "must be greater than 1");
+  CheckOption(plane_fit_min_points == 0 || plane_fit_min_points >= 3, "plane_fit_min_points",
+              "must be 0 (off) or at least 3");
+  CheckOption(neighbour_depth_min >= 0 && neighbour_depth_min <= 8, "neighbour_depth_min",
+              "must be in [0, 8] (0 = off)");
+  CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
+              "must not be negative (0 = off)");
+  CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
+              "must be in (0, 1)");
+}
+
+const char* SynthesisMethodName(SynthesisMethod method) {
+  return method == SynthesisMethod::kPaper ? "paper" : "ours";
+}
+
+SynthesisMethod SynthesisMethodFromName(const std::string& name) {
+  if (name == "paper") return SynthesisMethod::kPaper;
+  if (name == "ours") return SynthesisMethod::kOurs;
+  throw InputError("unknown synthesis method '" + name + "' (paper or ours)");
+}
+
+void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
+  const SynthesisOptions ours;
+  SynthesisOptions& o = *options;
+  if (method == SynthesisMethod::kOurs) {
+    o.source_choice = ours.source_choice;
+    o.window_depth = ours.window_depth;
+    o.line_of_sight_candidates = ours.line_of_sight_candidates;
+    o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
+    o.sky_visibility_candidates = ours.sky_visibility_candidates;
+    o.plane_fit_min_points = ours.plane_fit_min_points;
+    o.neighbour_depth_min = ours.neighbour_depth_min;
+    o.ground_fallback = ours.ground_fallback;
+    o.ground_max_source_distance_m = ours.ground_max_source_distance_m;
+    o.ground_under_planes = ours.ground_under_planes;
+    return;
+  }
+  o.source_choice = SourceChoice::kNearest;
+  o.window_depth = WindowDepth::kMean;
+  o.line_of_sight_candidates = 0;
+  o.sky_from_nearest_panorama = false;
+  o.sky_visibility_candidates = 0;
+  o.plane_fit_min_points = 0;
+  o.neighbour_depth_min = 0;
+  o.ground_fallback = false;
+  o.ground_under_planes = false;
+}
+
+void ScalingOptions::Check() const {
+  CheckOption(camera.model() == CameraModel::kPinhole && !camera.HasDistortion(), "camera",
+              "must be a pinhole camera without distortion");
+  CheckFinite(nominal_depth_m, "nominal_depth_m");
+  CheckOption(nominal_depth_m > 0, "nominal_depth_m", "must be positive");
+  CheckFinite(max_scale, "max_scale");
+  CheckOption(max_scale >= 1, "max_scale", "must be at least 1");
+}
+
+SourceChoice SourceChoiceFromName(const std::string& name) {
+  if (name == "nearest") return SourceChoice::kNearest;
+  if (name == "angle") return SourceChoice::kAngle;
+  throw InputError("unknown source choice '" + name + "' (nearest or angle)");
+}
+
+nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
+  return {{"window_px", o.window_px},
+          {"window_depth", o.window_depth == WindowDepth::kMean ? "mean" : "front_surface"},
+          {"source_choice", o.source_choice == SourceChoice::kNearest ? "nearest" : "angle"},
+          {"line_of_sight_candidates", o.line_of_sight_candidates},
+          {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
+          {"sky_visibility_candidates", o.sky_visibility_candidates},
+          {"plane_fit_min_points", o.plane_fit_min_points},
+          {"neighbour_depth_min", o.neighbour_depth_min},
+          {"ground_fallback", o.ground_fallback},
+          {"ground_max_source_distance_m", o.ground_max_source_distance_m},
+          {"ground_under_planes", o.ground_under_planes}};
+}
+
+}  // namespace viewseq
