@@ -38,6 +38,9 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (auto source = args.Get("source")) o.source_choice = SourceChoiceFromName(*source);
   o.ground_max_source_distance_m =
       args.GetDouble("ground-distance", o.ground_max_source_distance_m);
+  o.neighbour_bracket_reach =
+      static_cast<int>(args.GetInt("bracket-reach", o.neighbour_bracket_reach));
+  o.neighbour_depth_min = static_cast<int>(args.GetInt("neighbour-depth", o.neighbour_depth_min));
   o.line_of_sight_candidates =
       static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
 }
@@ -51,6 +54,13 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
       {"ground-under-planes", "",
        "windows with a plane stand on the ground plane: per pixel the nearer of the two", ""},
+      {"bracket-reach", "N",
+       "an empty window between two agreeing planes of its row or column at most N windows "
+       "away takes their interpolated depth (0: off)",
+       "0"},
+      {"neighbour-depth", "N",
+       "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
+       "0"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "16"},
   };
   own.insert(own.end(), rules.begin(), rules.end());

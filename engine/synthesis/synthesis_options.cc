@@ -36,6 +36,8 @@ void SynthesisOptions::Check() const {
               "must be 0 (off) or at least 3");
   CheckOption(neighbour_depth_min >= 0 && neighbour_depth_min <= 8, "neighbour_depth_min",
               "must be in [0, 8] (0 = off)");
+  CheckOption(neighbour_bracket_reach >= 0 && neighbour_bracket_reach <= 64,
+              "neighbour_bracket_reach", "must be in [0, 64] (0 = off)");
   CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
               "must not be negative (0 = off)");
   CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
@@ -63,6 +65,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
+    o.neighbour_bracket_reach = ours.neighbour_bracket_reach;
     o.ground_fallback = ours.ground_fallback;
     o.ground_max_source_distance_m = ours.ground_max_source_distance_m;
     o.ground_under_planes = ours.ground_under_planes;
@@ -75,6 +78,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.sky_visibility_candidates = 0;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
+  o.neighbour_bracket_reach = 0;
   o.ground_fallback = false;
   o.ground_under_planes = false;
 }
@@ -103,6 +107,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},
+          {"neighbour_bracket_reach", o.neighbour_bracket_reach},
           {"ground_fallback", o.ground_fallback},
           {"ground_max_source_distance_m", o.ground_max_source_distance_m},
           {"ground_under_planes", o.ground_under_planes}};

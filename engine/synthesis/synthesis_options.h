@@ -51,6 +51,10 @@ struct SynthesisOptions {
   // fronto-parallel plane at their median depth (rule neighbour_depth): the sparse map
   // leaves holes inside surfaces it saw. 0 turns it off.
   int neighbour_depth_min = 0;
+  // An empty window between two windows with planes in its row (or else its column), each at
+  // most this many windows away, whose depths agree within front_surface_gap, takes the depth
+  // interpolated between them (rule neighbour_depth). 0 turns it off.
+  int neighbour_bracket_reach = 0;
   // Window edge in pixels; windows tile the image from the top-left corner (the last row and
   // column may be narrower).
   int window_px = 32;

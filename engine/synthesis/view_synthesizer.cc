@@ -514,6 +514,46 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     }
   }
 
+  if (options_.neighbour_bracket_reach > 0) {
+    // An empty window between two planes of its row (or else of its column), each within
+    // the reach and agreeing within front_surface_gap, takes the depth interpolated between
+    // them: the sparse map leaves holes inside the facades it saw.
+    const int reach = options_.neighbour_bracket_reach;
+    auto bracket = [&](int row, int col, int drow, int dcol) {
+      int steps[2] = {0, 0};
+      double found[2] = {nan, nan};
+      for (int side = 0; side < 2; ++side) {
+        const int sign = side == 0 ? -1 : 1;
+        for (int k = 1; k <= reach; ++k) {
+          const int r2 = row + sign * k * drow, c2 = col + sign * k * dcol;
+          if (r2 < 0 || c2 < 0 || r2 >= grid_rows || c2 >= grid_cols) break;
+          const double d = plane_depth[r2 * grid_cols + c2];
+          if (std::isfinite(d)) {
+            found[side] = d;
+            steps[side] = k;
+            break;
+          }
+        }
+      }
+      if (!std::isfinite(found[0]) || !std::isfinite(found[1])) return nan;
+      if (std::max(found[0], found[1]) >
+          options_.front_surface_gap * std::min(found[0], found[1])) {
+        return nan;
+      }
+      const double t = static_cast<double>(steps[0]) / (steps[0] + steps[1]);
+      return (1 - t) * found[0] + t * found[1];
+    };
+    for (int row = 0; row < grid_rows; ++row) {
+      for (int col = 0; col < grid_cols; ++col) {
+        const int w = row * grid_cols + col;
+        if (std::isfinite(plane_depth[w]) || std::isfinite(neighbour_depth[w])) continue;
+        double d = bracket(row, col, 0, 1);
+        if (!std::isfinite(d)) d = bracket(row, col, 1, 0);
+        neighbour_depth[w] = d;
+      }
+    }
+  }
+
   view.windows.resize(rects.size());
   std::vector<double> distance2(keyframe_count), score(keyframe_count);
   std::vector<int> order;
