@@ -86,6 +86,7 @@ void ExperimentOptions::Check() const {
   filter.Check();
   placement.Check();
   mapping.Check();
+  flow.Check();
   synthesis.Check();
   CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
   // Conditions are world presets; a misspelt name must fail here, before minutes of
@@ -146,6 +147,7 @@ nlohmann::json ExperimentOptions::ToJson() const {
             {"features_per_bucket", mapping.tracker.features_per_bucket},
             {"max_features", mapping.tracker.max_features},
             {"min_parallax_deg", mapping.min_parallax_deg}}},
+          {"flow_points", flow_points ? flow.ToJson() : nlohmann::json(false)},
           {"features", features.ToJson()},
           {"recognizer", recognizer.ToJson()},
           {"location", location.ToJson()},
@@ -220,9 +222,12 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   const Dataset dataset = ReadDataset(report.dataset_dir);
   MappingReport mapping_report;
   Map map = BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.3, 0.5), &mapping_report);
-  SaveMap(map, report.map_dir);
   report.extra["mapping"] = mapping_report.ToJson();
   report.extra["mapping"].erase("frame_records");
+  if (options.flow_points) {
+    report.extra["flow_points"] = AddFlowPoints(options.flow, &map, progress).ToJson();
+  }
+  SaveMap(map, report.map_dir);
   clock.Done("map");
 
   // The test route and its locations, in map coordinates (the odometry starts at the true

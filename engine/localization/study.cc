@@ -369,8 +369,9 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
                                                     sim, dataset_dir, progress.Sub(0.0, 0.25));
   const Dataset dataset = ReadDataset(dataset_dir);
   MappingReport mapping_report;
-  const Map map =
+  Map map =
       BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.25, 0.35), &mapping_report);
+  if (options.flow_points) AddFlowPoints(options.flow, &map, progress.Sub(0.35, 0.35));
   out.map_points = static_cast<int>(map.points.size());
   SeedContext context;
   context.scene = &scene;

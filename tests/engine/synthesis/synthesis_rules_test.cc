@@ -118,6 +118,30 @@ TEST(SynthesisRules, EmptyWindowTakesTheDepthItsNeighboursAgreeOn) {
   EXPECT_NE(mixed.windows[kWindow].rule, FillRule::kNeighbourDepth);
 }
 
+TEST(SynthesisRules, EmptyWindowBetweenTwoPlanesOfItsRowTakesTheirInterpolatedDepth) {
+  // Row 1 of the 4x3 grid: planes at 8 m in column 0 and 9 m in column 3, nothing between.
+  Map map;
+  map.keyframes = {PinholeKeyframe(0, Eigen::Vector3d(0, 0, -1))};
+  map.points.push_back({PointAt(8, 24, 8.0)});
+  map.points.push_back({PointAt(56, 24, 9.0)});
+  SynthesisOptions o = Options();
+  const GeneratedView off = ViewSynthesizer(map, GreyImages(1), o).Generate(Rigid3d());
+  EXPECT_NE(off.windows[kWindow].rule, FillRule::kNeighbourDepth);
+  o.neighbour_bracket_reach = 3;
+  const GeneratedView view = ViewSynthesizer(map, GreyImages(1), o).Generate(Rigid3d());
+  EXPECT_EQ(view.windows[kWindow].rule, FillRule::kNeighbourDepth);
+  EXPECT_NEAR(view.windows[kWindow].plane_depth_m, 8.0 + 1.0 / 3.0, 1e-4);
+  EXPECT_NEAR(view.windows[kWindow + 1].plane_depth_m, 8.0 + 2.0 / 3.0, 1e-4);
+  // Out of reach, or disagreeing (8 m and 30 m), the windows keep the sky rule.
+  o.neighbour_bracket_reach = 1;
+  const GeneratedView short_reach = ViewSynthesizer(map, GreyImages(1), o).Generate(Rigid3d());
+  EXPECT_NE(short_reach.windows[kWindow].rule, FillRule::kNeighbourDepth);
+  o.neighbour_bracket_reach = 3;
+  map.points[1] = {PointAt(56, 24, 30.0)};
+  const GeneratedView mixed = ViewSynthesizer(map, GreyImages(1), o).Generate(Rigid3d());
+  EXPECT_NE(mixed.windows[kWindow].rule, FillRule::kNeighbourDepth);
+}
+
 TEST(SynthesisRules, MethodPresets) {
   SynthesisOptions paper = Options();
   ApplySynthesisMethod(SynthesisMethod::kPaper, &paper);
