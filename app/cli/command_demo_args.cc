@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "app/cli/flow_point_arguments.h"
 #include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 
@@ -51,11 +52,7 @@ void ApplyExperimentBuildArgs(const Args& args, ExperimentOptions& o) {
       static_cast<int>(args.GetInt("features-per-bucket", m.tracker.features_per_bucket));
   m.tracker.max_features = static_cast<int>(args.GetInt("max-features", m.tracker.max_features));
   m.min_parallax_deg = args.GetDouble("min-parallax", m.min_parallax_deg);
-  if (args.Has("flow-points")) o.flow_points = true;
-  o.flow.pixel_step = static_cast<int>(args.GetInt("flow-step", o.flow.pixel_step));
-  o.flow.baseline_m = args.GetDouble("flow-baseline", o.flow.baseline_m);
-  o.flow.pair_every = static_cast<int>(args.GetInt("flow-pair-every", o.flow.pair_every));
-  o.flow.max_round_trip_px = args.GetDouble("flow-round-trip", o.flow.max_round_trip_px);
+  ApplyFlowPointArgs(args, &m);
 }
 
 std::vector<OptionSpec> WithExperimentBuildOptions(std::vector<OptionSpec> own) {
@@ -64,14 +61,9 @@ std::vector<OptionSpec> WithExperimentBuildOptions(std::vector<OptionSpec> own) 
       {"features-per-bucket", "N", "map: corners per detection cell", "24"},
       {"max-features", "N", "map: tracked features at most", "4000"},
       {"min-parallax", "DEG", "map: parallax a point needs between its two rays", "2"},
-      {"flow-points", "", "map: add points from dense optical flow between keyframe pairs", ""},
-      {"flow-step", "PX", "map: flow points on a grid of this step", "8"},
-      {"flow-baseline", "M", "map: baseline of a flow pair", "2"},
-      {"flow-pair-every", "N", "map: every N-th keyframe starts a flow pair", "4"},
-      {"flow-round-trip", "PX", "map: flow there and back must return within this", "0.5"},
   };
   own.insert(own.end(), mapping.begin(), mapping.end());
-  return WithSynthesisRuleOptions(std::move(own));
+  return WithSynthesisRuleOptions(WithFlowPointOptions(std::move(own)));
 }
 
 }  // namespace viewseq::cli

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "app/cli/command.h"
+#include "app/cli/flow_point_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/dataset_io.h"
 #include "engine/io/output_guard.h"
@@ -47,6 +48,7 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.first_frame = static_cast<int>(args.GetInt("first", o.first_frame));
   o.max_frames = static_cast<int>(args.GetInt("frames", o.max_frames));
   o.bucket_size_m = args.GetDouble("bucket-size", o.bucket_size_m);
+  ApplyFlowPointArgs(args, &o);
   o.Check();
   return o;
 }
@@ -122,7 +124,7 @@ const CommandRegistrar kMap({
     "build a map (keyframe poses + 3D points) from a dataset by visual odometry, or from "
     "posed images with --posed",
     "DATASET",
-    {
+    WithFlowPointOptions({
         {"out", "DIR", "map folder to write (replaced atomically)", ""},
         {"force", "", "replace an existing --out that is not a map folder", ""},
         {"posed", "", "use the dataset's known poses (Strecha scenes): SIFT matching", ""},
@@ -146,7 +148,7 @@ const CommandRegistrar kMap({
         {"keyframe-every", "N", "every N-th frame becomes a keyframe", "1"},
         {"bucket-size", "M", "bucket edge recorded for view synthesis", "2"},
         {"pair-window", "N", "posed: match each image with the next N", "3"},
-    },
+    }),
     RunMap,
 });
 

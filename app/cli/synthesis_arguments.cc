@@ -30,7 +30,7 @@ SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera
 void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   SynthesisOptions& o = *options;
   if (args.Has("ground")) o.ground_fallback = true;
-  if (args.Has("ground-under-planes")) o.ground_under_planes = true;
+  if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-5deg")) {
     o.sky_from_nearest_panorama = false;
     o.sky_visibility_candidates = 0;
@@ -52,8 +52,8 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
       {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
-      {"ground-under-planes", "",
-       "windows with a plane stand on the ground plane: per pixel the nearer of the two", ""},
+      {"no-ground-under-planes", "",
+       "windows with a plane do not stand on the ground plane (no plane_on_ground rule)", ""},
       {"bracket-reach", "N",
        "an empty window between two agreeing planes of its row or column at most N windows "
        "away takes their interpolated depth (0: off)",
@@ -61,7 +61,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"neighbour-depth", "N",
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
-      {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "16"},
+      {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
   };
   own.insert(own.end(), rules.begin(), rules.end());
   return own;

@@ -86,7 +86,6 @@ void ExperimentOptions::Check() const {
   filter.Check();
   placement.Check();
   mapping.Check();
-  flow.Check();
   synthesis.Check();
   CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
   // Conditions are world presets; a misspelt name must fail here, before minutes of
@@ -147,7 +146,7 @@ nlohmann::json ExperimentOptions::ToJson() const {
             {"features_per_bucket", mapping.tracker.features_per_bucket},
             {"max_features", mapping.tracker.max_features},
             {"min_parallax_deg", mapping.min_parallax_deg}}},
-          {"flow_points", flow_points ? flow.ToJson() : nlohmann::json(false)},
+          {"flow_points", mapping.flow_points ? mapping.flow.ToJson() : nlohmann::json(false)},
           {"features", features.ToJson()},
           {"recognizer", recognizer.ToJson()},
           {"location", location.ToJson()},
@@ -224,9 +223,6 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   Map map = BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.3, 0.5), &mapping_report);
   report.extra["mapping"] = mapping_report.ToJson();
   report.extra["mapping"].erase("frame_records");
-  if (options.flow_points) {
-    report.extra["flow_points"] = AddFlowPoints(options.flow, &map, progress).ToJson();
-  }
   SaveMap(map, report.map_dir);
   clock.Done("map");
 

@@ -16,7 +16,6 @@
 #include "engine/localization/localization_metrics.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
-#include "engine/mapping/flow_points.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/route/placement.h"
@@ -53,10 +52,6 @@ struct ExperimentOptions {
   SynthesisOptions synthesis;
   // Map building of the acquisition (the library defaults, changed by the mapping flags).
   MappingOptions mapping;
-  // Densify the visual-odometry map with points from dense optical flow between keyframe
-  // pairs (flow_points.h) before generating views.
-  bool flow_points = false;
-  FlowPointOptions flow;
   FeatureOptions features;
   ObjectRecognizerOptions recognizer;
   LocationModelsOptions location;

@@ -371,7 +371,6 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
   MappingReport mapping_report;
   Map map =
       BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.25, 0.35), &mapping_report);
-  if (options.flow_points) AddFlowPoints(options.flow, &map, progress.Sub(0.35, 0.35));
   out.map_points = static_cast<int>(map.points.size());
   SeedContext context;
   context.scene = &scene;

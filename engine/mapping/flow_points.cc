@@ -21,7 +21,9 @@ void FlowPointOptions::Check() const {
   CheckOption(pair_every >= 1, "pair_every", "must be at least 1");
   CheckFinite(baseline_m, "baseline_m");
   CheckOption(baseline_m > 0, "baseline_m", "must be positive");
-  CheckOption(pixel_step >= 1 && pixel_step <= 64, "pixel_step", "must be in [1, 64]");
+  CheckFinite(grid_step_deg, "grid_step_deg");
+  CheckOption(grid_step_deg >= 0.05 && grid_step_deg <= 30, "grid_step_deg",
+              "must be in [0.05, 30]");
   CheckOption(max_round_trip_px > 0, "max_round_trip_px", "must be positive");
   CheckOption(min_parallax_deg > 0 && min_parallax_deg < 90, "min_parallax_deg",
               "must be in (0, 90)");
@@ -34,7 +36,7 @@ void FlowPointOptions::Check() const {
 nlohmann::json FlowPointOptions::ToJson() const {
   return {{"pair_every", pair_every},
           {"baseline_m", baseline_m},
-          {"pixel_step", pixel_step},
+          {"grid_step_deg", grid_step_deg},
           {"max_round_trip_px", max_round_trip_px},
           {"min_parallax_deg", min_parallax_deg},
           {"max_ray_error_px", max_ray_error_px},
@@ -125,10 +127,10 @@ FlowPointReport AddFlowPoints(const FlowPointOptions& options, Map* map, const P
       rows_end =
           static_cast<int>(std::floor(a.rows / 2.0 + options.max_latitude_deg * rows_per_deg));
     }
-    const int step = options.pixel_step;
     // Degrees per pixel: a panorama spans 360 degrees over its width; a pinhole camera about
     // 1 / fx radians per pixel at its centre.
     const double deg_per_px = wrap ? 360.0 / camera.width() : RadToDeg(1.0 / camera.fx());
+    const int step = std::max(1, static_cast<int>(std::lround(options.grid_step_deg / deg_per_px)));
     const double max_ray_error_deg = options.max_ray_error_px * deg_per_px;
     for (int v = rows_begin + step / 2; v < rows_end; v += step) {
       for (int u = step / 2; u < a.cols; u += step) {

@@ -10,18 +10,18 @@
 namespace viewseq {
 
 // Options of AddFlowPoints. Pairs: every `pair_every`-th keyframe with the first later one at
-// least `baseline_m` away. In the first image of a pair a grid of every `pixel_step`-th pixel
+// least `baseline_m` away. In the first image of a pair a grid of pixels `grid_step_deg` apart
 // (rows within `max_latitude_deg` of the horizon for panoramas) is followed by dense optical
 // flow (OpenCV's DIS) into the second and back; a pixel whose round trip misses by more than
 // `max_round_trip_px` is dropped. The two rays at the keyframes' poses are then triangulated
 // (midpoint) and kept when they meet at `min_parallax_deg` or more, each ray within
-// `max_ray_error_px` (in the image's angular resolution) of the point, and the point lies within `max_distance_m` of the first
-// keyframe.
+// `max_ray_error_px` (in the image's angular resolution) of the point, and the point lies within
+// `max_distance_m` of the first keyframe.
 struct FlowPointOptions {
   int pair_every = 4;
-  double baseline_m = 2.0;
-  int pixel_step = 8;
-  double max_round_trip_px = 0.5;
+  double baseline_m = 1.0;
+  double grid_step_deg = 5.625;  // 8 pixels of a 512-pixel-wide panorama, 16 of a 1024 one
+  double max_round_trip_px = 1.0;
   double min_parallax_deg = 3.0;
   double max_ray_error_px = 1.0;
   double max_distance_m = 60.0;

@@ -63,6 +63,9 @@ struct MappingReport {
   std::optional<double> point_error_median_percent;  // of the point's distance
   std::optional<double> point_error_median_m;
   int points_evaluated = 0;
+  // Visual odometry with flow points (FlowPointReport::ToJson); null without. `points` counts
+  // them, the point error above does not (it is that of the tracked points).
+  nlohmann::json flow_points;
   // Posed maps: reprojection error of the points in the images that observe them.
   std::optional<double> reprojection_median_px;
   // Neighbouring-pair relative pose against ground truth (Strecha scenes, pinhole runs).

@@ -54,6 +54,7 @@ std::string Format(double value, int precision = 2) {
 void MappingOptions::Check() const {
   tracker.Check();
   relative_pose.Check();
+  flow.Check();
   CheckOption(max_rotation_disagreement_deg > 0, "max_rotation_disagreement_deg",
               "must be positive");
   CheckOption(min_step_m >= 0, "min_step_m", "must not be negative");
@@ -472,6 +473,11 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       LogWarning(report.warnings.back());
     }
   }
+  if (options.flow_points && !map.keyframes.empty()) {
+    const FlowPointReport flow = AddFlowPoints(options.flow, &map, progress.Sub(0.97, 0.995));
+    report.flow_points = flow.ToJson();
+    report.points = static_cast<int>(map.points.size());
+  }
   report.total_seconds = Seconds(start_time, Clock::now());
 
   nlohmann::json options_json = {
@@ -500,7 +506,8 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       {"max_point_distance_m", options.max_point_distance_m},
       {"keyframe_every", options.keyframe_every},
       {"first_frame", options.first_frame},
-      {"max_frames", options.max_frames}};
+      {"max_frames", options.max_frames},
+      {"flow_points", options.flow_points ? options.flow.ToJson() : nlohmann::json(false)}};
   map.provenance = {{"method", report.method},
                     {"dataset", dataset.root.string()},
                     {"dataset_name", dataset.name},

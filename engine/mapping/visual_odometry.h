@@ -5,6 +5,7 @@
 #include "engine/core/progress.h"
 #include "engine/io/dataset.h"
 #include "engine/mapping/feature_tracker.h"
+#include "engine/mapping/flow_points.h"
 #include "engine/mapping/map.h"
 #include "engine/mapping/mapping_report.h"
 #include "engine/mapping/relative_pose.h"
@@ -53,6 +54,12 @@ struct MappingOptions {
   double max_reprojection_deg = 0.3;  // angular residual in every frame of the track
   double max_point_distance_m = 80;   // from the nearer of the two cameras
   double bucket_size_m = 2.0;         // written to the map for the synthesis index
+  // Densify the map at the end with points from dense optical flow between keyframe pairs
+  // (flow_points.h): the tracked points alone leave most windows of views away from the
+  // acquisition road empty (docs/modules/study.md). The report's point error is that of the
+  // tracked points; the flow points are reported apart.
+  bool flow_points = true;
+  FlowPointOptions flow;
   // Every n-th frame becomes a keyframe of the map (all frames are tracked).
   int keyframe_every = 1;
   // Use frames [first_frame, first_frame + max_frames) (0 = all).

@@ -33,13 +33,13 @@ struct SynthesisOptions {
   // hides the facade behind it, while the mean puts the plane in the air between them.
   WindowDepth window_depth = WindowDepth::kFrontSurface;
   double front_surface_gap = 1.25;
-  // Line of sight for windows with a plane: among the first line_of_sight_candidates
+  // Line of sight for windows with a plane: among the first line_of_sight_candidates (64)
   // keyframes by the source rule that see the whole patch, the first one whose pyramid
   // from its centre through the patch (from 0.5 m up to line_of_sight_fraction of the way)
   // holds no map point: a keyframe that sees another object in front of the patch (from the
   // acquisition road: the tree rows beside it) pastes that object. 0 turns the check off;
   // when no candidate is clear the rule's choice stands.
-  int line_of_sight_candidates = 16;
+  int line_of_sight_candidates = 64;
   double line_of_sight_fraction = 0.85;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
@@ -102,7 +102,7 @@ struct SynthesisOptions {
   // plane and the ground plane (rule plane_on_ground), so the paving in front of a trunk or a
   // wall is mapped as ground, not pasted at the depth of what stands behind it. Needs the
   // ground plane (ground_height_m or the map's); off without one.
-  bool ground_under_planes = false;
+  bool ground_under_planes = true;
 
   // Throws OptionsError naming the field.
   void Check() const;

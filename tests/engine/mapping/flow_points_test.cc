@@ -21,14 +21,15 @@ TEST(FlowPoints, DensifyTheMapWithPointsOnTheTrueSurfaces) {
   testing::SimulatedRunOptions run;
   run.frames = 16;
   const Dataset dataset = testing::WriteSimulatedRun(dir / "dataset", run);
+  MappingOptions mapping;
+  mapping.flow_points = false;
   MappingReport tracked;
-  Map map = BuildMapFromSequence(dataset, MappingOptions(), Progress(), &tracked);
+  Map map = BuildMapFromSequence(dataset, mapping, Progress(), &tracked);
   const std::size_t tracked_points = map.points.size();
+  EXPECT_TRUE(tracked.flow_points.is_null());
 
   FlowPointOptions options;
   options.pair_every = 2;
-  options.baseline_m = 1.0;
-  options.max_round_trip_px = 1.0;
   const FlowPointReport report = AddFlowPoints(options, &map, Progress());
   EXPECT_GT(report.pairs, 4);
   EXPECT_EQ(report.candidates, report.round_trip_failed + report.parallax_failed +
@@ -49,8 +50,17 @@ TEST(FlowPoints, DensifyTheMapWithPointsOnTheTrueSurfaces) {
               *tracked.point_error_median_percent);
   EXPECT_LT(*evaluated.point_error_median_percent, 2 * *tracked.point_error_median_percent + 1.0);
 
+  // Mapping adds them by default (with its own pair spacing) and reports them apart.
+  MappingReport with_flow;
+  const Map densified = BuildMapFromSequence(dataset, MappingOptions(), Progress(), &with_flow);
+  ASSERT_FALSE(with_flow.flow_points.is_null());
+  const int added = with_flow.flow_points["points_added"].get<int>();
+  EXPECT_GT(added, 0);
+  EXPECT_EQ(densified.points.size(), tracked_points + static_cast<std::size_t>(added));
+  EXPECT_EQ(with_flow.points, static_cast<int>(densified.points.size()));
+
   FlowPointOptions bad;
-  bad.pixel_step = 0;
+  bad.grid_step_deg = 0;
   EXPECT_THROW(AddFlowPoints(bad, &map, Progress()), OptionsError);
   Map missing = map;
   missing.keyframes[0].image_path = dir / "no_such_image.png";

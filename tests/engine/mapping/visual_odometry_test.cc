@@ -115,6 +115,7 @@ TEST(VisualOdometry, PlanarMotionKeepsTheCameraOnItsHeightWithoutTilt) {
 TEST(VisualOdometry, TriangulatedPointsLieOnTheTrueSurfaces) {
   const Dataset& dataset = SharedRun();
   MappingOptions options;
+  options.flow_points = false;  // the tracked points (flow points: flow_points_test.cc)
   MappingReport report;
   const Map map = BuildMapFromSequence(dataset, options, Progress(), &report);
   ASSERT_TRUE(report.point_error_median_percent.has_value());

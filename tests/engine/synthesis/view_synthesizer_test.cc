@@ -347,6 +347,7 @@ TEST(ViewSynthesizer, PlanesStandOnTheGround) {
   const PlaneMap scene = MakePlaneMap({{equirect, down(0, 0)}, {equirect, down(3, 1)}}, 40000);
   SynthesisOptions options = SmallOptions();
   options.ground_height_m = kPlaneZ;
+  options.ground_under_planes = false;
   const Rigid3d target = down(1.5, 0.5);
   const cv::Mat actual = RenderScene(options.camera, target, true);
   const GeneratedView planes = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
