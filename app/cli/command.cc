@@ -109,6 +109,10 @@ std::string OptionForField(const Command& command, const std::string& field) {
       {"turn_threshold_deg", {"turn-threshold"}},
       {"p_stay", {"p-stay"}},
       {"p_advance", {"p-advance"}},
+      {"every_s", {"every"}},
+      {"every_m", {"distance"}},
+      {"start_time_s", {"start-time"}},
+      {"rate_hz", {"rate"}},
   };
   std::vector<std::string> candidates;
   if (auto it = kAliases.find(field); it != kAliases.end()) candidates = it->second;

@@ -1,4 +1,4 @@
-viewseq_add_gtest_dir(NAME io LIBS viewseq_io opencv_features2d opencv_imgcodecs)
+viewseq_add_gtest_dir(NAME io LIBS viewseq_io opencv_features2d opencv_imgcodecs opencv_imgproc opencv_videoio)
 
 # The command line's view of the same readers: `viewseq info` on a Strecha scene (the exit
 # code of a path that is neither a dataset nor a scene is checked exactly in tests/cli).
