@@ -2,6 +2,8 @@
 // map from posed images), written as a map folder with report.json.
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
+#include <string>
 
 #include "app/cli/command.h"
 #include "engine/core/error.h"
@@ -43,6 +45,21 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.camera_height_m = args.GetDouble("camera-height", o.camera_height_m);
   o.planar_motion = !args.Has("no-planar");
   o.user_scale_m = args.GetDouble("scale", o.user_scale_m);
+  if (const auto text = args.Get("scale-from")) {
+    std::istringstream in(*text);
+    long long a = 0, b = 0;
+    double metres = 0;
+    std::string rest;
+    if (!(in >> a >> b >> metres) || (in >> rest) || a < 0 || b < 0 || a > 1000000000 ||
+        b > 1000000000) {
+      throw UsageError("--scale-from '" + *text +
+                       "': expected \"FRAME_A FRAME_B METRES\" (two frame numbers and the "
+                       "distance between their camera centres)");
+    }
+    o.scale_from.frame_a = static_cast<int>(a);
+    o.scale_from.frame_b = static_cast<int>(b);
+    o.scale_from.metres = metres;
+  }
   o.keyframe_every = static_cast<int>(args.GetInt("keyframe-every", o.keyframe_every));
   o.first_frame = static_cast<int>(args.GetInt("first", o.first_frame));
   o.max_frames = static_cast<int>(args.GetInt("frames", o.max_frames));
@@ -143,6 +160,8 @@ const CommandRegistrar kMap({
         {"camera-height", "M", "camera height above the ground (odometry is planar)", "1.2"},
         {"no-planar", "", "with odometry: full 6-DOF poses instead of ground-plane motion", ""},
         {"scale", "M", "without odometry: translation per frame pair (0 = unit, up to scale)", "0"},
+        {"scale-from", "\"A B M\"",
+         "without odometry: frames A and B are M metres apart (scale_source: user)", ""},
         {"keyframe-every", "N", "every N-th frame becomes a keyframe", "1"},
         {"bucket-size", "M", "bucket edge recorded for view synthesis", "2"},
         {"pair-window", "N", "posed: match each image with the next N", "3"},

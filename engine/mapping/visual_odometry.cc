@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/core/options.h"
+#include "engine/core/statistics.h"
 #include "engine/mapping/map_evaluation.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/triangulation.h"
@@ -72,6 +73,15 @@ void MappingOptions::Check() const {
   CheckOption(max_point_distance_m > 0, "max_point_distance_m", "must be positive");
   CheckOption(bucket_size_m > 0, "bucket_size_m", "must be positive");
   CheckOption(min_motion_parallax_px >= 0, "min_motion_parallax_px", "must not be negative");
+  if (scale_from.frame_a >= 0 || scale_from.frame_b >= 0 || scale_from.metres != 0) {
+    CheckOption(scale_from.frame_a >= 0 && scale_from.frame_b >= 0, "scale_from",
+                "frames must not be negative");
+    CheckOption(scale_from.frame_a != scale_from.frame_b, "scale_from",
+                "needs two different frames");
+    CheckOption(scale_from.metres > 0 && std::isfinite(scale_from.metres), "scale_from",
+                "the distance must be a positive number of metres");
+    CheckOption(user_scale_m == 0, "scale_from", "cannot be combined with user_scale_m");
+  }
   CheckOption(pose_reference_frames >= 1, "pose_reference_frames", "must be at least 1");
   CheckOption(keyframe_every >= 1, "keyframe_every", "must be at least 1");
   CheckOption(first_frame >= 0, "first_frame", "must not be negative");
@@ -123,9 +133,32 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
   }
   const bool has_odometry = with_odometry == count;
   const bool has_truth = with_truth == count;
-  report.metric_scale = has_odometry || options.user_scale_m > 0;
-  report.scale_source = has_odometry ? "odometry" : (options.user_scale_m > 0 ? "user" : "unit");
-  if (!has_odometry) {
+  const bool scale_from = options.scale_from.frame_a >= 0;
+  if (scale_from) {
+    if (has_odometry) {
+      throw OptionsError(
+          "option 'scale_from' is for sequences without odometry (this dataset's odometry gives "
+          "the scale)");
+    }
+    for (int frame : {options.scale_from.frame_a, options.scale_from.frame_b}) {
+      if (frame < options.first_frame || frame >= end) {
+        throw OptionsError("option 'scale_from' names frame " + std::to_string(frame) +
+                           ", which is not among the frames mapped (" +
+                           std::to_string(options.first_frame) + "-" + std::to_string(end - 1) +
+                           ")");
+      }
+    }
+  }
+  report.metric_scale = has_odometry || options.user_scale_m > 0 || scale_from;
+  report.scale_source =
+      has_odometry ? "odometry" : (options.user_scale_m > 0 || scale_from ? "user" : "unit");
+  if (!has_odometry && scale_from) {
+    report.warnings.push_back(
+        "no odometry: scale from the user's " + Format(options.scale_from.metres, 3) +
+        " m between frames " + std::to_string(options.scale_from.frame_a) + " and " +
+        std::to_string(options.scale_from.frame_b) + "; rotation only from vision");
+    LogWarning(report.warnings.back());
+  } else if (!has_odometry) {
     report.warnings.push_back(
         options.user_scale_m > 0
             ? "no odometry: translation of " + Format(options.user_scale_m, 3) +
@@ -214,6 +247,7 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
   double tracking_seconds = 0;
   std::vector<int> standing_frames;
   std::vector<int> few_feature_frames;
+  std::vector<int> no_translation_frames;  // without odometry: no parallax after rotation
 
   for (int k = options.first_frame; k < end; ++k) {
     const int f = k - options.first_frame;
@@ -274,10 +308,26 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       } else {
         step = (options.user_scale_m > 0 ? options.user_scale_m : 1.0) * (f - reference);
       }
+      // Without odometry nothing else tells a standing (or only rotating) camera from a
+      // moving one: the median flow of the tracked features once the best rotation between
+      // the frames is removed. Below the threshold the translation is not observable and
+      // none is invented.
+      std::optional<Eigen::Matrix3d> rotation_only;
+      double residual_flow_px = 0;
+      if (!has_odometry && b1.size() >= 8) {
+        const Eigen::Matrix3d r = RotationFromBearings(b1, b2);
+        std::vector<double> flow;
+        flow.reserve(b1.size());
+        for (std::size_t i = 0; i < b1.size(); ++i)
+          flow.push_back(BearingAngleDeg(r * b1[i], b2[i]));
+        residual_flow_px = Median(flow) / deg_per_px;
+        if (residual_flow_px < options.min_motion_parallax_px) rotation_only = r;
+      }
       Rigid3d cur_from_prev;
       const std::optional<RelativePoseResult> visual =
-          (has_odometry && step < options.min_step_m) ? std::nullopt
-                                                      : EstimateRelativePose(b1, b2, relative_pose);
+          (has_odometry && step < options.min_step_m) || rotation_only
+              ? std::nullopt
+              : EstimateRelativePose(b1, b2, relative_pose);
       if (visual) {
         record.inliers = static_cast<int>(visual->inliers.size());
         std::vector<bool> inlier(b1.size(), false);
@@ -290,7 +340,13 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
         few_feature_frames.push_back(k);
       }
 
-      if (has_odometry && step < options.min_step_m) {
+      if (rotation_only) {
+        cur_from_prev = Rigid3d(*rotation_only, Eigen::Vector3d::Zero());
+        record.source = PoseSource::kVisual;
+        record.reason = "no translation seen (standing or pure rotation; median flow " +
+                        Format(residual_flow_px) + " px after rotation): position kept";
+        no_translation_frames.push_back(k);
+      } else if (has_odometry && step < options.min_step_m) {
         // Standing still: no baseline; keep the position and take the odometry's rotation.
         cur_from_prev = Rigid3d(odo_cur_from_prev->rotation, Eigen::Vector3d::Zero());
         record.source = PoseSource::kOdometry;
@@ -434,6 +490,43 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
                               "): position kept, odometry rotation used");
     LogWarning(report.warnings.back());
   }
+  // One warning per stretch of frames without translation; a stretch starts at the frame
+  // before its first still pair.
+  for (std::size_t i = 0; i < no_translation_frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < no_translation_frames.size() &&
+           no_translation_frames[j + 1] == no_translation_frames[j] + 1) {
+      ++j;
+    }
+    report.warnings.push_back(
+        "frames " + std::to_string(no_translation_frames[i] - 1) + "-" +
+        std::to_string(no_translation_frames[j]) +
+        ": no translation seen (camera standing or only rotating): position kept, rotation "
+        "from vision");
+    LogWarning(report.warnings.back());
+    i = j + 1;
+  }
+  if (scale_from) {
+    const int a = options.scale_from.frame_a - options.first_frame;
+    const int b = options.scale_from.frame_b - options.first_frame;
+    const double distance = (world_from_cam[static_cast<std::size_t>(b)].translation -
+                             world_from_cam[static_cast<std::size_t>(a)].translation)
+                                .norm();
+    if (!(distance > 1e-9)) {
+      throw ComputationError("--scale-from: frames " + std::to_string(options.scale_from.frame_a) +
+                             " and " + std::to_string(options.scale_from.frame_b) +
+                             " are at one position (no translation seen between them); choose "
+                             "frames the camera moved between");
+    }
+    const double scale = options.scale_from.metres / distance;
+    const Eigen::Vector3d origin = world_from_cam.front().translation;
+    for (Rigid3d& pose : world_from_cam) {
+      pose.translation = origin + scale * (pose.translation - origin);
+    }
+    for (MapPoint& point : map.points) {
+      point.point_in_world = origin + scale * (point.point_in_world - origin);
+    }
+  }
   if (!few_feature_frames.empty()) {
     report.warnings.push_back(std::to_string(few_feature_frames.size()) +
                               " frame(s) with too few tracked features (textureless?), first: "
@@ -501,6 +594,11 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
       {"keyframe_every", options.keyframe_every},
       {"first_frame", options.first_frame},
       {"max_frames", options.max_frames}};
+  if (scale_from) {
+    options_json["scale_from"] = {{"frame_a", options.scale_from.frame_a},
+                                  {"frame_b", options.scale_from.frame_b},
+                                  {"metres", options.scale_from.metres}};
+  }
   map.provenance = {{"method", report.method},
                     {"dataset", dataset.root.string()},
                     {"dataset_name", dataset.name},

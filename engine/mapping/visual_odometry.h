@@ -20,7 +20,11 @@ struct MappingOptions {
   double ransac_threshold_px = 0.5;
   double max_reprojection_px = 1.5;
   // A frame pair whose median parallax (after removing the rotation) is below this many
-  // pixels has no usable baseline: pure rotation, translation not observable.
+  // pixels has no usable baseline: pure rotation, translation not observable. Without
+  // odometry it is tested before the relative pose on the median flow of all tracked
+  // features after the best rotation between the frames: below it, the camera stands or only
+  // rotates, its position is kept and only the rotation is estimated (one warning per
+  // stretch of such frames).
   double min_motion_parallax_px = 0.3;
   // Each frame's pose is estimated against a reference frame up to this many frames back
   // (a longer baseline separates rotation from translation better, and errors chain fewer
@@ -34,6 +38,14 @@ struct MappingOptions {
   double min_step_m = 0.02;
   // Without odometry: translation length per frame pair (0 = unit length, up to scale).
   double user_scale_m = 0;
+  // Without odometry: the scale from the user's measurement that the camera centres of
+  // dataset frames `frame_a` and `frame_b` are `metres` apart (`--scale-from "A B M"`); the
+  // trajectory and points are scaled about the first camera after tracking. Unused when
+  // frame_a < 0.
+  struct ScaleFrom {
+    int frame_a = -1, frame_b = -1;
+    double metres = 0;
+  } scale_from;
   // Camera centre height above the ground (odometry is planar; the map's z is up).
   double camera_height_m = 1.2;
   // With (planar) wheel odometry the vehicle drives on the ground: every pose is kept at

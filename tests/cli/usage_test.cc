@@ -32,6 +32,17 @@ TEST_F(CliUsage, OptionValuesOutOfRangeAreUsageErrorsNamedAsTyped) {
   ExpectExit(2, {"route", "place", "--route"}, root_, "--route needs a value");
 }
 
+TEST_F(CliUsage, AScaleFromThatIsNotTwoFramesAndADistanceIsAUsageError) {
+  ExpectExit(2, {"map", dataset().string(), "--out", (root_ / "m").string(), "--scale-from", "0 x"},
+             root_, "--scale-from '0 x': expected \"FRAME_A FRAME_B METRES\"");
+  ExpectExit(2,
+             {"map", dataset().string(), "--out", (root_ / "m").string(), "--scale-from", "0 2 -3"},
+             root_, "--scale-from 0 2 -3: the distance must be a positive number of metres");
+  ExpectExit(2,
+             {"map", dataset().string(), "--out", (root_ / "m").string(), "--scale-from", "0 7 3"},
+             root_, "names frame 7, which is not among the frames mapped (0-2)");
+}
+
 TEST_F(CliUsage, ACommandGroupNamesItsSubcommands) {
   // Was "unknown command 'route'" though `route place` and `route export` exist.
   ExpectExit(2, {"route"}, root_, "'route' needs a subcommand: route place, route export");
