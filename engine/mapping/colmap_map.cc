@@ -174,13 +174,12 @@ ColmapImportReport ImportColmap(const fs::path& model_dir, const fs::path& image
 ColmapModel ColmapFromMap(const Map& map, int* points_without_view) {
   ColmapModel model;
   std::vector<std::uint32_t> camera_of_keyframe;
+  std::vector<Camera> distinct;  // compared as this program's cameras (no +-0.5 round trip)
   for (const Keyframe& k : map.keyframes) {
-    std::uint32_t id = 0;
-    for (std::size_t c = 0; c < model.cameras.size() && id == 0; ++c) {
-      if (ColmapCameraToCamera(model.cameras[c], "") == k.camera) id = model.cameras[c].id;
-    }
-    if (id == 0) {
-      id = static_cast<std::uint32_t>(model.cameras.size() + 1);
+    const auto found = std::find(distinct.begin(), distinct.end(), k.camera);
+    std::uint32_t id = static_cast<std::uint32_t>(found - distinct.begin()) + 1;
+    if (found == distinct.end()) {
+      distinct.push_back(k.camera);
       model.cameras.push_back(CameraToColmapCamera(k.camera, id));
     }
     camera_of_keyframe.push_back(id);

@@ -187,6 +187,41 @@ TEST_F(ColmapMap, ModelsADatasetCannotHoldAreRefusedByName) {
   EXPECT_FALSE(fs::exists(root_ / "ds"));
 }
 
+TEST(ColmapExport, OneCameraPerDistinctKeyframeCameraAndTheNearestViewsAsTracks) {
+  Map map;
+  const Camera a = Camera::Pinhole(80, 60, 60, 60, 39.7, 29.5);
+  const Camera b = a.WithDistortion(0.01, 0, 0, 0);
+  for (int i = 0; i < 4; ++i) {
+    Keyframe k;
+    k.id = i;
+    k.world_from_cam.translation = Eigen::Vector3d(0, 0, -1.0 * i);  // 0, 1, 2, 3 m back
+    k.camera = i == 2 ? b : a;
+    k.image_path = "/data/f" + std::to_string(i) + ".png";
+    map.keyframes.push_back(k);
+  }
+  MapPoint near;
+  near.point_in_world = Eigen::Vector3d(0.1, 0.1, 3);
+  near.observations = 3;
+  MapPoint behind;  // behind every camera
+  behind.point_in_world = Eigen::Vector3d(0, 0, -10);
+  map.points = {near, behind};
+  int unseen = 0;
+  const ColmapModel model = ColmapFromMap(map, &unseen);
+  ASSERT_EQ(model.cameras.size(), 2u);
+  EXPECT_EQ(model.images[0].camera_id, 1u);
+  EXPECT_EQ(model.images[1].camera_id, 1u);
+  EXPECT_EQ(model.images[2].camera_id, 2u);
+  EXPECT_EQ(model.images[3].camera_id, 1u);
+  EXPECT_EQ(model.cameras[1].model, "OPENCV");
+  EXPECT_EQ(model.images[0].name, "/data/f0.png");  // outside the (empty) dataset root
+  EXPECT_EQ(unseen, 1);
+  ASSERT_EQ(model.points.size(), 1u);
+  // Three observations: the three nearest keyframes (0, 1, 2), not the farthest (3).
+  ASSERT_EQ(model.points[0].track.size(), 3u);
+  for (std::size_t t = 0; t < 3; ++t) EXPECT_EQ(model.points[0].track[t].image_id, t + 1);
+  EXPECT_TRUE(model.images[3].points2d.empty());
+}
+
 TEST(ColmapExport, AnEquirectangularMapIsRefused) {
   Map map;
   Keyframe k;
