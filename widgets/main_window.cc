@@ -573,6 +573,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   file_menu->addAction(d.save);
   file_menu->addAction(save_as);
   file_menu->addSeparator();
+  AddDataImport(file_menu);
   file_menu->addAction(import_routes);
   file_menu->addAction(export_json);
   file_menu->addAction(export_csv);
@@ -776,6 +777,27 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
   } catch (const std::exception& e) {
     if (throw_errors) throw;
     d.ShowError(tr("Cannot open %1").arg(path), QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+bool MainWindow::OpenDatasetAndMap(const QString& dataset, const QString& map, bool throw_errors) {
+  Impl& d = *impl_;
+  try {
+    StudioProject project;
+    const Dataset data = ReadDataset(ToPath(dataset));
+    project.name = data.name.empty() ? ToPath(dataset).filename().string() : data.name;
+    project.dataset = fs::absolute(ToPath(dataset));
+    project.map = fs::absolute(ToPath(map));
+    d.project = project;
+    d.LoadProjectData();
+    d.package_views->Clear();
+    d.package_dock->hide();
+    d.status_text->setText(tr("Opened %1 with the map %2").arg(dataset, map));
+    return true;
+  } catch (const std::exception& e) {
+    if (throw_errors) throw;
+    d.ShowError(tr("Cannot open %1").arg(dataset), QString::fromStdString(e.what()));
     return false;
   }
 }

@@ -16,6 +16,7 @@ class RouteDocument;
 class RouteEditor;
 class JobRunner;
 struct StudioProject;
+struct ImportRequest;
 
 // How the studio starts.
 struct StudioOptions {
@@ -58,6 +59,13 @@ class MainWindow : public QMainWindow {
   // Saves the project first when it has changes. Returns whether the job started.
   bool StartPackageExport(const QString& route, const QString& method, const QString& out_file,
                           bool force = false);
+  // Background job importing data as a dataset (File > Import data...; the importers of
+  // `viewseq import`), ending with the dataset open (a COLMAP import also opens its map).
+  // Refuses, with an error shown, what `viewseq import` refuses before starting. Returns
+  // whether the job started.
+  bool StartImport(const ImportRequest& request);
+  // Opens a dataset with a map of it as a new project. Errors as OpenPath.
+  bool OpenDatasetAndMap(const QString& dataset, const QString& map, bool throw_errors = false);
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
@@ -74,6 +82,8 @@ class MainWindow : public QMainWindow {
   void AddInspectionDocks(QMenu* jobs_menu, QAction* before);
   // File > Export route package (mainwindow_export.cc).
   void AddPackageExport(QMenu* file_menu);
+  // File > Import data (mainwindow_import.cc).
+  void AddDataImport(QMenu* file_menu);
   // A message box (when the window may show one) and last_error().
   void ReportError(const QString& title, const QString& message);
 
