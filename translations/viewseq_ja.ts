@@ -301,6 +301,109 @@
     </message>
 </context>
 <context>
+    <name>viewseq::widgets::ImportDialog</name>
+    <message>
+        <source>Import data</source>
+        <translation>データのインポート</translation>
+    </message>
+    <message>
+        <source>Folder of equirectangular images</source>
+        <translation>正距円筒画像のフォルダ</translation>
+    </message>
+    <message>
+        <source>360 video (equirectangular)</source>
+        <translation>360度動画（正距円筒）</translation>
+    </message>
+    <message>
+        <source>COLMAP model (text or binary)</source>
+        <translation>COLMAP モデル（テキストまたはバイナリ）</translation>
+    </message>
+    <message>
+        <source>EuRoC / ASL folder</source>
+        <translation>EuRoC / ASL フォルダ</translation>
+    </message>
+    <message>
+        <source>TUM RGB-D folder</source>
+        <translation>TUM RGB-D フォルダ</translation>
+    </message>
+    <message>
+        <source>Kind:</source>
+        <translation>種類:</translation>
+    </message>
+    <message>
+        <source>Browse...</source>
+        <translation>参照...</translation>
+    </message>
+    <message>
+        <source>Choose a file</source>
+        <translation>ファイルを選択</translation>
+    </message>
+    <message>
+        <source>Choose a folder</source>
+        <translation>フォルダを選択</translation>
+    </message>
+    <message>
+        <source>Source:</source>
+        <translation>入力:</translation>
+    </message>
+    <message>
+        <source>Dataset folder to write:</source>
+        <translation>書き出すデータセットフォルダ:</translation>
+    </message>
+    <message>
+        <source>equirectangular from the image size</source>
+        <translation>画像サイズから正距円筒</translation>
+    </message>
+    <message>
+        <source>Camera:</source>
+        <translation>カメラ:</translation>
+    </message>
+    <message>
+        <source>Odometry CSV:</source>
+        <translation>オドメトリ CSV:</translation>
+    </message>
+    <message>
+        <source>GPS CSV:</source>
+        <translation>GPS CSV:</translation>
+    </message>
+    <message>
+        <source>One frame every (0 = all):</source>
+        <translation>フレーム間隔（0 = すべて）:</translation>
+    </message>
+    <message>
+        <source> s</source>
+        <translation> 秒</translation>
+    </message>
+    <message>
+        <source>Or one frame every (needs poses):</source>
+        <translation>または移動距離ごと（姿勢が必要）:</translation>
+    </message>
+    <message>
+        <source> m</source>
+        <translation> m</translation>
+    </message>
+    <message>
+        <source>Time of the first frame:</source>
+        <translation>最初のフレームの時刻:</translation>
+    </message>
+    <message>
+        <source>Images per second:</source>
+        <translation>毎秒の画像数:</translation>
+    </message>
+    <message>
+        <source> Hz</source>
+        <translation> Hz</translation>
+    </message>
+    <message>
+        <source>Import</source>
+        <translation>インポート</translation>
+    </message>
+    <message>
+        <source>required, e.g. pinhole:640x480:fx=..,fy=..</source>
+        <translation>必須（例: pinhole:640x480:fx=..,fy=..）</translation>
+    </message>
+</context>
+<context>
     <name>viewseq::widgets::LayerPanel</name>
     <message>
         <source>Map points</source>
@@ -902,6 +1005,22 @@
     <message>
         <source>Package views</source>
         <translation>パッケージの画像</translation>
+    </message>
+    <message>
+        <source>Opened %1 with the map %2</source>
+        <translation>%1 を地図 %2 とともに開きました</translation>
+    </message>
+    <message>
+        <source>Import &amp;data...</source>
+        <translation>データのインポート(&amp;D)...</translation>
+    </message>
+    <message>
+        <source>Import a COLMAP model, EuRoC or TUM RGB-D sequence, a folder of panoramas or a 360 video as a dataset</source>
+        <translation>COLMAP モデル、EuRoC または TUM RGB-D のシーケンス、パノラマ画像のフォルダ、360度動画をデータセットとして取り込む</translation>
+    </message>
+    <message>
+        <source>Import %1</source>
+        <translation>インポート（%1）</translation>
     </message>
 </context>
 <context>
