@@ -100,13 +100,22 @@ const TimingScene& SceneWithPoints(int point_count) {
 
 // The synthesis settings of a benchmark row: 0 = ours (the defaults), 1 = the paper's method,
 // 2 = the defaults before the study (mean depth, no line of sight, no sky visibility check).
+// 0: ours (the defaults), 1: the paper's method, 2: the defaults before the front surface and
+// line of sight, 3: the defaults before the planes on the ground and the 64 line-of-sight
+// candidates. The facade map's ground is z = 0 (the cameras stand 1.2 m above it).
 SynthesisOptions BenchOptions(int variant) {
   SynthesisOptions o;
+  o.ground_height_m = 0.0;
   if (variant == 1) ApplySynthesisMethod(SynthesisMethod::kPaper, &o);
   if (variant == 2) {
     o.window_depth = WindowDepth::kMean;
     o.line_of_sight_candidates = 0;
     o.sky_visibility_candidates = 0;
+    o.ground_under_planes = false;
+  }
+  if (variant == 3) {
+    o.line_of_sight_candidates = 16;
+    o.ground_under_planes = false;
   }
   return o;
 }
@@ -136,7 +145,7 @@ void BM_GenerateView(benchmark::State& state) {
   state.counters["map_points"] = static_cast<double>(scene.map.points.size());
 }
 BENCHMARK(BM_GenerateView)
-    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1, 2}})
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1, 2, 3}})
     ->ArgNames({"points", "method"})
     ->Unit(benchmark::kMillisecond);
 
