@@ -1,10 +1,14 @@
 // Figures of the window-wise synthesis:
-//   synthesis_bench                      ms per 640x480 view, lookup vs warp, 10k..1M points
+//   synthesis_bench                      ms per 640x480 view, lookup vs warp, 10k..1M points;
+//                                        the scaling baseline (warp only) and a plain
+//                                        cv::remap of the same size (reference for the warp)
+// VIEWSEQ_THREADS=1 also limits OpenCV to one thread (cv::remap is parallel otherwise).
 //   synthesis_bench --campus-figures     SSIM / label agreement per location, campus test route
 //   synthesis_bench --strecha-figures    held-out real images (fountain-P11, entry-P10)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -16,6 +20,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/parallel.h"
 #include "engine/core/rng.h"
 #include "engine/io/strecha_io.h"
 #include "engine/route/placement.h"
@@ -148,6 +153,57 @@ BENCHMARK(BM_GenerateView)
     ->ArgsProduct({{10000, 100000, 1000000}, {0, 1, 2, 3}})
     ->ArgNames({"points", "method"})
     ->Unit(benchmark::kMillisecond);
+
+// The scaling baseline: one mapping for the whole view, so only the warp (and choosing the
+// keyframe) is timed.
+void BM_ScalingView(benchmark::State& state) {
+  const TimingScene& scene = SceneWithPoints(10000);
+  const ScalingSynthesizer synthesizer(scene.map, scene.images);
+  std::vector<Rigid3d> poses;
+  for (int i = 0; i < 16; ++i) {
+    poses.push_back(WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 1, 1.2), 0.4 * i));
+  }
+  double warp = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const GeneratedView view = synthesizer.Generate(poses[n % poses.size()]);
+    benchmark::DoNotOptimize(view.image.data);
+    warp += view.timings.warp_ms;
+    ++n;
+  }
+  state.counters["warp_ms"] = warp / n;
+}
+BENCHMARK(BM_ScalingView)->Unit(benchmark::kMillisecond);
+
+// The reference of the warp: cv::remap (bilinear, wrapping in u) of a 640x480 view from one
+// of the timing scene's equirectangular keyframes through a precomputed map (the exact
+// sampling positions of a view turned by 0.7 rad). range(0): 0 = the map as CV_32FC2 (what
+// the synthesizers hand to cv::remap), 1 = converted to fixed point (CV_16SC2 + CV_16UC1)
+// beforehand.
+void BM_RemapReference(benchmark::State& state) {
+  const TimingScene& scene = SceneWithPoints(10000);
+  const Camera camera = SynthesisOptions().camera;
+  const Camera& source_camera = scene.map.keyframes[0].camera;
+  const cv::Mat& source = scene.images->Image(0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  cv::Mat map(camera.height(), camera.width(), CV_32FC2);
+  for (int y = 0; y < camera.height(); ++y) {
+    for (int x = 0; x < camera.width(); ++x) {
+      const Eigen::Vector2d p = *source_camera.Project(R * camera.Unproject(Eigen::Vector2d(x, y)));
+      map.at<cv::Vec2f>(y, x) =
+          cv::Vec2f(static_cast<float>(p.x() < 0 ? p.x() + source.cols : p.x()),
+                    static_cast<float>(std::max(p.y(), 0.0)));
+    }
+  }
+  cv::Mat map1 = map, map2;
+  if (state.range(0) == 1) cv::convertMaps(map, cv::noArray(), map1, map2, CV_16SC2);
+  cv::Mat out(camera.height(), camera.width(), CV_8UC3);
+  for (auto _ : state) {
+    cv::remap(source, out, map1, map2, cv::INTER_LINEAR, cv::BORDER_WRAP);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_RemapReference)->Arg(0)->Arg(1)->ArgName("fixed_point")->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Campus figures: keyframes rendered every 1 m along the acquisition route (equirectangular
@@ -330,6 +386,7 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--strecha-figures") == 0) return viewseq::StrechaFigures();
   }
+  if (std::getenv("VIEWSEQ_THREADS")) cv::setNumThreads(viewseq::DefaultThreadCount());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
