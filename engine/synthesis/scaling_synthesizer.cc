@@ -11,8 +11,7 @@
 
 namespace viewseq {
 
-using synthesis_detail::ComputeSamplePositions;
-using synthesis_detail::SampleWindow;
+using synthesis_detail::ViewWarper;
 using synthesis_detail::VirtualViewOf;
 using synthesis_detail::WindowGrid;
 
@@ -108,17 +107,16 @@ GeneratedView ScalingSynthesizer::Generate(const Rigid3d& world_from_cam, const 
   if (images_->has_labels()) view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, 0.0);
   const cv::Mat& image = images_->Image(k);
   const cv::Mat& labels = images_->Labels(k);
-  std::vector<Eigen::Vector2f> positions;
+  ViewWarper warper(0, &view.image, &view.labels);
   for (const cv::Rect& rect : WindowGrid(camera.width(), camera.height(), options_.window_px)) {
     WindowRecord record = base;
     record.rect = rect;
-    ComputeSamplePositions(record, keyframe.camera, options_.mapping_grid_px, &positions);
     record.unfilled_pixels =
-        SampleWindow(rect, positions, keyframe.camera, image, labels, 0, &view.image,
-                     view.labels.empty() ? nullptr : &view.labels);
+        warper.Warp(record, keyframe.camera, options_.mapping_grid_px, image, labels);
     view.unfilled_pixels += record.unfilled_pixels;
     view.windows.push_back(record);
   }
+  warper.Flush();
   view.timings.warp_ms =
       std::chrono::duration<double, std::milli>(Clock::now() - warp_start).count();
   view.timings.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();

@@ -18,7 +18,7 @@
 namespace viewseq {
 
 using synthesis_detail::ComputeSamplePositions;
-using synthesis_detail::SampleWindow;
+using synthesis_detail::ViewWarper;
 using synthesis_detail::VirtualViewOf;
 using synthesis_detail::WindowGrid;
 
@@ -760,21 +760,19 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   if (images_->has_labels()) {
     view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(0));
   }
-  std::vector<Eigen::Vector2f> positions;
+  ViewWarper warper(options_.unfilled_gray, &view.image, &view.labels);
   for (WindowRecord& record : view.windows) {
     if (record.source_keyframe < 0) {
       record.unfilled_pixels = record.rect.area();
       view.unfilled_pixels += record.unfilled_pixels;
       continue;
     }
-    const Camera& source = keyframes_[record.source_keyframe].camera;
-    ComputeSamplePositions(record, source, options_.mapping_grid_px, &positions);
-    record.unfilled_pixels =
-        SampleWindow(record.rect, positions, source, images_->Image(record.source_keyframe),
-                     images_->Labels(record.source_keyframe), options_.unfilled_gray, &view.image,
-                     view.labels.empty() ? nullptr : &view.labels);
+    record.unfilled_pixels = warper.Warp(
+        record, keyframes_[record.source_keyframe].camera, options_.mapping_grid_px,
+        images_->Image(record.source_keyframe), images_->Labels(record.source_keyframe));
     view.unfilled_pixels += record.unfilled_pixels;
   }
+  warper.Flush();
   view.timings.warp_ms = MsSince(warp_start);
   view.timings.total_ms = MsSince(start);
 

@@ -1,7 +1,13 @@
 #include "engine/synthesis/window_sampling.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+
+#include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/object_class.h"
 #include "engine/geometry/rigid3d.h"
@@ -48,21 +54,39 @@ bool ExactPosition(const WindowRecord& record, const Eigen::Matrix3d& ray_from_v
   return true;
 }
 
-}  // namespace
+// Grid node offsets inside a window side of `size` pixels: 0, step, 2 step, ..., size - 1.
+void GridNodes(int size, int step, std::vector<int>* nodes) {
+  nodes->clear();
+  for (int v = 0; v < size - 1; v += step) nodes->push_back(v);
+  nodes->push_back(size - 1);
+}
 
-void ComputeSamplePositions(const WindowRecord& record, const Camera& source, int grid_px,
-                            std::vector<Eigen::Vector2f>* positions) {
+// The positions of a window go to a sink (x, y inside the window): Unfilled(y, x, n) for the
+// pixels x..x+n-1 of row y that may stay without a position, Exact(y, x, p) for one exact
+// position (after Unfilled for that pixel), Span(y, x, n, u, v, du, dv) for the positions
+// (u + k du, v + k dv), k = 0..n-1, of the pixels x..x+n-1 of row y. Each pixel is written
+// once (besides Exact after Unfilled).
+template <class Sink>
+void WindowPositions(const WindowRecord& record, const Camera& source, int grid_px,
+                     WindowScratch* scratch, Sink* sink) {
   const cv::Rect& r = record.rect;
-  positions->assign(static_cast<std::size_t>(r.area()), Eigen::Vector2f(kNaN, kNaN));
-  if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) return;
+  if (r.area() == 0) return;
+  if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) {
+    for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
+    return;
+  }
   if (IsPlainPinhole(source)) {
+    // The homography per pixel.
+    for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
+    const bool per_pixel = record.rule == FillRule::kPlaneOnGround;
     for (int y = 0; y < r.height; ++y) {
+      const double py = r.y + y;
       for (int x = 0; x < r.width; ++x) {
-        const Eigen::Vector3d q =
-            HomographyAt(record, r.x + x, r.y + y) * Eigen::Vector3d(r.x + x, r.y + y, 1.0);
+        const double px = r.x + x;
+        const Eigen::Matrix3d& H = per_pixel ? HomographyAt(record, px, py) : record.homography;
+        const Eigen::Vector3d q = H * Eigen::Vector3d(px, py, 1.0);
         if (q.z() <= 1e-12) continue;
-        (*positions)[y * r.width + x] =
-            Eigen::Vector2f(static_cast<float>(q.x() / q.z()), static_cast<float>(q.y() / q.z()));
+        sink->Exact(y, x, Eigen::Vector2d(q.x() / q.z(), q.y() / q.z()));
       }
     }
     return;
@@ -71,16 +95,14 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
       record.source_from_virtual * record.virtual_K.inverse();
   const bool equirect = source.model() == CameraModel::kEquirectangular;
   const int step = std::max(1, grid_px);
-  // Grid node offsets inside the window: 0, step, 2 step, ..., and the last pixel.
-  auto nodes = [step](int size) {
-    std::vector<int> n;
-    for (int v = 0; v < size - 1; v += step) n.push_back(v);
-    n.push_back(size - 1);
-    return n;
-  };
-  const std::vector<int> nx = nodes(r.width), ny = nodes(r.height);
-  std::vector<Eigen::Vector2d> grid(nx.size() * ny.size());
-  std::vector<char> valid(grid.size(), 0);
+  std::vector<int>& nx = scratch->nx;
+  std::vector<int>& ny = scratch->ny;
+  GridNodes(r.width, step, &nx);
+  GridNodes(r.height, step, &ny);
+  std::vector<Eigen::Vector2d>& grid = scratch->grid;
+  std::vector<char>& valid = scratch->valid;
+  grid.assign(nx.size() * ny.size(), Eigen::Vector2d::Zero());
+  valid.assign(grid.size(), 0);
   double reference_u = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t j = 0; j < ny.size(); ++j) {
     for (std::size_t i = 0; i < nx.size(); ++i) {
@@ -104,89 +126,290 @@ void ComputeSamplePositions(const WindowRecord& record, const Camera& source, in
       valid[j * nx.size() + i] = ground ? 2 : 1;
     }
   }
-  for (std::size_t j = 0; j + 1 < std::max<std::size_t>(ny.size(), 2); ++j) {
+  // Each pixel belongs to one cell: cells cover [begin, end) of their nodes, the last cell of
+  // a row or column also its end node (a window of one pixel: a single degenerate cell).
+  const std::size_t cells_y = std::max<std::size_t>(ny.size(), 2) - 1;
+  const std::size_t cells_x = std::max<std::size_t>(nx.size(), 2) - 1;
+  for (std::size_t j = 0; j < cells_y; ++j) {
     const std::size_t j1 = std::min(j + 1, ny.size() - 1);
-    const int y_begin = ny[j], y_end = ny.size() == 1 ? ny[j] : ny[j1];
-    for (std::size_t i = 0; i + 1 < std::max<std::size_t>(nx.size(), 2); ++i) {
+    const int y_begin = ny[j], y_node_end = ny[j1];
+    const int y_last = j + 1 == cells_y ? y_node_end : y_node_end - 1;
+    const float inv_dy =
+        y_node_end > y_begin ? 1.0f / static_cast<float>(y_node_end - y_begin) : 0.0f;
+    for (std::size_t i = 0; i < cells_x; ++i) {
       const std::size_t i1 = std::min(i + 1, nx.size() - 1);
-      const int x_begin = nx[i], x_end = nx.size() == 1 ? nx[i] : nx[i1];
+      const int x_begin = nx[i], x_node_end = nx[i1];
+      const int x_last = i + 1 == cells_x ? x_node_end : x_node_end - 1;
+      const int n = x_last - x_begin + 1;
       const std::size_t a = j * nx.size() + i, b = j * nx.size() + i1, c = j1 * nx.size() + i,
                         d = j1 * nx.size() + i1;
       const bool all_valid =
           valid[a] && valid[a] == valid[b] && valid[a] == valid[c] && valid[a] == valid[d];
-      for (int y = y_begin; y <= y_end; ++y) {
-        const double ty = y_end > y_begin ? double(y - y_begin) / (y_end - y_begin) : 0.0;
-        for (int x = x_begin; x <= x_end; ++x) {
-          const double tx = x_end > x_begin ? double(x - x_begin) / (x_end - x_begin) : 0.0;
-          Eigen::Vector2d p;
-          if (all_valid) {
-            p = (1 - ty) * ((1 - tx) * grid[a] + tx * grid[b]) +
-                ty * ((1 - tx) * grid[c] + tx * grid[d]);
-          } else if (!ExactPosition(record, ray_from_virtual_pixel, source, r.x + x, r.y + y, &p)) {
-            continue;
+      if (!all_valid) {
+        for (int y = y_begin; y <= y_last; ++y) {
+          sink->Unfilled(y, x_begin, n);
+          for (int x = x_begin; x <= x_last; ++x) {
+            Eigen::Vector2d p;
+            if (ExactPosition(record, ray_from_virtual_pixel, source, r.x + x, r.y + y, &p)) {
+              sink->Exact(y, x, p);
+            }
           }
-          (*positions)[y * r.width + x] = p.cast<float>();
         }
+        continue;
+      }
+      const Eigen::Vector2f ga = grid[a].cast<float>(), gb = grid[b].cast<float>(),
+                            gc = grid[c].cast<float>(), gd = grid[d].cast<float>();
+      const Eigen::Vector2f left_step = (gc - ga) * inv_dy, right_step = (gd - gb) * inv_dy;
+      const float inv_dx =
+          x_node_end > x_begin ? 1.0f / static_cast<float>(x_node_end - x_begin) : 0.0f;
+      for (int y = y_begin; y <= y_last; ++y) {
+        const float ty = static_cast<float>(y - y_begin);
+        const Eigen::Vector2f left = ga + ty * left_step, right = gb + ty * right_step;
+        sink->Span(y, x_begin, n, left.x(), left.y(), (right.x() - left.x()) * inv_dx,
+                   (right.y() - left.y()) * inv_dx);
       }
     }
   }
 }
 
-int SampleWindow(const cv::Rect& rect, const std::vector<Eigen::Vector2f>& positions,
-                 const Camera& source, const cv::Mat& source_image, const cv::Mat& source_labels,
-                 int unfilled_gray, cv::Mat* image, cv::Mat* labels) {
-  const bool equirect = source.model() == CameraModel::kEquirectangular;
-  const int w = source_image.cols, h = source_image.rows;
-  const bool with_labels = labels && !labels->empty() && !source_labels.empty();
-  const std::uint8_t gray = static_cast<std::uint8_t>(unfilled_gray);
-  int unfilled = 0;
-  for (int y = 0; y < rect.height; ++y) {
-    cv::Vec3b* out = image->ptr<cv::Vec3b>(rect.y + y) + rect.x;
-    std::uint8_t* out_label =
-        with_labels ? labels->ptr<std::uint8_t>(rect.y + y) + rect.x : nullptr;
-    for (int x = 0; x < rect.width; ++x) {
-      const Eigen::Vector2f& p = positions[y * rect.width + x];
-      float u = p.x(), v = p.y();
-      bool inside = !std::isnan(u) && v >= -0.5f && v <= h - 0.5f;
-      if (inside && !equirect) inside = u >= -0.5f && u <= w - 0.5f;
-      if (!inside) {
-        out[x] = cv::Vec3b(gray, gray, gray);
-        if (out_label) out_label[x] = static_cast<std::uint8_t>(ObjectClass::kVoid);
-        ++unfilled;
-        continue;
-      }
+// Float positions (NaN where there is none), row-major over the window.
+struct PositionSink {
+  Eigen::Vector2f* out;
+  int width;
+  void Unfilled(int y, int x, int n) {
+    std::fill_n(out + y * width + x, n, Eigen::Vector2f(kNaN, kNaN));
+  }
+  void Exact(int y, int x, const Eigen::Vector2d& p) { out[y * width + x] = p.cast<float>(); }
+  void Span(int y, int x, int n, float u, float v, float du, float dv) {
+    Eigen::Vector2f* o = out + y * width + x;
+    for (int k = 0; k < n; ++k) {
+      o[k] = Eigen::Vector2f(u + static_cast<float>(k) * du, v + static_cast<float>(k) * dv);
+    }
+  }
+};
+
+// The remap map of a window, from the same positions: fixed point (CV_16SC2 pixel + CV_16UC1
+// 1/32 fractions, as cv::convertMaps makes them), u wrapped (equirectangular) or clamped,
+// v clamped (bilinear between a border pixel and its replica reads the border pixel, so the
+// clamped position gives the same value), pixels outside the source marked and mapped to
+// (0, 0). Optionally the clamped float positions for the nearest-neighbour labels. Pointers
+// to the window's top-left entry of buffers with rows of `stride` entries.
+struct MapSink {
+  bool equirect = false;
+  int w = 0, h = 0;
+  int stride = 0;
+  std::int32_t* xy = nullptr;  // x | y << 16
+  std::uint16_t* fraction = nullptr;
+  std::uint8_t* outside = nullptr;
+  Eigen::Vector2f* label_uv = nullptr;
+  int outside_count = 0;
+
+  static constexpr int kBits = 5;  // INTER_BITS of cv::remap
+  static constexpr int kTab = 1 << kBits;
+
+  void Unfilled(int y, int x, int n) {
+    const int i = y * stride + x;
+    std::fill_n(xy + i, n, 0);
+    std::fill_n(fraction + i, n, std::uint16_t{0});
+    std::fill_n(outside + i, n, std::uint8_t{1});
+    outside_count += n;
+  }
+  // Entry i at (u, v); false when outside the source (nothing written).
+  bool Store(int i, float u, float v) {
+    const float fw = static_cast<float>(w), fh = static_cast<float>(h);
+    bool inside = v >= -0.5f && v <= fh - 0.5f;  // false for NaN
+    if (!equirect) inside = inside && u >= -0.5f && u <= fw - 0.5f;
+    if (!inside) return false;
+    v = std::min(std::max(v, 0.0f), fh - 1);
+    if (!equirect) u = std::min(std::max(u, 0.0f), fw - 1);
+    const int X = cvRound(u * static_cast<float>(kTab)), Y = cvRound(v * static_cast<float>(kTab));
+    int ix = X >> kBits;
+    const int iy = Y >> kBits;
+    if (equirect) ix = ix < 0 ? ix + w : (ix >= w ? ix - w : ix);
+    xy[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(iy) << 16 |
+                                      (static_cast<std::uint32_t>(ix) & 0xffffu));
+    fraction[i] = static_cast<std::uint16_t>((Y & (kTab - 1)) << kBits | (X & (kTab - 1)));
+    outside[i] = 0;
+    if (label_uv) label_uv[i] = Eigen::Vector2f(u, v);
+    return true;
+  }
+  void Exact(int y, int x, const Eigen::Vector2d& p) {
+    if (Store(y * stride + x, static_cast<float>(p.x()), static_cast<float>(p.y()))) {
+      --outside_count;
+    }
+  }
+  void Span(int y, int x, int n, float u0, float v0, float du, float dv) {
+    const int i = y * stride + x;
+    int k = 0;
+#if CV_SIMD128
+    // Four pixels at a time, exactly as Store does one (no fused multiply-add either way).
+    const cv::v_float32x4 lane(0, 1, 2, 3),
+        vu0 = cv::v_setall_f32(u0), vv0 = cv::v_setall_f32(v0), vdu = cv::v_setall_f32(du),
+        vdv = cv::v_setall_f32(dv), zero = cv::v_setzero_f32(), low = cv::v_setall_f32(-0.5f),
+        u_high = cv::v_setall_f32(static_cast<float>(w) - 0.5f),
+        v_high = cv::v_setall_f32(static_cast<float>(h) - 0.5f),
+        u_last = cv::v_setall_f32(static_cast<float>(w - 1)),
+        v_last = cv::v_setall_f32(static_cast<float>(h - 1)),
+        tab = cv::v_setall_f32(static_cast<float>(kTab));
+    const cv::v_int32x4 width = cv::v_setall_s32(w), izero = cv::v_setzero_s32(),
+                        mask = cv::v_setall_s32(kTab - 1), low16 = cv::v_setall_s32(0xffff);
+    // Outside flags of four pixels from the sign mask of "inside" (bit l: pixel l inside).
+    static constexpr std::uint32_t kOutside[16] = {0x01010101, 0x01010100, 0x01010001, 0x01010000,
+                                                   0x01000101, 0x01000100, 0x01000001, 0x01000000,
+                                                   0x00010101, 0x00010100, 0x00010001, 0x00010000,
+                                                   0x00000101, 0x00000100, 0x00000001, 0x00000000};
+    static constexpr int kOutsideCount[16] = {4, 3, 3, 2, 3, 2, 2, 1, 3, 2, 2, 1, 2, 1, 1, 0};
+    for (; k + 4 <= n; k += 4) {
+      const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + lane;
+      cv::v_float32x4 u = vu0 + kf * vdu, v = vv0 + kf * vdv;
+      cv::v_float32x4 inside = (v >= low) & (v <= v_high);
+      if (!equirect) inside = inside & (u >= low) & (u <= u_high);
+      v = cv::v_min(cv::v_max(v, zero), v_last);
+      if (!equirect) u = cv::v_min(cv::v_max(u, zero), u_last);
+      const cv::v_int32x4 X = cv::v_round(u * tab), Y = cv::v_round(v * tab);
+      cv::v_int32x4 ix = X >> kBits;
+      const cv::v_int32x4 iy = Y >> kBits;
       if (equirect) {
-        u = std::fmod(u, static_cast<float>(w));
-        if (u < 0) u += w;
+        ix = ix + (width & (ix < izero));
+        ix = ix - (width & (ix >= width));
       }
-      const float fu = std::floor(u), fv = std::floor(v);
-      const float ax = u - fu, ay = v - fv;
-      int x0 = static_cast<int>(fu), y0 = static_cast<int>(fv);
-      int x1 = x0 + 1, y1 = y0 + 1;
-      if (equirect) {
-        x0 = (x0 + w) % w;
-        x1 = x1 % w;
-      } else {
-        x0 = std::clamp(x0, 0, w - 1);
-        x1 = std::clamp(x1, 0, w - 1);
-      }
-      y0 = std::clamp(y0, 0, h - 1);
-      y1 = std::clamp(y1, 0, h - 1);
-      const cv::Vec3b* r0 = source_image.ptr<cv::Vec3b>(y0);
-      const cv::Vec3b* r1 = source_image.ptr<cv::Vec3b>(y1);
-      const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay,
-                  w11 = ax * ay;
-      for (int c = 0; c < 3; ++c) {
-        const float value = w00 * r0[x0][c] + w10 * r0[x1][c] + w01 * r1[x0][c] + w11 * r1[x1][c];
-        out[x][c] = static_cast<std::uint8_t>(std::min(255.0f, value + 0.5f));
-      }
-      if (out_label) {
-        const int nx = ax < 0.5f ? x0 : x1, ny = ay < 0.5f ? y0 : y1;
-        out_label[x] = source_labels.ptr<std::uint8_t>(ny)[nx];
+      const cv::v_int32x4 in = cv::v_reinterpret_as_s32(inside);
+      const cv::v_int32x4 packed = ((iy << 16) | (ix & low16)) & in;
+      const cv::v_int32x4 frac = (((Y & mask) << kBits) | (X & mask)) & in;
+      cv::v_store(xy + i + k, packed);
+      cv::v_store_low(fraction + i + k, cv::v_pack_u(frac, frac));
+      const int bits = cv::v_signmask(inside);
+      std::memcpy(outside + i + k, &kOutside[bits], 4);
+      outside_count += kOutsideCount[bits];
+      if (label_uv) cv::v_store_interleave(label_uv[i + k].data(), u, v);
+    }
+#endif
+    for (; k < n; ++k) {
+      const float kf = static_cast<float>(k);
+      if (!Store(i + k, u0 + kf * du, v0 + kf * dv)) {
+        xy[i + k] = 0;
+        fraction[i + k] = 0;
+        outside[i + k] = 1;
+        ++outside_count;
       }
     }
   }
-  return unfilled;
+};
+
+}  // namespace
+
+void ComputeSamplePositions(const WindowRecord& record, const Camera& source, int grid_px,
+                            std::vector<Eigen::Vector2f>* positions) {
+  WindowScratch scratch;
+  ComputeSamplePositions(record, source, grid_px, &scratch);
+  positions->swap(scratch.positions);
+}
+
+void ComputeSamplePositions(const WindowRecord& record, const Camera& source, int grid_px,
+                            WindowScratch* scratch) {
+  scratch->positions.assign(static_cast<std::size_t>(record.rect.area()),
+                            Eigen::Vector2f(kNaN, kNaN));
+  PositionSink sink{scratch->positions.data(), record.rect.width};
+  WindowPositions(record, source, grid_px, scratch, &sink);
+}
+
+ViewWarper::ViewWarper(int unfilled_gray, cv::Mat* image, cv::Mat* labels)
+    : unfilled_gray_(unfilled_gray),
+      image_(image),
+      labels_(labels && !labels->empty() ? labels : nullptr) {}
+
+int ViewWarper::Warp(const WindowRecord& record, const Camera& source, int grid_px,
+                     const cv::Mat& source_image, const cv::Mat& source_labels) {
+  const cv::Rect& rect = record.rect;
+  if (rect.area() == 0) return 0;
+  const bool equirect = source.model() == CameraModel::kEquirectangular;
+  // Does the window continue the run (same band, next to it, same source)?
+  const bool continues = run_.width > 0 && rect.y == run_.y && rect.height == run_.height &&
+                         rect.x == run_.x + run_.width && source_image.data == run_source_.data &&
+                         source_image.size() == run_source_.size() && equirect == run_equirect_ &&
+                         rect.br().x - run_.x <= band_width_;
+  if (!continues) {
+    Flush();
+    // A band as wide as the image from the window on (windows of a row tile it row-major).
+    band_width_ = std::max(image_->cols - rect.x, rect.width);
+    const std::size_t entries = static_cast<std::size_t>(band_width_) * rect.height;
+    if (xy_.size() < entries) {
+      xy_.resize(entries);
+      fraction_.resize(entries);
+      outside_.resize(entries);
+    }
+    run_ = cv::Rect(rect.x, rect.y, 0, rect.height);
+    run_source_ = source_image;
+    run_equirect_ = equirect;
+    run_outside_ = 0;
+  }
+  const int offset = rect.x - run_.x;
+  const bool with_labels = labels_ && !source_labels.empty();
+  MapSink sink;
+  sink.equirect = equirect;
+  sink.w = source_image.cols;
+  sink.h = source_image.rows;
+  sink.stride = band_width_;
+  sink.xy = xy_.data() + offset;
+  sink.fraction = fraction_.data() + offset;
+  sink.outside = outside_.data() + offset;
+  // Label positions: rows of band_width_ entries too.
+  std::vector<Eigen::Vector2f>& label_uv = label_uv_;
+  if (with_labels && label_uv.size() < static_cast<std::size_t>(band_width_) * rect.height) {
+    label_uv.resize(static_cast<std::size_t>(band_width_) * rect.height);
+  }
+  sink.label_uv = with_labels ? label_uv.data() + offset : nullptr;
+  WindowPositions(record, source, grid_px, &scratch_, &sink);
+  run_.width = rect.br().x - run_.x;
+  run_outside_ += sink.outside_count;
+  if (with_labels) {
+    // Nearest: the lower pixel below half a pixel, the higher one from half a pixel on.
+    const int w = source_labels.cols, h = source_labels.rows;
+    for (int y = 0; y < rect.height; ++y) {
+      std::uint8_t* out_label = labels_->ptr<std::uint8_t>(rect.y + y) + rect.x;
+      const std::size_t row = static_cast<std::size_t>(y) * band_width_ + offset;
+      for (int x = 0; x < rect.width; ++x) {
+        if (outside_[row + x]) {
+          out_label[x] = static_cast<std::uint8_t>(ObjectClass::kVoid);
+          continue;
+        }
+        const Eigen::Vector2f& p = label_uv[row + x];
+        const float fu = std::floor(p.x()), fv = std::floor(p.y());
+        int lx = static_cast<int>(fu) + (p.x() - fu >= 0.5f ? 1 : 0);
+        const int ly = std::min(static_cast<int>(fv) + (p.y() - fv >= 0.5f ? 1 : 0), h - 1);
+        if (equirect) lx = ((lx % w) + w) % w;
+        out_label[x] = source_labels.ptr<std::uint8_t>(ly)[std::min(lx, w - 1)];
+      }
+    }
+  }
+  return sink.outside_count;
+}
+
+void ViewWarper::Flush() {
+  if (run_.width <= 0) return;
+  const cv::Rect run = run_;
+  run_.width = 0;
+  const std::size_t step_xy = static_cast<std::size_t>(band_width_) * sizeof(std::int32_t);
+  const std::size_t step_fraction = static_cast<std::size_t>(band_width_) * sizeof(std::uint16_t);
+  if (run_outside_ < run.area()) {
+    const cv::Mat map1(run.height, run.width, CV_16SC2, xy_.data(), step_xy);
+    const cv::Mat map2(run.height, run.width, CV_16UC1, fraction_.data(), step_fraction);
+    cv::Mat out = (*image_)(run);
+    cv::remap(run_source_, out, map1, map2, cv::INTER_LINEAR,
+              run_equirect_ ? cv::BORDER_WRAP : cv::BORDER_REPLICATE);
+  }
+  if (run_outside_ > 0) {
+    const std::uint8_t gray = static_cast<std::uint8_t>(unfilled_gray_);
+    for (int y = 0; y < run.height; ++y) {
+      cv::Vec3b* out = image_->ptr<cv::Vec3b>(run.y + y) + run.x;
+      const std::uint8_t* outside = outside_.data() + static_cast<std::size_t>(y) * band_width_;
+      for (int x = 0; x < run.width; ++x) {
+        if (outside[x]) out[x] = cv::Vec3b(gray, gray, gray);
+      }
+    }
+  }
+  run_outside_ = 0;
+  run_source_ = cv::Mat();
 }
 
 std::vector<cv::Rect> WindowGrid(int width, int height, int window_px) {

@@ -27,6 +27,7 @@
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_quality.h"
 #include "engine/synthesis/view_synthesizer.h"
+#include "engine/synthesis/window_sampling.h"
 #include "engine/world/condition.h"
 #include "engine/world/renderer.h"
 #include "engine/world/scene.h"
@@ -153,6 +154,39 @@ BENCHMARK(BM_GenerateView)
     ->ArgsProduct({{10000, 100000, 1000000}, {0, 1, 2, 3}})
     ->ArgNames({"points", "method"})
     ->Unit(benchmark::kMillisecond);
+
+// The warp of BM_GenerateView alone (CPU time; Generate's warp_ms is wall-clock): the
+// windows of its 16 views are generated once, then sampled again as Generate samples them.
+void BM_WarpView(benchmark::State& state) {
+  const TimingScene& scene = SceneWithPoints(10000);
+  const ViewSynthesizer synthesizer(scene.map, scene.images, BenchOptions(0));
+  std::vector<GeneratedView> views;
+  for (int i = 0; i < 16; ++i) {
+    views.push_back(synthesizer.Generate(
+        WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 10, 1.2), 0.4 * i)));
+  }
+  const SynthesisOptions& options = synthesizer.options();
+  std::size_t n = 0;
+  double runs = 0;
+  for (auto _ : state) {
+    const GeneratedView& view = views[n++ % views.size()];
+    cv::Mat image(view.image.size(), CV_8UC3, cv::Scalar::all(options.unfilled_gray));
+    cv::Mat labels;
+    synthesis_detail::ViewWarper warper(options.unfilled_gray, &image, &labels);
+    int previous = -2;
+    for (const WindowRecord& record : view.windows) {
+      if (record.source_keyframe < 0) continue;
+      runs += record.source_keyframe != previous || record.rect.x == 0 ? 1 : 0;
+      previous = record.source_keyframe;
+      warper.Warp(record, synthesizer.keyframes()[record.source_keyframe].camera,
+                  options.mapping_grid_px, scene.images->Image(record.source_keyframe), cv::Mat());
+    }
+    warper.Flush();
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.counters["remap_runs"] = runs / n;
+}
+BENCHMARK(BM_WarpView)->Unit(benchmark::kMillisecond);
 
 // The scaling baseline: one mapping for the whole view, so only the warp (and choosing the
 // keyframe) is timed.
