@@ -233,6 +233,63 @@ struct MapSink {
     if (label_uv) label_uv[i] = Eigen::Vector2f(u, v);
     return true;
   }
+#if CV_SIMD128
+  // Vector constants, set by Init.
+  struct Constants {
+    cv::v_float32x4 lane, four, zero, low, u_high, v_high, u_last, v_last, tab;
+    cv::v_int32x4 width, izero, mask, low16;
+  } c;
+  // Outside flags of four pixels from the sign mask of "inside" (bit l: pixel l inside).
+  static constexpr std::uint32_t kOutside[16] = {0x01010101, 0x01010100, 0x01010001, 0x01010000,
+                                                 0x01000101, 0x01000100, 0x01000001, 0x01000000,
+                                                 0x00010101, 0x00010100, 0x00010001, 0x00010000,
+                                                 0x00000101, 0x00000100, 0x00000001, 0x00000000};
+  static constexpr int kOutsideCount[16] = {4, 3, 3, 2, 3, 2, 2, 1, 3, 2, 2, 1, 2, 1, 1, 0};
+
+  // Store for four pixels (clamped u, v returned for the labels).
+  void Quad(cv::v_float32x4 u, cv::v_float32x4 v, cv::v_int32x4* packed, cv::v_int32x4* frac,
+            int* inside_bits, cv::v_float32x4* u_out, cv::v_float32x4* v_out) const {
+    cv::v_float32x4 inside = (v >= c.low) & (v <= c.v_high);
+    if (!equirect) inside = inside & (u >= c.low) & (u <= c.u_high);
+    v = cv::v_min(cv::v_max(v, c.zero), c.v_last);
+    if (!equirect) u = cv::v_min(cv::v_max(u, c.zero), c.u_last);
+    const cv::v_int32x4 X = cv::v_round(u * c.tab), Y = cv::v_round(v * c.tab);
+    cv::v_int32x4 ix = X >> kBits;
+    const cv::v_int32x4 iy = Y >> kBits;
+    if (equirect) {
+      ix = ix + (c.width & (ix < c.izero));
+      ix = ix - (c.width & (ix >= c.width));
+    }
+    const cv::v_int32x4 in = cv::v_reinterpret_as_s32(inside);
+    *packed = ((iy << 16) | (ix & c.low16)) & in;
+    *frac = (((Y & c.mask) << kBits) | (X & c.mask)) & in;
+    *inside_bits = cv::v_signmask(inside);
+    *u_out = u;
+    *v_out = v;
+  }
+#endif
+
+  void Init(bool equirect_source, int width, int height) {
+    equirect = equirect_source;
+    w = width;
+    h = height;
+#if CV_SIMD128
+    c.lane = cv::v_float32x4(0, 1, 2, 3);
+    c.four = cv::v_setall_f32(4);
+    c.zero = cv::v_setzero_f32();
+    c.low = cv::v_setall_f32(-0.5f);
+    c.u_high = cv::v_setall_f32(static_cast<float>(w) - 0.5f);
+    c.v_high = cv::v_setall_f32(static_cast<float>(h) - 0.5f);
+    c.u_last = cv::v_setall_f32(static_cast<float>(w - 1));
+    c.v_last = cv::v_setall_f32(static_cast<float>(h - 1));
+    c.tab = cv::v_setall_f32(static_cast<float>(kTab));
+    c.width = cv::v_setall_s32(w);
+    c.izero = cv::v_setzero_s32();
+    c.mask = cv::v_setall_s32(kTab - 1);
+    c.low16 = cv::v_setall_s32(0xffff);
+#endif
+  }
+
   void Exact(int y, int x, const Eigen::Vector2d& p) {
     if (Store(y * stride + x, static_cast<float>(p.x()), static_cast<float>(p.y()))) {
       --outside_count;
@@ -242,45 +299,40 @@ struct MapSink {
     const int i = y * stride + x;
     int k = 0;
 #if CV_SIMD128
-    // Four pixels at a time, exactly as Store does one (no fused multiply-add either way).
-    const cv::v_float32x4 lane(0, 1, 2, 3),
-        vu0 = cv::v_setall_f32(u0), vv0 = cv::v_setall_f32(v0), vdu = cv::v_setall_f32(du),
-        vdv = cv::v_setall_f32(dv), zero = cv::v_setzero_f32(), low = cv::v_setall_f32(-0.5f),
-        u_high = cv::v_setall_f32(static_cast<float>(w) - 0.5f),
-        v_high = cv::v_setall_f32(static_cast<float>(h) - 0.5f),
-        u_last = cv::v_setall_f32(static_cast<float>(w - 1)),
-        v_last = cv::v_setall_f32(static_cast<float>(h - 1)),
-        tab = cv::v_setall_f32(static_cast<float>(kTab));
-    const cv::v_int32x4 width = cv::v_setall_s32(w), izero = cv::v_setzero_s32(),
-                        mask = cv::v_setall_s32(kTab - 1), low16 = cv::v_setall_s32(0xffff);
-    // Outside flags of four pixels from the sign mask of "inside" (bit l: pixel l inside).
-    static constexpr std::uint32_t kOutside[16] = {0x01010101, 0x01010100, 0x01010001, 0x01010000,
-                                                   0x01000101, 0x01000100, 0x01000001, 0x01000000,
-                                                   0x00010101, 0x00010100, 0x00010001, 0x00010000,
-                                                   0x00000101, 0x00000100, 0x00000001, 0x00000000};
-    static constexpr int kOutsideCount[16] = {4, 3, 3, 2, 3, 2, 2, 1, 3, 2, 2, 1, 2, 1, 1, 0};
-    for (; k + 4 <= n; k += 4) {
-      const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + lane;
-      cv::v_float32x4 u = vu0 + kf * vdu, v = vv0 + kf * vdv;
-      cv::v_float32x4 inside = (v >= low) & (v <= v_high);
-      if (!equirect) inside = inside & (u >= low) & (u <= u_high);
-      v = cv::v_min(cv::v_max(v, zero), v_last);
-      if (!equirect) u = cv::v_min(cv::v_max(u, zero), u_last);
-      const cv::v_int32x4 X = cv::v_round(u * tab), Y = cv::v_round(v * tab);
-      cv::v_int32x4 ix = X >> kBits;
-      const cv::v_int32x4 iy = Y >> kBits;
-      if (equirect) {
-        ix = ix + (width & (ix < izero));
-        ix = ix - (width & (ix >= width));
+    // Eight pixels at a time (a span of a 32-pixel window on the 8-pixel grid), exactly as
+    // Store does one (no fused multiply-add either way).
+    const cv::v_float32x4 vu0 = cv::v_setall_f32(u0), vv0 = cv::v_setall_f32(v0),
+                          vdu = cv::v_setall_f32(du), vdv = cv::v_setall_f32(dv);
+    for (; k + 8 <= n; k += 8) {
+      const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + c.lane;
+      const cv::v_float32x4 kf4 = kf + c.four;
+      int inside_bits;
+      cv::v_int32x4 xy0, xy1, frac0, frac1;
+      cv::v_float32x4 u0v, v0v, u1v, v1v;
+      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &xy0, &frac0, &inside_bits, &u0v, &v0v);
+      int inside_bits1;
+      Quad(vu0 + kf4 * vdu, vv0 + kf4 * vdv, &xy1, &frac1, &inside_bits1, &u1v, &v1v);
+      cv::v_store(xy + i + k, xy0);
+      cv::v_store(xy + i + k + 4, xy1);
+      cv::v_store(fraction + i + k, cv::v_pack_u(frac0, frac1));
+      std::memcpy(outside + i + k, &kOutside[inside_bits], 4);
+      std::memcpy(outside + i + k + 4, &kOutside[inside_bits1], 4);
+      outside_count += kOutsideCount[inside_bits] + kOutsideCount[inside_bits1];
+      if (label_uv) {
+        cv::v_store_interleave(label_uv[i + k].data(), u0v, v0v);
+        cv::v_store_interleave(label_uv[i + k + 4].data(), u1v, v1v);
       }
-      const cv::v_int32x4 in = cv::v_reinterpret_as_s32(inside);
-      const cv::v_int32x4 packed = ((iy << 16) | (ix & low16)) & in;
-      const cv::v_int32x4 frac = (((Y & mask) << kBits) | (X & mask)) & in;
-      cv::v_store(xy + i + k, packed);
-      cv::v_store_low(fraction + i + k, cv::v_pack_u(frac, frac));
-      const int bits = cv::v_signmask(inside);
-      std::memcpy(outside + i + k, &kOutside[bits], 4);
-      outside_count += kOutsideCount[bits];
+    }
+    for (; k + 4 <= n; k += 4) {
+      const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + c.lane;
+      int inside_bits;
+      cv::v_int32x4 xy0, frac0;
+      cv::v_float32x4 u, v;
+      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &xy0, &frac0, &inside_bits, &u, &v);
+      cv::v_store(xy + i + k, xy0);
+      cv::v_store_low(fraction + i + k, cv::v_pack_u(frac0, frac0));
+      std::memcpy(outside + i + k, &kOutside[inside_bits], 4);
+      outside_count += kOutsideCount[inside_bits];
       if (label_uv) cv::v_store_interleave(label_uv[i + k].data(), u, v);
     }
 #endif
@@ -346,9 +398,7 @@ int ViewWarper::Warp(const WindowRecord& record, const Camera& source, int grid_
   const int offset = rect.x - run_.x;
   const bool with_labels = labels_ && !source_labels.empty();
   MapSink sink;
-  sink.equirect = equirect;
-  sink.w = source_image.cols;
-  sink.h = source_image.rows;
+  sink.Init(equirect, source_image.cols, source_image.rows);
   sink.stride = band_width_;
   sink.xy = xy_.data() + offset;
   sink.fraction = fraction_.data() + offset;
