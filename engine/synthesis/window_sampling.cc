@@ -104,11 +104,19 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
   grid.assign(nx.size() * ny.size(), Eigen::Vector2d::Zero());
   valid.assign(grid.size(), 0);
   double reference_u = std::numeric_limits<double>::quiet_NaN();
+  // Ray of a pixel through the window's homography or (kPlaneOnGround) the ground's.
+  const Eigen::Matrix3d ray_from_pixel = ray_from_virtual_pixel * record.homography;
+  const Eigen::Matrix3d ray_from_pixel_ground = ray_from_virtual_pixel * record.ground_homography;
   for (std::size_t j = 0; j < ny.size(); ++j) {
     for (std::size_t i = 0; i < nx.size(); ++i) {
-      Eigen::Vector2d p;
-      if (!ExactPosition(record, ray_from_virtual_pixel, source, r.x + nx[i], r.y + ny[j], &p))
-        continue;
+      const double x = r.x + nx[i], y = r.y + ny[j];
+      // 1: the window's homography, 2: the ground's (kPlaneOnGround); a cell whose nodes
+      // differ crosses the line where the plane meets the ground and is computed per pixel.
+      const bool ground = &HomographyAt(record, x, y) == &record.ground_homography;
+      const auto projected = source.Project((ground ? ray_from_pixel_ground : ray_from_pixel) *
+                                            Eigen::Vector3d(x, y, 1));
+      if (!projected) continue;
+      Eigen::Vector2d p = *projected;
       if (equirect) {
         // Keep the longitude continuous inside the window.
         if (std::isnan(reference_u)) {
@@ -119,10 +127,6 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
         }
       }
       grid[j * nx.size() + i] = p;
-      // 1: the window's homography, 2: the ground's (kPlaneOnGround); a cell whose nodes
-      // differ crosses the line where the plane meets the ground and is computed per pixel.
-      const bool ground =
-          &HomographyAt(record, r.x + nx[i], r.y + ny[j]) == &record.ground_homography;
       valid[j * nx.size() + i] = ground ? 2 : 1;
     }
   }
@@ -246,23 +250,25 @@ struct MapSink {
                                                  0x00000101, 0x00000100, 0x00000001, 0x00000000};
   static constexpr int kOutsideCount[16] = {4, 3, 3, 2, 3, 2, 2, 1, 3, 2, 2, 1, 2, 1, 1, 0};
 
-  // Store for four pixels (clamped u, v returned for the labels).
-  void Quad(cv::v_float32x4 u, cv::v_float32x4 v, cv::v_int32x4* packed, cv::v_int32x4* frac,
-            int* inside_bits, cv::v_float32x4* u_out, cv::v_float32x4* v_out) const {
+  // Store for four pixels: pixel and fraction indices, the sign mask of "inside" and the
+  // clamped u, v (labels). Pixels outside the source keep their (clamped, in-range) indices:
+  // cv::remap reads something harmless there and the pixels are overwritten afterwards.
+  void Quad(cv::v_float32x4 u, cv::v_float32x4 v, cv::v_int32x4* ix_out, cv::v_int32x4* iy_out,
+            cv::v_int32x4* frac, int* inside_bits, cv::v_float32x4* u_out,
+            cv::v_float32x4* v_out) const {
     cv::v_float32x4 inside = (v >= c.low) & (v <= c.v_high);
     if (!equirect) inside = inside & (u >= c.low) & (u <= c.u_high);
     v = cv::v_min(cv::v_max(v, c.zero), c.v_last);
     if (!equirect) u = cv::v_min(cv::v_max(u, c.zero), c.u_last);
     const cv::v_int32x4 X = cv::v_round(u * c.tab), Y = cv::v_round(v * c.tab);
     cv::v_int32x4 ix = X >> kBits;
-    const cv::v_int32x4 iy = Y >> kBits;
     if (equirect) {
       ix = ix + (c.width & (ix < c.izero));
       ix = ix - (c.width & (ix >= c.width));
     }
-    const cv::v_int32x4 in = cv::v_reinterpret_as_s32(inside);
-    *packed = ((iy << 16) | (ix & c.low16)) & in;
-    *frac = (((Y & c.mask) << kBits) | (X & c.mask)) & in;
+    *ix_out = ix;
+    *iy_out = Y >> kBits;
+    *frac = ((Y & c.mask) << kBits) | (X & c.mask);
     *inside_bits = cv::v_signmask(inside);
     *u_out = u;
     *v_out = v;
@@ -306,18 +312,19 @@ struct MapSink {
     for (; k + 8 <= n; k += 8) {
       const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + c.lane;
       const cv::v_float32x4 kf4 = kf + c.four;
-      int inside_bits;
-      cv::v_int32x4 xy0, xy1, frac0, frac1;
+      int bits0, bits1;
+      cv::v_int32x4 ix0, iy0, frac0, ix1, iy1, frac1;
       cv::v_float32x4 u0v, v0v, u1v, v1v;
-      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &xy0, &frac0, &inside_bits, &u0v, &v0v);
-      int inside_bits1;
-      Quad(vu0 + kf4 * vdu, vv0 + kf4 * vdv, &xy1, &frac1, &inside_bits1, &u1v, &v1v);
-      cv::v_store(xy + i + k, xy0);
-      cv::v_store(xy + i + k + 4, xy1);
+      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &ix0, &iy0, &frac0, &bits0, &u0v, &v0v);
+      Quad(vu0 + kf4 * vdu, vv0 + kf4 * vdv, &ix1, &iy1, &frac1, &bits1, &u1v, &v1v);
+      cv::v_int16x8 xy_low, xy_high;
+      cv::v_zip(cv::v_pack(ix0, ix1), cv::v_pack(iy0, iy1), xy_low, xy_high);
+      cv::v_store(reinterpret_cast<short*>(xy + i + k), xy_low);
+      cv::v_store(reinterpret_cast<short*>(xy + i + k + 4), xy_high);
       cv::v_store(fraction + i + k, cv::v_pack_u(frac0, frac1));
-      std::memcpy(outside + i + k, &kOutside[inside_bits], 4);
-      std::memcpy(outside + i + k + 4, &kOutside[inside_bits1], 4);
-      outside_count += kOutsideCount[inside_bits] + kOutsideCount[inside_bits1];
+      std::memcpy(outside + i + k, &kOutside[bits0], 4);
+      std::memcpy(outside + i + k + 4, &kOutside[bits1], 4);
+      outside_count += kOutsideCount[bits0] + kOutsideCount[bits1];
       if (label_uv) {
         cv::v_store_interleave(label_uv[i + k].data(), u0v, v0v);
         cv::v_store_interleave(label_uv[i + k + 4].data(), u1v, v1v);
@@ -325,14 +332,14 @@ struct MapSink {
     }
     for (; k + 4 <= n; k += 4) {
       const cv::v_float32x4 kf = cv::v_setall_f32(static_cast<float>(k)) + c.lane;
-      int inside_bits;
-      cv::v_int32x4 xy0, frac0;
+      int bits;
+      cv::v_int32x4 ix, iy, frac;
       cv::v_float32x4 u, v;
-      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &xy0, &frac0, &inside_bits, &u, &v);
-      cv::v_store(xy + i + k, xy0);
-      cv::v_store_low(fraction + i + k, cv::v_pack_u(frac0, frac0));
-      std::memcpy(outside + i + k, &kOutside[inside_bits], 4);
-      outside_count += kOutsideCount[inside_bits];
+      Quad(vu0 + kf * vdu, vv0 + kf * vdv, &ix, &iy, &frac, &bits, &u, &v);
+      cv::v_store(xy + i + k, (iy << 16) | (ix & c.low16));
+      cv::v_store_low(fraction + i + k, cv::v_pack_u(frac, frac));
+      std::memcpy(outside + i + k, &kOutside[bits], 4);
+      outside_count += kOutsideCount[bits];
       if (label_uv) cv::v_store_interleave(label_uv[i + k].data(), u, v);
     }
 #endif
