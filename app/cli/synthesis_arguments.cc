@@ -31,6 +31,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   SynthesisOptions& o = *options;
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
+  if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
   if (args.Has("sky-5deg")) {
     o.sky_from_nearest_panorama = false;
     o.sky_visibility_candidates = 0;
@@ -43,6 +44,8 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   o.neighbour_depth_min = static_cast<int>(args.GetInt("neighbour-depth", o.neighbour_depth_min));
   o.line_of_sight_candidates =
       static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
+  o.second_source_candidates =
+      static_cast<int>(args.GetInt("second-sources", o.second_source_candidates));
 }
 
 std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
@@ -50,6 +53,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
       {"sky-5deg", "",
        "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
+      {"sky-fewest-points", "",
+       "empty windows above the horizon: when no nearby panorama sees them free of map points, "
+       "the one that sees the fewest",
+       ""},
       {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
       {"no-ground-under-planes", "",
@@ -62,6 +69,8 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
+      {"second-sources", "N",
+       "pixels a window's source does not see: from the next N keyframes (0: unfilled)", "8"},
   };
   own.insert(own.end(), rules.begin(), rules.end());
   return own;

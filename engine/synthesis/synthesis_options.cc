@@ -40,6 +40,8 @@ void SynthesisOptions::Check() const {
               "neighbour_bracket_reach", "must be in [0, 64] (0 = off)");
   CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
               "must not be negative (0 = off)");
+  CheckOption(second_source_candidates >= 0, "second_source_candidates",
+              "must not be negative (0 = off)");
   CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
               "must be in (0, 1)");
 }
@@ -63,12 +65,14 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.line_of_sight_candidates = ours.line_of_sight_candidates;
     o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
+    o.sky_fewest_points = ours.sky_fewest_points;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
     o.neighbour_bracket_reach = ours.neighbour_bracket_reach;
     o.ground_fallback = ours.ground_fallback;
     o.ground_max_source_distance_m = ours.ground_max_source_distance_m;
     o.ground_under_planes = ours.ground_under_planes;
+    o.second_source_candidates = ours.second_source_candidates;
     return;
   }
   o.source_choice = SourceChoice::kNearest;
@@ -76,11 +80,13 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.line_of_sight_candidates = 0;
   o.sky_from_nearest_panorama = false;
   o.sky_visibility_candidates = 0;
+  o.sky_fewest_points = false;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
   o.neighbour_bracket_reach = 0;
   o.ground_fallback = false;
   o.ground_under_planes = false;
+  o.second_source_candidates = 0;
 }
 
 void ScalingOptions::Check() const {
@@ -105,12 +111,14 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"line_of_sight_candidates", o.line_of_sight_candidates},
           {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
           {"sky_visibility_candidates", o.sky_visibility_candidates},
+          {"sky_fewest_points", o.sky_fewest_points},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},
           {"neighbour_bracket_reach", o.neighbour_bracket_reach},
           {"ground_fallback", o.ground_fallback},
           {"ground_max_source_distance_m", o.ground_max_source_distance_m},
-          {"ground_under_planes", o.ground_under_planes}};
+          {"ground_under_planes", o.ground_under_planes},
+          {"second_source_candidates", o.second_source_candidates}};
 }
 
 }  // namespace viewseq

@@ -87,6 +87,9 @@ struct SynthesisOptions {
   // panorama that sees points there shows an object (a wall, a crown beside the road) the new
   // view does not have. 0 turns the check off.
   int sky_visibility_candidates = 256;
+  // With sky_visibility_candidates: when no candidate sees the directions free, the one that
+  // sees the fewest points there (counted up to 256) instead of the nearest.
+  bool sky_fewest_points = false;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane
@@ -103,6 +106,10 @@ struct SynthesisOptions {
   // wall is mapped as ground, not pasted at the depth of what stands behind it. Needs the
   // ground plane (ground_height_m or the map's); off without one.
   bool ground_under_planes = true;
+  // Pixels of a window its source does not see (a pinhole source's field of view ends inside
+  // the patch) are taken from the other keyframes in the order of the source rule, trying at
+  // most this many (engine/synthesis/second_source.h). 0 leaves them unfilled.
+  int second_source_candidates = 8;
 
   // Throws OptionsError naming the field.
   void Check() const;

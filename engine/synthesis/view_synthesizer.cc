@@ -13,11 +13,13 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/core/parallel.h"
+#include "engine/synthesis/second_source.h"
 #include "engine/synthesis/window_sampling.h"
 
 namespace viewseq {
 
 using synthesis_detail::ComputeSamplePositions;
+using synthesis_detail::FillFromOtherSources;
 using synthesis_detail::ViewWarper;
 using synthesis_detail::VirtualViewOf;
 using synthesis_detail::WindowGrid;
@@ -239,6 +241,9 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam) const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// sky_fewest_points: counting the points a panorama sees in a window's directions stops here.
+constexpr int kSkyPointCap = 256;
 double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -604,14 +609,21 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       if (nearest_panorama >= 0 && above_horizon) {
         // The nearest candidate that sees the window's directions free of map points: this
         // window's frustum moved to the panorama's centre holds none.
+        // With sky_fewest_points and none free, the one that sees the fewest.
         int panorama = nearest_panorama;
+        int fewest = options_.sky_fewest_points ? kSkyPointCap : 1;
         for (int k : panoramas_by_distance) {
           const Rigid3d at_panorama(world_from_cam.rotation, geometry[k].centre);
           const Frustum directions =
               Frustum::ForWindow(camera, at_panorama, r, options_.near_m, options_.far_m);
-          if (index_.CountInside(directions, 1) == 0) {
+          const int count = index_.CountInside(directions, fewest);
+          if (count == 0) {
             panorama = k;
             break;
+          }
+          if (count < fewest) {
+            fewest = count;
+            panorama = k;
           }
         }
         fill_rotation(&record, panorama, true);
@@ -773,6 +785,8 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     view.unfilled_pixels += record.unfilled_pixels;
   }
   warper.Flush();
+  FillFromOtherSources(keyframes_, *images_, options_.second_source_candidates,
+                       options_.mapping_grid_px, &view);
   view.timings.warp_ms = MsSince(warp_start);
   view.timings.total_ms = MsSince(start);
 
@@ -845,7 +859,8 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
           {w.ground_inverse_depth.x(), w.ground_inverse_depth.y(), w.ground_inverse_depth.z()}},
          {"source_from_virtual", matrix(w.source_from_virtual)},
          {"virtual_K", matrix(w.virtual_K)},
-         {"unfilled_pixels", w.unfilled_pixels}});
+         {"unfilled_pixels", w.unfilled_pixels},
+         {"second_source_pixels", w.second_source_pixels}});
   }
   const Rigid3d& p = view.world_from_cam;
   return {{"format", "viewseq-window-records"},

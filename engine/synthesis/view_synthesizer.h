@@ -65,7 +65,9 @@ struct WindowRecord {
   Eigen::Matrix3d source_from_virtual = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d virtual_K = Eigen::Matrix3d::Identity();
   FillRule rule = FillRule::kUnfilled;
-  int unfilled_pixels = 0;  // pixels of this window whose source position is outside
+  int unfilled_pixels = 0;  // pixels of this window no source sees
+  // Pixels the source does not see, filled from other keyframes (second_source_candidates).
+  int second_source_pixels = 0;
   // A window without points whose corner rays all meet the map's ground plane: filled by the
   // homography through that plane (rule kHomography, point_count 0, plane_depth_m 0). The
   // plane is n . X = d in the new camera's frame (X in metres).

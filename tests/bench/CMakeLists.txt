@@ -23,11 +23,14 @@ target_link_libraries(package_bench PRIVATE viewseq_package benchmark::benchmark
 viewseq_set_warnings(package_bench)
 
 add_executable(synthesis_bench synthesis_bench.cc)
-target_link_libraries(synthesis_bench PRIVATE viewseq_synthesis viewseq_world opencv_features2d
-                                              opencv_calib3d benchmark::benchmark)
-target_compile_definitions(synthesis_bench PRIVATE
-  VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_link_libraries(synthesis_bench PRIVATE viewseq_synthesis viewseq_world benchmark::benchmark)
 viewseq_set_warnings(synthesis_bench)
+
+add_executable(strecha_bench strecha_bench.cc)
+target_link_libraries(strecha_bench PRIVATE viewseq_synthesis viewseq_mapping)
+target_compile_definitions(strecha_bench PRIVATE
+  VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+viewseq_set_warnings(strecha_bench)
 
 add_executable(mapping_bench mapping_bench.cc)
 target_link_libraries(mapping_bench PRIVATE viewseq_mapping viewseq_world benchmark::benchmark)

@@ -4,7 +4,6 @@
 //                                        cv::remap of the same size (reference for the warp)
 // VIEWSEQ_THREADS=1 also limits OpenCV to one thread (cv::remap is parallel otherwise).
 //   synthesis_bench --campus-figures     SSIM / label agreement per location, campus test route
-//   synthesis_bench --strecha-figures    held-out real images (fountain-P11, entry-P10)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,14 +14,11 @@
 #include <random>
 
 #include <benchmark/benchmark.h>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
-#include "engine/io/strecha_io.h"
 #include "engine/route/placement.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_quality.h"
@@ -306,109 +302,6 @@ int CampusFigures(double keyframe_spacing_m) {
   return 0;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Real data: a posed map from all images of a Strecha scene but one (SIFT matches between
-// consecutive images, kept when they agree with the known epipolar geometry, triangulated
-// from the true cameras), then the held-out image generated at its true pose and intrinsics.
-
-Map PosedMapWithout(const Dataset& scene, int held_out, std::vector<cv::Mat>* images) {
-  Map map;
-  std::vector<int> used;
-  for (std::size_t i = 0; i < scene.frames.size(); ++i) {
-    if (static_cast<int>(i) != held_out) used.push_back(static_cast<int>(i));
-  }
-  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(6000);
-  std::vector<std::vector<cv::KeyPoint>> keypoints(used.size());
-  std::vector<cv::Mat> descriptors(used.size());
-  for (std::size_t j = 0; j < used.size(); ++j) {
-    const cv::Mat image = cv::imread(scene.frames[used[j]].image_path.string());
-    images->push_back(image);
-    cv::Mat gray;
-    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-    sift->detectAndCompute(gray, cv::noArray(), keypoints[j], descriptors[j]);
-    Keyframe keyframe;
-    keyframe.id = used[j];
-    keyframe.camera = scene.CameraOf(used[j]);
-    keyframe.world_from_cam = *scene.frames[used[j]].world_from_cam_truth;
-    keyframe.image_path = scene.frames[used[j]].image_path;
-    map.keyframes.push_back(keyframe);
-  }
-  cv::BFMatcher matcher(cv::NORM_L2);
-  for (std::size_t a = 0; a < used.size(); ++a) {
-    for (std::size_t b = a + 1; b < std::min(used.size(), a + 3); ++b) {
-      std::vector<std::vector<cv::DMatch>> knn;
-      matcher.knnMatch(descriptors[a], descriptors[b], knn, 2);
-      const Keyframe& ka = map.keyframes[a];
-      const Keyframe& kb = map.keyframes[b];
-      const Rigid3d a_from_world = ka.world_from_cam.Inverse();
-      const Rigid3d b_from_world = kb.world_from_cam.Inverse();
-      for (const auto& m : knn) {
-        if (m.size() < 2 || m[0].distance > 0.75 * m[1].distance) continue;
-        const cv::Point2f pa = keypoints[a][m[0].queryIdx].pt, pb = keypoints[b][m[0].trainIdx].pt;
-        // Midpoint triangulation of the two true rays.
-        const Eigen::Vector3d ca = ka.world_from_cam.translation,
-                              cb = kb.world_from_cam.translation;
-        const Eigen::Vector3d da = ka.world_from_cam.rotation * ka.camera.Unproject({pa.x, pa.y});
-        const Eigen::Vector3d db = kb.world_from_cam.rotation * kb.camera.Unproject({pb.x, pb.y});
-        const Eigen::Vector3d w = ca - cb;
-        const double aa = da.dot(da), bb = da.dot(db), cc = db.dot(db), dd = da.dot(w),
-                     ee = db.dot(w);
-        const double denom = aa * cc - bb * bb;
-        if (std::abs(denom) < 1e-9) continue;
-        const double s = (bb * ee - cc * dd) / denom, t = (aa * ee - bb * dd) / denom;
-        if (s <= 0 || t <= 0) continue;
-        const Eigen::Vector3d X = 0.5 * ((ca + s * da) + (cb + t * db));
-        const auto ra = ka.camera.Project(a_from_world * X),
-                   rb = kb.camera.Project(b_from_world * X);
-        if (!ra || !rb) continue;
-        if ((*ra - Eigen::Vector2d(pa.x, pa.y)).norm() > 1.5 ||
-            (*rb - Eigen::Vector2d(pb.x, pb.y)).norm() > 1.5) {
-          continue;
-        }
-        MapPoint point;
-        point.point_in_world = X;
-        map.points.push_back(point);
-      }
-    }
-  }
-  map.bucket_size_m = 0.5;
-  return map;
-}
-
-int StrechaFigures() {
-  const std::filesystem::path root = VIEWSEQ_SHARED_DATA_DIR "/strecha";
-  std::printf("%-13s %8s %7s %10s %10s %10s %10s %9s\n", "scene", "held_out", "points", "psnr_p",
-              "ssim_p", "psnr_s", "ssim_s", "filled_p");
-  for (const char* name : {"fountain-P11", "entry-P10"}) {
-    const Dataset scene = ReadStrechaScene(root / name);
-    const int n = static_cast<int>(scene.frames.size());
-    for (int held_out : {2, n / 2, n - 3}) {
-      std::vector<cv::Mat> images;
-      const Map map = PosedMapWithout(scene, held_out, &images);
-      auto sources = std::make_shared<KeyframeImages>(images);
-      const Camera camera = scene.CameraOf(held_out);
-      SynthesisOptions options;
-      options.camera = camera;
-      options.near_m = 0.3;
-      options.far_m = 100;
-      const ViewSynthesizer proposed(map, sources, options);
-      ScalingOptions scaling_options;
-      scaling_options.camera = camera;
-      scaling_options.nominal_depth_m = 10;
-      const ScalingSynthesizer scaling(map, sources, scaling_options);
-      const Rigid3d& pose = *scene.frames[held_out].world_from_cam_truth;
-      const cv::Mat actual = cv::imread(scene.frames[held_out].image_path.string());
-      const GeneratedView p = proposed.Generate(pose);
-      const GeneratedView s = scaling.Generate(pose);
-      std::printf("%-13s %8d %7zu %10.2f %10.3f %10.2f %10.3f %9.3f\n", name, held_out,
-                  map.points.size(), Psnr(p.image, actual), Ssim(p.image, actual),
-                  Psnr(s.image, actual), Ssim(s.image, actual),
-                  1.0 - double(p.unfilled_pixels) / (camera.width() * camera.height()));
-    }
-  }
-  return 0;
-}
-
 }  // namespace
 }  // namespace viewseq
 
@@ -418,7 +311,6 @@ int main(int argc, char** argv) {
       const double spacing = i + 1 < argc ? std::atof(argv[i + 1]) : 0;
       return viewseq::CampusFigures(spacing > 0 ? spacing : 1.0);
     }
-    if (std::strcmp(argv[i], "--strecha-figures") == 0) return viewseq::StrechaFigures();
   }
   if (std::getenv("VIEWSEQ_THREADS")) cv::setNumThreads(viewseq::DefaultThreadCount());
   benchmark::Initialize(&argc, argv);

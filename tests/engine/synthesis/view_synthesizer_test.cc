@@ -4,6 +4,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
 #include "engine/core/object_class.h"
@@ -549,6 +550,54 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
     }
     EXPECT_EQ(switched > 0, candidates > 0);
   }
+}
+
+TEST(ViewSynthesizer, PixelsTheSourceDoesNotSeeComeFromAnotherKeyframe) {
+  // Two narrow pinhole keyframes turned apart, each seeing about half of the new view; their
+  // images overlap by a few pixels inside the window column 160-175, which neither sees
+  // whole: its pixels come from both.
+  const Camera narrow = Camera::PinholeFromHfov(400, 400, 60);
+  const std::vector<std::pair<Camera, Rigid3d>> keyframes = {
+      {narrow, Pose(0, 0, -1, -27.6)}, {narrow, Pose(0, 0, -1, 30.8)}};
+  const PlaneMap scene = MakePlaneMap(keyframes, 40000);
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  const Camera& camera = SmallOptions().camera;
+  // The pixels some keyframe sees (the plane is exact, so the warp is exact).
+  cv::Mat seen(camera.height(), camera.width(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < camera.height(); ++v) {
+    for (int u = 0; u < camera.width(); ++u) {
+      const Eigen::Vector3d ray = camera.Unproject(Eigen::Vector2d(u, v));
+      const Eigen::Vector3d point = ray * (kPlaneZ / ray.z());
+      for (const auto& [kf_camera, pose] : keyframes) {
+        const auto pixel = kf_camera.Project(pose.Inverse() * point);
+        if (pixel && pixel->x() >= -0.5 && pixel->x() <= kf_camera.width() - 0.5 &&
+            pixel->y() >= -0.5 && pixel->y() <= kf_camera.height() - 0.5) {
+          seen.at<std::uint8_t>(v, u) = 255;
+        }
+      }
+    }
+  }
+  const int unseen = camera.width() * camera.height() - cv::countNonZero(seen);
+  SynthesisOptions one_source = SmallOptions();
+  one_source.second_source_candidates = 0;
+  const GeneratedView before =
+      ViewSynthesizer(scene.map, scene.images, one_source).Generate(target);
+  const GeneratedView after =
+      ViewSynthesizer(scene.map, scene.images, SmallOptions()).Generate(target);
+  EXPECT_GT(before.unfilled_pixels, unseen + 500);
+  EXPECT_NEAR(after.unfilled_pixels, unseen, 20);
+  int second = 0;
+  for (const WindowRecord& w : after.windows) second += w.second_source_pixels;
+  EXPECT_EQ(second, before.unfilled_pixels - after.unfilled_pixels);
+  // The pixels filled by the second source show the plane as the direct render does.
+  const cv::Mat actual = RenderScene(camera, target, true);
+  cv::Mat differs;
+  cv::cvtColor(cv::Mat(before.image != after.image), differs, cv::COLOR_BGR2GRAY);
+  const cv::Mat changed = (differs > 0) & seen;
+  ASSERT_GT(cv::countNonZero(changed), 500);
+  EXPECT_GT(Psnr(after.image, actual, changed), 28.0);
+  EXPECT_EQ(cv::countNonZero((after.labels != static_cast<int>(ObjectClass::kBuilding)) & changed),
+            0);
 }
 
 TEST(ViewSynthesizer, RefusesNonFinitePoses) {

@@ -320,6 +320,8 @@ SynthesisOptions ViewOptions() {
   SynthesisOptions options;
   options.camera = Camera::PinholeFromHfov(320, 240, 100);
   options.unfilled_gray = 77;
+  // The comparison is of each window's own source: no pixels from second sources.
+  options.second_source_candidates = 0;
   return options;
 }
 
