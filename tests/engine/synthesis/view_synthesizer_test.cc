@@ -557,8 +557,8 @@ TEST(ViewSynthesizer, PixelsTheSourceDoesNotSeeComeFromAnotherKeyframe) {
   // images overlap by a few pixels inside the window column 160-175, which neither sees
   // whole: its pixels come from both.
   const Camera narrow = Camera::PinholeFromHfov(400, 400, 60);
-  const std::vector<std::pair<Camera, Rigid3d>> keyframes = {
-      {narrow, Pose(0, 0, -1, -27.6)}, {narrow, Pose(0, 0, -1, 30.8)}};
+  const std::vector<std::pair<Camera, Rigid3d>> keyframes = {{narrow, Pose(0, 0, -1, -27.6)},
+                                                             {narrow, Pose(0, 0, -1, 30.8)}};
   const PlaneMap scene = MakePlaneMap(keyframes, 40000);
   const Rigid3d target = Pose(0, 0, 0, 0);
   const Camera& camera = SmallOptions().camera;
