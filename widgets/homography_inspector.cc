@@ -45,6 +45,8 @@ QColor RuleColour(FillRule rule) {
       return QColor(190, 220, 60);
     case FillRule::kPlaneOnGround:
       return QColor(20, 150, 140);
+    case FillRule::kSkyLifted:
+      return QColor(150, 210, 255);
   }
   return QColor(230, 30, 30);
 }
@@ -288,7 +290,7 @@ void HomographyInspector::UpdateTints() {
         int n = 0;
         for (const InspectedWindow& w : view_.windows) n += w.record.rule == rule ? 1 : 0;
         if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth ||
-                       rule == FillRule::kPlaneOnGround)) {
+                       rule == FillRule::kPlaneOnGround || rule == FillRule::kSkyLifted)) {
           continue;
         }
         legend +=

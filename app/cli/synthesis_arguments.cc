@@ -32,6 +32,9 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
+  o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
+  o.sky_visibility_margin_px =
+      static_cast<int>(args.GetInt("sky-margin", o.sky_visibility_margin_px));
   if (args.Has("sky-5deg")) {
     o.sky_from_nearest_panorama = false;
     o.sky_visibility_candidates = 0;
@@ -57,6 +60,13 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "empty windows above the horizon: when no nearby panorama sees them free of map points, "
        "the one that sees the fewest",
        ""},
+      {"sky-margin", "PX",
+       "the nearby panoramas' check for map points covers the window widened by PX on every side",
+       "0"},
+      {"sky-lift", "DEG",
+       "empty windows above the horizon that no nearby panorama sees free: the nearest one's "
+       "sky above them, turned up by at most DEG (0: off)",
+       "0"},
       {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
       {"no-ground-under-planes", "",

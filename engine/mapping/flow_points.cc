@@ -21,6 +21,8 @@ void FlowPointOptions::Check() const {
   CheckOption(pair_every >= 1, "pair_every", "must be at least 1");
   CheckFinite(baseline_m, "baseline_m");
   CheckOption(baseline_m > 0, "baseline_m", "must be positive");
+  CheckFinite(long_baseline_m, "long_baseline_m");
+  CheckOption(long_baseline_m >= 0, "long_baseline_m", "must not be negative (0 = none)");
   CheckFinite(grid_step_deg, "grid_step_deg");
   CheckOption(grid_step_deg >= 0.05 && grid_step_deg <= 30, "grid_step_deg",
               "must be in [0.05, 30]");
@@ -36,6 +38,7 @@ void FlowPointOptions::Check() const {
 nlohmann::json FlowPointOptions::ToJson() const {
   return {{"pair_every", pair_every},
           {"baseline_m", baseline_m},
+          {"long_baseline_m", long_baseline_m},
           {"grid_step_deg", grid_step_deg},
           {"max_round_trip_px", max_round_trip_px},
           {"min_parallax_deg", min_parallax_deg},
@@ -85,18 +88,20 @@ FlowPointReport AddFlowPoints(const FlowPointOptions& options, Map* map, const P
   FlowPointReport report;
   const std::vector<Keyframe>& keyframes = map->keyframes;
   std::vector<std::pair<int, int>> pairs;
-  for (std::size_t k = 0; k < keyframes.size(); k += static_cast<std::size_t>(options.pair_every)) {
+  auto add_pair = [&](std::size_t k, double baseline_m) {
     for (std::size_t j = k + 1; j < keyframes.size(); ++j) {
       const double distance =
           (keyframes[j].world_from_cam.translation - keyframes[k].world_from_cam.translation)
               .norm();
-      if (distance >= options.baseline_m) {
-        if (distance < 3 * options.baseline_m) {
-          pairs.emplace_back(static_cast<int>(k), static_cast<int>(j));
-        }
-        break;
+      if (distance >= baseline_m) {
+        if (distance < 3 * baseline_m) pairs.emplace_back(static_cast<int>(k), static_cast<int>(j));
+        return;
       }
     }
+  };
+  for (std::size_t k = 0; k < keyframes.size(); k += static_cast<std::size_t>(options.pair_every)) {
+    add_pair(k, options.baseline_m);
+    if (options.long_baseline_m > 0) add_pair(k, options.long_baseline_m);
   }
   report.pairs = static_cast<int>(pairs.size());
   std::vector<std::vector<MapPoint>> found(pairs.size());

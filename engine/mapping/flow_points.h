@@ -10,7 +10,8 @@
 namespace viewseq {
 
 // Options of AddFlowPoints. Pairs: every `pair_every`-th keyframe with the first later one at
-// least `baseline_m` away. In the first image of a pair a grid of pixels `grid_step_deg` apart
+// least `baseline_m` away (pairs of more than 3 x baseline_m are skipped), and with
+// `long_baseline_m` likewise. In the first image of a pair a grid of pixels `grid_step_deg` apart
 // (rows within `max_latitude_deg` of the horizon for panoramas) is followed by dense optical
 // flow (OpenCV's DIS) into the second and back; a pixel whose round trip misses by more than
 // `max_round_trip_px` is dropped. The two rays at the keyframes' poses are then triangulated
@@ -20,6 +21,10 @@ namespace viewseq {
 struct FlowPointOptions {
   int pair_every = 4;
   double baseline_m = 1.0;
+  // A second pair from each start keyframe, with the first later one at least this far (0:
+  // none): the parallax limit keeps a 1 m pair's points within about 19 m, so the far side
+  // of an open square needs a longer one.
+  double long_baseline_m = 0.0;
   double grid_step_deg = 5.625;  // 8 pixels of a 512-pixel-wide panorama, 16 of a 1024 one
   double max_round_trip_px = 1.0;
   double min_parallax_deg = 3.0;

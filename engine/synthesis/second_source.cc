@@ -112,7 +112,11 @@ int FillFromOtherSources(const std::vector<Keyframe>& keyframes, const KeyframeI
   std::vector<int> order(keyframes.size());
   int filled_total = 0;
   for (WindowRecord& record : view->windows) {
-    if (record.unfilled_pixels == 0 || record.source_keyframe < 0) continue;
+    // kSkyLifted windows come from panoramas, which see every direction.
+    if (record.unfilled_pixels == 0 || record.source_keyframe < 0 ||
+        record.rule == FillRule::kSkyLifted) {
+      continue;
+    }
     const bool sky = IsSkyRule(record.rule);
     const Camera& first_camera = keyframes[static_cast<std::size_t>(record.source_keyframe)].camera;
     ComputeSamplePositions(record, first_camera, grid_px, &positions);

@@ -40,6 +40,11 @@ void SynthesisOptions::Check() const {
               "neighbour_bracket_reach", "must be in [0, 64] (0 = off)");
   CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
               "must not be negative (0 = off)");
+  CheckOption(sky_visibility_margin_px >= 0 && sky_visibility_margin_px <= 1024,
+              "sky_visibility_margin_px", "must be in [0, 1024]");
+  CheckFinite(sky_lift_max_deg, "sky_lift_max_deg");
+  CheckOption(sky_lift_max_deg >= 0 && sky_lift_max_deg <= 80, "sky_lift_max_deg",
+              "must be in [0, 80] (0 = off)");
   CheckOption(second_source_candidates >= 0, "second_source_candidates",
               "must not be negative (0 = off)");
   CheckOption(line_of_sight_fraction > 0 && line_of_sight_fraction < 1, "line_of_sight_fraction",
@@ -66,6 +71,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.sky_fewest_points = ours.sky_fewest_points;
+    o.sky_visibility_margin_px = ours.sky_visibility_margin_px;
+    o.sky_lift_max_deg = ours.sky_lift_max_deg;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
     o.neighbour_bracket_reach = ours.neighbour_bracket_reach;
@@ -81,6 +88,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.sky_from_nearest_panorama = false;
   o.sky_visibility_candidates = 0;
   o.sky_fewest_points = false;
+  o.sky_visibility_margin_px = 0;
+  o.sky_lift_max_deg = 0;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
   o.neighbour_bracket_reach = 0;
@@ -112,6 +121,8 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"sky_fewest_points", o.sky_fewest_points},
+          {"sky_visibility_margin_px", o.sky_visibility_margin_px},
+          {"sky_lift_max_deg", o.sky_lift_max_deg},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},
           {"neighbour_bracket_reach", o.neighbour_bracket_reach},

@@ -90,6 +90,14 @@ struct SynthesisOptions {
   // With sky_visibility_candidates: when no candidate sees the directions free, the one that
   // sees the fewest points there (counted up to 256) instead of the nearest.
   bool sky_fewest_points = false;
+  // The directions checked for map points: the window widened by this many pixels on every
+  // side (a sparse map has few points on a far facade, so a window-sized cone misses them).
+  int sky_visibility_margin_px = 0;
+  // With sky_visibility_candidates: when no candidate sees the directions free, the nearest
+  // panorama's directions are turned upwards (5-degree steps, at most this many degrees)
+  // until its window frustum holds no map point (rule sky_lifted): the new view sees nothing
+  // there, the panoramas on the road see what rises beside it. 0 turns it off.
+  double sky_lift_max_deg = 0;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

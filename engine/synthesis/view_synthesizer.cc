@@ -40,6 +40,8 @@ const char* FillRuleName(FillRule rule) {
       return "neighbour_depth";
     case FillRule::kPlaneOnGround:
       return "plane_on_ground";
+    case FillRule::kSkyLifted:
+      return "sky_lifted";
   }
   return "unfilled";
 }
@@ -244,6 +246,8 @@ using Clock = std::chrono::steady_clock;
 
 // sky_fewest_points: counting the points a panorama sees in a window's directions stops here.
 constexpr int kSkyPointCap = 256;
+// sky_lift_max_deg: the directions are turned upwards in steps of this.
+constexpr double kSkyLiftStepDeg = 5.0;
 double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -418,8 +422,12 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   auto ray_of = [&](double u, double v) {
     return Eigen::Vector3d((u - cx) / fx, (v - cy) / fy, 1.0);
   };
-  auto fill_rotation = [&](WindowRecord* record, int k, bool within_limit) {
-    const Rigid3d src_from_new = geometry[k].cam_from_world * world_from_cam;
+  // The rotation-only mapping from keyframe k, its directions first turned by `lift` (world
+  // frame; kSkyLifted).
+  auto fill_rotation = [&](WindowRecord* record, int k, bool within_limit,
+                           const Eigen::Quaterniond& lift = Eigen::Quaterniond::Identity()) {
+    const Rigid3d lifted_pose(lift * world_from_cam.rotation, world_from_cam.translation);
+    const Rigid3d src_from_new = geometry[k].cam_from_world * lifted_pose;
     const Eigen::Matrix3d R_sn = src_from_new.RotationMatrix();
     const cv::Rect& r = record->rect;
     const Eigen::Vector3d centre_ray =
@@ -609,16 +617,22 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       if (nearest_panorama >= 0 && above_horizon) {
         // The nearest candidate that sees the window's directions free of map points: this
         // window's frustum moved to the panorama's centre holds none.
-        // With sky_fewest_points and none free, the one that sees the fewest.
+        // With sky_fewest_points and none free, the one that sees the fewest. The directions
+        // checked: the window widened by sky_visibility_margin_px on every side.
+        const int margin = options_.sky_visibility_margin_px;
+        const cv::Rect checked(r.x - margin, r.y - margin, r.width + 2 * margin,
+                               r.height + 2 * margin);
         int panorama = nearest_panorama;
         int fewest = options_.sky_fewest_points ? kSkyPointCap : 1;
+        bool free = false;
         for (int k : panoramas_by_distance) {
           const Rigid3d at_panorama(world_from_cam.rotation, geometry[k].centre);
           const Frustum directions =
-              Frustum::ForWindow(camera, at_panorama, r, options_.near_m, options_.far_m);
+              Frustum::ForWindow(camera, at_panorama, checked, options_.near_m, options_.far_m);
           const int count = index_.CountInside(directions, fewest);
           if (count == 0) {
             panorama = k;
+            free = true;
             break;
           }
           if (count < fewest) {
@@ -626,7 +640,35 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
             panorama = k;
           }
         }
-        fill_rotation(&record, panorama, true);
+        // None free: the map sees nothing in these directions from the viewpoint, but every
+        // candidate sees an object there (from the road, the buildings and crowns beside it
+        // rise higher). The nearest panorama's directions turned upwards until they are free.
+        double lift_deg = 0;
+        Eigen::Quaterniond lift = Eigen::Quaterniond::Identity();
+        if (!free && !panoramas_by_distance.empty() && options_.sky_lift_max_deg > 0) {
+          panorama = nearest_panorama;
+          const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+          const Eigen::Vector3d axis =
+              (world_from_cam.rotation * rays[4]).normalized().cross(up).normalized();
+          for (double deg = kSkyLiftStepDeg; deg <= options_.sky_lift_max_deg + 1e-9;
+               deg += kSkyLiftStepDeg) {
+            const Eigen::Quaterniond turn(Eigen::AngleAxisd(DegToRad(deg), axis));
+            const Rigid3d at_panorama(turn * world_from_cam.rotation, geometry[panorama].centre);
+            const Frustum directions =
+                Frustum::ForWindow(camera, at_panorama, checked, options_.near_m, options_.far_m);
+            if (index_.CountInside(directions, 1) == 0) {
+              lift_deg = deg;
+              lift = turn;
+              break;
+            }
+          }
+        }
+        fill_rotation(&record, panorama, true, lift);
+        if (lift_deg > 0) {
+          record.rule = FillRule::kSkyLifted;
+          record.sky_lift_deg = lift_deg;
+          ++view.sky_lifted_windows;
+        }
       } else {
         fill_rotation(&record, sky_keyframe, sky_within_limit);
       }
@@ -860,7 +902,8 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
          {"source_from_virtual", matrix(w.source_from_virtual)},
          {"virtual_K", matrix(w.virtual_K)},
          {"unfilled_pixels", w.unfilled_pixels},
-         {"second_source_pixels", w.second_source_pixels}});
+         {"second_source_pixels", w.second_source_pixels},
+         {"sky_lift_deg", w.sky_lift_deg}});
   }
   const Rigid3d& p = view.world_from_cam;
   return {{"format", "viewseq-window-records"},
@@ -873,6 +916,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
           {"empty_windows", view.empty_windows},
           {"ground_windows", view.ground_windows},
           {"plane_on_ground_windows", view.plane_on_ground_windows},
+          {"sky_lifted_windows", view.sky_lifted_windows},
           {"unfilled_pixels", view.unfilled_pixels},
           {"timings_ms",
            {{"lookup", view.timings.lookup_ms},

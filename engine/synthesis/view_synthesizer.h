@@ -30,12 +30,14 @@ enum class FillRule {
   kScaling,                // the scaling baseline's single mapping (ScalingSynthesizer)
   kNeighbourDepth,         // no points: the plane depth its neighbouring windows agree on
   kPlaneOnGround,          // a plane standing on the ground: per pixel the nearer of the two
+  kSkyLifted,  // no points above the horizon, no panorama sees the directions free: the nearest
+               // panorama's sky above them (SynthesisOptions::sky_lift_max_deg)
 };
 // Every rule, in the order of the enum (legends, name lookup).
-constexpr std::array<FillRule, 7> kAllFillRules = {
-    FillRule::kHomography,   FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
-    FillRule::kUnfilled,     FillRule::kScaling,     FillRule::kNeighbourDepth,
-    FillRule::kPlaneOnGround};
+constexpr std::array<FillRule, 8> kAllFillRules = {
+    FillRule::kHomography,    FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
+    FillRule::kUnfilled,      FillRule::kScaling,     FillRule::kNeighbourDepth,
+    FillRule::kPlaneOnGround, FillRule::kSkyLifted};
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
 FillRule FillRuleFromName(const std::string& name);
@@ -60,6 +62,8 @@ struct WindowRecord {
   // angle between viewing directions in degrees (sky rules).
   double source_distance_m = 0;
   double direction_angle_deg = 0;
+  // Rule kSkyLifted: how far the window's directions were turned upwards, degrees.
+  double sky_lift_deg = 0;
   bool patch_fully_visible = true;  // every patch corner projects into the source image
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d source_from_virtual = Eigen::Matrix3d::Identity();
@@ -106,6 +110,7 @@ struct GeneratedView {
   int empty_windows = 0;            // windows filled by a sky rule
   int ground_windows = 0;           // windows without points filled through the ground plane
   int plane_on_ground_windows = 0;  // windows with a plane standing on the ground
+  int sky_lifted_windows = 0;       // windows of the rule kSkyLifted
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"
 };

@@ -1,13 +1,14 @@
 // Real photographs, every image left out in turn: the four Strecha scenes of ../shared/data.
 // For each held-out image, the posed map of the others (BuildPosedMap, as `viewseq map` builds
-// it; with --flow also flow points between neighbouring images) generates the held-out image
-// at its true camera, beside the scaling baseline from the same images. Prints PSNR, SSIM and
-// the filled share per image, and the means per scene and overall.
+// it) generates the held-out image at its true camera three ways: with one source per window
+// (second_source_candidates 0), with the defaults, and with the defaults on the map densified
+// by flow points between neighbouring images; beside the scaling baseline from the same
+// images. Prints PSNR, SSIM and the filled share per image, and the means per scene and overall.
 //
-//   strecha_bench [--flow] [--second-sources N] [--scene NAME]
+//   strecha_bench [--scene NAME]
 #include <algorithm>
+#include <array>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -25,10 +26,17 @@
 namespace viewseq {
 namespace {
 
+// The figures of one generated image against the photograph.
+struct ViewFigures {
+  double psnr = 0, ssim = 0, filled = 0;
+};
+
+// The variants, in column order.
+enum Variant { kOneSource, kDefaults, kWithFlowPoints, kScaling, kVariantCount };
+
 struct HeldOutFigures {
-  double psnr_proposed = 0, ssim_proposed = 0, psnr_scaling = 0, ssim_scaling = 0;
-  double filled = 0;
-  std::size_t points = 0;
+  std::array<ViewFigures, kVariantCount> views;
+  double points = 0, flow_points = 0;
 };
 
 Dataset WithoutFrame(const Dataset& scene, int held_out) {
@@ -44,30 +52,32 @@ Dataset WithoutFrame(const Dataset& scene, int held_out) {
   return rest;
 }
 
-struct BenchSettings {
-  bool flow = false;
-  int second_sources = SynthesisOptions{}.second_source_candidates;
-  std::string scene;
-};
+ViewFigures Compare(const GeneratedView& view, const cv::Mat& actual) {
+  return {Psnr(view.image, actual), Ssim(view.image, actual),
+          1.0 - static_cast<double>(view.unfilled_pixels) / (actual.cols * actual.rows)};
+}
 
-HeldOutFigures GenerateHeldOut(const Dataset& scene, int held_out, const BenchSettings& bench) {
+// Flow points between neighbouring images: pairs at half the median distance between them,
+// a grid of 0.25 degrees (3 pixels of these images).
+void AddNeighbourFlowPoints(Map* map) {
+  std::vector<double> spacing;
+  for (std::size_t k = 1; k < map->keyframes.size(); ++k) {
+    spacing.push_back((map->keyframes[k].world_from_cam.translation -
+                       map->keyframes[k - 1].world_from_cam.translation)
+                          .norm());
+  }
+  std::nth_element(spacing.begin(), spacing.begin() + static_cast<long>(spacing.size() / 2),
+                   spacing.end());
+  FlowPointOptions options;
+  options.pair_every = 1;
+  options.baseline_m = 0.5 * spacing[spacing.size() / 2];
+  options.grid_step_deg = 0.25;
+  AddFlowPoints(options, map, Progress());
+}
+
+HeldOutFigures GenerateHeldOut(const Dataset& scene, int held_out) {
   MappingReport report;
   Map map = BuildPosedMap(WithoutFrame(scene, held_out), PosedMapOptions{}, Progress(), &report);
-  if (bench.flow) {
-    FlowPointOptions flow_options;
-    flow_options.pair_every = 1;
-    // Pairs of neighbouring images: half the median distance between them.
-    std::vector<double> spacing;
-    for (std::size_t k = 1; k < map.keyframes.size(); ++k) {
-      spacing.push_back((map.keyframes[k].world_from_cam.translation -
-                         map.keyframes[k - 1].world_from_cam.translation)
-                            .norm());
-    }
-    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-    flow_options.baseline_m = 0.5 * spacing[spacing.size() / 2];
-    flow_options.grid_step_deg = 0.25;
-    AddFlowPoints(flow_options, &map, Progress());
-  }
   std::vector<std::filesystem::path> paths;
   for (const Keyframe& keyframe : map.keyframes) paths.push_back(keyframe.image_path);
   auto sources = std::make_shared<KeyframeImages>(paths);
@@ -76,81 +86,77 @@ HeldOutFigures GenerateHeldOut(const Dataset& scene, int held_out, const BenchSe
   options.camera = camera;
   options.near_m = 0.3;
   options.far_m = 100;
-  options.second_source_candidates = bench.second_sources;
-  const ViewSynthesizer proposed(map, sources, options);
+  SynthesisOptions one_source = options;
+  one_source.second_source_candidates = 0;
   ScalingOptions scaling_options;
   scaling_options.camera = camera;
   scaling_options.nominal_depth_m = 10;
-  const ScalingSynthesizer scaling(map, sources, scaling_options);
   const Rigid3d& pose = *scene.frames[held_out].world_from_cam_truth;
   const cv::Mat actual = cv::imread(scene.frames[held_out].image_path.string());
-  const GeneratedView p = proposed.Generate(pose);
-  const GeneratedView s = scaling.Generate(pose);
   HeldOutFigures figures;
-  figures.psnr_proposed = Psnr(p.image, actual);
-  figures.ssim_proposed = Ssim(p.image, actual);
-  figures.psnr_scaling = Psnr(s.image, actual);
-  figures.ssim_scaling = Ssim(s.image, actual);
-  figures.filled =
-      1.0 - static_cast<double>(p.unfilled_pixels) / (camera.width() * camera.height());
-  figures.points = map.points.size();
+  figures.points = static_cast<double>(map.points.size());
+  figures.views[kOneSource] =
+      Compare(ViewSynthesizer(map, sources, one_source).Generate(pose), actual);
+  figures.views[kDefaults] = Compare(ViewSynthesizer(map, sources, options).Generate(pose), actual);
+  figures.views[kScaling] =
+      Compare(ScalingSynthesizer(map, sources, scaling_options).Generate(pose), actual);
+  AddNeighbourFlowPoints(&map);
+  figures.flow_points = static_cast<double>(map.points.size()) - figures.points;
+  figures.views[kWithFlowPoints] =
+      Compare(ViewSynthesizer(map, sources, options).Generate(pose), actual);
   return figures;
 }
 
 void PrintRow(const std::string& scene, const std::string& image, const HeldOutFigures& f) {
-  std::printf("| %s | %s | %zu | %.2f / %.3f | %.2f / %.3f | %.3f |\n", scene.c_str(),
-              image.c_str(), f.points, f.psnr_proposed, f.ssim_proposed, f.psnr_scaling,
-              f.ssim_scaling, f.filled);
+  std::printf("| %s | %s | %.0f | %.0f |", scene.c_str(), image.c_str(), f.points, f.flow_points);
+  for (const ViewFigures& v : f.views)
+    std::printf(" %.2f / %.3f / %.3f |", v.psnr, v.ssim, v.filled);
+  std::printf("\n");
+  std::fflush(stdout);
 }
 
-void Add(HeldOutFigures* sum, const HeldOutFigures& f) {
-  sum->psnr_proposed += f.psnr_proposed;
-  sum->ssim_proposed += f.ssim_proposed;
-  sum->psnr_scaling += f.psnr_scaling;
-  sum->ssim_scaling += f.ssim_scaling;
-  sum->filled += f.filled;
-  sum->points += f.points;
+void Add(HeldOutFigures* sum, const HeldOutFigures& f, double weight) {
+  sum->points += weight * f.points;
+  sum->flow_points += weight * f.flow_points;
+  for (int v = 0; v < kVariantCount; ++v) {
+    sum->views[v].psnr += weight * f.views[v].psnr;
+    sum->views[v].ssim += weight * f.views[v].ssim;
+    sum->views[v].filled += weight * f.views[v].filled;
+  }
 }
 
-HeldOutFigures Mean(HeldOutFigures sum, int n) {
-  sum.psnr_proposed /= n;
-  sum.ssim_proposed /= n;
-  sum.psnr_scaling /= n;
-  sum.ssim_scaling /= n;
-  sum.filled /= n;
-  sum.points /= static_cast<std::size_t>(n);
-  return sum;
-}
-
-int Run(const BenchSettings& bench) {
+int Run(const std::string& only_scene) {
   const std::filesystem::path root = VIEWSEQ_SHARED_DATA_DIR "/strecha";
   std::printf(
-      "| scene | held out | map points | PSNR / SSIM proposed | PSNR / SSIM scaling | "
-      "filled |\n|---|---|---|---|---|---|\n");
-  HeldOutFigures all;
-  int all_count = 0, scaling_beaten = 0;
+      "PSNR / SSIM / filled share\n\n| scene | held out | map points | flow points | one source | "
+      "defaults | defaults + flow points | scaling |\n|---|---|---|---|---|---|---|---|\n");
+  std::vector<HeldOutFigures> all;
   for (const char* name : {"fountain-P11", "Herz-Jesus-P8", "entry-P10", "castle-P19"}) {
-    if (!bench.scene.empty() && bench.scene != name) continue;
+    if (!only_scene.empty() && only_scene != name) continue;
     const Dataset scene = ReadStrechaScene(root / name);
-    HeldOutFigures scene_sum;
     const int n = static_cast<int>(scene.frames.size());
+    HeldOutFigures mean;
     for (int held_out = 0; held_out < n; ++held_out) {
-      const HeldOutFigures f = GenerateHeldOut(scene, held_out, bench);
-      PrintRow(name, scene.frames[held_out].image_path.filename().string(), f);
-      std::fflush(stdout);
-      Add(&scene_sum, f);
-      Add(&all, f);
-      ++all_count;
-      if (f.ssim_proposed > f.ssim_scaling) ++scaling_beaten;
+      all.push_back(GenerateHeldOut(scene, held_out));
+      PrintRow(name, scene.frames[held_out].image_path.filename().string(), all.back());
+      Add(&mean, all.back(), 1.0 / n);
     }
-    PrintRow(name, "mean", Mean(scene_sum, n));
+    PrintRow(name, "mean", mean);
   }
-  if (all_count == 0) {
-    std::fprintf(stderr, "strecha_bench: no scene named '%s'\n", bench.scene.c_str());
+  if (all.empty()) {
+    std::fprintf(stderr, "strecha_bench: no scene named '%s'\n", only_scene.c_str());
     return 2;
   }
-  PrintRow("all", "mean", Mean(all, all_count));
-  std::printf("SSIM above the scaling baseline at %d of %d images\n", scaling_beaten, all_count);
+  HeldOutFigures mean;
+  int beaten[kVariantCount] = {};
+  for (const HeldOutFigures& f : all) {
+    Add(&mean, f, 1.0 / all.size());
+    for (int v = 0; v < kScaling; ++v) beaten[v] += f.views[v].ssim > f.views[kScaling].ssim;
+  }
+  PrintRow("all", "mean", mean);
+  std::printf(
+      "\nSSIM above the scaling baseline: one source %d, defaults %d, + flow points %d of %zu\n",
+      beaten[kOneSource], beaten[kDefaults], beaten[kWithFlowPoints], all.size());
   return 0;
 }
 
@@ -158,18 +164,14 @@ int Run(const BenchSettings& bench) {
 }  // namespace viewseq
 
 int main(int argc, char** argv) {
-  viewseq::BenchSettings bench;
+  std::string scene;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--flow") == 0) {
-      bench.flow = true;
-    } else if (std::strcmp(argv[i], "--scene") == 0 && i + 1 < argc) {
-      bench.scene = argv[++i];
-    } else if (std::strcmp(argv[i], "--second-sources") == 0 && i + 1 < argc) {
-      bench.second_sources = std::atoi(argv[++i]);
+    if (std::strcmp(argv[i], "--scene") == 0 && i + 1 < argc) {
+      scene = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: strecha_bench [--flow] [--second-sources N] [--scene NAME]\n");
+      std::fprintf(stderr, "usage: strecha_bench [--scene NAME]\n");
       return 2;
     }
   }
-  return viewseq::Run(bench);
+  return viewseq::Run(scene);
 }

@@ -552,6 +552,68 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   }
 }
 
+TEST(ViewSynthesizer, SkyLiftedAboveWhatTheOnlyPanoramaSees) {
+  // As above, but panorama 0 is the only one: an empty window above the horizon whose
+  // directions hold cluster points seen from it takes its directions turned upwards until
+  // they pass over the cluster (rule sky_lifted); with the lift off it keeps the blocked view.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  SynthesisOptions options = SmallOptions();
+  Map map;
+  std::vector<cv::Mat> images;
+  AddPanoramaKeyframes({near_pose}, equirect, &map, &images);
+  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+  // A dense cluster (5 cm apart), so no window frustum slips between its points.
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      MapPoint p;
+      p.point_in_world = near_pose.translation + 3.0 * forward + (0.05 * i - 0.37) * left +
+                         Eigen::Vector3d(0, 0, 1.03 + 0.05 * j);
+      map.points.push_back(p);
+    }
+  }
+  const auto sources = std::make_shared<KeyframeImages>(images);
+  for (double max_lift : {0.0, 45.0}) {
+    options.sky_lift_max_deg = max_lift;
+    const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
+    int lifted = 0;
+    for (const WindowRecord& w : view.windows) {
+      if (w.rule != FillRule::kSkyLifted) continue;
+      ++lifted;
+      EXPECT_EQ(w.source_keyframe, 0);
+      EXPECT_GT(w.sky_lift_deg, 0);
+      EXPECT_LE(w.sky_lift_deg, max_lift);
+      // The lifted directions from the panorama pass over the cluster: rays through the
+      // window's corners and centre, as the record samples the panorama, do not pass through
+      // the cluster (3 m ahead, 1 m wide, 1.03-2.03 m above the panorama; 6 cm margin).
+      const cv::Rect& r = w.rect;
+      for (const Eigen::Vector2d& pixel :
+           {Eigen::Vector2d(r.x, r.y), Eigen::Vector2d(r.x + r.width - 1, r.y),
+            Eigen::Vector2d(r.x, r.y + r.height - 1),
+            Eigen::Vector2d(r.x + r.width - 1, r.y + r.height - 1),
+            Eigen::Vector2d(r.x + 0.5 * r.width, r.y + 0.5 * r.height)}) {
+        const auto source = SourcePixelOf(w, equirect, pixel);
+        ASSERT_TRUE(source.has_value());
+        const Eigen::Vector3d ray = near_pose.rotation * equirect.Unproject(*source);
+        const double along = ray.dot(forward);
+        if (along <= 0) continue;
+        const Eigen::Vector3d hit = ray * (3.0 / along);
+        const bool in_cluster =
+            std::abs(hit.dot(left) - 0.13) < 0.44 && hit.z() > 1.09 && hit.z() < 1.97;
+        EXPECT_FALSE(in_cluster) << "window " << r.x << "," << r.y;
+      }
+    }
+    EXPECT_EQ(view.sky_lifted_windows, lifted);
+    if (max_lift == 0) {
+      EXPECT_EQ(lifted, 0);
+    } else {
+      EXPECT_GT(lifted, 0);
+    }
+  }
+}
+
 TEST(ViewSynthesizer, PixelsTheSourceDoesNotSeeComeFromAnotherKeyframe) {
   // Two narrow pinhole keyframes turned apart, each seeing about half of the new view; their
   // images overlap by a few pixels inside the window column 160-175, which neither sees
