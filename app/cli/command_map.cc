@@ -97,6 +97,8 @@ int RunMap(const Args& args) {
     o.max_reprojection_px = args.GetDouble("max-reprojection-px", o.max_reprojection_px);
     o.min_parallax_deg = args.GetDouble("min-parallax", o.min_parallax_deg);
     o.bucket_size_m = args.GetDouble("bucket-size", o.bucket_size_m);
+    if (args.Has("no-flow-points")) o.flow_points = false;
+    o.flow.grid_step_deg = args.GetDouble("flow-step", o.flow.grid_step_deg);
     o.Check();
     map = BuildPosedMap(dataset, o, progress, &report);
   } else {

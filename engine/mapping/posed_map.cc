@@ -54,6 +54,24 @@ void PosedMapOptions::Check() const {
   CheckOption(min_observations >= 2, "min_observations", "must be at least 2");
   CheckOption(bucket_size_m > 0, "bucket_size_m", "must be positive");
   front_end.Check();
+  flow.Check();
+  CheckFinite(flow_baseline_of_spacing, "flow_baseline_of_spacing");
+  CheckOption(flow_baseline_of_spacing > 0, "flow_baseline_of_spacing", "must be positive");
+}
+
+FlowPointReport AddPosedMapFlowPoints(const PosedMapOptions& options, Map* map,
+                                      const Progress& progress) {
+  std::vector<double> spacing;
+  for (std::size_t k = 1; k < map->keyframes.size(); ++k) {
+    const double d = (map->keyframes[k].world_from_cam.translation -
+                      map->keyframes[k - 1].world_from_cam.translation)
+                         .norm();
+    if (d > 0) spacing.push_back(d);
+  }
+  if (spacing.empty()) return {};
+  FlowPointOptions flow = options.flow;
+  flow.baseline_m = options.flow_baseline_of_spacing * Median(spacing);
+  return AddFlowPoints(flow, map, progress);
 }
 
 Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const Progress& progress,
@@ -239,6 +257,9 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
   }
   map.bucket_size_m = options.bucket_size_m;
   map.dataset_root = dataset.root;
+  if (options.flow_points) {
+    report.flow_points = AddPosedMapFlowPoints(options, &map, progress.Sub(0.9, 0.99)).ToJson();
+  }
   report.frames = n;
   report.keyframes = n;
   report.points = static_cast<int>(map.points.size());
@@ -254,18 +275,21 @@ Map BuildPosedMap(const Dataset& dataset, const PosedMapOptions& options, const 
   }
   report.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-  map.provenance = {{"method", "posed"},
-                    {"dataset", dataset.root.string()},
-                    {"dataset_name", dataset.name},
-                    {"frames", n},
-                    {"options",
-                     {{"max_features", options.max_features},
-                      {"ratio_test", options.ratio_test},
-                      {"pair_window", options.pair_window},
-                      {"max_epipolar_px", options.max_epipolar_px},
-                      {"max_reprojection_px", options.max_reprojection_px},
-                      {"min_parallax_deg", options.min_parallax_deg},
-                      {"min_observations", options.min_observations}}}};
+  map.provenance = {
+      {"method", "posed"},
+      {"dataset", dataset.root.string()},
+      {"dataset_name", dataset.name},
+      {"frames", n},
+      {"options",
+       {{"max_features", options.max_features},
+        {"ratio_test", options.ratio_test},
+        {"pair_window", options.pair_window},
+        {"max_epipolar_px", options.max_epipolar_px},
+        {"max_reprojection_px", options.max_reprojection_px},
+        {"min_parallax_deg", options.min_parallax_deg},
+        {"min_observations", options.min_observations},
+        {"flow_points", options.flow_points ? options.flow.ToJson() : nlohmann::json(false)},
+        {"flow_baseline_of_spacing", options.flow_baseline_of_spacing}}}};
   map.id = ProvenanceId(map.provenance);
   map.report = report.ToJson();
   progress.Update(1.0, "done");

@@ -2,6 +2,7 @@
 
 #include "engine/core/progress.h"
 #include "engine/io/dataset.h"
+#include "engine/mapping/flow_points.h"
 #include "engine/mapping/map.h"
 #include "engine/mapping/mapping_report.h"
 #include "engine/mapping/pair_front_end.h"
@@ -21,9 +22,27 @@ struct PosedMapOptions {
   // The relative pose of neighbouring images from the images alone, reported against the
   // given poses (it does not change the map).
   PairFrontEndOptions front_end;
+  // Then flow points (engine/mapping/flow_points.h) between each image and the next one at
+  // least flow_baseline_of_spacing times the median distance between neighbouring images
+  // away; `flow.baseline_m` is set from that. `viewseq map --posed --no-flow-points` turns
+  // them off.
+  bool flow_points = true;
+  FlowPointOptions flow = [] {
+    FlowPointOptions f;
+    f.pair_every = 1;
+    f.grid_step_deg = 0.25;
+    return f;
+  }();
+  double flow_baseline_of_spacing = 0.5;
 
   void Check() const;
 };
+
+// The flow points of `options` added to a posed map (BuildPosedMap calls it when
+// options.flow_points): returns what AddFlowPoints did, or an empty report for fewer than two
+// keyframes at distinct positions.
+FlowPointReport AddPosedMapFlowPoints(const PosedMapOptions& options, Map* map,
+                                      const Progress& progress);
 
 // Builds a map from posed images: SIFT matching between image pairs, epipolar filtering with
 // the known poses, tracks merged across pairs, multi-view triangulation, reprojection filter.

@@ -1,12 +1,12 @@
 // Real photographs, every image left out in turn: the four Strecha scenes of ../shared/data.
 // For each held-out image, the posed map of the others (BuildPosedMap, as `viewseq map` builds
-// it) generates the held-out image at its true camera three ways: with one source per window
-// (second_source_candidates 0), with the defaults, and with the defaults on the map densified
-// by flow points between neighbouring images; beside the scaling baseline from the same
-// images. Prints PSNR, SSIM and the filled share per image, and the means per scene and overall.
+// it) generates the held-out image at its true camera three ways: on the map without flow
+// points with one source per window (second_source_candidates 0) and with the synthesis
+// defaults, and with both defaults (flow points between neighbouring images); beside the
+// scaling baseline from the same images. Prints PSNR, SSIM and the filled share per image, and the
+// means per scene and overall.
 //
 //   strecha_bench [--scene NAME]
-#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -17,7 +17,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/strecha_io.h"
-#include "engine/mapping/flow_points.h"
 #include "engine/mapping/posed_map.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_quality.h"
@@ -57,27 +56,11 @@ ViewFigures Compare(const GeneratedView& view, const cv::Mat& actual) {
           1.0 - static_cast<double>(view.unfilled_pixels) / (actual.cols * actual.rows)};
 }
 
-// Flow points between neighbouring images: pairs at half the median distance between them,
-// a grid of 0.25 degrees (3 pixels of these images).
-void AddNeighbourFlowPoints(Map* map) {
-  std::vector<double> spacing;
-  for (std::size_t k = 1; k < map->keyframes.size(); ++k) {
-    spacing.push_back((map->keyframes[k].world_from_cam.translation -
-                       map->keyframes[k - 1].world_from_cam.translation)
-                          .norm());
-  }
-  std::nth_element(spacing.begin(), spacing.begin() + static_cast<long>(spacing.size() / 2),
-                   spacing.end());
-  FlowPointOptions options;
-  options.pair_every = 1;
-  options.baseline_m = 0.5 * spacing[spacing.size() / 2];
-  options.grid_step_deg = 0.25;
-  AddFlowPoints(options, map, Progress());
-}
-
 HeldOutFigures GenerateHeldOut(const Dataset& scene, int held_out) {
   MappingReport report;
-  Map map = BuildPosedMap(WithoutFrame(scene, held_out), PosedMapOptions{}, Progress(), &report);
+  PosedMapOptions map_options;
+  map_options.flow_points = false;  // added below, after the views without them
+  Map map = BuildPosedMap(WithoutFrame(scene, held_out), map_options, Progress(), &report);
   std::vector<std::filesystem::path> paths;
   for (const Keyframe& keyframe : map.keyframes) paths.push_back(keyframe.image_path);
   auto sources = std::make_shared<KeyframeImages>(paths);
@@ -100,7 +83,7 @@ HeldOutFigures GenerateHeldOut(const Dataset& scene, int held_out) {
   figures.views[kDefaults] = Compare(ViewSynthesizer(map, sources, options).Generate(pose), actual);
   figures.views[kScaling] =
       Compare(ScalingSynthesizer(map, sources, scaling_options).Generate(pose), actual);
-  AddNeighbourFlowPoints(&map);
+  AddPosedMapFlowPoints(PosedMapOptions{}, &map, Progress());
   figures.flow_points = static_cast<double>(map.points.size()) - figures.points;
   figures.views[kWithFlowPoints] =
       Compare(ViewSynthesizer(map, sources, options).Generate(pose), actual);

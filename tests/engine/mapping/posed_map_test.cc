@@ -37,6 +37,17 @@ TEST(PosedMap, FountainPairsAndMap) {
   EXPECT_LT(*report.reprojection_median_px, 1.0);
   EXPECT_GT(report.points, 1000);
   EXPECT_EQ(map.keyframes.size(), 6u);
+  // Flow points between neighbouring images densify the map (on by default).
+  ASSERT_TRUE(report.flow_points.is_object());
+  EXPECT_EQ(report.flow_points["pairs"].get<int>(), 5);
+  EXPECT_GT(report.flow_points["points_added"].get<int>(), 10000);
+  EXPECT_EQ(map.points.size(), static_cast<std::size_t>(report.points));
+  options.flow_points = false;
+  MappingReport without;
+  const Map sparse = BuildPosedMap(dataset, options, Progress(), &without);
+  EXPECT_TRUE(without.flow_points.is_null());
+  EXPECT_EQ(sparse.points.size() + report.flow_points["points_added"].get<std::size_t>(),
+            map.points.size());
 }
 
 // The two scenes where the eight-point front end missed issue 4's targets (0.5 deg rotation,
