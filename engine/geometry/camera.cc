@@ -229,4 +229,14 @@ bool Camera::IsInside(const Eigen::Vector2d& pixel) const {
          pixel.y() < height_ - 0.5;
 }
 
+void CheckImagePixels(const Camera& camera) {
+  const std::int64_t pixels = std::int64_t{camera.width()} * camera.height();
+  if (pixels > kMaxImagePixels) {
+    throw InputError("camera " + camera.ToString() + ": " + std::to_string(camera.width()) + "x" +
+                     std::to_string(camera.height()) + " is " + std::to_string(pixels) +
+                     " pixels, more than the " + std::to_string(kMaxImagePixels) +
+                     " (8192x4096) an image may have");
+  }
+}
+
 }  // namespace viewseq

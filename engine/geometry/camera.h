@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -73,5 +74,14 @@ class Camera {
   double fx_ = 1, fy_ = 1, cx_ = 0, cy_ = 0;
   double k1_ = 0, k2_ = 0, p1_ = 0, p2_ = 0;
 };
+
+// The largest image this program makes (rendered or synthesised): 8192 x 4096, 32 Mpx. A
+// colour image, its labels and its depth then take about 270 MB; a larger camera would ask
+// for gigabytes per image.
+inline constexpr std::int64_t kMaxImagePixels = 8192LL * 4096LL;
+
+// Throws InputError naming the camera when it has more than kMaxImagePixels pixels; call it
+// before an image of the camera's size is allocated.
+void CheckImagePixels(const Camera& camera);
 
 }  // namespace viewseq

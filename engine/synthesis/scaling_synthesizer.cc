@@ -73,6 +73,7 @@ GeneratedView ScalingSynthesizer::Generate(const Rigid3d& world_from_cam, const 
   if (camera.model() != CameraModel::kPinhole || camera.HasDistortion()) {
     throw InputError("scaling synthesis: new views must be pinhole cameras without distortion");
   }
+  CheckImagePixels(camera);
   const int k = NearestKeyframe(world_from_cam, excluded_keyframe);
   if (k < 0) throw InputError("scaling synthesis: no keyframe left to scale from");
   GeneratedView view;

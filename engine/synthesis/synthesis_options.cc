@@ -11,6 +11,8 @@ void SynthesisOptions::Check() const {
   CheckOption(camera.model() == CameraModel::kPinhole, "camera", "must be a pinhole camera");
   CheckOption(!camera.HasDistortion(), "camera", "must have no distortion");
   CheckOption(camera.width() > 0 && camera.height() > 0, "camera", "must have a size");
+  CheckOption(std::int64_t{camera.width()} * camera.height() <= kMaxImagePixels, "camera",
+              "must have at most 33554432 pixels (8192x4096)");
   CheckOption(window_px >= 1 && window_px <= 4096, "window_px", "must be in [1, 4096]");
   CheckFinite(near_m, "near_m");
   CheckFinite(far_m, "far_m");
@@ -101,6 +103,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
 void ScalingOptions::Check() const {
   CheckOption(camera.model() == CameraModel::kPinhole && !camera.HasDistortion(), "camera",
               "must be a pinhole camera without distortion");
+  CheckOption(std::int64_t{camera.width()} * camera.height() <= kMaxImagePixels, "camera",
+              "must have at most 33554432 pixels (8192x4096)");
   CheckFinite(nominal_depth_m, "nominal_depth_m");
   CheckOption(nominal_depth_m > 0, "nominal_depth_m", "must be positive");
   CheckFinite(max_scale, "max_scale");

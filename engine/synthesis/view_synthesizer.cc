@@ -324,6 +324,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   if (camera.model() != CameraModel::kPinhole || camera.HasDistortion()) {
     throw InputError("view synthesis: new views must be pinhole cameras without distortion");
   }
+  CheckImagePixels(camera);
   GeneratedView view;
   view.camera = camera;
   view.world_from_cam = world_from_cam;

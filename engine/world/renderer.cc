@@ -664,16 +664,6 @@ RayHit Renderer::CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
   return impl_->Cast(MakeRay(origin, direction.normalized()), kInf, &prim, &detail);
 }
 
-void CheckRenderSize(const Camera& camera) {
-  const std::int64_t pixels = std::int64_t{camera.width()} * camera.height();
-  if (pixels > kMaxRenderPixels) {
-    throw InputError("camera " + camera.ToString() + ": " + std::to_string(camera.width()) + "x" +
-                     std::to_string(camera.height()) + " is " + std::to_string(pixels) +
-                     " pixels, more than the " + std::to_string(kMaxRenderPixels) +
-                     " (8192x4096) an image may have");
-  }
-}
-
 RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
                               const Condition& condition, const RenderOptions& options) const {
   options.Check();

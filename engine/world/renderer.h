@@ -12,12 +12,13 @@
 
 namespace viewseq {
 
-// The largest image the renderer makes (8192 x 4096, 32 Mpx: colour, labels and depth take
-// about 270 MB); larger cameras are refused before anything is allocated.
-inline constexpr std::int64_t kMaxRenderPixels = 8192LL * 4096LL;
+// The largest image the renderer makes (kMaxImagePixels); larger cameras are refused before
+// anything is allocated.
+inline constexpr std::int64_t kMaxRenderPixels = kMaxImagePixels;
 
-// Throws InputError naming the camera when it has more than kMaxRenderPixels pixels.
-void CheckRenderSize(const Camera& camera);
+// Throws InputError naming the camera when it has more than kMaxRenderPixels pixels
+// (CheckImagePixels).
+inline void CheckRenderSize(const Camera& camera) { CheckImagePixels(camera); }
 
 struct RenderOptions {
   // Cast a shadow ray towards the sun from every lit surface point.

@@ -11,6 +11,7 @@
 #include "engine/core/rng.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_quality.h"
+#include "tests/memory_cap.h"
 
 namespace viewseq {
 namespace {
@@ -139,6 +140,24 @@ TEST(ViewSynthesizer, PlaneViewFromAnotherPoseMatchesDirectRender) {
     const GeneratedView scaled = scaling.Generate(target);
     EXPECT_LT(Ssim(scaled.image, actual), ssim - 0.2);
   }
+}
+
+TEST(ViewSynthesizer, ACameraOfMoreThanTheLargestImageIsRefusedBeforeAllocating) {
+  // 60000 x 60000 asked OpenCV for 10.8 GB and ended in its raw "Failed to allocate".
+  const PlaneMap scene =
+      MakePlaneMap({{Camera::PinholeFromHfov(96, 72, 90), Pose(0, 0, -3, 0)}}, 500);
+  const ViewSynthesizer synthesizer(scene.map, scene.images, SmallOptions());
+  const ScalingSynthesizer scaling(scene.map, scene.images, {SmallOptions().camera, 13.0});
+  const Camera huge = Camera::PinholeFromHfov(60000, 60000, 60);
+  const test::MemoryCap cap(256u << 20);
+  EXPECT_THROW(synthesizer.Generate(Pose(0, 0, 0, 0), huge), InputError);
+  EXPECT_THROW(scaling.Generate(Pose(0, 0, 0, 0), huge), InputError);
+  // The largest allowed size is not refused by the check (8192 x 4096).
+  EXPECT_NO_THROW(CheckImagePixels(Camera::PinholeFromHfov(8192, 4096, 60)));
+  EXPECT_THROW(CheckImagePixels(Camera::PinholeFromHfov(8192, 4097, 60)), InputError);
+  SynthesisOptions options = SmallOptions();
+  options.camera = huge;
+  EXPECT_THROW(options.Check(), OptionsError);
 }
 
 TEST(ViewSynthesizer, TiltedPlaneIsApproximatedWindowByWindow) {
