@@ -6,6 +6,7 @@
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
 #include "engine/core/error.h"
+#include "engine/io/output_guard.h"
 #include "engine/io/project_file.h"
 #include "engine/localization/experiment.h"
 #include "engine/localization/experiment_outputs.h"
@@ -32,6 +33,9 @@ ExperimentOptions OptionsFromArgs(const Args& args) {
 
 int RunDemo(const Args& args) {
   const std::filesystem::path out = std::filesystem::absolute(args.Require("out"));
+  // The demo replaces DIR/dataset, DIR/map, DIR/views and the reports: only in a folder it
+  // wrote before, an empty one, or with --force.
+  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kDemo, args.Has("force"));
   const ExperimentOptions options = OptionsFromArgs(args);
   options.Check();
   const Progress progress = MakeTerminalProgress();
@@ -75,6 +79,7 @@ const CommandRegistrar kDemo({
     "",
     WithExperimentBuildOptions(WithLearningOptions(
         {{"out", "DIR", "output folder (dataset, map, views, models, report, pictures)", ""},
+         {"force", "", "replace an existing --out that is not a demo folder", ""},
          {"quick", "", "small images and few frames (about a minute)", ""},
          {"seed", "N", "seed of the world, the noise and the SVMs", "1"},
          {"method", "NAME", "how the proposed views are made: ours or paper (the paper's rules)",

@@ -33,9 +33,16 @@ int RunLocalize(const Args& args) {
   if (auto keys = args.Get("trusted")) trusted = ReadTrustedKeys(*keys);
   const RoutePackageContents package = ReadRoutePackage(package_path);
   if (!trusted.empty()) VerifyRoutePackageSignature(package, trusted, package_path.string());
-  RouteNavigator navigator(package);
   const std::vector<NavigationInput> inputs = ListNavigationInputs(
       images, package.manifest, args.GetOr("odometry", ""), args.GetOr("truth", ""), input_options);
+  if (auto out = args.Get("out")) {
+    std::vector<NamedPath> image_inputs;
+    for (const NavigationInput& input : inputs) {
+      image_inputs.push_back({input.image_path, "image " + input.name});
+    }
+    RefuseOutputOverInputs({*out, "--out"}, image_inputs);
+  }
+  RouteNavigator navigator(package);
   const Progress progress = MakeTerminalProgress();
   const LocalizeResult result = LocalizeSequence(navigator, inputs, options, progress);
   FinishTerminalProgress();

@@ -36,6 +36,8 @@ int RunMapExport(const Args& args) {
     }
   }
   const Map map = LoadMap(map_dir);
+  // The map is useless without its dataset's images: they are inputs too.
+  RefuseOutputOverInputs({out, "--out"}, {{map.dataset_root, "the map's dataset"}});
   if (colmap) {
     int unseen = 0;
     const ColmapModel model = ColmapFromMap(map, &unseen);

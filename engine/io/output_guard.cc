@@ -39,6 +39,59 @@ bool SameFile(const fs::path& a, const fs::path& b) {
 
 std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
+const char* MarkerFile(OutputFolderKind kind) {
+  switch (kind) {
+    case OutputFolderKind::kMap:
+      return "map.json";
+    case OutputFolderKind::kDataset:
+      return "dataset.json";
+    case OutputFolderKind::kViews:
+      return "locations.json";
+    case OutputFolderKind::kStudy:
+    case OutputFolderKind::kDemo:
+      return "report.json";
+  }
+  return "";
+}
+
+// The "format" of a report.json, or "" when it is not a JSON object with one.
+std::string ReportFormat(const fs::path& report) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadFileToString(report));
+    if (j.is_object()) return j.value("format", "");
+  } catch (const std::exception&) {
+  }
+  return "";
+}
+
+// True when `folder` is a folder of `kind`, told by its marker file.
+bool IsFolderOfKind(const fs::path& folder, OutputFolderKind kind) {
+  std::error_code error;
+  if (!fs::is_regular_file(folder / MarkerFile(kind), error)) return false;
+  if (kind == OutputFolderKind::kStudy) {
+    return ReportFormat(folder / "report.json") == "viewseq-study-report";
+  }
+  if (kind == OutputFolderKind::kDemo) {
+    return ReportFormat(folder / "report.json") == "viewseq-experiment-report";
+  }
+  return true;
+}
+
+// True when `path` lies in a folder of one of this program's kinds that is `input` or lies
+// below it.
+bool InOutputFolderWithin(const fs::path& path, const fs::path& input) {
+  for (fs::path folder = path.parent_path(); IsWithin(folder, input);
+       folder = folder.parent_path()) {
+    for (OutputFolderKind kind :
+         {OutputFolderKind::kMap, OutputFolderKind::kDataset, OutputFolderKind::kViews,
+          OutputFolderKind::kStudy, OutputFolderKind::kDemo}) {
+      if (IsFolderOfKind(folder, kind)) return true;
+    }
+    if (folder == input) break;
+  }
+  return false;
+}
+
 }  // namespace
 
 void RefuseOutputOverInputs(const NamedPath& output, const std::vector<NamedPath>& inputs) {
@@ -57,6 +110,20 @@ void RefuseOutputOverInputs(const NamedPath& output, const std::vector<NamedPath
                        output.name + " contains the input " + input.name + " (" +
                            Quoted(input.path) +
                            "); replacing it would delete the input, choose another output");
+    }
+  }
+  // Then a file of an input folder (after the loop above, which names the input more exactly
+  // when the file is also given as an input of its own).
+  std::error_code error;
+  if (!fs::is_regular_file(out, error)) return;
+  for (const NamedPath& input : inputs) {
+    if (input.path.empty()) continue;
+    const fs::path in = Resolved(input.path);
+    if (IsWithin(out, in) && InOutputFolderWithin(out, in)) {
+      throw InputError(output.path.string(), 0, "",
+                       output.name + " is a file of the input " + input.name + " (" +
+                           Quoted(input.path) +
+                           "); writing it would destroy the input, choose another output");
     }
   }
 }
@@ -85,6 +152,8 @@ const char* OutputFolderKindName(OutputFolderKind kind) {
       return "views folder";
     case OutputFolderKind::kStudy:
       return "study folder";
+    case OutputFolderKind::kDemo:
+      return "demo folder";
   }
   return "folder";
 }
@@ -101,19 +170,8 @@ void RefuseReplacingForeignFolder(const NamedPath& folder, OutputFolderKind kind
                          OutputFolderKindName(kind) + ")" + hint);
   }
   if (fs::is_empty(folder.path, error) && !error) return;
-  const char* marker = kind == OutputFolderKind::kMap       ? "map.json"
-                       : kind == OutputFolderKind::kDataset ? "dataset.json"
-                       : kind == OutputFolderKind::kViews   ? "locations.json"
-                                                            : "report.json";
-  if (fs::is_regular_file(folder.path / marker, error)) {
-    if (kind != OutputFolderKind::kStudy) return;
-    // A demo folder has a report.json too; a study's says so.
-    try {
-      const nlohmann::json report = nlohmann::json::parse(ReadFileToString(folder.path / marker));
-      if (report.is_object() && report.value("format", "") == "viewseq-study-report") return;
-    } catch (const std::exception&) {
-    }
-  }
+  const char* marker = MarkerFile(kind);
+  if (IsFolderOfKind(folder.path, kind)) return;
   throw InputError(folder.path.string(), 0, "",
                    folder.name + " exists and is not a " + OutputFolderKindName(kind) + " (no " +
                        marker + "); replacing it would delete its files" + hint);

@@ -16,8 +16,11 @@ struct NamedPath {
 // Refuses an output that would destroy an input: throws InputError (naming the output, its
 // option and the input) when `output` is the same file or folder as one of `inputs` (also
 // through symbolic or hard links) or a folder that contains one of them (replacing it would
-// delete the input). An output inside an input folder is allowed. Inputs with an empty path
-// are skipped. Call it before any work is done.
+// delete the input). A new file or folder inside an input folder is allowed, but not an
+// existing file inside an input folder that this program wrote as a whole (a map, dataset,
+// views or study folder, known by its marker file): every file of such a folder is part of
+// the input (`--out MAP/report.json`). Inputs with an empty path are skipped. Call it before
+// any work is done.
 void RefuseOutputOverInputs(const NamedPath& output, const std::vector<NamedPath>& inputs);
 
 // Refuses outputs that are the same path as each other (`--out x.png --labels x.png`).
@@ -26,8 +29,9 @@ void RefuseSameOutputs(const std::vector<NamedPath>& outputs);
 // The kinds of folder a command replaces as a whole, each recognised by the file it always
 // writes at its top: a map folder (map.json), a dataset folder (dataset.json), a generated
 // views folder (locations.json), a study folder (report.json of format
-// "viewseq-study-report").
-enum class OutputFolderKind { kMap, kDataset, kViews, kStudy };
+// "viewseq-study-report"), a demo folder (report.json of format
+// "viewseq-experiment-report").
+enum class OutputFolderKind { kMap, kDataset, kViews, kStudy, kDemo };
 const char* OutputFolderKindName(OutputFolderKind kind);
 
 // Refuses to replace what exists at `folder` unless it is an empty folder or a folder of

@@ -5,7 +5,9 @@
 #include "engine/io/atomic_file.h"
 #include "engine/io/dataset_io.h"
 #include "engine/io/project_file.h"
+#include "engine/package/route_package.h"
 #include "tests/cli/cli_fixture.h"
+#include "tests/engine/package/package_fixture.h"
 
 namespace viewseq::cli_test {
 namespace {
@@ -135,6 +137,59 @@ TEST_F(CliOutputs, SimulateReplacesADatasetButNotUserFilesWithoutForce) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(user / "thesis.txt"));
   EXPECT_TRUE(fs::exists(user / "dataset.json"));
+}
+
+TEST_F(CliOutputs, MapExportOntoTheMapsDatasetOrAFileOfTheMapIsRefused) {
+  // The map's dataset is not named on the command line, but the map is nothing without it.
+  ExpectRefused({"map", "export", map_dir().string(), "--format", "colmap-text", "--out",
+                 dataset().string(), "--force"},
+                dataset(), "--out is the input the map's dataset");
+  ExpectRefused({"map", "export", map_dir().string(), "--format", "ply", "--out",
+                 (dataset() / "images" / DatasetImageName(0)).string()},
+                dataset(), "--out is a file of the input the map's dataset");
+  // A file of the map folder itself is part of the input MAP.
+  ExpectRefused({"map", "export", map_dir().string(), "--format", "tum", "--out",
+                 (map_dir() / "map.json").string()},
+                map_dir(), "--out is a file of the input MAP");
+  // A new file inside the map folder is not an input.
+  const RunResult r = Run({"map", "export", map_dir().string(), "--format", "tum", "--out",
+                           (map_dir() / "keyframes.tum").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(CliOutputs, LocalizeOntoAnInputImageIsRefused) {
+  const fs::path package = root_ / "test.vsroute";
+  WriteRoutePackage(test::MakeTestPackageContents(), package);
+  const fs::path image = dataset() / "images" / DatasetImageName(2);
+  ExpectRefused({"localize", "--package", package.string(), "--images",
+                 (dataset() / "images").string(), "--out", image.string()},
+                dataset(), "--out is the input image " + DatasetImageName(2));
+  // Through the dataset: a file of a dataset folder is part of it.
+  ExpectRefused({"localize", "--package", package.string(), "--images", dataset().string(), "--out",
+                 (dataset() / "dataset.json").string()},
+                dataset(), "--out is a file of the input --images");
+}
+
+TEST_F(CliOutputs, EvaluateOntoAFileOfItsMapIsRefused) {
+  // report.json of a map folder is the map's; evaluate writes DIR/report.json.
+  fs::create_directories(root_ / "views" / "proposed");
+  ExpectRefused({"evaluate", "--route", route_file().string(), "--views",
+                 (root_ / "views").string(), "--test", (root_ / "test").string(), "--map",
+                 map_dir().string(), "--out", map_dir().string()},
+                map_dir(), "--out is a file of the input --map");
+}
+
+TEST_F(CliOutputs, DemoOntoAFolderOfUserFilesNeedsForce) {
+  // The demo replaces DIR/dataset, DIR/map and DIR/views: a user's map there would be lost.
+  const fs::path user = root_ / "work";
+  WriteFileAtomically(user / "map" / "my_notes.txt", std::string("months of work"));
+  ExpectRefused({"demo", "--out", user.string(), "--quick"}, user,
+                "--out exists and is not a demo folder");
+  // A study's folder is not a demo's either.
+  const fs::path study = root_ / "study";
+  WriteFileAtomically(study / "report.json", std::string(R"({"format": "viewseq-study-report"})"));
+  ExpectRefused({"demo", "--out", study.string(), "--quick"}, study,
+                "--out exists and is not a demo folder");
 }
 
 }  // namespace
