@@ -151,6 +151,15 @@ std::string UsageMessageForOptionsError(const Command& command, const Args& args
   return typed + ": " + requirement;
 }
 
+std::string OptionValueMessage(const std::string& option, const std::string& value,
+                               const std::string& problem) {
+  std::string rest = problem;
+  const std::string quoted = "'" + value + "': ";
+  const std::size_t at = rest.find(quoted);
+  if (at != std::string::npos) rest.erase(0, at + quoted.size());
+  return "--" + option + " " + value + ": " + rest;
+}
+
 std::vector<Command>& MutableCommands() {
   static std::vector<Command> commands;
   return commands;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/error.h"
 #include "engine/core/progress.h"
 
 namespace viewseq::cli {
@@ -54,6 +55,28 @@ std::string OptionForField(const Command& command, const std::string& field);
 // is not one of the command's options.
 std::string UsageMessageForOptionsError(const Command& command, const Args& args,
                                         const std::string& message);
+
+// The message of a refused option value, as the user typed it: "--camera foo: model must be
+// 'pinhole' or 'equirect'" (the value's own quotation in `problem` is not repeated).
+std::string OptionValueMessage(const std::string& option, const std::string& value,
+                               const std::string& problem);
+
+// `parse` applied to the value of option `name` (or to `fallback` when it is absent). Values
+// that name something (a camera, a condition) are checked by engine parsers that throw
+// InputError without a file; that is wrong use of the command line, so it becomes a UsageError
+// (exit 2) naming the option as typed. An InputError naming a file (`--world scene.json`) stays
+// bad input (exit 1).
+template <typename Parse>
+auto ParseOptionValue(const Args& args, const std::string& name, const std::string& fallback,
+                      Parse&& parse) -> decltype(parse(fallback)) {
+  const std::string value = args.GetOr(name, fallback);
+  try {
+    return parse(value);
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw UsageError(OptionValueMessage(name, value, e.what()));
+  }
+}
 
 // Parses `--name value`, `--name=value` and flags; rejects unknown options.
 Args ParseArgs(const std::vector<OptionSpec>& options, const std::vector<std::string>& argv);

@@ -21,9 +21,11 @@ ExperimentOptions OptionsFromArgs(const Args& args) {
   ExperimentOptions o = args.Has("quick") ? ExperimentOptions::Quick() : ExperimentOptions();
   o.seed = static_cast<std::uint64_t>(args.GetInt("seed", static_cast<long long>(o.seed)));
   o.window_px = static_cast<int>(args.GetInt("window-px", o.window_px));
-  if (auto e = args.Get("encoding")) o.location.encoding = LocationEncodingFromName(*e);
+  if (args.Has("encoding")) {
+    o.location.encoding = ParseOptionValue(args, "encoding", "", LocationEncodingFromName);
+  }
   o.sensitivity = args.Has("sensitivity");
-  o.synthesis_method = SynthesisMethodFromName(args.GetOr("method", "ours"));
+  o.synthesis_method = ParseOptionValue(args, "method", "ours", SynthesisMethodFromName);
   o.inputs_per_location =
       static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
   ApplyLearningArgs(args, o);

@@ -19,7 +19,7 @@ void ApplyLearningArgs(const Args& args, ExperimentOptions& o) {
     } else if (*l == "decision") {
       o.location.likelihood = LikelihoodSource::kDecision;
     } else {
-      throw InputError("unknown likelihood '" + *l + "' (probability, decision)");
+      throw UsageError("--likelihood " + *l + ": unknown likelihood (probability, decision)");
     }
   }
   o.filter.p_stay = args.GetDouble("p-stay", o.filter.p_stay);

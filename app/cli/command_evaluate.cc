@@ -24,7 +24,10 @@ int RunEvaluate(const Args& args) {
   if (args.Has("quick")) o.experiment = ExperimentOptions::Quick();
   o.experiment.window_px = static_cast<int>(args.GetInt("window-px", o.experiment.window_px));
   o.experiment.view_hfov_deg = args.GetDouble("hfov", o.experiment.view_hfov_deg);
-  if (auto e = args.Get("encoding")) o.experiment.location.encoding = LocationEncodingFromName(*e);
+  if (args.Has("encoding")) {
+    o.experiment.location.encoding =
+        ParseOptionValue(args, "encoding", "", LocationEncodingFromName);
+  }
   o.experiment.sensitivity = args.Has("sensitivity");
   ApplyLearningArgs(args, o.experiment);
   const std::filesystem::path out = args.Require("out");

@@ -51,7 +51,12 @@ int RunGenerate(const Args& args) {
   for (const std::string& w : CheckRouteAgainstMap(route, map)) LogWarning(w);
   const std::vector<Location> locations = PlaceLocations(route, options.placement);
 
-  const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
+  const Camera camera =
+      ParseOptionValue(args, "camera", "pinhole:640x480:hfov=70", [](const std::string& text) {
+        const Camera camera = Camera::Parse(text);
+        CheckImagePixels(camera);
+        return camera;
+      });
   const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
   const SynthesisOptions synthesis = SynthesisOptionsFromArgs(args, camera);
   const ScalingOptions scaling_options = ScalingOptionsFromArgs(args, camera);
@@ -63,8 +68,8 @@ int RunGenerate(const Args& args) {
   std::unique_ptr<Renderer> renderer;
   Condition condition;
   if (auto world = args.Get("actual-world")) {
-    renderer = std::make_unique<Renderer>(ResolveWorld(*world));
-    condition = ConditionPreset(args.GetOr("condition", "acquisition"));
+    renderer = std::make_unique<Renderer>(ParseOptionValue(args, "actual-world", "", ResolveWorld));
+    condition = ParseOptionValue(args, "condition", "acquisition", ConditionPreset);
     actual = [&](const Rigid3d& pose, const Camera& cam) {
       RenderOptions render;
       render.threads = 1;  // locations already run in parallel

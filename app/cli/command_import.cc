@@ -84,7 +84,7 @@ int RunImport(const Args& args) {
   }
   SequenceImportOptions o;
   o.name = args.GetOr("name", "");
-  if (args.Has("camera")) o.camera = Camera::Parse(args.Require("camera"));
+  if (args.Has("camera")) o.camera = ParseOptionValue(args, "camera", "", Camera::Parse);
   o.every_s = args.GetDouble("every", 0);
   o.every_m = args.GetDouble("distance", 0);
   o.start_time_s = args.GetDouble("start-time", 0);

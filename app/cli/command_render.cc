@@ -59,10 +59,15 @@ int RunRender(const Args& args) {
   if (world != "campus") {
     for (const NamedPath& output : outputs) RefuseOutputOverInputs(output, {{world, "--world"}});
   }
-  const Scene scene = ResolveWorld(world);
+  const Scene scene = ParseOptionValue(args, "world", "campus", ResolveWorld);
   const Rigid3d world_from_cam = ParsePoseArgument(args.Require("pose"));
-  const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
-  const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));
+  const Camera camera =
+      ParseOptionValue(args, "camera", "pinhole:640x480:hfov=70", [](const std::string& text) {
+        const Camera camera = Camera::Parse(text);
+        CheckImagePixels(camera);
+        return camera;
+      });
+  const Condition condition = ParseOptionValue(args, "condition", "acquisition", ConditionPreset);
   const std::string out = args.Require("out");
   RenderOptions options;
   options.shadows = !args.Has("no-shadows");

@@ -66,11 +66,16 @@ int RunRouteExport(const Args& args) {
   const std::string world = args.GetOr("world", "campus");
   const std::string out = args.Require("out");
   if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
-  const Scene scene = ResolveWorld(world);
+  const Scene scene = ParseOptionValue(args, "world", "campus", ResolveWorld);
   Route route;
   route.name = args.GetOr("name", "test");
-  route.vertices = SceneRoute(scene, route.name);
+  route.vertices = ParseOptionValue(
+      args, "name", "test", [&](const std::string& name) { return SceneRoute(scene, name); });
   route.camera_height_m = args.GetDouble("camera-height", route.camera_height_m);
+  if (!(route.camera_height_m > 0 && route.camera_height_m <= 10)) {
+    throw UsageError("--camera-height " + *args.Get("camera-height") +
+                     ": must be in (0, 10] m (above the ground)");
+  }
   WriteRoute(out, route);
   std::printf("route '%s' of world '%s' (%zu vertices, %.1f m) -> %s\n", route.name.c_str(),
               scene.name.c_str(), route.vertices.size(), route.Length(), out.c_str());

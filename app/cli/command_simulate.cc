@@ -14,10 +14,12 @@ namespace {
 
 int RunSimulate(const Args& args) {
   const std::string world = args.GetOr("world", "campus");
-  const Scene scene = ResolveWorld(world);
+  const Scene scene = ParseOptionValue(args, "world", "campus", ResolveWorld);
   const std::string route_name = args.GetOr("route", "acquisition");
-  const auto route = SceneRoute(scene, route_name);
-  const Condition condition = ConditionPreset(args.GetOr("condition", "acquisition"));
+  const auto route = ParseOptionValue(args, "route", "acquisition", [&](const std::string& name) {
+    return SceneRoute(scene, name);
+  });
+  const Condition condition = ParseOptionValue(args, "condition", "acquisition", ConditionPreset);
   const std::string out = args.Require("out");
   // A world that is not built in is a scene file.
   if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
@@ -37,8 +39,11 @@ int RunSimulate(const Args& args) {
                      std::to_string(kMaxRenderPixels) + " (8192x4096) a frame may have");
   }
   if (args.Has("camera")) {
-    options.camera = Camera::Parse(*args.Get("camera"));
-    CheckRenderSize(options.camera);
+    options.camera = ParseOptionValue(args, "camera", "", [](const std::string& text) {
+      const Camera camera = Camera::Parse(text);
+      CheckRenderSize(camera);
+      return camera;
+    });
   } else {
     options.camera = Camera::Equirectangular(static_cast<int>(width), static_cast<int>(height));
   }

@@ -44,14 +44,11 @@ int RunStudyCommand(const Args& args) {
       args.GetInt("first-seed", static_cast<long long>(options.first_seed)));
   if (auto bands = args.Get("bands")) options.bands_m = ParseBands(*bands);
   options.include_test_route = !args.Has("no-test-route");
-  options.experiment.synthesis_method = SynthesisMethodFromName(args.GetOr("method", "ours"));
+  options.experiment.synthesis_method =
+      ParseOptionValue(args, "method", "ours", SynthesisMethodFromName);
   ApplyLearningArgs(args, options.experiment);
   ApplyExperimentBuildArgs(args, options.experiment);
-  try {
-    options.Check();
-  } catch (const OptionsError& e) {
-    throw UsageError(e.what());
-  }
+  options.Check();  // an OptionsError is reported by main as the option typed ("--seeds 0")
   const Progress progress = MakeTerminalProgress();
   const StudyReport report = RunStudy(options, out, progress);
   FinishTerminalProgress();

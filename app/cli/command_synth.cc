@@ -51,7 +51,12 @@ int RunSynth(const Args& args) {
   for (const NamedPath& output : outputs)
     RefuseOutputOverInputs(output, SynthesisInputs(args, map));
   const Rigid3d pose = ParsePoseArgument(args.Require("pose"));
-  const Camera camera = Camera::Parse(args.GetOr("camera", "pinhole:640x480:hfov=70"));
+  const Camera camera =
+      ParseOptionValue(args, "camera", "pinhole:640x480:hfov=70", [](const std::string& text) {
+        const Camera camera = Camera::Parse(text);
+        CheckImagePixels(camera);
+        return camera;
+      });
   const std::string method = args.GetOr("method", "proposed");
   const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
   GeneratedView view;

@@ -12,7 +12,7 @@ int RunWorldExport(const Args& args) {
   const std::string world = args.GetOr("world", "campus");
   const std::string out = args.Require("out");
   if (world != "campus") RefuseOutputOverInputs({out, "--out"}, {{world, "--world"}});
-  const Scene scene = ResolveWorld(world);
+  const Scene scene = ParseOptionValue(args, "world", "campus", ResolveWorld);
   SaveSceneJson(scene, out);
   std::printf("wrote %s (%zu buildings, %zu trees, %zu props, %zu routes)\n", out.c_str(),
               scene.buildings.size(), scene.trees.size(), scene.props.size(), scene.routes.size());
@@ -20,7 +20,7 @@ int RunWorldExport(const Args& args) {
 }
 
 int RunWorldInfo(const Args& args) {
-  const Scene scene = ResolveWorld(args.GetOr("world", "campus"));
+  const Scene scene = ParseOptionValue(args, "world", "campus", ResolveWorld);
   std::printf("world:     %s (seed %llu)\n", scene.name.c_str(),
               static_cast<unsigned long long>(scene.seed));
   std::printf("extent:    x %.1f..%.1f m, y %.1f..%.1f m\n", scene.min_xy.x(), scene.max_xy.x(),

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "engine/core/error.h"
+#include "app/cli/command.h"
 
 namespace viewseq::cli {
 
@@ -17,16 +17,16 @@ Rigid3d ParsePoseArgument(const std::string& text) {
     char* end = nullptr;
     const double value = std::strtod(token.c_str(), &end);
     if (end != token.c_str() + token.size() || !std::isfinite(value)) {
-      throw InputError("--pose: '" + token + "' is not a finite number");
+      throw UsageError("--pose: '" + token + "' is not a finite number");
     }
     values.push_back(value);
   }
   if (values.size() != 7) {
-    throw InputError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
+    throw UsageError("--pose expects seven numbers \"x y z qx qy qz qw\", got " +
                      std::to_string(values.size()));
   }
   const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
-  if (q.norm() < 1e-9) throw InputError("--pose: the quaternion has zero norm");
+  if (q.norm() < 1e-9) throw UsageError("--pose: the quaternion has zero norm");
   return Rigid3d(q, Eigen::Vector3d(values[0], values[1], values[2]));
 }
 

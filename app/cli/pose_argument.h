@@ -6,7 +6,7 @@
 
 namespace viewseq::cli {
 
-// Parses a `--pose` value "x y z qx qy qz qw" (TUM order, world_from_cam). Throws InputError
+// Parses a `--pose` value "x y z qx qy qz qw" (TUM order, world_from_cam). Throws UsageError
 // naming the bad token, a wrong count or a zero quaternion.
 Rigid3d ParsePoseArgument(const std::string& text);
 

@@ -26,6 +26,9 @@ TEST_F(CliUsage, OptionValuesOutOfRangeAreUsageErrorsNamedAsTyped) {
   // Was "--width and --height must be positive".
   ExpectExit(2, {"simulate", "--out", (root_ / "s").string(), "--width", "100000"}, root_,
              "--width 100000: must be an integer from 1 to 16384");
+  // Was "option 'seeds' must be in [1, 50]".
+  ExpectExit(2, {"study", "--out", (root_ / "st").string(), "--seeds", "0"}, root_,
+             "viewseq study: --seeds 0: must be in [1, 50]");
   // An unknown option, a missing value.
   ExpectExit(2, {"map", dataset().string(), "--out", (root_ / "m").string(), "--no-such"}, root_,
              "unknown option --no-such");
@@ -55,9 +58,70 @@ TEST_F(CliUsage, AHugeSimulationIsRefusedBeforeAnythingIsAllocated) {
              {"simulate", "--out", (root_ / "s").string(), "--width", "16384", "--height", "16384"},
              root_, "--width 16384 --height 16384: 268435456 pixels, more than the 33554432");
   ExpectExit(
-      1, {"simulate", "--out", (root_ / "s").string(), "--camera", "pinhole:60000x60000:hfov=60"},
-      root_, "more than the 33554432 (8192x4096) an image may have");
+      2, {"simulate", "--out", (root_ / "s").string(), "--camera", "pinhole:60000x60000:hfov=60"},
+      root_, "--camera pinhole:60000x60000:hfov=60: camera pinhole:60000x60000");
+  EXPECT_NE(
+      Run({"simulate", "--out", (root_ / "s").string(), "--camera", "pinhole:60000x60000:hfov=60"})
+          .err.find("more than the 33554432 (8192x4096) an image may have"),
+      std::string::npos);
   EXPECT_FALSE(fs::exists(root_ / "s"));
+}
+
+TEST_F(CliUsage, AHugeGeneratedViewIsRefusedBeforeItIsComputed) {
+  // Was OpenCV's "Failed to allocate 10800000000 bytes" after 35 s and 2 GB (synth).
+  const std::string huge = "pinhole:60000x60000:hfov=60";
+  ExpectExit(2,
+             {"synth", "--map", map_dir().string(), "--pose", "0 0 1.2 0 0 0 1", "--camera", huge,
+              "--out", (root_ / "v.png").string()},
+             root_, "--camera " + huge + ": camera pinhole:60000x60000");
+  ExpectExit(2,
+             {"generate", "--map", map_dir().string(), "--route", route_file().string(), "--camera",
+              huge, "--out", (root_ / "views").string()},
+             root_, "more than the 33554432 (8192x4096) an image may have");
+  ExpectExit(2,
+             {"render", "--pose", "0 0 1.2 0 0 0 1", "--camera", huge, "--out",
+              (root_ / "r.png").string()},
+             root_, "--camera " + huge + ": camera pinhole:60000x60000");
+  EXPECT_FALSE(fs::exists(root_ / "v.png"));
+  EXPECT_FALSE(fs::exists(root_ / "views"));
+  EXPECT_FALSE(fs::exists(root_ / "r.png"));
+}
+
+TEST_F(CliUsage, NamedOptionValuesAreUsageErrorsNamedAsTyped) {
+  // Each was exit 1, as if a file were bad.
+  const std::string pose = "0 0 1.2 0 0 0 1";
+  const std::string png = (root_ / "r.png").string();
+  ExpectExit(2, {"render", "--pose", "0 0 1 0 0 0", "--out", png}, root_,
+             "viewseq render: --pose expects seven numbers");
+  ExpectExit(2, {"render", "--pose", pose, "--camera", "foo", "--out", png}, root_,
+             "viewseq render: --camera foo: model must be 'pinhole' or 'equirect'");
+  ExpectExit(2, {"render", "--pose", pose, "--condition", "rainy", "--out", png}, root_,
+             "viewseq render: --condition rainy: unknown condition 'rainy'");
+  ExpectExit(2, {"render", "--pose", pose, "--world", "nowhere", "--out", png}, root_,
+             "viewseq render: --world nowhere: unknown world 'nowhere'");
+  // A scene file that is not there is bad input, as any missing file.
+  ExpectExit(1, {"render", "--pose", pose, "--world", (root_ / "w.json").string(), "--out", png},
+             root_, "scene file does not exist");
+  ExpectExit(2, {"simulate", "--route", "nosuch", "--out", (root_ / "s").string()}, root_,
+             "viewseq simulate: --route nosuch: unknown route 'nosuch'");
+  ExpectExit(2, {"route", "export", "--name", "nosuch", "--out", (root_ / "r.json").string()},
+             root_, "--name nosuch: unknown route 'nosuch'");
+  // Was accepted, and wrote a route with its camera under the ground.
+  ExpectExit(2, {"route", "export", "--camera-height", "-1", "--out", (root_ / "r.json").string()},
+             root_, "--camera-height -1: must be in (0, 10] m");
+  ExpectExit(2, {"demo", "--method", "foo", "--out", (root_ / "d").string()}, root_,
+             "viewseq demo: --method foo: unknown synthesis method");
+  ExpectExit(2, {"demo", "--likelihood", "foo", "--out", (root_ / "d").string()}, root_,
+             "viewseq demo: --likelihood foo: unknown likelihood");
+  ExpectExit(2, {"demo", "--encoding", "foo", "--out", (root_ / "d").string()}, root_,
+             "viewseq demo: --encoding foo: unknown location encoding");
+  ExpectExit(2,
+             {"import", "images", (dataset() / "images").string(), "--camera", "foo", "--out",
+              (root_ / "imported").string()},
+             root_, "viewseq import: --camera foo: model must be");
+  for (const char* written : {"r.png", "s", "r.json", "d", "imported"}) {
+    EXPECT_FALSE(fs::exists(root_ / written)) << written;
+  }
 }
 
 TEST_F(CliUsage, ARouteThatWouldGetMillionsOfLocationsIsRefused) {
