@@ -14,6 +14,11 @@ endforeach()
 if(TARGET viewseq AND TARGET viewseq_route)
   add_subdirectory(cli)
 endif()
+# The fuzz harnesses replayed over their seeds and findings (the fuzz preset adds the folder
+# itself, with libFuzzer).
+if(NOT VIEWSEQ_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 foreach(folder app widgets)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
     if(folder STREQUAL "app" OR VIEWSEQ_BUILD_GUI)

@@ -1,14 +1,29 @@
-# libFuzzer harnesses, one per reader (tests/fuzz/<name>_fuzzer.cc -> fuzz_<name>). Built by
-# the `fuzz` preset (clang, AddressSanitizer + UndefinedBehaviorSanitizer); run with
-# scripts/fuzz.sh [TARGET] [SECONDS]. Seeds are in tests/fuzz/seeds/<name>/.
+# libFuzzer harnesses, one per reader (tests/fuzz/<name>_fuzzer.cc). Seeds are in
+# tests/fuzz/seeds/<name>/, inputs of earlier findings in tests/fuzz/findings/<name>/.
+# - The `fuzz` preset (VIEWSEQ_BUILD_FUZZERS: clang, AddressSanitizer + UndefinedBehavior-
+#   Sanitizer) links each with libFuzzer as fuzz_<name>; run with scripts/fuzz.sh [TARGET]
+#   [SECONDS].
+# - Any build with tests links each with replay_main.cc as fuzz_replay_<name> and adds the
+#   ctest fuzz/<name>_replay, which gives every seed and every kept finding to the harness
+#   once: the smoke of every target that CI runs (under the asan preset with sanitizers).
 file(GLOB harnesses CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cc")
+set(readers viewseq_io viewseq_mapping viewseq_route viewseq_world viewseq_recognition
+            viewseq_localization viewseq_package)
 foreach(source IN LISTS harnesses)
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_fuzzer$" "" name ${stem})
-  add_executable(fuzz_${name} ${source})
-  target_link_libraries(fuzz_${name} PRIVATE viewseq_io viewseq_mapping viewseq_route
-                                             viewseq_world viewseq_recognition
-                                             viewseq_localization viewseq_package)
-  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  if(VIEWSEQ_BUILD_FUZZERS)
+    add_executable(fuzz_${name} ${source})
+    target_link_libraries(fuzz_${name} PRIVATE ${readers})
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_replay_${name} ${source} replay_main.cc)
+    target_link_libraries(fuzz_replay_${name} PRIVATE ${readers})
+    viewseq_set_warnings(fuzz_replay_${name})
+    add_test(NAME fuzz/${name}_replay
+             COMMAND fuzz_replay_${name} "${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name}"
+                     "${CMAKE_CURRENT_SOURCE_DIR}/findings/${name}")
+    set_tests_properties(fuzz/${name}_replay PROPERTIES LABELS fuzz)
+  endif()
 endforeach()

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <unistd.h>
 
@@ -51,6 +52,22 @@ int Guard(Read&& read) {
     std::abort();
   }
   return 0;
+}
+
+// `data` cut at the first `count - 1` occurrences of `separator`: always `count` parts (the
+// missing ones empty), so that one fuzzer input can stand for several files.
+inline std::vector<std::string> Split(std::string_view data, std::string_view separator,
+                                      std::size_t count) {
+  std::vector<std::string> parts;
+  while (parts.size() + 1 < count) {
+    const std::size_t at = data.find(separator);
+    if (at == std::string_view::npos) break;
+    parts.emplace_back(data.substr(0, at));
+    data.remove_prefix(at + separator.size());
+  }
+  parts.emplace_back(data);
+  parts.resize(count);
+  return parts;
 }
 
 inline std::string_view Bytes(const std::uint8_t* data, std::size_t size) {

@@ -1,0 +1,15 @@
+// COLMAP binary model (cameras.bin, images.bin, points3D.bin; docs/formats.md, COLMAP model):
+// the input is the three files joined by the bytes "%%%%", then each camera as this program's.
+#include "engine/io/colmap_io.h"
+#include "tests/fuzz/fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto parts = viewseq::fuzz::Split(viewseq::fuzz::Bytes(data, size), "%%%%", 3);
+  return viewseq::fuzz::Guard([&] {
+    const viewseq::ColmapModel model = viewseq::ParseColmapBinary(
+        parts[0], parts[1], parts[2], viewseq::fuzz::Scratch() / "colmap");
+    for (const auto& camera : model.cameras) {
+      viewseq::ColmapCameraToCamera(camera, "cameras.bin");
+    }
+  });
+}
