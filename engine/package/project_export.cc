@@ -133,9 +133,13 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   const std::string signing_key =
       options.signing_key.empty() ? std::string() : ReadSigningKey(options.signing_key);
   std::optional<Route> route;
+  std::optional<double> route_spacing_m;  // the studio's per-route spacing, when recorded
   for (const nlohmann::json& j : project.routes) {
     if (j.is_object() && j.value("name", "") == options.route_name) {
       route = RouteFromJson(j, options.project_file.string(), "routes");
+      if (j.contains("spacing_m") && j["spacing_m"].is_number() && j["spacing_m"] > 0) {
+        route_spacing_m = j["spacing_m"].get<double>();
+      }
     }
   }
   if (!route) {
@@ -151,8 +155,10 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
   const fs::path root = views_dir.parent_path();
   const fs::path objects_model = root / "models" / "objects.svm";
   const fs::path location_models = root / "models" / method_name;
-  const ExperimentOptions experiment =
+  ExperimentOptions experiment =
       ExperimentOptionsFromSettings(project.settings, options.project_file.string());
+  // The locations the views were generated for: the route's own spacing wins.
+  if (route_spacing_m) experiment.placement.spacing_m = *route_spacing_m;
 
   TrainedRoute trained;
   bool trained_now = false;
