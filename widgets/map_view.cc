@@ -132,10 +132,27 @@ QString MapPick::Describe() const {
       return MapView::tr("Location %1 of route %2 at %3").arg(id).arg(route_id).arg(where);
     case Kind::kRouteVertex:
       return MapView::tr("Vertex %1 of route %2 at %3").arg(index).arg(route_id).arg(where);
+    case Kind::kRouteSegment:
+      return MapView::tr("Segment %1 of route %2 at %3").arg(index).arg(route_id).arg(where);
     case Kind::kGround:
       return MapView::tr("Ground at %1").arg(where);
   }
   return {};
+}
+
+QString MapPick::Describe(const QString& route_name, const QString& location_name) const {
+  const QString where =
+      QStringLiteral("(%1, %2) m").arg(position.x(), 0, 'f', 2).arg(position.y(), 0, 'f', 2);
+  switch (kind) {
+    case Kind::kLocation:
+      return MapView::tr("Location %1 of route %2 at %3").arg(location_name, route_name, where);
+    case Kind::kRouteVertex:
+      return MapView::tr("Vertex %1 of route %2 at %3").arg(index + 1).arg(route_name, where);
+    case Kind::kRouteSegment:
+      return MapView::tr("Route %1 at %2").arg(route_name, where);
+    default:
+      return Describe();
+  }
 }
 
 struct MapView::Impl {
@@ -154,6 +171,7 @@ struct MapView::Impl {
   double point_size = 3;
   double grid_spacing = 5;
   int selected_route = -1, selected_location = -1;
+  int highlight_route = -1, highlight_vertex = -1;  // SetSelection
   bool top_view = true;
   bool draw_mode = false;
   // Until the user moves the camera, a resize fits the scene again (the first fit happens
@@ -162,16 +180,24 @@ struct MapView::Impl {
   Eigen::Vector3d bounds_min = -Eigen::Vector3d::Ones(), bounds_max = Eigen::Vector3d::Ones();
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
-      grid, overlay, overlay_patches;
+      grid, overlay, overlay_patches, route_highlight, handle_highlight;
   std::vector<vtkSmartPointer<vtkTextActor>> labels;
+  // Per label: where it is anchored in the world, its text length, whether it is the
+  // selected location's (kept first when labels collide).
+  struct LabelPlace {
+    Eigen::Vector3d at;
+    int characters = 0;
+    bool selected = false;
+  };
+  std::vector<LabelPlace> label_places;
   vtkNew<vtkPolyDataMapper2D> scale_mapper;
   vtkNew<vtkActor2D> scale_actor;
   vtkNew<vtkTextActor> scale_text;
 
   // Mouse state.
-  enum class Drag { kNone, kPan, kVertex, kOrbit } drag = Drag::kNone;
+  enum class Drag { kNone, kPan, kVertex, kLocation, kOrbit } drag = Drag::kNone;
   QPoint press_pos, last_pos;
-  int drag_route = -1, drag_vertex = -1;
+  int drag_route = -1, drag_vertex = -1, drag_location = -1;
   bool moved = false;
 
   double Dpr() const { return self->devicePixelRatioF(); }
@@ -209,8 +235,9 @@ struct MapView::Impl {
     interactor->EnableRenderOff();
     visible.fill(true);
 
-    for (Layer3d* l : {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes, &handles,
-                       &locations, &selection, &grid, &overlay_patches, &overlay}) {
+    for (Layer3d* l :
+         {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes, &route_highlight,
+          &handles, &handle_highlight, &locations, &selection, &grid, &overlay_patches, &overlay}) {
       renderer->AddActor(l->actor);
     }
     overlay.Set(PolyBuilder().Build());
@@ -221,6 +248,10 @@ struct MapView::Impl {
     routes.actor->GetProperty()->SetLineWidth(3);
     handles.actor->GetProperty()->SetPointSize(9);
     handles.actor->GetProperty()->SetRenderPointsAsSpheres(false);
+    route_highlight.actor->GetProperty()->SetLineWidth(7);
+    route_highlight.actor->PickableOff();
+    handle_highlight.actor->GetProperty()->SetPointSize(14);
+    handle_highlight.actor->PickableOff();
     boxes.actor->GetProperty()->SetOpacity(0.45);
     boxes.actor->GetProperty()->SetLighting(true);
     boxes.actor->GetProperty()->SetAmbient(0.5);
@@ -422,9 +453,10 @@ struct MapView::Impl {
   }
 
   void RebuildRoutes() {
-    PolyBuilder lines, handle_builder, arrows, selected;
+    PolyBuilder lines, handle_builder, arrows, selected, highlight, handle_marks;
     for (vtkSmartPointer<vtkTextActor>& label : labels) renderer->RemoveActor2D(label);
     labels.clear();
+    label_places.clear();
     const double size = ArrowSize();
     for (const SceneRoute& route : scene.routes) {
       std::vector<vtkIdType> ids;
@@ -432,9 +464,25 @@ struct MapView::Impl {
         ids.push_back(lines.Add(Flat(v, 0.03), route.color));
       }
       lines.Polyline(ids);
-      if (route.editable) {
+      const bool highlighted = route.id == highlight_route;
+      if (highlighted) {
+        // A wide pale band under the route's own colour.
+        std::vector<vtkIdType> band;
         for (const Eigen::Vector2d& v : route.vertices) {
-          handle_builder.Vertex(handle_builder.Add(Flat(v, 0.06), Rgb{1, 1, 1}));
+          band.push_back(highlight.Add(Flat(v, 0.02), Rgb{1.0, 1.0, 0.85}));
+        }
+        highlight.Polyline(band);
+      }
+      if (route.editable) {
+        for (std::size_t i = 0; i < route.vertices.size(); ++i) {
+          const Eigen::Vector3d at = Flat(route.vertices[i], 0.06);
+          if (highlighted) {
+            const bool is_vertex = static_cast<int>(i) == highlight_vertex;
+            handle_marks.Vertex(
+                handle_marks.Add(at, is_vertex ? Rgb{1.0, 0.15, 0.15}
+                                               : Rgb{route.color.r, route.color.g, route.color.b}));
+          }
+          handle_builder.Vertex(handle_builder.Add(at, Rgb{1, 1, 1}));
         }
       }
       for (std::size_t i = 0; i < route.locations.size(); ++i) {
@@ -457,12 +505,59 @@ struct MapView::Impl {
         label->PickableOff();
         renderer->AddActor2D(label);
         labels.push_back(label);
+        label_places.push_back(
+            {at, static_cast<int>(loc.name.empty() ? 2 : loc.name.size()), is_selected});
       }
     }
     routes.Set(lines.Build());
+    route_highlight.Set(highlight.Build());
+    handle_highlight.Set(handle_marks.Build());
     handles.Set(handle_builder.Build());
     locations.Set(arrows.Build());
     selection.Set(selected.Build());
+  }
+
+  // Hides location labels that would overlap a label already shown or a keyframe glyph (at
+  // low zoom a route's labels would pile up into an unreadable block); the selected
+  // location's label is placed first. Runs before every render, so zooming in brings them
+  // back.
+  void DeclutterLabels() {
+    if (labels.empty()) return;
+    const bool shown = visible[static_cast<int>(MapLayer::kLocations)];
+    const double dpr = Dpr();
+    const double h = 14 * dpr;
+    std::vector<std::array<double, 4>> taken;  // x0, y0, x1, y1 in display pixels
+    auto collides = [&](const std::array<double, 4>& r) {
+      for (const auto& t : taken) {
+        if (r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return true;
+      }
+      return false;
+    };
+    if (visible[static_cast<int>(MapLayer::kCameras)]) {
+      for (const SceneCamera& c : scene.cameras) {
+        const auto d = WorldToDisplay(c.position);
+        if (d)
+          taken.push_back({d->x() - 3 * dpr, d->y() - 3 * dpr, d->x() + 3 * dpr, d->y() + 3 * dpr});
+      }
+    }
+    std::vector<std::size_t> order(labels.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_partition(order.begin(), order.end(),
+                          [&](std::size_t i) { return label_places[i].selected; });
+    for (const std::size_t i : order) {
+      bool keep = shown;
+      if (keep) {
+        const auto d = WorldToDisplay(label_places[i].at);
+        keep = d.has_value();
+        if (keep) {
+          const std::array<double, 4> r = {
+              d->x(), d->y(), d->x() + 7.5 * dpr * label_places[i].characters, d->y() + h};
+          keep = label_places[i].selected || !collides(r);
+          if (keep) taken.push_back(r);
+        }
+      }
+      labels[i]->SetVisibility(keep);
+    }
   }
 
   void ApplyVisibility() {
@@ -474,7 +569,9 @@ struct MapView::Impl {
     boxes.actor->SetVisibility(vis(MapLayer::kWorld));
     trees.actor->SetVisibility(vis(MapLayer::kWorld));
     routes.actor->SetVisibility(vis(MapLayer::kRoutes));
+    route_highlight.actor->SetVisibility(vis(MapLayer::kRoutes));
     handles.actor->SetVisibility(vis(MapLayer::kRoutes));
+    handle_highlight.actor->SetVisibility(vis(MapLayer::kRoutes));
     locations.actor->SetVisibility(vis(MapLayer::kLocations));
     selection.actor->SetVisibility(true);
     for (auto& label : labels) label->SetVisibility(vis(MapLayer::kLocations));
@@ -610,6 +707,31 @@ struct MapView::Impl {
                    r.locations[i].id, 2 * Dpr());
         }
       }
+    }
+    // A route's line is picked where nothing else is near (a click on the route selects it).
+    if (best.kind == MapPick::Kind::kNothing && vis(MapLayer::kRoutes)) {
+      for (const SceneRoute& r : scene.routes) {
+        for (std::size_t i = 1; i < r.vertices.size(); ++i) {
+          const auto a = WorldToDisplay(Flat(r.vertices[i - 1]));
+          const auto b = WorldToDisplay(Flat(r.vertices[i]));
+          if (!a || !b) continue;
+          const Eigen::Vector2d ab = *b - *a;
+          const double t = ab.squaredNorm() > 0
+                               ? std::clamp((display - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                               : 0.0;
+          const double dist = (*a + t * ab - display).norm();
+          if (dist < best_d) {
+            best_d = dist;
+            best.kind = MapPick::Kind::kRouteSegment;
+            best.index = static_cast<int>(i) - 1;
+            best.route_id = r.id;
+            best.id = r.id;
+            const Eigen::Vector2d g = r.vertices[i - 1] + t * (r.vertices[i] - r.vertices[i - 1]);
+            best.position = Flat(g);
+          }
+        }
+      }
+      if (best.kind == MapPick::Kind::kRouteSegment) return best;
     }
     if (vis(MapLayer::kCameras)) {
       for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
@@ -767,6 +889,18 @@ void MapView::SetSelectedLocation(int route_id, int location_index) {
   update();
 }
 
+void MapView::SetSelection(int route_id, int vertex_index) {
+  if (impl_->highlight_route == route_id && impl_->highlight_vertex == vertex_index) return;
+  impl_->highlight_route = route_id;
+  impl_->highlight_vertex = route_id < 0 ? -1 : vertex_index;
+  impl_->RebuildRoutes();
+  impl_->ApplyVisibility();
+  update();
+}
+
+int MapView::selected_route() const { return impl_->highlight_route; }
+int MapView::selected_vertex() const { return impl_->highlight_vertex; }
+
 void MapView::SetBackground(const Rgb& color) {
   impl_->renderer->GradientBackgroundOff();
   impl_->renderer->SetBackground(color.r, color.g, color.b);
@@ -871,6 +1005,7 @@ void MapView::paintGL() {
   if (w->GetSize()[0] != wpx || w->GetSize()[1] != hpx) w->SetSize(wpx, hpx);
   impl_->UpdateScaleBar();
   impl_->SyncAxesCamera();
+  impl_->DeclutterLabels();
   impl_->renderer->ResetCameraClippingRange();
   vtkOpenGLState* state = w->GetState();
   state->Reset();
@@ -889,11 +1024,17 @@ void MapView::mousePressEvent(QMouseEvent* event) {
   setFocus();
   if (event->button() == Qt::LeftButton) {
     const MapPick pick = PickAt(d.press_pos);
-    if (d.draw_mode && pick.kind == MapPick::Kind::kRouteVertex) {
+    if (pick.kind == MapPick::Kind::kRouteVertex) {
       d.drag = Impl::Drag::kVertex;
       d.drag_route = pick.route_id;
       d.drag_vertex = pick.index;
       emit VertexSelected(pick.route_id, pick.index);
+      return;
+    }
+    if (!d.draw_mode && pick.kind == MapPick::Kind::kLocation) {
+      d.drag = Impl::Drag::kLocation;
+      d.drag_route = pick.route_id;
+      d.drag_location = pick.index;
       return;
     }
     if (!d.top_view) {
@@ -918,6 +1059,11 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
     case Impl::Drag::kVertex:
       if (d.moved) {
         if (const auto g = GroundAt(pos)) emit VertexDragged(d.drag_route, d.drag_vertex, *g);
+      }
+      break;
+    case Impl::Drag::kLocation:
+      if (d.moved) {
+        if (const auto g = GroundAt(pos)) emit LocationDragged(d.drag_route, d.drag_location, *g);
       }
       break;
     case Impl::Drag::kPan:
@@ -948,7 +1094,15 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
     update();
   }
   if (drag == Impl::Drag::kVertex) {
-    if (d.moved) emit VertexDragFinished(d.drag_route, d.drag_vertex);
+    if (d.moved) {
+      emit VertexDragFinished(d.drag_route, d.drag_vertex);
+    } else {
+      emit Picked(PickAt(pos));
+    }
+    return;
+  }
+  if (drag == Impl::Drag::kLocation && d.moved) {
+    emit LocationDragFinished(d.drag_route, d.drag_location);
     return;
   }
   if (event->button() == Qt::LeftButton && !d.moved) {

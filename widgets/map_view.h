@@ -41,13 +41,17 @@ struct MapOverlay {
 
 // What a click hit.
 struct MapPick {
-  enum class Kind { kNothing, kPoint, kCamera, kLocation, kRouteVertex, kGround };
+  enum class Kind { kNothing, kPoint, kCamera, kLocation, kRouteVertex, kRouteSegment, kGround };
   Kind kind = Kind::kNothing;
-  int index = -1;     // point / camera index, location index within its route, vertex index
-  int route_id = -1;  // for kLocation and kRouteVertex
+  // Point / camera index, location index within its route, vertex index, segment index (the
+  // segment from vertex index to index + 1).
+  int index = -1;
+  int route_id = -1;  // for kLocation, kRouteVertex and kRouteSegment
   int id = -1;        // camera id or location id
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  QString Describe() const;  // one line for the status bar
+  QString Describe() const;  // one line for the status bar (routes named by id)
+  // The same with route and location names (`route_name`, `location_name`).
+  QString Describe(const QString& route_name, const QString& location_name) const;
 };
 
 // The 3D map: a QOpenGLWidget hosting a VTK render window (no VTK in this header). Top view
@@ -55,10 +59,14 @@ struct MapPick {
 // view, middle drag pans, wheel zooms about the cursor. Picking works in device pixels so it
 // is correct on high-DPI screens.
 //
-// Route drawing: in draw mode, a left click on the ground emits GroundClicked; pressing on a
-// vertex handle of an editable route and dragging emits VertexDragged (once per move) and
-// VertexDragFinished; Delete, Return/Enter and Escape emit the matching key signals; a
-// double click emits FinishRequested. The view never edits routes itself (RouteEditor does).
+// Editing: in both the select tool (the default) and draw mode, pressing on a vertex handle
+// of an editable route and dragging emits VertexDragged (once per move) and
+// VertexDragFinished. In the select tool pressing on a location and dragging emits
+// LocationDragged and LocationDragFinished (the live preview follows it); a click emits
+// Picked; dragging elsewhere pans. In draw mode a left click on the ground emits
+// GroundClicked and a double click FinishRequested. Delete, Return/Enter and Escape emit the
+// matching key signals. The view never edits routes itself (RouteEditor does); it only draws
+// the selection it is given (SetSelection).
 //
 // All methods must be called from the GUI thread.
 class MapView : public QOpenGLWidget {
@@ -84,6 +92,11 @@ class MapView : public QOpenGLWidget {
   void SetOverlay(const MapOverlay& overlay);
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
+  // Highlights a route (drawn wider and brighter, its handles larger) and one of its vertices
+  // (-1: none); route_id -1 clears.
+  void SetSelection(int route_id, int vertex_index);
+  int selected_route() const;
+  int selected_vertex() const;
   void SetBackground(const Rgb& color);
   // Grid spacing in metres (also the snapping step of RouteEditor).
   void SetGridSpacing(double metres);
@@ -115,6 +128,8 @@ class MapView : public QOpenGLWidget {
   void VertexDragged(int route_id, int vertex_index, const Eigen::Vector2d& point_on_ground);
   void VertexDragFinished(int route_id, int vertex_index);
   void VertexSelected(int route_id, int vertex_index);
+  void LocationDragged(int route_id, int location_index, const Eigen::Vector2d& point_on_ground);
+  void LocationDragFinished(int route_id, int location_index);
   void DeleteRequested();
   void FinishRequested();
   void CancelRequested();

@@ -151,7 +151,7 @@ int RouteDocument::DuplicateRoute(int id) {
 
 void RouteDocument::RemoveRoute(int id) {
   const int i = IndexOf(id);
-  if (i < 0) return;
+  if (i < 0 || !routes_[i].editable) return;
   std::vector<StudioRoute> after = routes_;
   const QString name = after[i].name;
   after.erase(after.begin() + i);
@@ -160,7 +160,7 @@ void RouteDocument::RemoveRoute(int id) {
 
 void RouteDocument::RenameRoute(int id, const QString& name) {
   const int i = IndexOf(id);
-  if (i < 0) return;
+  if (i < 0 || !routes_[i].editable) return;
   std::vector<StudioRoute> after = routes_;
   after[i].name = name;
   PushState(after, tr("Rename route to %1").arg(name));
@@ -176,7 +176,7 @@ void RouteDocument::SetRouteVisible(int id, bool visible) {
 
 void RouteDocument::SetSpacing(int id, double spacing_m) {
   const int i = IndexOf(id);
-  if (i < 0 || !(spacing_m > 0)) return;
+  if (i < 0 || !routes_[i].editable || !(spacing_m > 0)) return;
   std::vector<StudioRoute> after = routes_;
   after[i].spacing_m = spacing_m;
   PushState(after, tr("Set spacing to %1 m").arg(spacing_m));
@@ -190,7 +190,9 @@ void RouteDocument::AddVertex(int id, const Eigen::Vector2d& point) {
 
 void RouteDocument::InsertVertex(int id, int index, const Eigen::Vector2d& point) {
   const int i = IndexOf(id);
-  if (i < 0 || index < 0 || index > static_cast<int>(routes_[i].vertices.size())) return;
+  if (i < 0 || !routes_[i].editable || index < 0 ||
+      index > static_cast<int>(routes_[i].vertices.size()))
+    return;
   std::vector<StudioRoute> after = routes_;
   after[i].vertices.insert(after[i].vertices.begin() + index, point);
   PushState(after, tr("Add vertex"));
@@ -198,7 +200,9 @@ void RouteDocument::InsertVertex(int id, int index, const Eigen::Vector2d& point
 
 void RouteDocument::RemoveVertex(int id, int index) {
   const int i = IndexOf(id);
-  if (i < 0 || index < 0 || index >= static_cast<int>(routes_[i].vertices.size())) return;
+  if (i < 0 || !routes_[i].editable || index < 0 ||
+      index >= static_cast<int>(routes_[i].vertices.size()))
+    return;
   std::vector<StudioRoute> after = routes_;
   after[i].vertices.erase(after[i].vertices.begin() + index);
   PushState(after, tr("Delete vertex"));
@@ -206,7 +210,9 @@ void RouteDocument::RemoveVertex(int id, int index) {
 
 void RouteDocument::MoveVertex(int id, int index, const Eigen::Vector2d& point) {
   const int i = IndexOf(id);
-  if (i < 0 || index < 0 || index >= static_cast<int>(routes_[i].vertices.size())) return;
+  if (i < 0 || !routes_[i].editable || index < 0 ||
+      index >= static_cast<int>(routes_[i].vertices.size()))
+    return;
   std::vector<StudioRoute> after = routes_;
   after[i].vertices[index] = point;
   if (!move_open_) {
@@ -231,7 +237,7 @@ void RouteDocument::EndVertexMove() {
 void RouteDocument::SetVertices(int id, const std::vector<Eigen::Vector2d>& vertices,
                                 const QString& text) {
   const int i = IndexOf(id);
-  if (i < 0) return;
+  if (i < 0 || !routes_[i].editable) return;
   std::vector<StudioRoute> after = routes_;
   after[i].vertices = vertices;
   PushState(after, text);
@@ -244,8 +250,19 @@ void RouteDocument::Reset(const std::vector<StudioRoute>& routes) {
   undo_stack_.setClean();
 }
 
+Rgb RouteColor(int route_id) {
+  // Distinct hues that read on the dark map background; the reference routes' violet is not
+  // among them.
+  static const Rgb kPalette[] = {{0.98, 0.55, 0.10}, {0.20, 0.80, 0.95}, {0.55, 0.90, 0.25},
+                                 {0.98, 0.35, 0.55}, {0.98, 0.85, 0.20}, {0.35, 0.55, 1.00},
+                                 {0.95, 0.60, 0.85}, {0.30, 0.90, 0.70}};
+  constexpr int n = sizeof(kPalette) / sizeof(kPalette[0]);
+  return kPalette[((route_id % n) + n) % n];
+}
+
 std::vector<SceneRoute> RouteDocument::SceneRoutes() const {
   std::vector<SceneRoute> out;
+  int with_locations = 0;
   for (const StudioRoute& r : routes_) {
     if (!r.visible) continue;
     SceneRoute s;
@@ -254,8 +271,16 @@ std::vector<SceneRoute> RouteDocument::SceneRoutes() const {
     s.vertices = r.vertices;
     s.locations = PlaceRouteLocations(r.vertices, r.spacing_m);
     s.editable = r.editable;
-    s.color = r.editable ? Rgb{0.98, 0.55, 0.1} : Rgb{0.75, 0.45, 0.95};
+    s.color = r.editable ? RouteColor(r.id - 1) : Rgb{0.75, 0.45, 0.95};
+    if (!s.locations.empty()) ++with_locations;
     out.push_back(std::move(s));
+  }
+  // Every route's locations are P00, P01, ...: with several routes on the map the labels say
+  // which route they belong to.
+  if (with_locations > 1) {
+    for (SceneRoute& s : out) {
+      for (SceneLocation& l : s.locations) l.name = s.name + ":" + l.name;
+    }
   }
   return out;
 }

@@ -41,8 +41,12 @@ std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d
 std::optional<double> SpacingThatPlaces(const std::vector<Eigen::Vector2d>& vertices,
                                         const std::vector<Eigen::Vector2d>& positions);
 
+// The colour a route is drawn in (one of a few distinct hues, by id).
+Rgb RouteColor(int route_id);
+
 // The routes of a project, edited only through the undo stack (every mutating method below
-// pushes a command). Signals RoutesChanged after each change, including undo and redo.
+// pushes a command). Routes that are not editable are only shown or hidden: the other edits
+// leave them as they are. Signals RoutesChanged after each change, including undo and redo.
 // GUI thread only.
 class RouteDocument : public QObject {
   Q_OBJECT

@@ -5,10 +5,12 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QPixmap>
 #include <QPushButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include "widgets/map_scene.h"
 #include "widgets/route_editor.h"
 #include "widgets/widget_resources.h"
 
@@ -31,10 +33,10 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   auto* add = new QPushButton(QIcon(":/viewseq/icons/draw_route.svg"), tr("Draw"), this);
   add->setToolTip(tr("Draw a new route on the map (Ctrl+R)"));
   add->setAccessibleName(tr("Draw a new route"));
-  auto* duplicate = new QPushButton(tr("Duplicate"), this);
+  auto* duplicate = duplicate_ = new QPushButton(tr("Duplicate"), this);
   duplicate->setToolTip(tr("Duplicate the selected route"));
   duplicate->setAccessibleName(tr("Duplicate route"));
-  auto* remove = new QPushButton(tr("Delete"), this);
+  auto* remove = remove_ = new QPushButton(tr("Delete"), this);
   remove->setToolTip(tr("Delete the selected route"));
   remove->setAccessibleName(tr("Delete route"));
   buttons->addWidget(add);
@@ -52,6 +54,33 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   spacing_->setAccessibleName(tr("Location spacing"));
   spacing_->setToolTip(tr("Distance between locations along the selected route"));
   options->addWidget(spacing_);
+  options->addStretch(1);
+  layout->addLayout(options);
+
+  // The selected vertex, for numeric entry (one undo step per change).
+  auto* vertex = new QHBoxLayout();
+  vertex_label_ = new QLabel(tr("Vertex"), this);
+  vertex->addWidget(vertex_label_);
+  for (QDoubleSpinBox** box : {&vertex_x_, &vertex_y_}) {
+    *box = new QDoubleSpinBox(this);
+    (*box)->setRange(-100000, 100000);
+    (*box)->setDecimals(2);
+    (*box)->setSingleStep(0.5);
+    (*box)->setSuffix(tr(" m"));
+    (*box)->setKeyboardTracking(false);
+    (*box)->setEnabled(false);
+  }
+  vertex_x_->setPrefix(tr("x "));
+  vertex_y_->setPrefix(tr("y "));
+  vertex_x_->setAccessibleName(tr("Vertex x"));
+  vertex_y_->setAccessibleName(tr("Vertex y"));
+  vertex_x_->setToolTip(tr("x of the selected vertex (click a vertex on the map to select it)"));
+  vertex_y_->setToolTip(tr("y of the selected vertex (click a vertex on the map to select it)"));
+  vertex->addWidget(vertex_x_);
+  vertex->addWidget(vertex_y_);
+  layout->addLayout(vertex);
+
+  options = new QHBoxLayout();
   snap_ = new QCheckBox(tr("Snap to grid"), this);
   snap_->setAccessibleName(tr("Snap to grid"));
   snap_->setToolTip(tr("Round new and moved vertices to the grid"));
@@ -63,7 +92,9 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
     if (SelectedRoute() >= 0) SelectRoute(document_->DuplicateRoute(SelectedRoute()));
   });
   connect(remove, &QPushButton::clicked, this, [this] {
-    if (SelectedRoute() >= 0) document_->RemoveRoute(SelectedRoute());
+    if (SelectedRoute() < 0) return;
+    editor_->Select(SelectedRoute(), -1);
+    editor_->DeleteSelection();
   });
   connect(spacing_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
     editor_->SetDefaultSpacing(v);
@@ -73,6 +104,23 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
     if (r != nullptr && r->spacing_m != v) document_->SetSpacing(id, v);
   });
   connect(snap_, &QCheckBox::toggled, this, [this](bool on) { editor_->SetSnapToGrid(on); });
+  auto move_vertex = [this] {
+    if (rebuilding_) return;
+    const StudioRoute* r = document_->Find(editor_->selected_route());
+    const int v = editor_->selected_vertex();
+    if (r == nullptr || v < 0 || v >= static_cast<int>(r->vertices.size())) return;
+    const Eigen::Vector2d p(vertex_x_->value(), vertex_y_->value());
+    if ((r->vertices[v] - p).norm() < 1e-9) return;
+    const int id = r->id;
+    document_->MoveVertex(id, v, p);
+    document_->EndVertexMove();
+  };
+  connect(vertex_x_, &QDoubleSpinBox::valueChanged, this, move_vertex);
+  connect(vertex_y_, &QDoubleSpinBox::valueChanged, this, move_vertex);
+  connect(editor_, &RouteEditor::SelectionChanged, this, [this](int route_id, int) {
+    if (route_id >= 0 && route_id != SelectedRoute()) SelectRoute(route_id);
+    ShowSelection();
+  });
   connect(tree_, &QTreeWidget::itemChanged, this, [this](QTreeWidgetItem* item, int column) {
     if (rebuilding_ || column != 0) return;
     const int id = item->data(0, Qt::UserRole).toInt();
@@ -88,10 +136,8 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   connect(tree_, &QTreeWidget::currentItemChanged, this, [this] {
     if (rebuilding_) return;
     const int id = SelectedRoute();
-    if (const StudioRoute* r = document_->Find(id)) {
-      const QSignalBlocker block(spacing_);
-      spacing_->setValue(r->spacing_m);
-    }
+    if (id != editor_->selected_route()) editor_->Select(id, -1);
+    ShowSelection();
     emit SelectionChanged(id);
   });
   connect(document_, &RouteDocument::RoutesChanged, this, &RouteListPanel::Rebuild);
@@ -119,18 +165,46 @@ void RouteListPanel::Rebuild() {
     auto* item = new QTreeWidgetItem(tree_);
     item->setData(0, Qt::UserRole, r.id);
     item->setText(0, r.name);
-    item->setFlags(item->flags() | Qt::ItemIsEditable | Qt::ItemIsUserCheckable);
+    item->setFlags(item->flags() | Qt::ItemIsUserCheckable |
+                   (r.editable ? Qt::ItemIsEditable : Qt::NoItemFlags));
+    const Rgb c = r.editable ? RouteColor(r.id - 1) : Rgb{0.75, 0.45, 0.95};
+    QPixmap swatch(12, 12);
+    swatch.fill(QColor::fromRgbF(static_cast<float>(c.r), static_cast<float>(c.g),
+                                 static_cast<float>(c.b)));
+    item->setIcon(0, QIcon(swatch));
     item->setCheckState(0, r.visible ? Qt::Checked : Qt::Unchecked);
     item->setText(1, tr("%1 m").arg(r.LengthM(), 0, 'f', 1));
     item->setText(2, QString::number(PlaceRouteLocations(r.vertices, r.spacing_m).size()));
     item->setToolTip(0, r.editable ? tr("Editable route") : tr("Route of the world (reference)"));
     if (r.id == selected) tree_->setCurrentItem(item);
   }
-  if (const StudioRoute* r = document_->Find(SelectedRoute())) {
+  rebuilding_ = false;
+  ShowSelection();
+}
+
+void RouteListPanel::ShowSelection() {
+  const bool was = rebuilding_;
+  rebuilding_ = true;
+  const StudioRoute* r = document_->Find(SelectedRoute());
+  const bool editable = r != nullptr && r->editable;
+  if (r != nullptr) {
     const QSignalBlocker block(spacing_);
     spacing_->setValue(r->spacing_m);
   }
-  rebuilding_ = false;
+  spacing_->setEnabled(r == nullptr || editable);
+  remove_->setEnabled(editable);
+  duplicate_->setEnabled(r != nullptr);
+  const int v =
+      r != nullptr && r->id == editor_->selected_route() ? editor_->selected_vertex() : -1;
+  const bool has_vertex = v >= 0 && v < static_cast<int>(r->vertices.size());
+  vertex_x_->setEnabled(has_vertex && editable);
+  vertex_y_->setEnabled(has_vertex && editable);
+  vertex_label_->setText(has_vertex ? tr("Vertex %1").arg(v + 1) : tr("Vertex"));
+  if (has_vertex) {
+    vertex_x_->setValue(r->vertices[v].x());
+    vertex_y_->setValue(r->vertices[v].y());
+  }
+  rebuilding_ = was;
 }
 
 }  // namespace viewseq::widgets

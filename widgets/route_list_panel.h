@@ -8,14 +8,18 @@ class QTreeWidget;
 class QTreeWidgetItem;
 class QDoubleSpinBox;
 class QCheckBox;
+class QLabel;
+class QPushButton;
 
 namespace viewseq::widgets {
 
 class RouteEditor;
 
 // The route list: one row per route with its visibility, name (editable in place), length and
-// location count; buttons to add (draw), duplicate, delete; the spacing of the selected route
-// and the snapping toggle of the draw tool. GUI thread only.
+// location count; buttons to add (draw), duplicate, delete; the properties of the selection
+// for numeric entry (the selected vertex's x and y, the route's spacing) and the snapping
+// toggle of the draw tool. The list and the map share the editor's selection. Routes that are
+// not editable show their properties read-only. GUI thread only.
 class RouteListPanel : public QWidget {
   Q_OBJECT
 
@@ -29,11 +33,17 @@ class RouteListPanel : public QWidget {
 
  private:
   void Rebuild();
+  void ShowSelection();
 
   RouteDocument* document_;
   RouteEditor* editor_;
   QTreeWidget* tree_ = nullptr;
   QDoubleSpinBox* spacing_ = nullptr;
+  QDoubleSpinBox* vertex_x_ = nullptr;
+  QDoubleSpinBox* vertex_y_ = nullptr;
+  QLabel* vertex_label_ = nullptr;
+  QPushButton* duplicate_ = nullptr;
+  QPushButton* remove_ = nullptr;
   QCheckBox* snap_ = nullptr;
   bool rebuilding_ = false;
 };
