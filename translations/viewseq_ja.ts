@@ -51,6 +51,42 @@
         <source>Build map: %1 frames tracked, %2 points</source>
         <translation>地図を構築中: %1 フレーム追跡、%2 点</translation>
     </message>
+    <message>
+        <source>Layout reset</source>
+        <translation>レイアウトを元に戻しました</translation>
+    </message>
+    <message>
+        <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;S&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Select tool: click a route, vertex or location; drag a vertex or location&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+R&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Draw a new route: click adds a vertex&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Enter&lt;/b&gt;, double click&lt;/td&gt;&lt;td&gt;Finish the route&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Cancel drawing&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Delete&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Delete the selected vertex, or the selected route&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Z&lt;/b&gt;, &lt;b&gt;Ctrl+Y&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Undo, redo&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+G&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Snap to grid&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F&lt;/b&gt;, &lt;b&gt;T&lt;/b&gt;, &lt;b&gt;3&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Fit all, top view, 3D view&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+&lt;/b&gt;, &lt;b&gt;-&lt;/b&gt;, wheel&lt;/td&gt;&lt;td&gt;Zoom&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Build map&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+G&lt;/b&gt;, &lt;b&gt;Ctrl+Shift+E&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Generate views, evaluate the selected route&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+.&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Cancel the running job&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</source>
+        <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;S&lt;/b&gt;&lt;/td&gt;&lt;td&gt;選択ツール: 経路・頂点・地点をクリック、頂点や地点をドラッグ&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+R&lt;/b&gt;&lt;/td&gt;&lt;td&gt;新しい経路を描く: クリックで頂点を追加&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Enter&lt;/b&gt;、ダブルクリック&lt;/td&gt;&lt;td&gt;経路を確定&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;描画を取り消す&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Delete&lt;/b&gt;&lt;/td&gt;&lt;td&gt;選択した頂点、または選択した経路を削除&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Z&lt;/b&gt;, &lt;b&gt;Ctrl+Y&lt;/b&gt;&lt;/td&gt;&lt;td&gt;元に戻す、やり直す&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+G&lt;/b&gt;&lt;/td&gt;&lt;td&gt;グリッドにスナップ&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F&lt;/b&gt;, &lt;b&gt;T&lt;/b&gt;, &lt;b&gt;3&lt;/b&gt;&lt;/td&gt;&lt;td&gt;全体表示、上面ビュー、3D ビュー&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+&lt;/b&gt;, &lt;b&gt;-&lt;/b&gt;、ホイール&lt;/td&gt;&lt;td&gt;拡大縮小&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;地図を構築&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+G&lt;/b&gt;, &lt;b&gt;Ctrl+Shift+E&lt;/b&gt;&lt;/td&gt;&lt;td&gt;選択した経路のビュー生成、評価&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+.&lt;/b&gt;&lt;/td&gt;&lt;td&gt;実行中のジョブをキャンセル&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</translation>
+    </message>
+    <message>
+        <source>Keyboard shortcuts</source>
+        <translation>キーボードショートカット</translation>
+    </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;Getting started&lt;/b&gt;&lt;/p&gt;&lt;ol&gt;&lt;li&gt;The campus demo builds its dataset and map in the background (status bar).&lt;/li&gt;&lt;li&gt;Draw a route (Ctrl+R): click vertices on the map, Enter finishes. The Select tool (S) moves vertices; the Routes dock edits them numerically.&lt;/li&gt;&lt;li&gt;Save the project (Ctrl+S), then Generate views, Evaluate and Export with the buttons under the route list; the line under them says what is missing.&lt;/li&gt;&lt;/ol&gt;&lt;p&gt;Help &amp;gt; Keyboard shortcuts lists the keys.&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;はじめに&lt;/b&gt;&lt;/p&gt;&lt;ol&gt;&lt;li&gt;キャンパスのデモはデータセットと地図をバックグラウンドで構築します (ステータスバー)。&lt;/li&gt;&lt;li&gt;経路を描きます (Ctrl+R): 地図上で頂点をクリックし、Enter で確定します。選択ツール (S) で頂点を移動し、経路ドックで数値を編集できます。&lt;/li&gt;&lt;li&gt;プロジェクトを保存し (Ctrl+S)、経路一覧の下のボタンでビューの生成・評価・書き出しを行います。その下の行に足りないものが表示されます。&lt;/li&gt;&lt;/ol&gt;&lt;p&gt;ヘルプ &amp;gt; キーボードショートカットにキー操作の一覧があります。&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>Getting started</source>
+        <translation>はじめに</translation>
+    </message>
+    <message>
+        <source>&amp;Save</source>
+        <translation>保存(&amp;S)</translation>
+    </message>
+    <message>
+        <source>&amp;Discard</source>
+        <translation>破棄(&amp;D)</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>キャンセル</translation>
+    </message>
+    <message>
+        <source>Route %1 runs through a building near (%2, %3) m: no camera can stand there</source>
+        <translation>経路 %1 は (%2, %3) m 付近で建物を通っています: そこにはカメラを置けません</translation>
+    </message>
 </context>
 <context>
     <name>QObject</name>
@@ -81,6 +117,149 @@
     <message>
         <source>training failed: %1</source>
         <translation>学習に失敗しました: %1</translation>
+    </message>
+</context>
+<context>
+    <name>Stage</name>
+    <message>
+        <source>building the world</source>
+        <translation>ワールドを構築中</translation>
+    </message>
+    <message>
+        <source>checksums</source>
+        <translation>チェックサム</translation>
+    </message>
+    <message>
+        <source>counting frames</source>
+        <translation>フレームを数えています</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>完了</translation>
+    </message>
+    <message>
+        <source>evaluating</source>
+        <translation>評価中</translation>
+    </message>
+    <message>
+        <source>features</source>
+        <translation>特徴量</translation>
+    </message>
+    <message>
+        <source>flow points</source>
+        <translation>フロー点</translation>
+    </message>
+    <message>
+        <source>generating views</source>
+        <translation>ビューを生成中</translation>
+    </message>
+    <message>
+        <source>importing images</source>
+        <translation>画像を取り込み中</translation>
+    </message>
+    <message>
+        <source>importing</source>
+        <translation>取り込み中</translation>
+    </message>
+    <message>
+        <source>indexing map points</source>
+        <translation>地図の点を索引付け中</translation>
+    </message>
+    <message>
+        <source>loading keyframe images</source>
+        <translation>キーフレーム画像を読み込み中</translation>
+    </message>
+    <message>
+        <source>loading the map</source>
+        <translation>地図を読み込み中</translation>
+    </message>
+    <message>
+        <source>localizing</source>
+        <translation>自己位置推定中</translation>
+    </message>
+    <message>
+        <source>location SVMs</source>
+        <translation>地点 SVM</translation>
+    </message>
+    <message>
+        <source>map loaded</source>
+        <translation>地図を読み込みました</translation>
+    </message>
+    <message>
+        <source>matching</source>
+        <translation>照合中</translation>
+    </message>
+    <message>
+        <source>object recognition</source>
+        <translation>物体認識</translation>
+    </message>
+    <message>
+        <source>packing views</source>
+        <translation>ビューをまとめています</translation>
+    </message>
+    <message>
+        <source>reading labelled windows</source>
+        <translation>ラベル付きウィンドウを読み込み中</translation>
+    </message>
+    <message>
+        <source>reading package</source>
+        <translation>パッケージを読み込み中</translation>
+    </message>
+    <message>
+        <source>rendering frames</source>
+        <translation>フレームを描画中</translation>
+    </message>
+    <message>
+        <source>rendering the test inputs</source>
+        <translation>テスト入力を描画中</translation>
+    </message>
+    <message>
+        <source>saving the models</source>
+        <translation>モデルを保存中</translation>
+    </message>
+    <message>
+        <source>saving the views</source>
+        <translation>ビューを保存中</translation>
+    </message>
+    <message>
+        <source>svm cross-validation</source>
+        <translation>SVM の交差検証</translation>
+    </message>
+    <message>
+        <source>svm training</source>
+        <translation>SVM の学習</translation>
+    </message>
+    <message>
+        <source>tracking</source>
+        <translation>追跡中</translation>
+    </message>
+    <message>
+        <source>triangulating</source>
+        <translation>三角測量中</translation>
+    </message>
+    <message>
+        <source>validating package</source>
+        <translation>パッケージを検証中</translation>
+    </message>
+    <message>
+        <source>views</source>
+        <translation>ビュー</translation>
+    </message>
+    <message>
+        <source>writing dataset</source>
+        <translation>データセットを書き出し中</translation>
+    </message>
+    <message>
+        <source>writing map</source>
+        <translation>地図を書き出し中</translation>
+    </message>
+    <message>
+        <source>writing package</source>
+        <translation>パッケージを書き出し中</translation>
+    </message>
+    <message>
+        <source>writing the dataset</source>
+        <translation>データセットを書き出し中</translation>
     </message>
 </context>
 <context>
@@ -863,10 +1042,6 @@
         <translation>%1 を保存できません</translation>
     </message>
     <message>
-        <source>Generate and compare the route&apos;s views</source>
-        <translation>経路のビューを生成して比較します</translation>
-    </message>
-    <message>
         <source>Open image...</source>
         <translation>画像を開く...</translation>
     </message>
@@ -947,18 +1122,6 @@
         <translation>経路パッケージの書き出し</translation>
     </message>
     <message>
-        <source>No route of this project has generated views yet: generate the views of a route first (for example with viewseq demo or viewseq generate).</source>
-        <translation>このプロジェクトにはまだ画像を生成した経路がありません。先に経路の画像を生成してください (例: viewseq demo または viewseq generate)。</translation>
-    </message>
-    <message>
-        <source>Route:</source>
-        <translation>経路:</translation>
-    </message>
-    <message>
-        <source>Views to package:</source>
-        <translation>パッケージに入れる画像:</translation>
-    </message>
-    <message>
         <source>Route packages (*.vsroute)</source>
         <translation>経路パッケージ (*.vsroute)</translation>
     </message>
@@ -979,20 +1142,8 @@
         <translation>Ctrl+Shift+G</translation>
     </message>
     <message>
-        <source>Generate and compare the proposed and scaled views of the route</source>
-        <translation>経路の提案手法の画像と拡大縮小の画像を生成して比較します</translation>
-    </message>
-    <message>
-        <source>&amp;Evaluate localization</source>
-        <translation>位置推定の評価(&amp;E)</translation>
-    </message>
-    <message>
         <source>Ctrl+Shift+E</source>
         <translation>Ctrl+Shift+E</translation>
-    </message>
-    <message>
-        <source>Train the location SVMs and evaluate localization (Table I)</source>
-        <translation>地点ごとの SVM を学習し、位置推定を評価します (表 I)</translation>
     </message>
     <message>
         <source>Projects, route packages and datasets (*.vsproj *.vsroute dataset.json);;All files (*)</source>
@@ -1021,6 +1172,154 @@
     <message>
         <source>Import %1</source>
         <translation>インポート（%1）</translation>
+    </message>
+    <message>
+        <source>Ctrl+Y</source>
+        <translation>Ctrl+Y</translation>
+    </message>
+    <message>
+        <source>&amp;Select</source>
+        <translation>選択(&amp;S)</translation>
+    </message>
+    <message>
+        <source>S</source>
+        <translation>S</translation>
+    </message>
+    <message>
+        <source>Select a route, vertex or location; drag to move, Delete removes</source>
+        <translation>経路・頂点・地点を選択します。ドラッグで移動、Delete で削除</translation>
+    </message>
+    <message>
+        <source>&amp;Reset layout</source>
+        <translation>レイアウトを元に戻す(&amp;R)</translation>
+    </message>
+    <message>
+        <source>Put the docks back where they were at the first start</source>
+        <translation>ドックを最初の起動時の配置に戻します</translation>
+    </message>
+    <message>
+        <source>&amp;Keyboard shortcuts</source>
+        <translation>キーボードショートカット(&amp;K)</translation>
+    </message>
+    <message>
+        <source>F1</source>
+        <translation>F1</translation>
+    </message>
+    <message>
+        <source>The keys of the map and the tools</source>
+        <translation>地図とツールのキー操作</translation>
+    </message>
+    <message>
+        <source>&amp;Getting started</source>
+        <translation>はじめに(&amp;G)</translation>
+    </message>
+    <message>
+        <source>What to do first</source>
+        <translation>最初にすること</translation>
+    </message>
+    <message>
+        <source>Compare the selected route&apos;s views</source>
+        <translation>選択した経路のビューを比較</translation>
+    </message>
+    <message>
+        <source>&amp;Compare views</source>
+        <translation>ビューを比較(&amp;C)</translation>
+    </message>
+    <message>
+        <source>Generate the proposed and scaled views of the selected route&apos;s locations and compare them with the actual ones</source>
+        <translation>選択した経路の地点の提案手法とスケーリングのビューを生成し、実際のビューと比較します</translation>
+    </message>
+    <message>
+        <source>Live preview: compare a route first (Jobs &gt; Compare views) so that the map is loaded</source>
+        <translation>ライブプレビュー: 地図を読み込むため、先に経路を比較してください (ジョブ &gt; ビューを比較)</translation>
+    </message>
+    <message>
+        <source>Views of %1 to package:</source>
+        <translation>パッケージにする %1 のビュー:</translation>
+    </message>
+    <message>
+        <source>A job is running (%1).</source>
+        <translation>ジョブを実行中です (%1)。</translation>
+    </message>
+    <message>
+        <source>Select a route (click it on the map or in the list).</source>
+        <translation>経路を選択してください (地図上か一覧でクリック)。</translation>
+    </message>
+    <message>
+        <source>Route %1 has fewer than two locations: draw it longer or lower its spacing.</source>
+        <translation>経路 %1 の地点が 2 つ未満です: 経路を長くするか間隔を狭めてください。</translation>
+    </message>
+    <message>
+        <source>The project has no map yet: Build map (Jobs menu) first.</source>
+        <translation>プロジェクトにまだ地図がありません: 先に地図を構築してください (ジョブメニュー)。</translation>
+    </message>
+    <message>
+        <source>Save the project first: the views are written beside it.</source>
+        <translation>先にプロジェクトを保存してください: ビューはその隣に書き出されます。</translation>
+    </message>
+    <message>
+        <source>Route %1 has no views yet: Generate views first.</source>
+        <translation>経路 %1 にはまだビューがありません: 先にビューを生成してください。</translation>
+    </message>
+    <message>
+        <source>Route %1 changed since its views were generated: Generate views again.</source>
+        <translation>経路 %1 はビューの生成後に変更されました: もう一度ビューを生成してください。</translation>
+    </message>
+    <message>
+        <source>Route %1 has no test inputs (%2/test/&lt;location&gt;/NN.png): generate its views in a project with a world, or put recorded test images there.</source>
+        <translation>経路 %1 にテスト入力がありません (%2/test/&lt;地点&gt;/NN.png): ワールドのあるプロジェクトでビューを生成するか、記録したテスト画像をそこに置いてください。</translation>
+    </message>
+    <message>
+        <source>No object model: the route has no actual views with labels to train one, and no route of the project has models/objects.svm.</source>
+        <translation>物体モデルがありません: 学習に使うラベル付きの実ビューがこの経路になく、プロジェクトのどの経路にも models/objects.svm がありません。</translation>
+    </message>
+    <message>
+        <source>Save the project before generating views</source>
+        <translation>ビューを生成する前にプロジェクトを保存</translation>
+    </message>
+    <message>
+        <source>ViewSeq projects (*.vsproj)</source>
+        <translation>ViewSeq プロジェクト (*.vsproj)</translation>
+    </message>
+    <message>
+        <source>Generate views</source>
+        <translation>ビューの生成</translation>
+    </message>
+    <message>
+        <source>Generate views of %1</source>
+        <translation>%1 のビューを生成</translation>
+    </message>
+    <message>
+        <source>%1 views of %2 locations of %3 written to %4; next: Evaluate</source>
+        <translation>%3 の %2 地点のビュー %1 枚を %4 に書き出しました。次は評価です</translation>
+    </message>
+    <message>
+        <source>Evaluate</source>
+        <translation>評価</translation>
+    </message>
+    <message>
+        <source>&amp;Evaluate route</source>
+        <translation>経路を評価(&amp;E)</translation>
+    </message>
+    <message>
+        <source>Generate the training views (and, with a world, the test inputs) of the selected route beside the project</source>
+        <translation>選択した経路の学習用ビュー (ワールドがあればテスト入力も) をプロジェクトの隣に生成します</translation>
+    </message>
+    <message>
+        <source>Train the location SVMs on the route&apos;s views and localise its test inputs</source>
+        <translation>経路のビューで地点 SVM を学習し、テスト入力の自己位置を推定します</translation>
+    </message>
+    <message>
+        <source>Write the trained route package (.vsroute) of the selected route</source>
+        <translation>選択した経路の学習済み経路パッケージ (.vsroute) を書き出します</translation>
+    </message>
+    <message>
+        <source>Route %1 is ready to evaluate and export.</source>
+        <translation>経路 %1 は評価と書き出しの準備ができています。</translation>
+    </message>
+    <message>
+        <source>Route %1: %2</source>
+        <translation>経路 %1: %2</translation>
     </message>
 </context>
 <context>
@@ -1060,6 +1359,14 @@
     <message>
         <source>x %1 m, y %2 m</source>
         <translation>x %1 m, y %2 m</translation>
+    </message>
+    <message>
+        <source>Segment %1 of route %2 at %3</source>
+        <translation>経路 %2 の区間 %1 (%3)</translation>
+    </message>
+    <message>
+        <source>Route %1 at %2</source>
+        <translation>経路 %1 (%2)</translation>
     </message>
 </context>
 <context>
@@ -1163,12 +1470,20 @@
         <translation>クリックで頂点を追加、ドラッグで移動、Delete で削除、Enter で確定、Esc で取り消し</translation>
     </message>
     <message>
-        <source>Route finished: %1 m</source>
-        <translation>経路を確定しました: %1 m</translation>
-    </message>
-    <message>
         <source>Drawing cancelled</source>
         <translation>描画を取り消しました</translation>
+    </message>
+    <message>
+        <source>Route finished: %1 m. Next: Generate views (Jobs menu)</source>
+        <translation>経路を確定しました: %1 m。次はビューの生成です (ジョブメニュー)</translation>
+    </message>
+    <message>
+        <source>Route %1 cannot be changed</source>
+        <translation>経路 %1 は変更できません</translation>
+    </message>
+    <message>
+        <source>Deleted route %1 (Ctrl+Z brings it back)</source>
+        <translation>経路 %1 を削除しました (Ctrl+Z で元に戻せます)</translation>
     </message>
 </context>
 <context>
@@ -1264,6 +1579,38 @@
     <message>
         <source>Route of the world (reference)</source>
         <translation>ワールドの経路 (参照用)</translation>
+    </message>
+    <message>
+        <source>Vertex</source>
+        <translation>頂点</translation>
+    </message>
+    <message>
+        <source>x </source>
+        <translation>x </translation>
+    </message>
+    <message>
+        <source>y </source>
+        <translation>y </translation>
+    </message>
+    <message>
+        <source>Vertex x</source>
+        <translation>頂点の x</translation>
+    </message>
+    <message>
+        <source>Vertex y</source>
+        <translation>頂点の y</translation>
+    </message>
+    <message>
+        <source>x of the selected vertex (click a vertex on the map to select it)</source>
+        <translation>選択した頂点の x (地図上で頂点をクリックして選択)</translation>
+    </message>
+    <message>
+        <source>y of the selected vertex (click a vertex on the map to select it)</source>
+        <translation>選択した頂点の y (地図上で頂点をクリックして選択)</translation>
+    </message>
+    <message>
+        <source>Vertex %1</source>
+        <translation>頂点 %1</translation>
     </message>
 </context>
 <context>

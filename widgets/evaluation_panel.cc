@@ -126,15 +126,26 @@ void WriteEvaluationReportFiles(const ExperimentReport& report,
   WriteTextFileAtomically(folder / "table1.txt", report.TableText());
 }
 
-std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(EvaluateRouteOptions options) {
+std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(
+    EvaluateRouteOptions options, std::filesystem::path keep_dir) {
   struct Shared {
     std::mutex mutex;
     std::shared_ptr<const ExperimentReport> report;
   };
   auto shared = std::make_shared<Shared>();
-  EvaluationRunner runner = [options = std::move(options), shared](const Progress& progress) {
+  EvaluationRunner runner = [options = std::move(options), keep_dir = std::move(keep_dir),
+                             shared](const Progress& progress) {
     auto report = std::make_shared<ExperimentReport>(EvaluateRoute(options, progress));
     if (!report->complete) throw ComputationError(report->error);
+    if (!keep_dir.empty()) {
+      progress.Update(1.0, "saving the models");
+      if (report->recognizer) report->recognizer->Save(keep_dir / "models" / "objects.svm");
+      for (int m = 0; m < kViewMethodCount; ++m) {
+        const MethodResult& r = report->methods[m];
+        if (r.models) r.models->Save(keep_dir / "models" / ViewMethodName(r.method));
+      }
+      WriteEvaluationReportFiles(*report, keep_dir);
+    }
     EvaluationFigures figures = FiguresFromReport(*report);
     std::lock_guard<std::mutex> lock(shared->mutex);
     shared->report = std::move(report);

@@ -61,8 +61,11 @@ void WriteEvaluationReportFiles(const ExperimentReport& report,
                                 const std::filesystem::path& folder);
 
 // A runner and exporter pair for the panel that runs EvaluateRoute with `options` and keeps
-// the last report for the exporter.
-std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(EvaluateRouteOptions options);
+// the last report for the exporter. With `keep_dir`, a finished run also leaves its trained
+// models (models/objects.svm, models/<method>/) and report files there, where the route
+// package export reuses them.
+std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(
+    EvaluateRouteOptions options, std::filesystem::path keep_dir = {});
 
 // Runs the localization evaluation of the current route as a cancellable job and shows
 // Table I (actual, proposed, scaling) beside the paper's figures, the per-location results

@@ -15,6 +15,49 @@
 
 namespace viewseq::widgets {
 
+// The engine's stage texts (Progress::Update), for lupdate; StageText looks them up.
+[[maybe_unused]] const char* const kStageTexts[] = {
+    QT_TRANSLATE_NOOP("Stage", "building the world"),
+    QT_TRANSLATE_NOOP("Stage", "checksums"),
+    QT_TRANSLATE_NOOP("Stage", "counting frames"),
+    QT_TRANSLATE_NOOP("Stage", "done"),
+    QT_TRANSLATE_NOOP("Stage", "evaluating"),
+    QT_TRANSLATE_NOOP("Stage", "features"),
+    QT_TRANSLATE_NOOP("Stage", "flow points"),
+    QT_TRANSLATE_NOOP("Stage", "generating views"),
+    QT_TRANSLATE_NOOP("Stage", "importing images"),
+    QT_TRANSLATE_NOOP("Stage", "importing"),
+    QT_TRANSLATE_NOOP("Stage", "indexing map points"),
+    QT_TRANSLATE_NOOP("Stage", "loading keyframe images"),
+    QT_TRANSLATE_NOOP("Stage", "loading the map"),
+    QT_TRANSLATE_NOOP("Stage", "localizing"),
+    QT_TRANSLATE_NOOP("Stage", "location SVMs"),
+    QT_TRANSLATE_NOOP("Stage", "map loaded"),
+    QT_TRANSLATE_NOOP("Stage", "matching"),
+    QT_TRANSLATE_NOOP("Stage", "object recognition"),
+    QT_TRANSLATE_NOOP("Stage", "packing views"),
+    QT_TRANSLATE_NOOP("Stage", "reading labelled windows"),
+    QT_TRANSLATE_NOOP("Stage", "reading package"),
+    QT_TRANSLATE_NOOP("Stage", "rendering frames"),
+    QT_TRANSLATE_NOOP("Stage", "rendering the test inputs"),
+    QT_TRANSLATE_NOOP("Stage", "saving the models"),
+    QT_TRANSLATE_NOOP("Stage", "saving the views"),
+    QT_TRANSLATE_NOOP("Stage", "svm cross-validation"),
+    QT_TRANSLATE_NOOP("Stage", "svm training"),
+    QT_TRANSLATE_NOOP("Stage", "tracking"),
+    QT_TRANSLATE_NOOP("Stage", "triangulating"),
+    QT_TRANSLATE_NOOP("Stage", "validating package"),
+    QT_TRANSLATE_NOOP("Stage", "views"),
+    QT_TRANSLATE_NOOP("Stage", "writing dataset"),
+    QT_TRANSLATE_NOOP("Stage", "writing map"),
+    QT_TRANSLATE_NOOP("Stage", "writing package"),
+    QT_TRANSLATE_NOOP("Stage", "writing the dataset"),
+};
+
+QString StageText(const std::string& stage) {
+  return QCoreApplication::translate("Stage", stage.c_str());
+}
+
 struct JobRunner::State {
   bool running = false;
   QString name;
@@ -69,7 +112,7 @@ bool JobRunner::Start(const QString& name, Work work) {
               {
                 std::lock_guard<std::mutex> lock(state->mutex);
                 f = state->fraction;
-                s = QString::fromStdString(state->stage);
+                s = StageText(state->stage);
               }
               if (self && state->running) emit self->ProgressChanged(f, s);
             },
@@ -144,7 +187,7 @@ Progress ProgressOnBar(QProgressBar* bar, CancellationToken token) {
             [target, fraction, stage] {
               if (!target) return;
               target->setValue(static_cast<int>(1000 * std::clamp(fraction, 0.0, 1.0)));
-              target->setFormat(QString::fromStdString(stage) + " %p%");
+              target->setFormat(StageText(stage) + " %p%");
             },
             Qt::QueuedConnection);
       },

@@ -6,6 +6,7 @@
 #include <QString>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "engine/core/progress.h"
 
@@ -46,6 +47,10 @@ class JobRunner : public QObject {
   struct State;
   std::shared_ptr<State> state_;
 };
+
+// An engine stage text ("loading the map") in the interface language; unknown texts as they
+// are. Any thread.
+QString StageText(const std::string& stage);
 
 // An engine Progress (callable from any thread) that shows the fraction and stage text on
 // `bar` on the GUI thread (range 0..1000), cancelled through `token`. Safe if the bar is

@@ -1,6 +1,7 @@
 #include "widgets/main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QCoreApplication>
@@ -13,11 +14,14 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTimer>
 #include <QToolBar>
+#include <QVBoxLayout>
+#include <QWindow>
 #include <filesystem>
 #include <optional>
 
@@ -77,6 +81,12 @@ struct MainWindow::Impl {
   QMenu* recent_menu = nullptr;
   QMenu* view_menu = nullptr;
   QTimer autosave;
+  QVBoxLayout* route_page_layout = nullptr;  // the Routes dock: list, then the workflow
+  QByteArray default_state;                  // dock layout as built (View > Reset layout)
+  QAction* select_tool = nullptr;
+  QAction* draw_tool = nullptr;
+  // The untouched built-in campus: its cached dataset and map are not project changes.
+  bool campus_demo = false;
 
   StudioProject project;
   bool settings_dirty = false;
@@ -168,11 +178,14 @@ struct MainWindow::Impl {
       dataset = ReadDataset(project.dataset);
     }
     if (!project.map.empty() && fs::exists(project.map / "map.json")) map = LoadMap(project.map);
+    editor->Select(-1, -1);
     routes->Reset(project.routes);
     settings_dirty = false;
+    campus_demo = false;
     ApplyProjectSettings();
     RebuildScene(true);
     UpdateTitle();
+    emit self->ProjectChanged();
   }
 
   void AddRecent(const QString& file) {
@@ -201,9 +214,16 @@ struct MainWindow::Impl {
   // Asks whether to save a dirty project; false when the user cancelled.
   bool MaybeSave() {
     if (!self->IsDirty() || !options.restore_state) return true;
-    const auto answer = QMessageBox::warning(
-        self, tr("Unsaved changes"), tr("The project has unsaved changes. Save them?"),
-        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    // The buttons' texts are the studio's own, so they are translated even where Qt's
+    // translations are not installed.
+    QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"),
+                    tr("The project has unsaved changes. Save them?"),
+                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, self);
+    box.button(QMessageBox::Save)->setText(tr("&Save"));
+    box.button(QMessageBox::Discard)->setText(tr("&Discard"));
+    box.button(QMessageBox::Cancel)->setText(tr("Cancel"));
+    box.setDefaultButton(QMessageBox::Save);
+    const int answer = box.exec();
     if (answer == QMessageBox::Cancel) return false;
     if (answer == QMessageBox::Save) return Save();
     return true;
@@ -229,8 +249,10 @@ struct MainWindow::Impl {
     world.reset();
     routes->Reset({});
     settings_dirty = false;
+    campus_demo = false;
     RebuildScene(true);
     UpdateTitle();
+    emit self->ProjectChanged();
   }
 
   void WriteRecovery() {
@@ -282,6 +304,7 @@ struct MainWindow::Impl {
                   Dataset result = ReadDataset(out);
                   return std::function<void()>([this, result, out, world_name, then_map] {
                     dataset = result;
+                    settings_dirty = settings_dirty || project.dataset != out || !campus_demo;
                     project.dataset = out;
                     if (project.world.empty()) project.world = world_name;
                     RebuildScene(false);
@@ -324,6 +347,7 @@ struct MainWindow::Impl {
       return std::function<void()>([this, result, out] {
         map = result;
         live_map.reset();
+        settings_dirty = settings_dirty || project.map != out || !campus_demo;
         project.map = out;
         RebuildScene(false);
       });
@@ -339,6 +363,123 @@ struct MainWindow::Impl {
                              .arg(partial.points.size()));
     emit self->LiveMapShown(static_cast<int>(partial.keyframes.size()),
                             static_cast<int>(partial.points.size()));
+  }
+
+  // Warns when a route runs through a building of the world: a camera cannot stand there,
+  // and its views would show the walls from inside.
+  void WarnAboutBuildings(int route_id) {
+    const StudioRoute* r = routes->Find(route_id);
+    if (r == nullptr || base_scene.boxes.empty()) return;
+    for (std::size_t i = 1; i < r->vertices.size(); ++i) {
+      const Eigen::Vector2d a = r->vertices[i - 1], b = r->vertices[i];
+      const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.25));
+      for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / steps);
+        for (const SceneBox& box : base_scene.boxes) {
+          if (box.max.z() - box.min.z() < 2.0) continue;  // hedges, benches: not buildings
+          if (p.x() > box.min.x() && p.x() < box.max.x() && p.y() > box.min.y() &&
+              p.y() < box.max.y()) {
+            const QString text =
+                tr("Route %1 runs through a building near (%2, %3) m: no camera can stand there")
+                    .arg(r->name)
+                    .arg(p.x(), 0, 'f', 1)
+                    .arg(p.y(), 0, 'f', 1);
+            LogWarning(text.toStdString());
+            status_text->setText(text);
+            return;
+          }
+        }
+      }
+    }
+  }
+
+  // Layout -------------------------------------------------------------------------------
+
+  QRect AvailableScreen() const {
+    const QScreen* screen = self->screen() ? self->screen() : QGuiApplication::primaryScreen();
+    return screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800);
+  }
+
+  // The first start: 1280 x 800, or 90 % of a smaller screen (never below 1024 x 700 when the
+  // screen has that much).
+  void FitDefaultSize() {
+    const QRect screen = AvailableScreen();
+    const int w = std::min(1280, std::max(std::min(1024, screen.width()), screen.width() * 9 / 10));
+    const int h = std::min(800, std::max(std::min(700, screen.height()), screen.height() * 9 / 10));
+    self->resize(w, h);
+    self->move(screen.center() - QPoint(w / 2, h / 2));
+  }
+
+  // Window geometry never exceeds the screen (a geometry saved on a larger screen, a dock
+  // that asked for more room); the window stays where it can be reached.
+  void KeepOnScreen() {
+    if (self->isMaximized() || self->isFullScreen()) return;
+    const QRect screen = AvailableScreen();
+    QRect g = self->frameGeometry();
+    const QSize frame = g.size() - self->size();
+    const QSize size = self->size().boundedTo(screen.size() - frame);
+    if (size != self->size()) self->resize(size);
+    g = self->frameGeometry();
+    QPoint at = g.topLeft();
+    at.setX(
+        std::clamp(at.x(), screen.left(), std::max(screen.left(), screen.right() - g.width() + 1)));
+    at.setY(
+        std::clamp(at.y(), screen.top(), std::max(screen.top(), screen.bottom() - g.height() + 1)));
+    if (at != g.topLeft()) self->move(at);
+    // Floating docks come back beside the window rather than on top of it, and on screen.
+    for (QDockWidget* dock : self->findChildren<QDockWidget*>()) {
+      if (!dock->isFloating() || !dock->isVisible()) continue;
+      QRect d = dock->frameGeometry();
+      d.setSize(d.size().boundedTo(screen.size()));
+      if (d.intersects(self->frameGeometry())) {
+        const int right = self->frameGeometry().right() + 1;
+        d.moveLeft(right + d.width() <= screen.right() ? right : screen.left());
+      }
+      d.moveTop(
+          std::clamp(d.top(), screen.top(), std::max(screen.top(), screen.bottom() - d.height())));
+      dock->setGeometry(d);
+    }
+  }
+
+  void ResetLayout() {
+    self->restoreState(default_state);
+    for (QDockWidget* dock : self->findChildren<QDockWidget*>()) dock->setFloating(false);
+    self->restoreState(default_state);
+    KeepOnScreen();
+    status_text->setText(tr("Layout reset"));
+  }
+
+  void ShowShortcuts() {
+    const QString text = tr(
+        "<table>"
+        "<tr><td><b>S</b></td><td>Select tool: click a route, vertex or location; drag a vertex "
+        "or location</td></tr>"
+        "<tr><td><b>Ctrl+R</b></td><td>Draw a new route: click adds a vertex</td></tr>"
+        "<tr><td><b>Enter</b>, double click</td><td>Finish the route</td></tr>"
+        "<tr><td><b>Esc</b></td><td>Cancel drawing</td></tr>"
+        "<tr><td><b>Delete</b></td><td>Delete the selected vertex, or the selected route</td></tr>"
+        "<tr><td><b>Ctrl+Z</b>, <b>Ctrl+Y</b></td><td>Undo, redo</td></tr>"
+        "<tr><td><b>Ctrl+G</b></td><td>Snap to grid</td></tr>"
+        "<tr><td><b>F</b>, <b>T</b>, <b>3</b></td><td>Fit all, top view, 3D view</td></tr>"
+        "<tr><td><b>+</b>, <b>-</b>, wheel</td><td>Zoom</td></tr>"
+        "<tr><td><b>Ctrl+M</b></td><td>Build map</td></tr>"
+        "<tr><td><b>Ctrl+Shift+G</b>, <b>Ctrl+Shift+E</b></td><td>Generate views, evaluate "
+        "the selected route</td></tr>"
+        "<tr><td><b>Ctrl+.</b></td><td>Cancel the running job</td></tr>"
+        "</table>");
+    if (options.restore_state) QMessageBox::information(self, tr("Keyboard shortcuts"), text);
+  }
+
+  void ShowGettingStarted() {
+    const QString text =
+        tr("<p><b>Getting started</b></p><ol>"
+           "<li>The campus demo builds its dataset and map in the background (status bar).</li>"
+           "<li>Draw a route (Ctrl+R): click vertices on the map, Enter finishes. The Select "
+           "tool (S) moves vertices; the Routes dock edits them numerically.</li>"
+           "<li>Save the project (Ctrl+S), then Generate views, Evaluate and Export with the "
+           "buttons under the route list; the line under them says what is missing.</li>"
+           "</ol><p>Help &gt; Keyboard shortcuts lists the keys.</p>");
+    if (options.restore_state) QMessageBox::information(self, tr("Getting started"), text);
   }
 
   void StartCampus() {
@@ -371,8 +512,10 @@ struct MainWindow::Impl {
       dataset.reset();
       map.reset();
     }
+    campus_demo = true;
     RebuildScene(true);
     UpdateTitle();
+    emit self->ProjectChanged();
     if (!options.build_campus) return;
     if (!dataset) {
       StartSimulate(true);
@@ -406,8 +549,16 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.route_list = new RouteListPanel(d.routes, d.editor, this);
   auto* route_dock = new QDockWidget(tr("Routes"), this);
   route_dock->setObjectName("RoutesDock");
-  route_dock->setWidget(d.route_list);
+  auto* route_page = new QWidget(this);
+  d.route_page_layout = new QVBoxLayout(route_page);
+  d.route_page_layout->setContentsMargins(0, 0, 0, 0);
+  d.route_page_layout->addWidget(d.route_list, 1);
+  route_dock->setWidget(route_page);
   addDockWidget(Qt::LeftDockWidgetArea, route_dock);
+  // One above the other they do not fit 700 px of height with a bottom dock open: tabbed,
+  // the Routes dock (where the workflow is) in front.
+  tabifyDockWidget(layer_dock, route_dock);
+  route_dock->raise();
   d.log = new LogPanel(this);
   d.log->InstallAsEngineSink();
   auto* log_dock = new QDockWidget(tr("Log"), this);
@@ -474,9 +625,20 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   undo->setShortcut(QKeySequence::Undo);
   QAction* redo = d.routes->undo_stack()->createRedoAction(this, tr("&Redo"));
   redo->setIcon(icon("redo"));
-  redo->setShortcut(QKeySequence::Redo);
-  QAction* draw = make(icon("draw_route"), tr("&Draw route"), QKeySequence(tr("Ctrl+R")),
-                       tr("Draw a new route: click to add vertices"));
+  redo->setShortcuts({QKeySequence(QKeySequence::Redo), QKeySequence(tr("Ctrl+Y"))});
+  d.select_tool = make(icon("select"), tr("&Select"), QKeySequence(tr("S")),
+                       tr("Select a route, vertex or location; drag to move, Delete removes"));
+  d.select_tool->setObjectName("SelectToolAction");
+  d.select_tool->setCheckable(true);
+  d.select_tool->setChecked(true);
+  QAction* draw = d.draw_tool =
+      make(icon("draw_route"), tr("&Draw route"), QKeySequence(tr("Ctrl+R")),
+           tr("Draw a new route: click to add vertices"));
+  draw->setObjectName("DrawRouteAction");
+  draw->setCheckable(true);
+  auto* tool_group = new QActionGroup(this);
+  tool_group->addAction(d.select_tool);
+  tool_group->addAction(draw);
   d.finish_route = make(QIcon(), tr("&Finish route"), QKeySequence(),
                         tr("Finish the route being drawn (Enter)"));
   d.cancel_route = make(QIcon(), tr("Ca&ncel drawing"), QKeySequence(),
@@ -498,6 +660,13 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
                      tr("Build the map from the dataset"));
   QAction* cancel_job = make(icon("cancel"), tr("&Cancel job"), QKeySequence(tr("Ctrl+.")),
                              tr("Cancel the running job"));
+  cancel_job->setObjectName("CancelJobAction");
+  QAction* reset_layout = make(QIcon(), tr("&Reset layout"), QKeySequence(),
+                               tr("Put the docks back where they were at the first start"));
+  QAction* shortcuts = make(QIcon(), tr("&Keyboard shortcuts"), QKeySequence(tr("F1")),
+                            tr("The keys of the map and the tools"));
+  QAction* getting_started =
+      make(QIcon(), tr("&Getting started"), QKeySequence(), tr("What to do first"));
   QAction* about =
       make(QIcon(), tr("&About ViewSeq Studio"), QKeySequence(), tr("Versions and licence"));
 
@@ -547,7 +716,13 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   connect(export_json, &QAction::triggered, this, [export_routes] { export_routes(false); });
   connect(export_csv, &QAction::triggered, this, [export_routes] { export_routes(true); });
   connect(quit, &QAction::triggered, this, &QWidget::close);
-  connect(draw, &QAction::triggered, this, [this] { impl_->editor->Start(); });
+  connect(draw, &QAction::triggered, this, [this] {
+    if (!impl_->editor->IsActive()) impl_->editor->Start();
+  });
+  connect(d.select_tool, &QAction::triggered, this, [this] { impl_->editor->Finish(); });
+  connect(reset_layout, &QAction::triggered, this, [this] { impl_->ResetLayout(); });
+  connect(shortcuts, &QAction::triggered, this, [this] { impl_->ShowShortcuts(); });
+  connect(getting_started, &QAction::triggered, this, [this] { impl_->ShowGettingStarted(); });
   connect(d.finish_route, &QAction::triggered, d.editor, &RouteEditor::Finish);
   connect(d.cancel_route, &QAction::triggered, d.editor, &RouteEditor::Cancel);
   connect(snap, &QAction::toggled, this, [this](bool on) {
@@ -584,6 +759,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   edit_menu->addAction(undo);
   edit_menu->addAction(redo);
   QMenu* route_menu = menuBar()->addMenu(tr("&Route"));
+  route_menu->addAction(d.select_tool);
   route_menu->addAction(draw);
   route_menu->addAction(d.finish_route);
   route_menu->addAction(d.cancel_route);
@@ -599,13 +775,13 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.view_menu->addAction(route_dock->toggleViewAction());
   d.view_menu->addAction(log_dock->toggleViewAction());
   d.view_menu->addAction(d.package_dock->toggleViewAction());
+  d.view_menu->addSeparator();
+  d.view_menu->addAction(reset_layout);
   QMenu* jobs_menu = menuBar()->addMenu(tr("&Jobs"));
   jobs_menu->addAction(d.simulate);
   jobs_menu->addAction(d.build_map);
   QAction* jobs_separator = jobs_menu->addSeparator();
   jobs_menu->addAction(cancel_job);
-  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
-  help_menu->addAction(about);
 
   QToolBar* tools = addToolBar(tr("Main"));
   tools->setObjectName("MainToolBar");
@@ -616,6 +792,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   tools->addAction(undo);
   tools->addAction(redo);
   tools->addSeparator();
+  tools->addAction(d.select_tool);
   tools->addAction(draw);
   tools->addAction(snap);
   tools->addSeparator();
@@ -638,15 +815,30 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   connect(d.editor, &RouteEditor::ActiveChanged, this, [this](bool active) {
     impl_->finish_route->setEnabled(active);
     impl_->cancel_route->setEnabled(active);
+    (active ? impl_->draw_tool : impl_->select_tool)->setChecked(true);
+    if (!active) impl_->WarnAboutBuildings(impl_->editor->selected_route());
   });
   d.finish_route->setEnabled(false);
   d.cancel_route->setEnabled(false);
-  connect(d.view, &MapView::Picked, this,
-          [this](const MapPick& pick) { impl_->status_text->setText(pick.Describe()); });
+  connect(d.view, &MapView::Picked, this, [this](const MapPick& pick) {
+    // Routes by name, locations by the label the map shows.
+    const StudioRoute* route = impl_->routes->Find(pick.route_id);
+    QString location;
+    if (route != nullptr && pick.kind == MapPick::Kind::kLocation) {
+      for (const SceneRoute& r : impl_->view->scene().routes) {
+        if (r.id == pick.route_id && pick.index >= 0 &&
+            pick.index < static_cast<int>(r.locations.size())) {
+          location = QString::fromStdString(r.locations[pick.index].name);
+        }
+      }
+    }
+    impl_->status_text->setText(route ? pick.Describe(route->name, location) : pick.Describe());
+  });
   connect(d.view, &MapView::HoverChanged, d.hover_text, &QLabel::setText);
   connect(d.jobs, &JobRunner::Started, this, [this](const QString& name) {
     impl_->progress->setValue(0);
-    impl_->progress->setFormat(name + " %p%");
+    impl_->progress->setFormat(QStringLiteral("%p%"));
+    impl_->progress->setToolTip(name);
     impl_->progress->show();
     impl_->cancel->show();
     impl_->status_text->setText(name);
@@ -668,9 +860,10 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
     impl_->build_map->setEnabled(true);
     impl_->UpdateTitle();
   });
+  // A job that changes the project marks it in the result it applies (not every job does:
+  // an export only writes a file).
   connect(d.jobs, &JobRunner::Succeeded, this, [this](const QString& name) {
     impl_->status_text->setText(tr("%1 finished").arg(name));
-    impl_->settings_dirty = true;
   });
   connect(d.jobs, &JobRunner::Cancelled, this, [this](const QString& name) {
     impl_->status_text->setText(tr("%1 cancelled; nothing was changed").arg(name));
@@ -683,14 +876,27 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.autosave.start(120 * 1000);
 
   AddInspectionDocks(jobs_menu, jobs_separator);
+  d.route_page_layout->addWidget(AddRouteWorkflow(jobs_menu, tools));
+  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
+  help_menu->addAction(getting_started);
+  help_menu->addAction(shortcuts);
+  help_menu->addSeparator();
+  help_menu->addAction(about);
 
+  // Docks at the bottom span the whole width (the comparison needs it), the side docks the
+  // height above them.
+  setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+  d.default_state = saveState();
+  bool first_start = true;
   if (options.restore_state) {
     QSettings settings;
+    first_start = !settings.contains("mainWindow/geometry");
     restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
     restoreState(settings.value("mainWindow/state").toByteArray());
-  } else {
-    resize(1280, 800);
   }
+  if (first_start) d.FitDefaultSize();
+  d.KeepOnScreen();
   d.UpdateRecentMenu();
 
   if (options.open_path.isEmpty()) {
@@ -699,6 +905,9 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
     OpenPath(options.open_path);
   }
   if (options.restore_state) QTimer::singleShot(0, this, [this] { impl_->OfferRecovery(); });
+  if (options.restore_state && first_start) {
+    QTimer::singleShot(0, this, [this] { impl_->ShowGettingStarted(); });
+  }
 }
 
 MainWindow::~MainWindow() {
@@ -817,6 +1026,7 @@ bool MainWindow::SaveProjectAs(const QString& file) {
     d.AddRecent(ToQString(d.project.file));
     d.UpdateTitle();
     d.status_text->setText(tr("Saved %1").arg(file));
+    emit ProjectChanged();
     return true;
   } catch (const std::exception& e) {
     d.ShowError(tr("Cannot save %1").arg(file), QString::fromStdString(e.what()));
@@ -842,6 +1052,16 @@ void MainWindow::StartSimulation(bool then_map) { impl_->StartSimulate(then_map)
 void MainWindow::StartMapBuilding() { impl_->StartBuildMap(); }
 
 QString MainWindow::last_error() const { return impl_->last_error; }
+
+bool MainWindow::Interactive() const { return impl_->options.restore_state; }
+
+void MainWindow::RecordRouteViews(const QString& route_name, const QString& views_dir) {
+  impl_->project.views_dirs[route_name.toStdString()] = ToPath(views_dir);
+  impl_->settings_dirty = true;
+  impl_->campus_demo = false;
+  impl_->UpdateTitle();
+  emit ProjectChanged();
+}
 
 void MainWindow::ReportError(const QString& title, const QString& message) {
   impl_->ShowError(title, message);

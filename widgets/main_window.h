@@ -7,6 +7,7 @@
 
 class QAction;
 class QMenu;
+class QToolBar;
 
 namespace viewseq::widgets {
 
@@ -69,7 +70,26 @@ class MainWindow : public QMainWindow {
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
+  // The route workflow (mainwindow_workflow.cc): select a route, generate its views, evaluate
+  // it, export it. `route_id` -1 means the selected route (else the only route with views).
+  // The route the workflow steps act on; -1 when none.
+  int WorkflowRoute() const;
+  // Why a step cannot run now (empty when it can): "generate", "evaluate" or "export".
+  QString WhyNot(const QString& step) const;
+  // Background job writing the training folders of the route (engine GenerateRouteFolders)
+  // beside the saved project, recorded in the project when it finished. Returns whether it
+  // started (else the reason is shown).
+  bool StartGenerateViews(int route_id = -1);
+  // Runs the evaluation of the route in the Evaluation dock (its own progress and Cancel);
+  // the trained models and report are kept beside the views for the export. Returns whether
+  // it started.
+  bool StartEvaluation(int route_id = -1);
+  // Where Export proposes to write the route's package: <project folder>/<route>.vsroute.
+  QString DefaultPackageFile(int route_id = -1) const;
+
  signals:
+  // The project changed as a whole (opened, saved, views recorded); the workflow re-checks.
+  void ProjectChanged();
   // A Build map job drew its map so far (frames tracked, points triangulated).
   void LiveMapShown(int keyframes, int points);
 
@@ -84,6 +104,13 @@ class MainWindow : public QMainWindow {
   void AddPackageExport(QMenu* file_menu);
   // File > Import data (mainwindow_import.cc).
   void AddDataImport(QMenu* file_menu);
+  // The workflow's actions in `jobs_menu` and `tools`, and its panel (buttons and the hint
+  // of what to do next), returned for the Routes dock (mainwindow_workflow.cc).
+  QWidget* AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools);
+  // Records the generated views folder of a route in the project (unsaved change).
+  void RecordRouteViews(const QString& route_name, const QString& views_dir);
+  // Whether the studio may show dialogs (false in tests and --screenshot: defaults are used).
+  bool Interactive() const;
   // A message box (when the window may show one) and last_error().
   void ReportError(const QString& title, const QString& message);
 

@@ -134,9 +134,20 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
     progress.Update(0.8, "building the world");
     s->renderer = std::make_shared<Renderer>(ResolveWorld(project.world));
   }
+  fs::path model;
   if (project.settings.contains("object_model") && project.settings["object_model"].is_string()) {
-    s->recognizer = std::make_shared<ObjectRecognizer>(
-        ObjectRecognizer::Load(project.settings["object_model"].get<std::string>()));
+    model = project.settings["object_model"].get<std::string>();
+  } else {
+    // The model an evaluation (or `viewseq demo`) left beside a route's views.
+    for (const auto& [name, views] : project.views_dirs) {
+      if (fs::exists(views.parent_path() / "models" / "objects.svm")) {
+        model = views.parent_path() / "models" / "objects.svm";
+        break;
+      }
+    }
+  }
+  if (!model.empty()) {
+    s->recognizer = std::make_shared<ObjectRecognizer>(ObjectRecognizer::Load(model));
   }
   progress.Update(1.0, "map loaded");
   return s;
@@ -164,7 +175,7 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   auto* comparison_page = new QWidget(this);
   auto* comparison_layout = new QVBoxLayout(comparison_page);
   auto* compare_bar = new QHBoxLayout();
-  auto* compare_button = new QPushButton(tr("Generate and compare the route's views"), this);
+  auto* compare_button = new QPushButton(tr("Compare the selected route's views"), this);
   auto* compare_note = new QLabel(this);
   compare_bar->addWidget(compare_button);
   compare_bar->addWidget(compare_note, 1);
@@ -206,6 +217,17 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
     }
     dock->hide();
     menu->addAction(dock->toggleViewAction());
+    // The first time one is shown the bottom area gets half the window's height: the
+    // comparison is the view a user judges by, and its dock's size hint is much smaller.
+    connect(dock, &QDockWidget::visibilityChanged, this, [this, dock](bool visible) {
+      if (!visible || dock->isFloating() || dock->property("viewseqSized").toBool()) return;
+      for (QDockWidget* other : findChildren<QDockWidget*>()) {
+        if (dockWidgetArea(other) == Qt::BottomDockWidgetArea) {
+          other->setProperty("viewseqSized", true);
+        }
+      }
+      resizeDocks({dock}, {std::max(dock->sizeHint().height(), height() / 2)}, Qt::Vertical);
+    });
   }
 
   // Jobs menu: generating a route's views and evaluating localization run in their docks.
@@ -215,28 +237,26 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
       dock->raise();
     }
   };
-  auto* generate = new QAction(QIcon(QStringLiteral(":/viewseq/icons/generate_views.svg")),
-                               tr("&Generate views"), this);
-  generate->setObjectName(QStringLiteral("GenerateViewsAction"));
-  generate->setShortcut(QKeySequence(tr("Ctrl+Shift+G")));
-  generate->setToolTip(tr("Generate and compare the proposed and scaled views of the route"));
-  auto* evaluate = new QAction(QIcon(QStringLiteral(":/viewseq/icons/evaluate.svg")),
-                               tr("&Evaluate localization"), this);
-  evaluate->setObjectName(QStringLiteral("EvaluateAction"));
-  evaluate->setShortcut(QKeySequence(tr("Ctrl+Shift+E")));
-  evaluate->setToolTip(tr("Train the location SVMs and evaluate localization (Table I)"));
-  jobs_menu->insertAction(before, generate);
-  jobs_menu->insertAction(before, evaluate);
-  connect(generate, &QAction::triggered, this, [=] {
+  auto* compare = new QAction(tr("&Compare views"), this);
+  compare->setObjectName(QStringLiteral("CompareViewsAction"));
+  compare->setToolTip(
+      tr("Generate the proposed and scaled views of the selected route's "
+         "locations and compare them with the actual ones"));
+  jobs_menu->insertAction(before, compare);
+  connect(compare, &QAction::triggered, this, [=] {
     show_dock("ViewComparisonDock");
     compare_button->click();
   });
 
   connect(compare_button, &QPushButton::clicked, this, [=, this] {
     const StudioProject project = this->project();
-    const StudioRoute* route = nullptr;
-    for (const StudioRoute& r : routes()->routes()) {
-      if (r.editable && r.vertices.size() >= 2) route = &r;
+    // The route of the workflow (the selected one), else the last drawn one.
+    const StudioRoute* route = routes()->Find(WorkflowRoute());
+    if (route == nullptr || route->vertices.size() < 2) {
+      route = nullptr;
+      for (const StudioRoute& r : routes()->routes()) {
+        if (r.editable && r.vertices.size() >= 2) route = &r;
+      }
     }
     if (project.map.empty() || !route) {
       compare_note->setText(tr("Needs a map and a drawn route."));
@@ -337,6 +357,35 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
             request.heading_rad = moved[index].heading_rad;
             preview->Request(request);
           });
+  // Dragging a location (select tool) previews the views at the cursor, facing as the
+  // location does; the route itself does not change.
+  connect(map_view(), &MapView::LocationDragged, this,
+          [=, this](int route_id, int index, const Eigen::Vector2d& point) {
+            if (!session->Get()) {
+              statusBar()->showMessage(
+                  tr("Live preview: compare a route first (Jobs > Compare views) so that the map "
+                     "is loaded"),
+                  3000);
+              return;
+            }
+            const StudioRoute* route = routes()->Find(route_id);
+            if (!route) return;
+            const std::vector<SceneLocation> placed =
+                PlaceRouteLocations(route->vertices, route->spacing_m);
+            if (index < 0 || index >= static_cast<int>(placed.size())) return;
+            if (auto* dock = findChild<QDockWidget*>(QStringLiteral("LivePreviewDock"))) {
+              if (!dock->isVisible()) {
+                dock->show();
+                dock->raise();
+              }
+            }
+            PreviewRequest request;
+            request.location_index = index;
+            request.position_in_world =
+                Eigen::Vector3d(point.x(), point.y(), placed[index].position.z());
+            request.heading_rad = placed[index].heading_rad;
+            preview->Request(request);
+          });
   connect(preview, &LivePreview::StatusMessage, this,
           [this](const QString& text) { statusBar()->showMessage(text, 3000); });
 
@@ -364,61 +413,9 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   connect(labelling, &WindowLabelEditor::TrainingFinished, this,
           [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
 
-  // Evaluation: runs EvaluateRoute over the project's folders when they are all there; the
-  // runner is rebuilt from the current project whenever the dock is shown.
-  // The folders are laid out as `viewseq demo` leaves them: views/<method>/<id>/ with test/
-  // and models/ beside views/; the route is the project's route those views belong to, and
-  // the experiment settings are the project's.
-  auto refresh_evaluation = [evaluation, this] {
-    const StudioProject& project = this->project();
-    // The route with generated views: the selected views folder's, else the first one.
-    const StudioRoute* route = nullptr;
-    fs::path views;
-    for (const auto& [name, folder] : project.views_dirs) {
-      if (route && folder != project.views) continue;
-      for (const StudioRoute& r : routes()->routes()) {
-        if (r.name.toStdString() == name) {
-          route = &r;
-          views = folder;
-        }
-      }
-    }
-    if (project.dataset.empty() || project.map.empty() || !route) {
-      evaluation->SetRunner({});
-      return;
-    }
-    EvaluateRouteOptions options;
-    options.dataset_dir = project.dataset;
-    options.map_dir = project.map;
-    options.views_dir = views;
-    options.test_dir = views.parent_path() / "test";
-    const fs::path objects_model = views.parent_path() / "models" / "objects.svm";
-    if (fs::exists(objects_model)) options.recognizer_model = objects_model;
-    try {
-      options.experiment = ExperimentOptionsFromSettings(project.settings, project.file.string());
-      const fs::path cache =
-          QStandardPaths::writableLocation(QStandardPaths::CacheLocation).toStdString();
-      options.route_file = cache / "evaluation" / (route->name.toStdString() + ".json");
-      WriteRoute(options.route_file, EngineRoute(*route));
-    } catch (const std::exception& e) {
-      evaluation->SetRunner({});
-      statusBar()->showMessage(QString::fromUtf8(e.what()), 8000);
-      return;
-    }
-    auto [runner, exporter] = MakeEvaluateRouteJob(options);
-    evaluation->SetRunner(std::move(runner), std::move(exporter));
-  };
-  if (auto* dock = findChild<QDockWidget*>(QStringLiteral("EvaluationDock"))) {
-    connect(dock, &QDockWidget::visibilityChanged, this, [refresh_evaluation](bool visible) {
-      if (visible) refresh_evaluation();
-    });
-  }
-  refresh_evaluation();
-  connect(evaluate, &QAction::triggered, this, [=] {
-    show_dock("EvaluationDock");
-    refresh_evaluation();  // the dock may have been visible (no visibility change) already
-    evaluation->Run();
-  });
+  // Evaluation: the workflow (mainwindow_workflow.cc) gives the panel its runner for the
+  // selected route; the panel's own button runs it again.
+  (void)evaluation;
 }
 
 }  // namespace viewseq::widgets

@@ -12,40 +12,40 @@
 #include "engine/package/project_export.h"
 #include "widgets/job_runner.h"
 #include "widgets/main_window.h"
+#include "widgets/route_document.h"
 #include "widgets/studio_project.h"
 
 namespace viewseq::widgets {
 
 void MainWindow::AddPackageExport(QMenu* file_menu) {
-  QAction* action = file_menu->addAction(tr("Export route &package..."));
+  QAction* action = file_menu->addAction(QIcon(QStringLiteral(":/viewseq/icons/export.svg")),
+                                         tr("Export route &package..."));
+  action->setObjectName(QStringLiteral("ExportPackageAction"));
   action->setToolTip(tr("Write a trained route package (.vsroute) a robot can navigate with"));
   action->setStatusTip(action->toolTip());
   connect(action, &QAction::triggered, this, [this] {
-    QStringList with_views;
-    for (const auto& [name, folder] : project().views_dirs) {
-      with_views << QString::fromStdString(name);
-    }
-    if (with_views.isEmpty()) {
-      ReportError(tr("Export route package"),
-                  tr("No route of this project has generated views yet: generate the views "
-                     "of a route first (for example with viewseq demo or viewseq generate)."));
+    const QString why = WhyNot(QStringLiteral("export"));
+    if (!why.isEmpty()) {
+      ReportError(tr("Export route package"), why);
       return;
     }
-    bool ok = true;
-    const QString route = with_views.size() == 1
-                              ? with_views.front()
-                              : QInputDialog::getItem(this, tr("Export route package"),
-                                                      tr("Route:"), with_views, 0, false, &ok);
-    if (!ok) return;
-    const QStringList methods = {QStringLiteral("proposed"), QStringLiteral("scaling"),
-                                 QStringLiteral("actual")};
-    const QString method = QInputDialog::getItem(this, tr("Export route package"),
-                                                 tr("Views to package:"), methods, 0, false, &ok);
-    if (!ok) return;
-    const QString out = QFileDialog::getSaveFileName(this, tr("Export route package"),
-                                                     route + QStringLiteral(".vsroute"),
-                                                     tr("Route packages (*.vsroute)"));
-    if (out.isEmpty()) return;
+    const StudioRoute* selected = routes()->Find(WorkflowRoute());
+    const QString route = selected->name;
+    QString method = QStringLiteral("proposed");
+    QString out = DefaultPackageFile();
+    if (Interactive()) {
+      bool ok = true;
+      const QStringList methods = {QStringLiteral("proposed"), QStringLiteral("scaling"),
+                                   QStringLiteral("actual")};
+      method =
+          QInputDialog::getItem(this, tr("Export route package"),
+                                tr("Views of %1 to package:").arg(route), methods, 0, false, &ok);
+      if (!ok) return;
+      out = QFileDialog::getSaveFileName(this, tr("Export route package"), out,
+                                         tr("Route packages (*.vsroute)"));
+      if (out.isEmpty()) return;
+      if (!out.endsWith(QStringLiteral(".vsroute"))) out += QStringLiteral(".vsroute");
+    }
     // The file dialog already asked before replacing an existing file.
     StartPackageExport(route, method, out, /*force=*/true);
   });
