@@ -8,4 +8,4 @@ scripts/check-format.sh
 cmake --preset dev
 cmake --build --preset dev -j "$(nproc)"
 export QT_QPA_PLATFORM=xcb
-xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset dev -j "$(nproc)" "$@"
+xvfb-run -a -s "-screen 0 1920x1200x24" ctest --preset dev -j "$(nproc)" "$@"

@@ -89,6 +89,21 @@
     </message>
 </context>
 <context>
+    <name>ObjectClass</name>
+    <message>
+        <source>tree</source>
+        <translation>樹木</translation>
+    </message>
+    <message>
+        <source>building</source>
+        <translation>建物</translation>
+    </message>
+    <message>
+        <source>uniform</source>
+        <translation>一様 (地面・道路・芝生)</translation>
+    </message>
+</context>
+<context>
     <name>QObject</name>
     <message>
         <source>evaluation cancelled; the previous figures are kept</source>
@@ -1320,6 +1335,14 @@
     <message>
         <source>Route %1: %2</source>
         <translation>経路 %1: %2</translation>
+    </message>
+    <message>
+        <source>The evaluation is running (Evaluation dock).</source>
+        <translation>評価を実行中です (評価ドック)。</translation>
+    </message>
+    <message>
+        <source>Test inputs of %1 (&lt;location id&gt;/NN.png)</source>
+        <translation>%1 のテスト入力 (&lt;地点 ID&gt;/NN.png)</translation>
     </message>
 </context>
 <context>

@@ -412,7 +412,7 @@ struct MainWindow::Impl {
 
   // Window geometry never exceeds the screen (a geometry saved on a larger screen, a dock
   // that asked for more room); the window stays where it can be reached.
-  void KeepOnScreen() {
+  void KeepOnScreen(bool place_floating_docks = false) {
     if (self->isMaximized() || self->isFullScreen()) return;
     const QRect screen = AvailableScreen();
     QRect g = self->frameGeometry();
@@ -426,7 +426,9 @@ struct MainWindow::Impl {
     at.setY(
         std::clamp(at.y(), screen.top(), std::max(screen.top(), screen.bottom() - g.height() + 1)));
     if (at != g.topLeft()) self->move(at);
-    // Floating docks come back beside the window rather than on top of it, and on screen.
+    // At the start, floating docks come back beside the window rather than on top of it, and
+    // on screen (later the user places them).
+    if (!place_floating_docks) return;
     for (QDockWidget* dock : self->findChildren<QDockWidget*>()) {
       if (!dock->isFloating() || !dock->isVisible()) continue;
       QRect d = dock->frameGeometry();
@@ -887,6 +889,11 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   // height above them.
   setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+  // A dock that is opened may ask for more room than the screen has.
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    auto keep = [this] { QTimer::singleShot(0, this, [this] { impl_->KeepOnScreen(); }); };
+    connect(dock, &QDockWidget::visibilityChanged, this, keep);
+  }
   d.default_state = saveState();
   bool first_start = true;
   if (options.restore_state) {
@@ -896,7 +903,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
     restoreState(settings.value("mainWindow/state").toByteArray());
   }
   if (first_start) d.FitDefaultSize();
-  d.KeepOnScreen();
+  d.KeepOnScreen(/*place_floating_docks=*/true);
   d.UpdateRecentMenu();
 
   if (options.open_path.isEmpty()) {

@@ -88,7 +88,8 @@ class MainWindow : public QMainWindow {
   QString DefaultPackageFile(int route_id = -1) const;
 
  signals:
-  // The project changed as a whole (opened, saved, views recorded); the workflow re-checks.
+  // The project or its folders changed (opened, saved, views recorded, an evaluation
+  // started); the workflow re-checks what can run.
   void ProjectChanged();
   // A Build map job drew its map so far (frames tracked, points triangulated).
   void LiveMapShown(int keyframes, int points);

@@ -154,6 +154,9 @@ int MainWindow::WorkflowRoute() const {
 
 QString MainWindow::WhyNot(const QString& step) const {
   if (jobs()->IsRunning()) return tr("A job is running (%1).").arg(jobs()->current_name());
+  if (const auto* panel = findChild<EvaluationPanel*>(); panel && panel->IsRunning()) {
+    return tr("The evaluation is running (Evaluation dock).");
+  }
   const StudioRoute* route = routes()->Find(WorkflowRoute());
   if (route == nullptr) return tr("Select a route (click it on the map or in the list).");
   const StudioProject& p = project();
@@ -183,7 +186,8 @@ QString MainWindow::WhyNot(const QString& step) const {
         .arg(route->name);
   }
   if (step == QLatin1String("evaluate") || (step == QLatin1String("export") && !f.has_models)) {
-    if (!f.has_test) {
+    // Real data (no world to render them): Evaluate asks for a folder of recorded inputs.
+    if (!f.has_test && !(p.world.empty() && Interactive() && step == QLatin1String("evaluate"))) {
       return tr("Route %1 has no test inputs (%2/test/<location>/NN.png): generate its views "
                 "in a project with a world, or put recorded test images there.")
           .arg(route->name, ToQString(f.root));
@@ -271,6 +275,12 @@ bool MainWindow::StartEvaluation(int route_id) {
   options.map_dir = p.map;
   options.views_dir = folders.views;
   options.test_dir = folders.root / "test";
+  if (!folders.has_test) {
+    const QString dir = QFileDialog::getExistingDirectory(
+        this, tr("Test inputs of %1 (<location id>/NN.png)").arg(route.name));
+    if (dir.isEmpty()) return false;
+    options.test_dir = dir.toStdString();
+  }
   // Label images beside the actual views train the recogniser; else an existing model.
   if (!fs::is_directory(folders.views / "actual"))
     options.recognizer_model = ObjectModelFor(p, folders);
@@ -292,6 +302,7 @@ bool MainWindow::StartEvaluation(int route_id) {
     dock->raise();
   }
   panel->Run();
+  emit ProjectChanged();  // the other steps wait for the evaluation
   return panel->IsRunning();
 }
 

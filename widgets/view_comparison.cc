@@ -1,12 +1,14 @@
 #include "widgets/view_comparison.h"
 
 #include <QCheckBox>
+#include <QCoreApplication>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -44,6 +46,11 @@ std::vector<cv::Rect> ScaleRects(const std::vector<cv::Rect>& rects, const cv::S
   return out;
 }
 
+// The class names of the legend (engine/core ObjectClassName), for lupdate.
+[[maybe_unused]] const char* const kClassNames[] = {QT_TRANSLATE_NOOP("ObjectClass", "tree"),
+                                                    QT_TRANSLATE_NOOP("ObjectClass", "building"),
+                                                    QT_TRANSLATE_NOOP("ObjectClass", "uniform")};
+
 QString LegendHtml() {
   QString html;
   for (ObjectClass c : {ObjectClass::kTree, ObjectClass::kBuilding, ObjectClass::kUniform}) {
@@ -51,8 +58,8 @@ QString LegendHtml() {
                 "<span style=\"color:%1; font-size:14pt\">&#9679;</span>&nbsp;%2"
                 "&nbsp;&nbsp;&nbsp;")
                 .arg(ObjectClassQColor(c).name(),
-                     QString::fromUtf8(ObjectClassName(c).data(),
-                                       static_cast<qsizetype>(ObjectClassName(c).size())));
+                     QCoreApplication::translate("ObjectClass",
+                                                 std::string(ObjectClassName(c)).c_str()));
   }
   html += QObject::tr("sky: unmarked");
   return html;

@@ -1,6 +1,6 @@
 # Widget tests: one QtTest executable per *_test.cc (QTEST_MAIN in each file), registered with
 # ctest as widgets/<name>. They create real widgets and draw with OpenGL through VTK, so they
-# need an X display (run under `xvfb-run -a -s "-screen 0 1280x1024x24"`, as scripts/test.sh
+# need an X display (run under `xvfb-run -a -s "-screen 0 1920x1200x24"`, as scripts/test.sh
 # does) and are labelled `gl`; VIEWSEQ_GL_TESTS=OFF skips them.
 if(NOT VIEWSEQ_GL_TESTS)
   return()

@@ -12,6 +12,7 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScreen>
@@ -80,6 +81,13 @@ class StudioWorkflowTest : public QObject {
     return true;
   }
 
+  // A Ctrl shortcut of the window, pressed with the map focused (a focused text field would
+  // take Ctrl+Z for itself).
+  static void Shortcut(MapView* view, Qt::Key key) {
+    view->setFocus();
+    QTest::keyClick(view, key, Qt::ControlModifier);
+  }
+
   static bool Enabled(MainWindow& w, const char* action_name) {
     auto* action = w.findChild<QAction*>(QString::fromLatin1(action_name));
     return action != nullptr && action->isEnabled();
@@ -95,12 +103,11 @@ class StudioWorkflowTest : public QObject {
   static bool TypeInto(MainWindow& w, const QString& accessible_name, const QString& text) {
     for (auto* box : w.findChildren<QDoubleSpinBox*>()) {
       if (box->accessibleName() != accessible_name) continue;
-      if (!box->isEnabled()) return false;
-      QLineEdit* edit = box->findChild<QLineEdit*>();
-      edit->setFocus();
-      edit->selectAll();
-      QTest::keyClicks(edit, text);
-      QTest::keyClick(edit, Qt::Key_Return);
+      if (!box->isEnabled() || !box->isVisible()) return false;
+      box->setFocus();
+      QTest::keyClick(box, Qt::Key_A, Qt::ControlModifier);  // select all
+      QTest::keyClicks(box, text);
+      QTest::keyClick(box, Qt::Key_Return);
       return true;
     }
     return false;
@@ -130,11 +137,14 @@ class StudioWorkflowTest : public QObject {
     const std::vector<Eigen::Vector3d> road = view->scene().estimated_trajectory;
     QVERIFY(road.size() >= 10);
 
-    // Draw: Ctrl+R, three clicks along the mapped road (1 m to its side), Enter.
+    // Draw: the Draw tool, three clicks along the mapped road, Enter.
     const Eigen::Vector2d a = road.front().head<2>(), b = road.back().head<2>();
     const Eigen::Vector2d along = (b - a).normalized();
     const Eigen::Vector2d side(-along.y(), along.x());
-    const std::vector<Eigen::Vector2d> clicks = {a + side, 0.5 * (a + b) + side, b + side};
+    // 3 m beside the road: clicks on the route are not taken by the acquisition route's
+    // locations.
+    const std::vector<Eigen::Vector2d> clicks = {a + 3 * side, 0.5 * (a + b) + 3 * side,
+                                                 b + 3 * side};
     const int routes_before = static_cast<int>(w.routes()->routes().size());
     QVERIFY(ClickToolButton(w, QStringLiteral("DrawRouteAction")));
     QVERIFY(w.route_editor()->IsActive());
@@ -160,13 +170,13 @@ class StudioWorkflowTest : public QObject {
     Drag(view, At(view, drawn[1]), At(view, drawn[1] + 2 * side));
     QVERIFY((w.routes()->Find(id)->vertices[1] - (drawn[1] + 2 * side)).norm() < 0.3);
     QCOMPARE(w.route_editor()->selected_vertex(), 1);
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    Shortcut(view, Qt::Key_Z);
     QCOMPARE(w.routes()->Find(id)->vertices, drawn);
     // The vertex, numerically: x typed into the panel moves it; Ctrl+Z takes it back.
     const QString x = QString::number(drawn[1].x() + 0.5, 'f', 2);
     QVERIFY(TypeInto(w, QStringLiteral("Vertex x"), x));
     QVERIFY(std::abs(w.routes()->Find(id)->vertices[1].x() - (drawn[1].x() + 0.5)) < 0.006);
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    Shortcut(view, Qt::Key_Z);
     QCOMPARE(w.routes()->Find(id)->vertices, drawn);
 
     // Generating needs a saved project (the views go beside it); the window says so.
@@ -255,11 +265,11 @@ class StudioWorkflowTest : public QObject {
     QVERIFY(TypeInto(w, QStringLiteral("Vertex x"), QString::number(drawn[0].x() + 1, 'f', 2)));
     QVERIFY(!Enabled(w, "EvaluateAction"));
     QVERIFY2(Hint(w).contains("changed since"), qPrintable(Hint(w)));
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    Shortcut(view, Qt::Key_Z);
     QVERIFY(Enabled(w, "EvaluateAction"));
 
     // Save, reopen: the views are still the route's.
-    QTest::keyClick(&w, Qt::Key_S, Qt::ControlModifier);
+    Shortcut(view, Qt::Key_S);
     QVERIFY(!w.IsDirty());
     QVERIFY(w.OpenPath(file));
     QCOMPARE(w.project().views_dirs.at(route_name), views);
@@ -379,6 +389,17 @@ class StudioWorkflowTest : public QObject {
         QVERIFY2(!shown[i].second.intersects(shown[j].second),
                  qPrintable(shown[i].first + " overlaps " + shown[j].first));
       }
+    }
+    // For a person to look at: the window as shown (the GL map composed in).
+    {
+      QImage shot = w.grab().toImage();
+      QPainter painter(&shot);
+      painter.drawImage(QRect(w.map_view()->mapTo(&w, QPoint(0, 0)), w.map_view()->size()),
+                        w.map_view()->Snapshot());
+      painter.end();
+      shot.save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/layout_%1x%2.png")
+                    .arg(size.width())
+                    .arg(size.height()));
     }
     // The map keeps room, and the comparison's views are wide enough to judge.
     QVERIFY(w.map_view()->width() >= 200 && w.map_view()->height() >= 150);
