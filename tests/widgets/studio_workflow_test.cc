@@ -309,7 +309,7 @@ class StudioWorkflowTest : public QObject {
     QCOMPARE(package.manifest.view_method, std::string("proposed"));
     QCOMPARE(static_cast<int>(package.manifest.locations.size()), locations);
     for (int l = 0; l < locations; ++l) {
-      QCOMPARE(package.manifest.locations[l].id, placed[l].id);
+      QCOMPARE(package.manifest.locations[l].name, placed[l].id);
     }
   }
 
