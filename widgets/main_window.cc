@@ -15,6 +15,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -546,7 +547,17 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.layers = new LayerPanel(d.view, this);
   auto* layer_dock = new QDockWidget(tr("Layers"), this);
   layer_dock->setObjectName("LayersDock");
-  layer_dock->setWidget(d.layers);
+  // The side docks scroll rather than force the window taller than a small screen.
+  auto scrolled = [this](QWidget* page) {
+    auto* area = new QScrollArea(this);
+    area->setWidget(page);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    area->setMinimumWidth(page->minimumSizeHint().width());
+    return area;
+  };
+  layer_dock->setWidget(scrolled(d.layers));
   addDockWidget(Qt::LeftDockWidgetArea, layer_dock);
   d.route_list = new RouteListPanel(d.routes, d.editor, this);
   auto* route_dock = new QDockWidget(tr("Routes"), this);
@@ -555,7 +566,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.route_page_layout = new QVBoxLayout(route_page);
   d.route_page_layout->setContentsMargins(0, 0, 0, 0);
   d.route_page_layout->addWidget(d.route_list, 1);
-  route_dock->setWidget(route_page);
+  route_dock->setWidget(scrolled(route_page));
   addDockWidget(Qt::LeftDockWidgetArea, route_dock);
   // One above the other they do not fit 700 px of height with a bottom dock open: tabbed,
   // the Routes dock (where the workflow is) in front.
@@ -878,7 +889,9 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.autosave.start(120 * 1000);
 
   AddInspectionDocks(jobs_menu, jobs_separator);
-  d.route_page_layout->addWidget(AddRouteWorkflow(jobs_menu, tools));
+  // The workflow above the list, so that it stays in sight when the dock is short.
+  d.route_page_layout->insertWidget(0, AddRouteWorkflow(jobs_menu, tools));
+  route_dock->widget()->setMinimumWidth(route_page->minimumSizeHint().width());
   QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
   help_menu->addAction(getting_started);
   help_menu->addAction(shortcuts);

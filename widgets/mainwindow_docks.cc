@@ -174,6 +174,7 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   // Comparison dock: a button generates the views of the last route's locations.
   auto* comparison_page = new QWidget(this);
   auto* comparison_layout = new QVBoxLayout(comparison_page);
+  comparison_layout->setContentsMargins(4, 2, 4, 2);
   auto* compare_bar = new QHBoxLayout();
   auto* compare_button = new QPushButton(tr("Compare the selected route's views"), this);
   auto* compare_note = new QLabel(this);

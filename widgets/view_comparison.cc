@@ -100,6 +100,7 @@ void ComputeComparisonFigures(ComparisonLocation* location) {
 ViewComparison::ViewComparison(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::StrongFocus);
   auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);  // the views get the width of the dock
   auto* top = new QHBoxLayout();
   title_ = new QLabel(tr("no location selected"), this);
   QFont bold = title_->font();
@@ -119,6 +120,7 @@ ViewComparison::ViewComparison(QWidget* parent) : QWidget(parent) {
   layout->addLayout(top);
 
   auto* grid = new QGridLayout();
+  grid->setHorizontalSpacing(4);
   const QString names[3] = {tr("Actual"), tr("Proposed"), tr("Scaling")};
   for (int c = 0; c < 3; ++c) {
     headers_[c] = new QLabel(names[c], this);

@@ -370,26 +370,6 @@ class StudioWorkflowTest : public QObject {
     w.findChild<QDockWidget*>(QStringLiteral("ViewComparisonDock"))->raise();
     QTest::qWait(50);
     QCoreApplication::processEvents();
-    QVERIFY2(w.size().width() <= size.width() && w.size().height() <= size.height(),
-             qPrintable(QStringLiteral("window grew to %1x%2").arg(w.width()).arg(w.height())));
-    QVERIFY(w.frameGeometry().width() <= screen.width());
-    QVERIFY(w.frameGeometry().height() <= screen.height());
-    std::vector<std::pair<QString, QRect>> shown;
-    for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
-      if (!dock->isVisible() || dock->isFloating() || dock->visibleRegion().isEmpty()) continue;
-      shown.push_back({dock->objectName(), QRect(dock->mapTo(&w, QPoint(0, 0)), dock->size())});
-    }
-    QVERIFY(shown.size() >= 3);
-    const QRect status(w.statusBar()->mapTo(&w, QPoint(0, 0)), w.statusBar()->size());
-    QVERIFY(w.statusBar()->isVisible());
-    for (std::size_t i = 0; i < shown.size(); ++i) {
-      QVERIFY2(w.rect().contains(shown[i].second), qPrintable(shown[i].first));
-      QVERIFY2(!shown[i].second.intersects(status), qPrintable(shown[i].first));
-      for (std::size_t j = i + 1; j < shown.size(); ++j) {
-        QVERIFY2(!shown[i].second.intersects(shown[j].second),
-                 qPrintable(shown[i].first + " overlaps " + shown[j].first));
-      }
-    }
     // For a person to look at: the window as shown (the GL map composed in).
     {
       QImage shot = w.grab().toImage();
@@ -400,6 +380,26 @@ class StudioWorkflowTest : public QObject {
       shot.save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/layout_%1x%2.png")
                     .arg(size.width())
                     .arg(size.height()));
+    }
+    QVERIFY2(w.size().width() <= size.width() && w.size().height() <= size.height(),
+             qPrintable(QStringLiteral("window grew to %1x%2").arg(w.width()).arg(w.height())));
+    QVERIFY(w.frameGeometry().width() <= screen.width());
+    QVERIFY(w.frameGeometry().height() <= screen.height());
+    std::vector<std::pair<QString, QRect>> shown;
+    for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+      if (!dock->isVisible() || dock->isFloating() || dock->visibleRegion().isEmpty()) continue;
+      shown.push_back({dock->objectName(), QRect(dock->mapTo(&w, QPoint(0, 0)), dock->size())});
+    }
+    QVERIFY(shown.size() >= 2);  // the side docks are tabbed, as are the bottom ones
+    const QRect status(w.statusBar()->mapTo(&w, QPoint(0, 0)), w.statusBar()->size());
+    QVERIFY(w.statusBar()->isVisible());
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      QVERIFY2(w.rect().contains(shown[i].second), qPrintable(shown[i].first));
+      QVERIFY2(!shown[i].second.intersects(status), qPrintable(shown[i].first));
+      for (std::size_t j = i + 1; j < shown.size(); ++j) {
+        QVERIFY2(!shown[i].second.intersects(shown[j].second),
+                 qPrintable(shown[i].first + " overlaps " + shown[j].first));
+      }
     }
     // The map keeps room, and the comparison's views are wide enough to judge.
     QVERIFY(w.map_view()->width() >= 200 && w.map_view()->height() >= 150);
