@@ -32,6 +32,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
+  if (args.Has("sky-column")) o.sky_visibility_column = true;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.sky_visibility_margin_px =
       static_cast<int>(args.GetInt("sky-margin", o.sky_visibility_margin_px));
@@ -63,6 +64,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"sky-margin", "PX",
        "the nearby panoramas' check for map points covers the window widened by PX on every side",
        "0"},
+      {"sky-column", "",
+       "the nearby panoramas' check for map points covers the window's column up to 80 degrees "
+       "elevation; an empty window under map points takes the nearest panorama",
+       ""},
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "
        "sky above them, turned up by at most DEG (0: off)",

@@ -74,6 +74,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.sky_fewest_points = ours.sky_fewest_points;
     o.sky_visibility_margin_px = ours.sky_visibility_margin_px;
+    o.sky_visibility_column = ours.sky_visibility_column;
     o.sky_lift_max_deg = ours.sky_lift_max_deg;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
@@ -91,6 +92,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.sky_visibility_candidates = 0;
   o.sky_fewest_points = false;
   o.sky_visibility_margin_px = 0;
+  o.sky_visibility_column = false;
   o.sky_lift_max_deg = 0;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
@@ -126,6 +128,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"sky_fewest_points", o.sky_fewest_points},
           {"sky_visibility_margin_px", o.sky_visibility_margin_px},
+          {"sky_visibility_column", o.sky_visibility_column},
           {"sky_lift_max_deg", o.sky_lift_max_deg},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},

@@ -571,6 +571,95 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   }
 }
 
+TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
+  // As above, but no window's own directions hold a map point: a roof line 2.4-2.6 m above
+  // panorama 0, 3 m in front of it, and a tall building's top 40 m ahead to the right, above
+  // the new view's image. With sky_visibility_column an empty window above the horizon is
+  // checked over its column up to 80 degrees: from panorama 0 the roof line lies above some
+  // windows, which come from panorama 1 (30 m behind) instead; windows the new view itself
+  // sees under the far building's top come from the nearest panorama (0) whatever it sees.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
+  const Rigid3d far_pose = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  SynthesisOptions options = SmallOptions();
+  Map map;
+  std::vector<cv::Mat> images;
+  AddPanoramaKeyframes({near_pose, far_pose}, equirect, &map, &images);
+  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+  auto add_point = [&](const Eigen::Vector3d& point) {
+    MapPoint p;
+    p.point_in_world = point;
+    map.points.push_back(p);
+  };
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 2; ++j) {
+      add_point(near_pose.translation + 3.0 * forward + (0.025 * i - 0.5) * left +
+                Eigen::Vector3d(0, 0, 2.4 + 0.1 * j));
+    }
+    add_point(target.translation + 40.0 * forward - (8.0 + 0.1 * i) * left +
+              Eigen::Vector3d(0, 0, 26.0));
+  }
+  const auto sources = std::make_shared<KeyframeImages>(images);
+  const Rigid3d cam_from_world = target.Inverse();
+  const Camera& camera = options.camera;
+  // Whether a map point lies in the directions of `rect`'s columns between pixel rows `top`
+  // and `bottom` (the new view's orientation, seen from `apex`), grown by `grow` pixels.
+  auto any_in = [&](const Eigen::Vector3d& apex, const cv::Rect& rect, double top, double bottom,
+                    double grow) {
+    for (const MapPoint& p : map.points) {
+      const Eigen::Vector3d d = cam_from_world.rotation * (p.point_in_world - apex);
+      if (d.z() <= options.near_m) continue;
+      const double x = camera.fx() * d.x() / d.z() + camera.cx();
+      const double y = camera.fy() * d.y() / d.z() + camera.cy();
+      if (x >= rect.x - 0.5 - grow && x < rect.x + rect.width - 0.5 + grow && y >= top - grow &&
+          y < bottom + grow) {
+        return true;
+      }
+    }
+    return false;
+  };
+  options.sky_visibility_candidates = 2;
+  int switched = 0, under_blocked = 0, checked = 0;
+  for (const bool column : {false, true}) {
+    options.sky_visibility_column = column;
+    const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      const bool is_above = w.rect.y + 0.5 * w.rect.height < camera.cy();
+      if (!is_above || w.rule == FillRule::kHomography) continue;
+      const double sky = -1e9, top = w.rect.y - 0.5, bottom = w.rect.y + w.rect.height - 0.5;
+      // Each decision with the directions shrunk and grown by a pixel: windows where they
+      // differ are left out (a point on a border).
+      bool decided[5][2];
+      for (int g = 0; g < 2; ++g) {
+        const double grow = g == 0 ? -1.0 : 1.0;
+        decided[0][g] = any_in(target.translation, w.rect, sky, top, grow);
+        decided[1][g] = any_in(near_pose.translation, w.rect, sky, bottom, grow);
+        decided[2][g] = any_in(far_pose.translation, w.rect, sky, bottom, grow);
+        decided[3][g] = any_in(near_pose.translation, w.rect, top, bottom, grow);
+        decided[4][g] = any_in(far_pose.translation, w.rect, top, bottom, grow);
+      }
+      bool ambiguous = false;
+      for (const auto& d : decided) ambiguous |= d[0] != d[1];
+      if (ambiguous) continue;
+      const bool under = decided[0][0];
+      const int by_window = decided[3][0] && !decided[4][0] ? 1 : 0;
+      const int by_column = under || !decided[1][0] || decided[2][0] ? 0 : 1;
+      EXPECT_EQ(w.source_keyframe, column ? by_column : by_window)
+          << "window " << w.rect.x << "," << w.rect.y << (column ? " (column)" : "");
+      if (column) {
+        ++checked;
+        switched += by_column != by_window;
+        under_blocked += under && decided[1][0];
+      }
+    }
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_GT(switched, 0);
+  EXPECT_GT(under_blocked, 0);
+}
+
 TEST(ViewSynthesizer, SkyLiftedAboveWhatTheOnlyPanoramaSees) {
   // As above, but panorama 0 is the only one: an empty window above the horizon whose
   // directions hold cluster points seen from it takes its directions turned upwards until
