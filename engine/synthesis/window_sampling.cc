@@ -43,16 +43,74 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// Exact source position of a view pixel through the record's mapping.
-bool ExactPosition(const WindowRecord& record, const Eigen::Matrix3d& ray_from_virtual_pixel,
-                   const Camera& source, double x, double y, Eigen::Vector2d* pixel) {
-  const Eigen::Vector3d q = HomographyAt(record, x, y) * Eigen::Vector3d(x, y, 1.0);
-  const Eigen::Vector3d ray = ray_from_virtual_pixel * q;
-  const auto p = source.Project(ray);
-  if (!p) return false;
-  *pixel = *p;
-  return true;
+double SmallAtan(double t) {
+  const double s = t * t;
+  return t * (1.0 - s * (1.0 / 3 - s * (1.0 / 5 - s * (1.0 / 7 - s * (1.0 / 9)))));
 }
+
+// Source positions of the rays of one window. For a panorama, relative to the window's first
+// position: the longitude and latitude of a nearby ray differ from the reference's by small
+// angles, whose arctangents a short series gives (within 2e-9 rad for tangents up to 0.2),
+// instead of libm's atan2 and asin (a sixth of the warp); other rays (near the poles) are
+// projected exactly and their longitude unwrapped to within half a turn of the reference, so u
+// is continuous inside the window and may lie outside [0, width).
+class WindowProjector {
+ public:
+  explicit WindowProjector(const Camera& source)
+      : source_(source),
+        equirect_(source.model() == CameraModel::kEquirectangular),
+        u_per_rad_(source.width() / (2 * kPi)),
+        v_per_rad_(source.height() / kPi) {}
+
+  // False where the source cannot see the ray.
+  bool Position(const Eigen::Vector3d& ray, Eigen::Vector2d* pixel) {
+    if (has_reference_ && Nearby(ray, pixel)) return true;
+    const auto projected = source_.Project(ray);
+    if (!projected) return false;
+    *pixel = *projected;
+    if (!equirect_) return true;
+    if (!has_reference_) {
+      has_reference_ = true;
+      reference_ray_ = ray;
+      reference_horizontal_ = std::sqrt(ray.x() * ray.x() + ray.z() * ray.z());
+      reference_pixel_ = *pixel;
+      return true;
+    }
+    const double w = source_.width(), reference_u = reference_pixel_.x();
+    while (pixel->x() - reference_u > 0.5 * w) pixel->x() -= w;
+    while (pixel->x() - reference_u < -0.5 * w) pixel->x() += w;
+    return true;
+  }
+
+ private:
+  // False when an angle to the reference is not small or the ray is degenerate.
+  bool Nearby(const Eigen::Vector3d& ray, Eigen::Vector2d* pixel) const {
+    constexpr double kMaxTangent = 0.2;
+    const Eigen::Vector3d& r0 = reference_ray_;
+    // Longitude atan2(x, z): the angle from (z0, x0) to (z, x).
+    const double lon_cross = r0.z() * ray.x() - r0.x() * ray.z();
+    const double lon_dot = r0.z() * ray.z() + r0.x() * ray.x();
+    // Latitude atan2(y, |(x, z)|): the angle from (h0, y0) to (h, y).
+    const double horizontal = std::sqrt(ray.x() * ray.x() + ray.z() * ray.z());
+    const double lat_cross = reference_horizontal_ * ray.y() - r0.y() * horizontal;
+    const double lat_dot = reference_horizontal_ * horizontal + r0.y() * ray.y();
+    if (!(lon_dot > 0 && std::abs(lon_cross) <= kMaxTangent * lon_dot && lat_dot > 0 &&
+          std::abs(lat_cross) <= kMaxTangent * lat_dot)) {
+      return false;
+    }
+    *pixel = reference_pixel_ + Eigen::Vector2d(SmallAtan(lon_cross / lon_dot) * u_per_rad_,
+                                                SmallAtan(lat_cross / lat_dot) * v_per_rad_);
+    return true;
+  }
+
+  const Camera& source_;
+  const bool equirect_;
+  const double u_per_rad_, v_per_rad_;
+  bool has_reference_ = false;
+  Eigen::Vector3d reference_ray_;
+  double reference_horizontal_ = 0;
+  Eigen::Vector2d reference_pixel_;
+};
 
 // Grid node offsets inside a window side of `size` pixels: 0, step, 2 step, ..., size - 1.
 void GridNodes(int size, int step, std::vector<int>* nodes) {
@@ -61,11 +119,36 @@ void GridNodes(int size, int step, std::vector<int>* nodes) {
   nodes->push_back(size - 1);
 }
 
+// A grid cell whose four nodes are valid (and mapped by the same homography): the pixels
+// x_begin..x_begin+n-1 of the rows y_begin..y_last (inside the window), bilinear between the
+// positions of its nodes a (top left), b (top right), c (bottom left) and d (bottom right),
+// which are dx, dy pixels apart (0 for a window of one pixel column or row).
+struct GridCell {
+  int x_begin = 0, n = 0, y_begin = 0, y_last = 0, dx = 0, dy = 0;
+  Eigen::Vector2f a, b, c, d;
+};
+
+// A cell's positions as spans of rows (the float interpolation every sink agrees with): the
+// left and right edges at the row, then equal steps between them.
+template <class Sink>
+void CellSpans(const GridCell& cell, Sink* sink) {
+  const float inv_dy = cell.dy > 0 ? 1.0f / static_cast<float>(cell.dy) : 0.0f;
+  const float inv_dx = cell.dx > 0 ? 1.0f / static_cast<float>(cell.dx) : 0.0f;
+  const Eigen::Vector2f left_step = (cell.c - cell.a) * inv_dy;
+  const Eigen::Vector2f right_step = (cell.d - cell.b) * inv_dy;
+  for (int y = cell.y_begin; y <= cell.y_last; ++y) {
+    const float ty = static_cast<float>(y - cell.y_begin);
+    const Eigen::Vector2f left = cell.a + ty * left_step, right = cell.b + ty * right_step;
+    sink->Span(y, cell.x_begin, cell.n, left.x(), left.y(), (right.x() - left.x()) * inv_dx,
+               (right.y() - left.y()) * inv_dx);
+  }
+}
+
 // The positions of a window go to a sink (x, y inside the window): Unfilled(y, x, n) for the
 // pixels x..x+n-1 of row y that may stay without a position, Exact(y, x, p) for one exact
-// position (after Unfilled for that pixel), Span(y, x, n, u, v, du, dv) for the positions
-// (u + k du, v + k dv), k = 0..n-1, of the pixels x..x+n-1 of row y. Each pixel is written
-// once (besides Exact after Unfilled).
+// position (after Unfilled for that pixel), Cell(cell) for the pixels of a grid cell with
+// valid nodes (at least as exact as CellSpans). Each pixel is written once (besides Exact
+// after Unfilled).
 template <class Sink>
 void WindowPositions(const WindowRecord& record, const Camera& source, int grid_px,
                      WindowScratch* scratch, Sink* sink) {
@@ -93,7 +176,6 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
   }
   const Eigen::Matrix3d ray_from_virtual_pixel =
       record.source_from_virtual * record.virtual_K.inverse();
-  const bool equirect = source.model() == CameraModel::kEquirectangular;
   const int step = std::max(1, grid_px);
   std::vector<int>& nx = scratch->nx;
   std::vector<int>& ny = scratch->ny;
@@ -103,29 +185,21 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
   std::vector<char>& valid = scratch->valid;
   grid.assign(nx.size() * ny.size(), Eigen::Vector2d::Zero());
   valid.assign(grid.size(), 0);
-  double reference_u = std::numeric_limits<double>::quiet_NaN();
+  WindowProjector projector(source);
   // Ray of a pixel through the window's homography or (kPlaneOnGround) the ground's.
   const Eigen::Matrix3d ray_from_pixel = ray_from_virtual_pixel * record.homography;
   const Eigen::Matrix3d ray_from_pixel_ground = ray_from_virtual_pixel * record.ground_homography;
+  const bool two_planes = record.rule == FillRule::kPlaneOnGround;
   for (std::size_t j = 0; j < ny.size(); ++j) {
     for (std::size_t i = 0; i < nx.size(); ++i) {
       const double x = r.x + nx[i], y = r.y + ny[j];
       // 1: the window's homography, 2: the ground's (kPlaneOnGround); a cell whose nodes
       // differ crosses the line where the plane meets the ground and is computed per pixel.
-      const bool ground = &HomographyAt(record, x, y) == &record.ground_homography;
-      const auto projected = source.Project((ground ? ray_from_pixel_ground : ray_from_pixel) *
-                                            Eigen::Vector3d(x, y, 1));
-      if (!projected) continue;
-      Eigen::Vector2d p = *projected;
-      if (equirect) {
-        // Keep the longitude continuous inside the window.
-        if (std::isnan(reference_u)) {
-          reference_u = p.x();
-        } else {
-          while (p.x() - reference_u > 0.5 * source.width()) p.x() -= source.width();
-          while (p.x() - reference_u < -0.5 * source.width()) p.x() += source.width();
-        }
-      }
+      const bool ground = two_planes && &HomographyAt(record, x, y) == &record.ground_homography;
+      const Eigen::Vector3d ray =
+          (ground ? ray_from_pixel_ground : ray_from_pixel) * Eigen::Vector3d(x, y, 1);
+      Eigen::Vector2d p;
+      if (!projector.Position(ray, &p)) continue;
       grid[j * nx.size() + i] = p;
       valid[j * nx.size() + i] = ground ? 2 : 1;
     }
@@ -138,8 +212,6 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
     const std::size_t j1 = std::min(j + 1, ny.size() - 1);
     const int y_begin = ny[j], y_node_end = ny[j1];
     const int y_last = j + 1 == cells_y ? y_node_end : y_node_end - 1;
-    const float inv_dy =
-        y_node_end > y_begin ? 1.0f / static_cast<float>(y_node_end - y_begin) : 0.0f;
     for (std::size_t i = 0; i < cells_x; ++i) {
       const std::size_t i1 = std::min(i + 1, nx.size() - 1);
       const int x_begin = nx[i], x_node_end = nx[i1];
@@ -154,24 +226,27 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
           sink->Unfilled(y, x_begin, n);
           for (int x = x_begin; x <= x_last; ++x) {
             Eigen::Vector2d p;
-            if (ExactPosition(record, ray_from_virtual_pixel, source, r.x + x, r.y + y, &p)) {
+            const double px = r.x + x, py = r.y + y;
+            const Eigen::Vector3d q = HomographyAt(record, px, py) * Eigen::Vector3d(px, py, 1.0);
+            if (projector.Position(ray_from_virtual_pixel * q, &p)) {
               sink->Exact(y, x, p);
             }
           }
         }
         continue;
       }
-      const Eigen::Vector2f ga = grid[a].cast<float>(), gb = grid[b].cast<float>(),
-                            gc = grid[c].cast<float>(), gd = grid[d].cast<float>();
-      const Eigen::Vector2f left_step = (gc - ga) * inv_dy, right_step = (gd - gb) * inv_dy;
-      const float inv_dx =
-          x_node_end > x_begin ? 1.0f / static_cast<float>(x_node_end - x_begin) : 0.0f;
-      for (int y = y_begin; y <= y_last; ++y) {
-        const float ty = static_cast<float>(y - y_begin);
-        const Eigen::Vector2f left = ga + ty * left_step, right = gb + ty * right_step;
-        sink->Span(y, x_begin, n, left.x(), left.y(), (right.x() - left.x()) * inv_dx,
-                   (right.y() - left.y()) * inv_dx);
-      }
+      GridCell cell;
+      cell.x_begin = x_begin;
+      cell.n = n;
+      cell.y_begin = y_begin;
+      cell.y_last = y_last;
+      cell.dx = x_node_end - x_begin;
+      cell.dy = y_node_end - y_begin;
+      cell.a = grid[a].cast<float>();
+      cell.b = grid[b].cast<float>();
+      cell.c = grid[c].cast<float>();
+      cell.d = grid[d].cast<float>();
+      sink->Cell(cell);
     }
   }
 }
@@ -184,6 +259,7 @@ struct PositionSink {
     std::fill_n(out + y * width + x, n, Eigen::Vector2f(kNaN, kNaN));
   }
   void Exact(int y, int x, const Eigen::Vector2d& p) { out[y * width + x] = p.cast<float>(); }
+  void Cell(const GridCell& cell) { CellSpans(cell, this); }
   void Span(int y, int x, int n, float u, float v, float du, float dv) {
     Eigen::Vector2f* o = out + y * width + x;
     for (int k = 0; k < n; ++k) {
@@ -294,6 +370,114 @@ struct MapSink {
     c.mask = cv::v_setall_s32(kTab - 1);
     c.low16 = cv::v_setall_s32(0xffff);
 #endif
+  }
+
+  // A cell whose positions all lie inside the source and away from its border (v, and for
+  // other sources than panoramas u, within [0, last pixel]; a panorama's u within one turn of
+  // its image once shifted by whole turns; bilinear positions lie within the range of the
+  // nodes') needs no inside test, clamping or wrapping: its fixed-point positions are stepped
+  // in integers with kStepBits more bits (2^-15 px; the steps' rounding adds up to at most
+  // 2e-3 px over a cell of 16x16 pixels). Other cells go span by span.
+  static constexpr int kStepBits = 10;
+  void Cell(const GridCell& cell) {
+    const float u_min = std::min({cell.a.x(), cell.b.x(), cell.c.x(), cell.d.x()});
+    const float u_max = std::max({cell.a.x(), cell.b.x(), cell.c.x(), cell.d.x()});
+    const float v_min = std::min({cell.a.y(), cell.b.y(), cell.c.y(), cell.d.y()});
+    const float v_max = std::max({cell.a.y(), cell.b.y(), cell.c.y(), cell.d.y()});
+    double shift = 0;
+    bool inside = v_min >= 0.0f && v_max <= static_cast<float>(h - 1);
+    if (equirect) {
+      if (u_min < 0.0f || u_min >= static_cast<float>(w)) {
+        shift = -static_cast<double>(w) * std::floor(static_cast<double>(u_min) / w);
+      }
+      // Below w - 1/64, so that the rounded pixel stays inside the image.
+      inside = inside && u_max + shift <= w - 0.05;
+    } else {
+      inside = inside && u_min >= 0.0f && u_max <= static_cast<float>(w - 1);
+    }
+    if (!inside || cell.n > 64 || cell.y_last - cell.y_begin > 64) {
+      CellSpans(cell, this);
+      return;
+    }
+    // Position (x, y) of the cell = row start + x * row step, both linear in y.
+    constexpr double kScale = kTab << kStepBits;
+    const double inv_dx = cell.dx > 0 ? 1.0 / cell.dx : 0.0;
+    const double inv_dy = cell.dy > 0 ? 1.0 / cell.dy : 0.0;
+    const Eigen::Vector2d a = cell.a.cast<double>(), b = cell.b.cast<double>(),
+                          c = cell.c.cast<double>(), d = cell.d.cast<double>();
+    const Eigen::Vector2d row_start_step = (c - a) * inv_dy;
+    const Eigen::Vector2d row_step = (b - a) * inv_dx;
+    const Eigen::Vector2d row_step_step = ((d - b) - (c - a)) * (inv_dx * inv_dy);
+    constexpr std::int32_t kHalf = 1 << (kStepBits - 1);
+    std::int32_t U = cvRound((a.x() + shift) * kScale) + kHalf;
+    std::int32_t V = cvRound(a.y() * kScale) + kHalf;
+    const std::int32_t dU = cvRound(row_start_step.x() * kScale);
+    const std::int32_t dV = cvRound(row_start_step.y() * kScale);
+    std::int32_t SU = cvRound(row_step.x() * kScale), SV = cvRound(row_step.y() * kScale);
+    const std::int32_t dSU = cvRound(row_step_step.x() * kScale);
+    const std::int32_t dSV = cvRound(row_step_step.y() * kScale);
+    for (int y = cell.y_begin; y <= cell.y_last; ++y) {
+      FixedPointRow(y * stride + cell.x_begin, cell.n, U, V, SU, SV);
+      U += dU;
+      V += dV;
+      SU += dSU;
+      SV += dSV;
+    }
+    if (label_uv) {
+      // The float positions of CellSpans, so that labels do not depend on the path.
+      const float inv_dy_f = cell.dy > 0 ? 1.0f / static_cast<float>(cell.dy) : 0.0f;
+      const float inv_dx_f = cell.dx > 0 ? 1.0f / static_cast<float>(cell.dx) : 0.0f;
+      const Eigen::Vector2f left_step = (cell.c - cell.a) * inv_dy_f;
+      const Eigen::Vector2f right_step = (cell.d - cell.b) * inv_dy_f;
+      for (int y = cell.y_begin; y <= cell.y_last; ++y) {
+        const float ty = static_cast<float>(y - cell.y_begin);
+        const Eigen::Vector2f left = cell.a + ty * left_step, right = cell.b + ty * right_step;
+        const Eigen::Vector2f step = (right - left) * inv_dx_f;
+        Eigen::Vector2f* out = label_uv + y * stride + cell.x_begin;
+        for (int k = 0; k < cell.n; ++k) {
+          const float kf = static_cast<float>(k);
+          out[k] = Eigen::Vector2f(left.x() + kf * step.x(), left.y() + kf * step.y());
+        }
+      }
+    }
+  }
+  // Entries i..i+n-1 at the fixed-point positions (U + k SU, V + k SV) >> kStepBits, all
+  // inside the source.
+  void FixedPointRow(int i, int n, std::int32_t U, std::int32_t V, std::int32_t SU,
+                     std::int32_t SV) {
+    int k = 0;
+#if CV_SIMD128
+    const cv::v_int32x4 mask = cv::v_setall_s32(kTab - 1);
+    const cv::v_int32x4 step_u = cv::v_setall_s32(4 * SU), step_v = cv::v_setall_s32(4 * SV);
+    cv::v_int32x4 X0(U, U + SU, U + 2 * SU, U + 3 * SU), Y0(V, V + SV, V + 2 * SV, V + 3 * SV);
+    for (; k + 8 <= n; k += 8) {
+      const cv::v_int32x4 X1 = X0 + step_u, Y1 = Y0 + step_v;
+      const cv::v_int32x4 x0 = X0 >> kStepBits, y0 = Y0 >> kStepBits;
+      const cv::v_int32x4 x1 = X1 >> kStepBits, y1 = Y1 >> kStepBits;
+      cv::v_int16x8 xy_low, xy_high;
+      cv::v_zip(cv::v_pack(x0 >> kBits, x1 >> kBits), cv::v_pack(y0 >> kBits, y1 >> kBits), xy_low,
+                xy_high);
+      cv::v_store(reinterpret_cast<short*>(xy + i + k), xy_low);
+      cv::v_store(reinterpret_cast<short*>(xy + i + k + 4), xy_high);
+      const cv::v_int32x4 fraction0 = ((y0 & mask) << kBits) | (x0 & mask);
+      const cv::v_int32x4 fraction1 = ((y1 & mask) << kBits) | (x1 & mask);
+      cv::v_store(fraction + i + k, cv::v_pack_u(fraction0, fraction1));
+      X0 = X1 + step_u;
+      Y0 = Y1 + step_v;
+    }
+#endif
+    for (; k < n; ++k) {
+      const std::int32_t X = (U + k * SU) >> kStepBits, Y = (V + k * SV) >> kStepBits;
+      xy[i + k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(Y >> kBits) << 16 |
+                                            (static_cast<std::uint32_t>(X >> kBits) & 0xffffu));
+      fraction[i + k] = static_cast<std::uint16_t>((Y & (kTab - 1)) << kBits | (X & (kTab - 1)));
+    }
+    if (n == 8) {
+      const std::uint64_t inside = 0;
+      std::memcpy(outside + i, &inside, 8);
+    } else {
+      std::memset(outside + i, 0, static_cast<std::size_t>(n));
+    }
   }
 
   void Exact(int y, int x, const Eigen::Vector2d& p) {
