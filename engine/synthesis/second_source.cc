@@ -32,42 +32,6 @@ Eigen::Vector3d PatchCentre(const WindowRecord& record, const Camera& camera) {
   return ray / inverse_depth;
 }
 
-// The same test as the warp: a position is inside the source when v is within
-// [-0.5, h - 0.5] and, unless the source is a panorama, u within [-0.5, w - 0.5].
-bool InsideSource(const Eigen::Vector2f& p, const Camera& source) {
-  bool inside = p.y() >= -0.5f && p.y() <= source.height() - 0.5f;  // false for NaN
-  if (source.model() != CameraModel::kEquirectangular) {
-    inside = inside && p.x() >= -0.5f && p.x() <= source.width() - 0.5f;
-  }
-  return inside;
-}
-
-cv::Vec3b SampleBilinear(const cv::Mat& image, float u, float v, bool wrap) {
-  const int w = image.cols, h = image.rows;
-  const float fu = std::floor(u), fv = std::floor(v);
-  const float a = u - fu, b = v - fv;
-  auto column = [&](int x) { return wrap ? ((x % w) + w) % w : std::clamp(x, 0, w - 1); };
-  const int x0 = column(static_cast<int>(fu)), x1 = column(static_cast<int>(fu) + 1);
-  const int y0 = std::clamp(static_cast<int>(fv), 0, h - 1);
-  const int y1 = std::clamp(static_cast<int>(fv) + 1, 0, h - 1);
-  const cv::Vec3b p00 = image.at<cv::Vec3b>(y0, x0), p01 = image.at<cv::Vec3b>(y0, x1);
-  const cv::Vec3b p10 = image.at<cv::Vec3b>(y1, x0), p11 = image.at<cv::Vec3b>(y1, x1);
-  cv::Vec3b out;
-  for (int c = 0; c < 3; ++c) {
-    const float top = (1 - a) * p00[c] + a * p01[c], bottom = (1 - a) * p10[c] + a * p11[c];
-    out[c] = cv::saturate_cast<std::uint8_t>((1 - b) * top + b * bottom);
-  }
-  return out;
-}
-
-std::uint8_t SampleNearest(const cv::Mat& labels, float u, float v, bool wrap) {
-  const int w = labels.cols, h = labels.rows;
-  int x = static_cast<int>(std::floor(u + 0.5f));
-  x = wrap ? ((x % w) + w) % w : std::clamp(x, 0, w - 1);
-  const int y = std::clamp(static_cast<int>(std::floor(v + 0.5f)), 0, h - 1);
-  return labels.at<std::uint8_t>(y, x);
-}
-
 }  // namespace
 
 void MapWindowFrom(const std::vector<Keyframe>& keyframes, int source,
@@ -106,7 +70,8 @@ int FillFromOtherSources(const std::vector<Keyframe>& keyframes, const KeyframeI
   const Rigid3d& world_from_cam = view->world_from_cam;
   const Rigid3d cam_from_world = world_from_cam.Inverse();
   const Eigen::Vector3d forward = world_from_cam.rotation * Eigen::Vector3d::UnitZ();
-  std::vector<Eigen::Vector2f> positions;
+  // The warp's own sampler, writing only the pixels still unfilled.
+  ViewWarper warper(0, &view->image, &view->labels);
   std::vector<char> unfilled;
   std::vector<double> score(keyframes.size());
   std::vector<int> order(keyframes.size());
@@ -119,11 +84,8 @@ int FillFromOtherSources(const std::vector<Keyframe>& keyframes, const KeyframeI
     }
     const bool sky = IsSkyRule(record.rule);
     const Camera& first_camera = keyframes[static_cast<std::size_t>(record.source_keyframe)].camera;
-    ComputeSamplePositions(record, first_camera, grid_px, &positions);
-    unfilled.assign(positions.size(), 0);
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      unfilled[i] = InsideSource(positions[i], first_camera) ? 0 : 1;
-    }
+    int remaining = warper.OutsidePixels(record, first_camera, grid_px,
+                                         images.Image(record.source_keyframe), &unfilled);
     // The other keyframes by the source rule.
     const Eigen::Vector3d patch =
         sky ? Eigen::Vector3d::Zero()
@@ -142,33 +104,14 @@ int FillFromOtherSources(const std::vector<Keyframe>& keyframes, const KeyframeI
     }
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int a, int b) { return score[a] < score[b]; });
-    const cv::Rect& r = record.rect;
-    int remaining = static_cast<int>(std::count(unfilled.begin(), unfilled.end(), 1)), tried = 0;
+    int tried = 0;
     for (int k : order) {
       if (remaining == 0 || tried >= candidates || !std::isfinite(score[k])) break;
       if (k == record.source_keyframe) continue;
       WindowRecord other = record;
       MapWindowFrom(keyframes, k, world_from_cam, camera, &other);
-      const Camera& source = keyframes[static_cast<std::size_t>(k)].camera;
-      ComputeSamplePositions(other, source, grid_px, &positions);
-      const cv::Mat& image = images.Image(k);
-      const cv::Mat& labels = images.Labels(k);
-      const bool wrap = source.model() == CameraModel::kEquirectangular;
-      int filled = 0;
-      for (int y = 0; y < r.height; ++y) {
-        for (int x = 0; x < r.width; ++x) {
-          const std::size_t i = static_cast<std::size_t>(y) * r.width + x;
-          if (!unfilled[i] || !InsideSource(positions[i], source)) continue;
-          const Eigen::Vector2f& p = positions[i];
-          view->image.at<cv::Vec3b>(r.y + y, r.x + x) = SampleBilinear(image, p.x(), p.y(), wrap);
-          if (!view->labels.empty() && !labels.empty()) {
-            view->labels.at<std::uint8_t>(r.y + y, r.x + x) =
-                SampleNearest(labels, p.x(), p.y(), wrap);
-          }
-          unfilled[i] = 0;
-          ++filled;
-        }
-      }
+      const int filled = warper.WarpMasked(other, keyframes[static_cast<std::size_t>(k)].camera,
+                                           grid_px, images.Image(k), images.Labels(k), &unfilled);
       ++tried;
       remaining -= filled;
       record.second_source_pixels += filled;

@@ -561,11 +561,51 @@ ViewWarper::ViewWarper(int unfilled_gray, cv::Mat* image, cv::Mat* labels)
       image_(image),
       labels_(labels && !labels->empty() ? labels : nullptr) {}
 
+namespace {
+
+// Nearest label: the lower pixel below half a pixel, the higher one from half a pixel on (p is
+// inside the source, v clamped; a panorama's u wraps around).
+std::uint8_t NearestLabel(const cv::Mat& labels, const Eigen::Vector2f& p, bool equirect) {
+  const int w = labels.cols, h = labels.rows;
+  const float fu = std::floor(p.x()), fv = std::floor(p.y());
+  int lx = static_cast<int>(fu) + (p.x() - fu >= 0.5f ? 1 : 0);
+  const int ly = std::min(static_cast<int>(fv) + (p.y() - fv >= 0.5f ? 1 : 0), h - 1);
+  if (equirect) lx = ((lx % w) + w) % w;
+  return labels.ptr<std::uint8_t>(ly)[std::min(lx, w - 1)];
+}
+
+}  // namespace
+
+void ViewWarper::StartBand(int width, int height, bool with_labels) {
+  band_width_ = width;
+  const std::size_t entries = static_cast<std::size_t>(width) * height;
+  if (xy_.size() < entries) {
+    xy_.resize(entries);
+    fraction_.resize(entries);
+    outside_.resize(entries);
+  }
+  if (with_labels && label_uv_.size() < entries) label_uv_.resize(entries);
+}
+
+int ViewWarper::MapWindow(const WindowRecord& record, const Camera& source, int grid_px,
+                          const cv::Mat& source_image, bool with_labels, int offset) {
+  MapSink sink;
+  sink.Init(source.model() == CameraModel::kEquirectangular, source_image.cols, source_image.rows);
+  sink.stride = band_width_;
+  sink.xy = xy_.data() + offset;
+  sink.fraction = fraction_.data() + offset;
+  sink.outside = outside_.data() + offset;
+  sink.label_uv = with_labels ? label_uv_.data() + offset : nullptr;
+  WindowPositions(record, source, grid_px, &scratch_, &sink);
+  return sink.outside_count;
+}
+
 int ViewWarper::Warp(const WindowRecord& record, const Camera& source, int grid_px,
                      const cv::Mat& source_image, const cv::Mat& source_labels) {
   const cv::Rect& rect = record.rect;
   if (rect.area() == 0) return 0;
   const bool equirect = source.model() == CameraModel::kEquirectangular;
+  const bool with_labels = labels_ && !source_labels.empty();
   // Does the window continue the run (same band, next to it, same source)?
   const bool continues = run_.width > 0 && rect.y == run_.y && rect.height == run_.height &&
                          rect.x == run_.x + run_.width && source_image.data == run_source_.data &&
@@ -574,56 +614,72 @@ int ViewWarper::Warp(const WindowRecord& record, const Camera& source, int grid_
   if (!continues) {
     Flush();
     // A band as wide as the image from the window on (windows of a row tile it row-major).
-    band_width_ = std::max(image_->cols - rect.x, rect.width);
-    const std::size_t entries = static_cast<std::size_t>(band_width_) * rect.height;
-    if (xy_.size() < entries) {
-      xy_.resize(entries);
-      fraction_.resize(entries);
-      outside_.resize(entries);
-    }
+    StartBand(std::max(image_->cols - rect.x, rect.width), rect.height, with_labels);
     run_ = cv::Rect(rect.x, rect.y, 0, rect.height);
     run_source_ = source_image;
     run_equirect_ = equirect;
     run_outside_ = 0;
   }
   const int offset = rect.x - run_.x;
-  const bool with_labels = labels_ && !source_labels.empty();
-  MapSink sink;
-  sink.Init(equirect, source_image.cols, source_image.rows);
-  sink.stride = band_width_;
-  sink.xy = xy_.data() + offset;
-  sink.fraction = fraction_.data() + offset;
-  sink.outside = outside_.data() + offset;
-  // Label positions: rows of band_width_ entries too.
-  std::vector<Eigen::Vector2f>& label_uv = label_uv_;
-  if (with_labels && label_uv.size() < static_cast<std::size_t>(band_width_) * rect.height) {
-    label_uv.resize(static_cast<std::size_t>(band_width_) * rect.height);
-  }
-  sink.label_uv = with_labels ? label_uv.data() + offset : nullptr;
-  WindowPositions(record, source, grid_px, &scratch_, &sink);
+  const int outside = MapWindow(record, source, grid_px, source_image, with_labels, offset);
   run_.width = rect.br().x - run_.x;
-  run_outside_ += sink.outside_count;
+  run_outside_ += outside;
   if (with_labels) {
-    // Nearest: the lower pixel below half a pixel, the higher one from half a pixel on.
-    const int w = source_labels.cols, h = source_labels.rows;
     for (int y = 0; y < rect.height; ++y) {
       std::uint8_t* out_label = labels_->ptr<std::uint8_t>(rect.y + y) + rect.x;
       const std::size_t row = static_cast<std::size_t>(y) * band_width_ + offset;
       for (int x = 0; x < rect.width; ++x) {
-        if (outside_[row + x]) {
-          out_label[x] = static_cast<std::uint8_t>(ObjectClass::kVoid);
-          continue;
-        }
-        const Eigen::Vector2f& p = label_uv[row + x];
-        const float fu = std::floor(p.x()), fv = std::floor(p.y());
-        int lx = static_cast<int>(fu) + (p.x() - fu >= 0.5f ? 1 : 0);
-        const int ly = std::min(static_cast<int>(fv) + (p.y() - fv >= 0.5f ? 1 : 0), h - 1);
-        if (equirect) lx = ((lx % w) + w) % w;
-        out_label[x] = source_labels.ptr<std::uint8_t>(ly)[std::min(lx, w - 1)];
+        out_label[x] = outside_[row + x]
+                           ? static_cast<std::uint8_t>(ObjectClass::kVoid)
+                           : NearestLabel(source_labels, label_uv_[row + x], equirect);
       }
     }
   }
-  return sink.outside_count;
+  return outside;
+}
+
+int ViewWarper::OutsidePixels(const WindowRecord& record, const Camera& source, int grid_px,
+                              const cv::Mat& source_image, std::vector<char>* outside) {
+  Flush();
+  const cv::Rect& rect = record.rect;
+  StartBand(rect.width, rect.height, false);
+  const int count = MapWindow(record, source, grid_px, source_image, false, 0);
+  outside->assign(outside_.begin(), outside_.begin() + rect.area());
+  return count;
+}
+
+int ViewWarper::WarpMasked(const WindowRecord& record, const Camera& source, int grid_px,
+                           const cv::Mat& source_image, const cv::Mat& source_labels,
+                           std::vector<char>* wanted) {
+  Flush();
+  const cv::Rect& rect = record.rect;
+  if (rect.area() == 0) return 0;
+  const bool equirect = source.model() == CameraModel::kEquirectangular;
+  const bool with_labels = labels_ && !source_labels.empty();
+  StartBand(rect.width, rect.height, with_labels);
+  if (MapWindow(record, source, grid_px, source_image, with_labels, 0) == rect.area()) return 0;
+  // The whole window into a buffer of its own, then the wanted pixels the source sees.
+  window_image_.create(rect.height, rect.width, CV_8UC3);
+  const cv::Mat map1(rect.height, rect.width, CV_16SC2, xy_.data());
+  const cv::Mat map2(rect.height, rect.width, CV_16UC1, fraction_.data());
+  cv::remap(source_image, window_image_, map1, map2, cv::INTER_LINEAR,
+            equirect ? cv::BORDER_WRAP : cv::BORDER_REPLICATE);
+  int filled = 0;
+  for (int y = 0; y < rect.height; ++y) {
+    const cv::Vec3b* sampled = window_image_.ptr<cv::Vec3b>(y);
+    cv::Vec3b* out = image_->ptr<cv::Vec3b>(rect.y + y) + rect.x;
+    std::uint8_t* out_label =
+        with_labels ? labels_->ptr<std::uint8_t>(rect.y + y) + rect.x : nullptr;
+    for (int x = 0; x < rect.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * rect.width + x;
+      if (!(*wanted)[i] || outside_[i]) continue;
+      out[x] = sampled[x];
+      if (out_label) out_label[x] = NearestLabel(source_labels, label_uv_[i], equirect);
+      (*wanted)[i] = 0;
+      ++filled;
+    }
+  }
+  return filled;
 }
 
 void ViewWarper::Flush() {

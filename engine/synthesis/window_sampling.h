@@ -64,8 +64,26 @@ class ViewWarper {
            const cv::Mat& source_image, const cv::Mat& source_labels);
   // Samples the pending run of windows.
   void Flush();
+  // The pixels of record.rect (row-major) that Warp leaves unfilled: (*outside)[i] = 1 where
+  // the source does not see pixel i. Returns their number. Flushes the pending run first.
+  int OutsidePixels(const WindowRecord& record, const Camera& source, int grid_px,
+                    const cv::Mat& source_image, std::vector<char>* outside);
+  // Samples as Warp does, but only the pixels of record.rect whose entry of `wanted`
+  // (row-major over the window) is set and that the source sees (second sources): writes them
+  // at once, clears their entries and returns their number; other pixels stay as they are.
+  // Flushes the pending run first.
+  int WarpMasked(const WindowRecord& record, const Camera& source, int grid_px,
+                 const cv::Mat& source_image, const cv::Mat& source_labels,
+                 std::vector<char>* wanted);
 
  private:
+  // Buffers for a band of `width` x `height` entries.
+  void StartBand(int width, int height, bool with_labels);
+  // Maps one window into the band buffers from entry `offset` of their first row; returns the
+  // number of its pixels outside the source.
+  int MapWindow(const WindowRecord& record, const Camera& source, int grid_px,
+                const cv::Mat& source_image, bool with_labels, int offset);
+
   int unfilled_gray_;
   cv::Mat* image_;
   cv::Mat* labels_;
@@ -81,6 +99,7 @@ class ViewWarper {
   std::vector<std::uint16_t> fraction_;
   std::vector<std::uint8_t> outside_;
   std::vector<Eigen::Vector2f> label_uv_;
+  cv::Mat window_image_;  // WarpMasked's samples
 };
 
 // The windows of a view: rectangles of `window_px` tiling the image row-major.

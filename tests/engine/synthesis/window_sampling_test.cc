@@ -153,6 +153,27 @@ std::vector<double> Candidates(double p) {
   return c;
 }
 
+// Whether every channel of `value` lies within 1 grey level of the bilinear samples within
+// 0.05 px of p (v clamped to the image as the warp does).
+bool SampledNear(const cv::Mat& image, bool equirect, const Eigen::Vector2d& p,
+                 const cv::Vec3b& value) {
+  for (int c = 0; c < 3; ++c) {
+    // Bilinear interpolation is linear along u and v between pixel centres: its extremes over
+    // the square of +-0.05 px lie at the corners of the square's parts between the pixel
+    // lines crossing it.
+    double lo = 1e9, hi = -1e9;
+    for (const double u : Candidates(p.x())) {
+      for (const double v : Candidates(p.y())) {
+        const double s = Sample(image, equirect, u, std::clamp(v, -0.5, image.rows - 0.5), c);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+      }
+    }
+    if (value[c] < lo - 1.0 || value[c] > hi + 1.0) return false;
+  }
+  return true;
+}
+
 // Fraction distance to a label tie (x.5) in u or v.
 double TieDistance(const Eigen::Vector2d& p) {
   auto d = [](double t) { return std::abs(t - std::floor(t) - 0.5); };
@@ -221,24 +242,7 @@ void Compare(const std::vector<WindowRecord>& windows, const Sources& sources, i
           continue;
         }
         ++diff->compared_pixels;
-        for (int c = 0; c < 3; ++c) {
-          // Bilinear interpolation is linear along u and v between pixel centres: its extremes
-          // over the square of +-0.05 px lie at the corners of the square's parts between
-          // the pixel lines crossing it.
-          double lo = 1e9, hi = -1e9;
-          for (const double u : reference::Candidates(p.x())) {
-            for (const double v : reference::Candidates(p.y())) {
-              const double s = reference::Sample(src, equirect, u,
-                                                 std::clamp(v, -0.5, source.height() - 0.5), c);
-              lo = std::min(lo, s);
-              hi = std::max(hi, s);
-            }
-          }
-          if (value[c] < lo - 1.0 || value[c] > hi + 1.0) {
-            ++diff->image_outside_tolerance;
-            break;
-          }
-        }
+        if (!reference::SampledNear(src, equirect, p, value)) ++diff->image_outside_tolerance;
         if (!labels.empty() && reference::TieDistance(p) > 1e-3) {
           const std::uint8_t expected = reference::NearestLabel(
               sources.labels[record.source_keyframe], equirect, p.x(), p.y());
@@ -359,6 +363,94 @@ TEST(WindowSampling, FastWarpMatchesTheReferenceForEveryKindOfSource) {
             scaled.labels, &d);
     ExpectSame(d, name);
     EXPECT_GT(compared + d.compared_pixels, 50000) << name;
+  }
+}
+
+TEST(WindowSampling, FastWarpMatchesTheReferenceNearThePoles) {
+  // Views looking steeply up and down: the panorama's longitude changes fast inside the
+  // windows near its poles, where grid nodes are projected exactly instead of from small angles.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const Scene scene =
+      MakeScene({{equirect, Pose(1.0, -0.4, -3.0, 8, 3)}, {equirect, Pose(-2.0, 0.5, -1.0, -20)}});
+  const SynthesisOptions options = ViewOptions();
+  const ViewSynthesizer synthesizer(scene.map, scene.images, options);
+  for (const Rigid3d& target :
+       {Pose(0, 0, 0, 30, 80), Pose(0, 0, 0, -60, -85), Pose(0.3, 0, 1, 100, 60)}) {
+    const GeneratedView view = synthesizer.Generate(target);
+    Differences d;
+    Compare(view.windows, scene.sources, options.mapping_grid_px, options.unfilled_gray, view.image,
+            view.labels, &d);
+    ExpectSame(d, "near the poles");
+    EXPECT_GT(d.compared_pixels, 70000);
+  }
+}
+
+TEST(WindowSampling, MaskedWarpSamplesOnlyTheWantedPixelsTheSourceSees) {
+  // The second sources' sampler (ViewWarper::WarpMasked) against the reference: the wanted
+  // pixels the source sees are filled as the reference samples them and cleared, all others
+  // stay; OutsidePixels are the pixels the source does not see.
+  for (const Camera& camera :
+       {Camera::Equirectangular(1024, 512), Camera::PinholeFromHfov(480, 360, 80)}) {
+    const Scene scene = MakeScene({{camera, Pose(1.0, -0.4, -3.0, 8, 3)}});
+    const SynthesisOptions options = ViewOptions();
+    const ViewSynthesizer synthesizer(scene.map, scene.images, options);
+    const GeneratedView view = synthesizer.Generate(Pose(0.5, 0, 0, 35, -10));
+    constexpr std::uint8_t kUntouched = 250;
+    cv::Mat image(view.image.size(), CV_8UC3, cv::Scalar::all(kUntouched));
+    cv::Mat labels(view.image.size(), CV_8UC1, cv::Scalar(kUntouched));
+    synthesis_detail::ViewWarper warper(options.unfilled_gray, &image, &labels);
+    const bool equirect = camera.model() == CameraModel::kEquirectangular;
+    int filled_pixels = 0, kept_pixels = 0, outside_total = 0;
+    for (const WindowRecord& record : view.windows) {
+      if (record.source_keyframe < 0) continue;
+      const cv::Rect& r = record.rect;
+      std::vector<char> outside;
+      outside_total += warper.OutsidePixels(record, camera, options.mapping_grid_px,
+                                            scene.sources.images[0], &outside);
+      std::vector<char> wanted(r.area());
+      for (int i = 0; i < r.area(); ++i) wanted[i] = i % 3 != 1 ? 1 : 0;
+      const std::vector<char> wanted_before = wanted;
+      const int filled =
+          warper.WarpMasked(record, camera, options.mapping_grid_px, scene.sources.images[0],
+                            scene.sources.labels[0], &wanted);
+      const std::vector<Eigen::Vector2d> ref =
+          reference::Positions(record, camera, options.mapping_grid_px);
+      int cleared = 0;
+      for (int y = 0; y < r.height; ++y) {
+        for (int x = 0; x < r.width; ++x) {
+          const int i = y * r.width + x;
+          const Eigen::Vector2d& p = ref[i];
+          const cv::Vec3b value = image.ptr<cv::Vec3b>(r.y + y)[r.x + x];
+          const std::uint8_t label = labels.ptr<std::uint8_t>(r.y + y)[r.x + x];
+          cleared += wanted_before[i] && !wanted[i] ? 1 : 0;
+          const bool inside = reference::Inside(p, camera);
+          if (reference::BorderDistance(p, camera) > 1e-3) {
+            ASSERT_EQ(outside[i] != 0, !inside) << "pixel " << x << ", " << y;
+          }
+          if (wanted_before[i] && !wanted[i]) {
+            ASSERT_EQ(outside[i], 0);
+            ASSERT_TRUE(reference::SampledNear(scene.sources.images[0], equirect, p, value));
+            if (reference::TieDistance(p) > 1e-3) {
+              ASSERT_EQ(label,
+                        reference::NearestLabel(scene.sources.labels[0], equirect, p.x(), p.y()));
+            }
+            ++filled_pixels;
+          } else {
+            ASSERT_TRUE(!wanted_before[i] || outside[i]);
+            ASSERT_EQ(value, cv::Vec3b::all(kUntouched));
+            ASSERT_EQ(label, kUntouched);
+            ++kept_pixels;
+          }
+        }
+      }
+      EXPECT_EQ(filled, cleared);
+    }
+    EXPECT_EQ(outside_total, view.unfilled_pixels);
+    EXPECT_GT(filled_pixels, 20000);
+    EXPECT_GT(kept_pixels, 20000);
+    if (!equirect) {
+      EXPECT_GT(outside_total, 1000);
+    }
   }
 }
 
