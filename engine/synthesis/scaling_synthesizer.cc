@@ -104,7 +104,8 @@ GeneratedView ScalingSynthesizer::Generate(const Rigid3d& world_from_cam, const 
   view.timings.lookup_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 
   const Clock::time_point warp_start = Clock::now();
-  view.image = cv::Mat(camera.height(), camera.width(), CV_8UC3, cv::Scalar::all(0));
+  // Every window is warped, which writes all its pixels.
+  view.image = cv::Mat(camera.height(), camera.width(), CV_8UC3);
   if (images_->has_labels()) view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, 0.0);
   const cv::Mat& image = images_->Image(k);
   const cv::Mat& labels = images_->Labels(k);

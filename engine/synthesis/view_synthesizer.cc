@@ -347,8 +347,11 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     const int rows = (camera.height() + window_px - 1) / window_px;
     window_points.resize(rects.size());
     const std::vector<int> inside = index_.Query(frustum);
+    // The rotation as a matrix: a third of the lookup at 1M points went to rotating each point
+    // by the quaternion.
+    const Eigen::Vector3d& t = cam_from_world.translation;
     for (int i : inside) {
-      const Eigen::Vector3d pc = cam_from_world * index_.points()[i];
+      const Eigen::Vector3d pc = R * index_.points()[i] + t;
       const int col = std::clamp(
           static_cast<int>(std::floor((fx * pc.x() / pc.z() + cx + 0.5) / window_px)), 0, cols - 1);
       const int row = std::clamp(
@@ -825,14 +828,15 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
 
   // Warping.
   const Clock::time_point warp_start = Clock::now();
-  view.image =
-      cv::Mat(camera.height(), camera.width(), CV_8UC3, cv::Scalar::all(options_.unfilled_gray));
+  // The warp writes every pixel of the windows it maps; only the others are filled here.
+  view.image = cv::Mat(camera.height(), camera.width(), CV_8UC3);
   if (images_->has_labels()) {
     view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(0));
   }
   ViewWarper warper(options_.unfilled_gray, &view.image, &view.labels);
   for (WindowRecord& record : view.windows) {
     if (record.source_keyframe < 0) {
+      view.image(record.rect).setTo(cv::Scalar::all(options_.unfilled_gray));
       record.unfilled_pixels = record.rect.area();
       view.unfilled_pixels += record.unfilled_pixels;
       continue;

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -153,31 +155,58 @@ BENCHMARK(BM_GenerateView)
 
 // The warp of BM_GenerateView alone (CPU time; Generate's warp_ms is wall-clock): the
 // windows of its 16 views are generated once, then sampled again as Generate samples them.
-void BM_WarpView(benchmark::State& state) {
-  const TimingScene& scene = SceneWithPoints(10000);
-  const ViewSynthesizer synthesizer(scene.map, scene.images, BenchOptions(0));
+struct WarpScene {
+  const TimingScene* scene = nullptr;
+  std::unique_ptr<ViewSynthesizer> synthesizer;
   std::vector<GeneratedView> views;
-  for (int i = 0; i < 16; ++i) {
-    views.push_back(synthesizer.Generate(
-        WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 10, 1.2), 0.4 * i)));
+};
+
+const WarpScene& ViewsToWarp() {
+  static const WarpScene warp = [] {
+    WarpScene w;
+    w.scene = &SceneWithPoints(10000);
+    w.synthesizer =
+        std::make_unique<ViewSynthesizer>(w.scene->map, w.scene->images, BenchOptions(0));
+    for (int i = 0; i < 16; ++i) {
+      w.views.push_back(w.synthesizer->Generate(
+          WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 10, 1.2), 0.4 * i)));
+    }
+    return w;
+  }();
+  return warp;
+}
+
+// Warps the windows of `view` again into a new image; returns the number of runs of windows
+// with one source (cv::remap calls).
+int WarpAgain(const WarpScene& warp, const GeneratedView& view, cv::Mat* image) {
+  const SynthesisOptions& options = warp.synthesizer->options();
+  // As Generate does: only windows without a source are filled beforehand.
+  *image = cv::Mat(view.image.size(), CV_8UC3);
+  cv::Mat labels;
+  synthesis_detail::ViewWarper warper(options.unfilled_gray, image, &labels);
+  int previous = -2, runs = 0;
+  for (const WindowRecord& record : view.windows) {
+    if (record.source_keyframe < 0) {
+      (*image)(record.rect).setTo(cv::Scalar::all(options.unfilled_gray));
+      continue;
+    }
+    runs += record.source_keyframe != previous || record.rect.x == 0 ? 1 : 0;
+    previous = record.source_keyframe;
+    warper.Warp(record, warp.synthesizer->keyframes()[record.source_keyframe].camera,
+                options.mapping_grid_px, warp.scene->images->Image(record.source_keyframe),
+                cv::Mat());
   }
-  const SynthesisOptions& options = synthesizer.options();
+  warper.Flush();
+  return runs;
+}
+
+void BM_WarpView(benchmark::State& state) {
+  const WarpScene& warp = ViewsToWarp();
   std::size_t n = 0;
   double runs = 0;
+  cv::Mat image;
   for (auto _ : state) {
-    const GeneratedView& view = views[n++ % views.size()];
-    cv::Mat image(view.image.size(), CV_8UC3, cv::Scalar::all(options.unfilled_gray));
-    cv::Mat labels;
-    synthesis_detail::ViewWarper warper(options.unfilled_gray, &image, &labels);
-    int previous = -2;
-    for (const WindowRecord& record : view.windows) {
-      if (record.source_keyframe < 0) continue;
-      runs += record.source_keyframe != previous || record.rect.x == 0 ? 1 : 0;
-      previous = record.source_keyframe;
-      warper.Warp(record, synthesizer.keyframes()[record.source_keyframe].camera,
-                  options.mapping_grid_px, scene.images->Image(record.source_keyframe), cv::Mat());
-    }
-    warper.Flush();
+    runs += WarpAgain(warp, warp.views[n++ % warp.views.size()], &image);
     benchmark::DoNotOptimize(image.data);
   }
   state.counters["remap_runs"] = runs / n;
@@ -207,33 +236,88 @@ BENCHMARK(BM_ScalingView)->Unit(benchmark::kMillisecond);
 
 // The reference of the warp: cv::remap (bilinear, wrapping in u) of a 640x480 view from one
 // of the timing scene's equirectangular keyframes through a precomputed map (the exact
-// sampling positions of a view turned by 0.7 rad). range(0): 0 = the map as CV_32FC2 (what
-// the synthesizers hand to cv::remap), 1 = converted to fixed point (CV_16SC2 + CV_16UC1)
-// beforehand.
-void BM_RemapReference(benchmark::State& state) {
-  const TimingScene& scene = SceneWithPoints(10000);
-  const Camera camera = SynthesisOptions().camera;
-  const Camera& source_camera = scene.map.keyframes[0].camera;
-  const cv::Mat& source = scene.images->Image(0);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  cv::Mat map(camera.height(), camera.width(), CV_32FC2);
-  for (int y = 0; y < camera.height(); ++y) {
-    for (int x = 0; x < camera.width(); ++x) {
-      const Eigen::Vector2d p = *source_camera.Project(R * camera.Unproject(Eigen::Vector2d(x, y)));
-      map.at<cv::Vec2f>(y, x) =
-          cv::Vec2f(static_cast<float>(p.x() < 0 ? p.x() + source.cols : p.x()),
-                    static_cast<float>(std::max(p.y(), 0.0)));
+// sampling positions of a view turned by 0.7 rad), as CV_32FC2 (what a caller of cv::remap
+// usually hands it) and converted to fixed point (CV_16SC2 + CV_16UC1) beforehand.
+struct RemapMaps {
+  cv::Mat map_float, map_fixed1, map_fixed2;
+};
+
+const RemapMaps& ReferenceMaps() {
+  static const RemapMaps maps = [] {
+    RemapMaps m;
+    const TimingScene& scene = SceneWithPoints(10000);
+    const Camera camera = SynthesisOptions().camera;
+    const Camera& source_camera = scene.map.keyframes[0].camera;
+    const int source_width = source_camera.width();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    m.map_float = cv::Mat(camera.height(), camera.width(), CV_32FC2);
+    for (int y = 0; y < camera.height(); ++y) {
+      for (int x = 0; x < camera.width(); ++x) {
+        const Eigen::Vector2d p =
+            *source_camera.Project(R * camera.Unproject(Eigen::Vector2d(x, y)));
+        m.map_float.at<cv::Vec2f>(y, x) =
+            cv::Vec2f(static_cast<float>(p.x() < 0 ? p.x() + source_width : p.x()),
+                      static_cast<float>(std::max(p.y(), 0.0)));
+      }
     }
-  }
-  cv::Mat map1 = map, map2;
-  if (state.range(0) == 1) cv::convertMaps(map, cv::noArray(), map1, map2, CV_16SC2);
-  cv::Mat out(camera.height(), camera.width(), CV_8UC3);
+    cv::convertMaps(m.map_float, cv::noArray(), m.map_fixed1, m.map_fixed2, CV_16SC2);
+    return m;
+  }();
+  return maps;
+}
+
+// range(0): 0 = the CV_32FC2 map, 1 = the fixed-point map.
+void BM_RemapReference(benchmark::State& state) {
+  const RemapMaps& maps = ReferenceMaps();
+  const cv::Mat& source = SceneWithPoints(10000).images->Image(0);
+  const bool fixed = state.range(0) == 1;
+  const cv::Mat& map1 = fixed ? maps.map_fixed1 : maps.map_float;
+  const cv::Mat& map2 = fixed ? maps.map_fixed2 : cv::Mat();
+  cv::Mat out(maps.map_float.size(), CV_8UC3);
   for (auto _ : state) {
     cv::remap(source, out, map1, map2, cv::INTER_LINEAR, cv::BORDER_WRAP);
     benchmark::DoNotOptimize(out.data);
   }
 }
 BENCHMARK(BM_RemapReference)->Arg(0)->Arg(1)->ArgName("fixed_point")->Unit(benchmark::kMillisecond);
+
+double ThreadCpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// The ratio measured under the same load: each iteration warps one view
+// (BM_WarpView) and remaps the reference with both maps (BM_RemapReference), each timed in CPU
+// time of this thread; the counters are the means and the ratios of the sums.
+void BM_WarpAgainstRemap(benchmark::State& state) {
+  const WarpScene& warp = ViewsToWarp();
+  const RemapMaps& maps = ReferenceMaps();
+  const cv::Mat& source = warp.scene->images->Image(0);
+  cv::Mat image, out(maps.map_float.size(), CV_8UC3);
+  double warp_ms = 0, remap_ms = 0, remap_fixed_ms = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuMs();
+    WarpAgain(warp, warp.views[n++ % warp.views.size()], &image);
+    const double t1 = ThreadCpuMs();
+    cv::remap(source, out, maps.map_float, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_WRAP);
+    const double t2 = ThreadCpuMs();
+    cv::remap(source, out, maps.map_fixed1, maps.map_fixed2, cv::INTER_LINEAR, cv::BORDER_WRAP);
+    const double t3 = ThreadCpuMs();
+    benchmark::DoNotOptimize(image.data);
+    benchmark::DoNotOptimize(out.data);
+    warp_ms += t1 - t0;
+    remap_ms += t2 - t1;
+    remap_fixed_ms += t3 - t2;
+  }
+  state.counters["warp_ms"] = warp_ms / n;
+  state.counters["remap_ms"] = remap_ms / n;
+  state.counters["remap_fixed_ms"] = remap_fixed_ms / n;
+  state.counters["warp_over_remap"] = warp_ms / remap_ms;
+  state.counters["warp_over_remap_fixed"] = warp_ms / remap_fixed_ms;
+}
+BENCHMARK(BM_WarpAgainstRemap)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Campus figures: keyframes rendered every 1 m along the acquisition route (equirectangular
