@@ -347,11 +347,8 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     const int rows = (camera.height() + window_px - 1) / window_px;
     window_points.resize(rects.size());
     const std::vector<int> inside = index_.Query(frustum);
-    // The rotation as a matrix: a third of the lookup at 1M points went to rotating each point
-    // by the quaternion.
-    const Eigen::Vector3d& t = cam_from_world.translation;
     for (int i : inside) {
-      const Eigen::Vector3d pc = R * index_.points()[i] + t;
+      const Eigen::Vector3d pc = cam_from_world * index_.points()[i];
       const int col = std::clamp(
           static_cast<int>(std::floor((fx * pc.x() / pc.z() + cx + 0.5) / window_px)), 0, cols - 1);
       const int row = std::clamp(
