@@ -825,14 +825,15 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
 
   // Warping.
   const Clock::time_point warp_start = Clock::now();
-  view.image =
-      cv::Mat(camera.height(), camera.width(), CV_8UC3, cv::Scalar::all(options_.unfilled_gray));
+  // The warp writes every pixel of the windows it maps; only the others are filled here.
+  view.image = cv::Mat(camera.height(), camera.width(), CV_8UC3);
   if (images_->has_labels()) {
     view.labels = cv::Mat(camera.height(), camera.width(), CV_8UC1, cv::Scalar(0));
   }
   ViewWarper warper(options_.unfilled_gray, &view.image, &view.labels);
   for (WindowRecord& record : view.windows) {
     if (record.source_keyframe < 0) {
+      view.image(record.rect).setTo(cv::Scalar::all(options_.unfilled_gray));
       record.unfilled_pixels = record.rect.area();
       view.unfilled_pixels += record.unfilled_pixels;
       continue;
