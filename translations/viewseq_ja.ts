@@ -87,6 +87,10 @@
         <source>Route %1 runs through a building near (%2, %3) m: no camera can stand there</source>
         <translation>経路 %1 は (%2, %3) m 付近で建物を通っています: そこにはカメラを置けません</translation>
     </message>
+    <message>
+        <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Measure a distance: click two points; Esc clears&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+C&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Coverage: where views can be generated well&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</source>
+        <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;距離の計測: 2点をクリック、Esc で消去&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+C&lt;/b&gt;&lt;/td&gt;&lt;td&gt;カバレッジ: 視野画像をうまく生成できる場所&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</translation>
+    </message>
 </context>
 <context>
     <name>ObjectClass</name>
@@ -275,6 +279,10 @@
     <message>
         <source>writing the dataset</source>
         <translation>データセットを書き出し中</translation>
+    </message>
+    <message>
+        <source>predicting coverage</source>
+        <translation>カバレッジを予測中</translation>
     </message>
 </context>
 <context>
@@ -1344,6 +1352,62 @@
         <source>Test inputs of %1 (&lt;location id&gt;/NN.png)</source>
         <translation>%1 のテスト入力 (&lt;地点 ID&gt;/NN.png)</translation>
     </message>
+    <message>
+        <source>&amp;Measure distance</source>
+        <translation>距離を計測(&amp;M)</translation>
+    </message>
+    <message>
+        <source>M</source>
+        <translation>M</translation>
+    </message>
+    <message>
+        <source>Measure a distance on the map: click two points; Esc clears (M)</source>
+        <translation>地図上の距離を計測: 2点をクリック、Esc で消去 (M)</translation>
+    </message>
+    <message>
+        <source>Measure a distance on the map: click two points; Esc clears</source>
+        <translation>地図上の距離を計測: 2点をクリック、Esc で消去</translation>
+    </message>
+    <message>
+        <source>Distance %1 m (dx %2 m, dy %3 m)</source>
+        <translation>距離 %1 m (dx %2 m, dy %3 m)</translation>
+    </message>
+    <message>
+        <source>&amp;Coverage</source>
+        <translation>カバレッジ(&amp;C)</translation>
+    </message>
+    <message>
+        <source>Ctrl+Shift+C</source>
+        <translation>Ctrl+Shift+C</translation>
+    </message>
+    <message>
+        <source>Show where views can be generated well, predicted from the map (Ctrl+Shift+C)</source>
+        <translation>視野画像をうまく生成できる場所を地図から予測して表示 (Ctrl+Shift+C)</translation>
+    </message>
+    <message>
+        <source>Show where views can be generated well, predicted from the map</source>
+        <translation>視野画像をうまく生成できる場所を地図から予測して表示</translation>
+    </message>
+    <message>
+        <source>Route %1 leaves the mapped area near (%2, %3) m</source>
+        <translation>経路 %1 は (%2, %3) m 付近で地図の範囲外に出ます</translation>
+    </message>
+    <message>
+        <source>Route %1 leaves the covered area near (%2, %3) m</source>
+        <translation>経路 %1 は (%2, %3) m 付近でカバー範囲外に出ます</translation>
+    </message>
+    <message>
+        <source>Route %1: %2 of %3 locations poorly covered</source>
+        <translation>経路 %1: %3 地点中 %2 地点のカバレッジが低い</translation>
+    </message>
+    <message>
+        <source>Coverage needs a map: build or open one</source>
+        <translation>カバレッジには地図が必要です: 地図を作成するか開いてください</translation>
+    </message>
+    <message>
+        <source>Predict coverage</source>
+        <translation>カバレッジの予測</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::MapView</name>
@@ -1390,6 +1454,26 @@
     <message>
         <source>Route %1 at %2</source>
         <translation>経路 %1 (%2)</translation>
+    </message>
+    <message>
+        <source>Coverage legend</source>
+        <translation>カバレッジの凡例</translation>
+    </message>
+    <message>
+        <source>Predicted view coverage</source>
+        <translation>予測される視野カバレッジ</translation>
+    </message>
+    <message>
+        <source>poor</source>
+        <translation>低い</translation>
+    </message>
+    <message>
+        <source>good</source>
+        <translation>高い</translation>
+    </message>
+    <message>
+        <source>route leaves the covered area</source>
+        <translation>経路がカバー範囲外</translation>
     </message>
 </context>
 <context>

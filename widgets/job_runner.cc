@@ -36,6 +36,7 @@ namespace viewseq::widgets {
     QT_TRANSLATE_NOOP("Stage", "matching"),
     QT_TRANSLATE_NOOP("Stage", "object recognition"),
     QT_TRANSLATE_NOOP("Stage", "packing views"),
+    QT_TRANSLATE_NOOP("Stage", "predicting coverage"),
     QT_TRANSLATE_NOOP("Stage", "reading labelled windows"),
     QT_TRANSLATE_NOOP("Stage", "reading package"),
     QT_TRANSLATE_NOOP("Stage", "rendering frames"),

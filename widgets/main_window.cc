@@ -134,6 +134,7 @@ struct MainWindow::Impl {
     MapScene scene = base_scene;
     scene.routes = routes->SceneRoutes();
     view->SetScene(scene, fit);
+    emit self->SceneRebuilt();
   }
 
   void SyncProjectFromState() {
@@ -453,7 +454,7 @@ struct MainWindow::Impl {
   }
 
   void ShowShortcuts() {
-    const QString text = tr(
+    QString text = tr(
         "<table>"
         "<tr><td><b>S</b></td><td>Select tool: click a route, vertex or location; drag a vertex "
         "or location</td></tr>"
@@ -470,6 +471,12 @@ struct MainWindow::Impl {
         "the selected route</td></tr>"
         "<tr><td><b>Ctrl+.</b></td><td>Cancel the running job</td></tr>"
         "</table>");
+    text +=
+        tr("<table>"
+           "<tr><td><b>M</b></td><td>Measure a distance: click two points; Esc clears</td></tr>"
+           "<tr><td><b>Ctrl+Shift+C</b></td><td>Coverage: where views can be generated "
+           "well</td></tr>"
+           "</table>");
     if (options.restore_state) QMessageBox::information(self, tr("Keyboard shortcuts"), text);
   }
 
@@ -891,6 +898,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   AddInspectionDocks(jobs_menu, jobs_separator);
   // The workflow above the list, so that it stays in sight when the dock is short.
   d.route_page_layout->insertWidget(0, AddRouteWorkflow(jobs_menu, tools));
+  d.route_page_layout->insertWidget(1, AddMapTools(d.view_menu, route_menu, tools, tool_group));
   route_dock->widget()->setMinimumWidth(route_page->minimumSizeHint().width());
   QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
   help_menu->addAction(getting_started);
@@ -1070,6 +1078,8 @@ void MainWindow::WaitForJobs() {
 void MainWindow::StartSimulation(bool then_map) { impl_->StartSimulate(then_map); }
 
 void MainWindow::StartMapBuilding() { impl_->StartBuildMap(); }
+
+const Map* MainWindow::CurrentMap() const { return impl_->map ? &*impl_->map : nullptr; }
 
 QString MainWindow::last_error() const { return impl_->last_error; }
 

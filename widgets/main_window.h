@@ -6,8 +6,13 @@
 #include <memory>
 
 class QAction;
+class QActionGroup;
 class QMenu;
 class QToolBar;
+
+namespace viewseq {
+struct Map;
+}
 
 namespace viewseq::widgets {
 
@@ -67,6 +72,8 @@ class MainWindow : public QMainWindow {
   bool StartImport(const ImportRequest& request);
   // Opens a dataset with a map of it as a new project. Errors as OpenPath.
   bool OpenDatasetAndMap(const QString& dataset, const QString& map, bool throw_errors = false);
+  // The project's map (not the partial one of a running Build map); null without one.
+  const Map* CurrentMap() const;
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
@@ -93,6 +100,8 @@ class MainWindow : public QMainWindow {
   void ProjectChanged();
   // A Build map job drew its map so far (frames tracked, points triangulated).
   void LiveMapShown(int keyframes, int points);
+  // The map view's scene was rebuilt (a project, dataset or map opened, a map built).
+  void SceneRebuilt();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -108,6 +117,10 @@ class MainWindow : public QMainWindow {
   // The workflow's actions in `jobs_menu` and `tools`, and its panel (buttons and the hint
   // of what to do next), returned for the Routes dock (mainwindow_workflow.cc).
   QWidget* AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools);
+  // The map tools (mainwindow_map_tools.cc): View > Coverage and the measure tool in
+  // `tool_group`; returns the coverage warning for the Routes dock.
+  QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
+                       QActionGroup* tool_group);
   // Records the generated views folder of a route in the project (unsaved change).
   void RecordRouteViews(const QString& route_name, const QString& views_dir);
   // Whether the studio may show dialogs (false in tests and --screenshot: defaults are used).

@@ -5,7 +5,9 @@
 // clang-format on
 
 #include <QKeyEvent>
+#include <QLinearGradient>
 #include <QMouseEvent>
+#include <QPainter>
 #include <QWheelEvent>
 #include <algorithm>
 #include <array>
@@ -99,22 +101,75 @@ struct Layer3d {
   void Set(vtkPolyData* poly) { mapper->SetInputData(poly); }
 };
 
-Rgb HeightColor(double t) {
-  // A perceptually ordered ramp (dark blue, teal, yellow).
-  t = std::clamp(t, 0.0, 1.0);
-  const std::array<Rgb, 4> stops = {Rgb{0.18, 0.2, 0.55}, Rgb{0.13, 0.57, 0.55},
-                                    Rgb{0.55, 0.8, 0.3}, Rgb{0.99, 0.9, 0.14}};
-  const double s = t * 3;
-  const int i = std::min(2, static_cast<int>(s));
+// The colour at t in [0, 1] of a ramp through evenly spaced stops.
+template <std::size_t N>
+Rgb RampColor(const std::array<Rgb, N>& stops, double t) {
+  const double s = std::clamp(t, 0.0, 1.0) * (N - 1);
+  const int i = std::min(static_cast<int>(N) - 2, static_cast<int>(s));
   const double f = s - i;
   return {stops[i].r + f * (stops[i + 1].r - stops[i].r),
           stops[i].g + f * (stops[i + 1].g - stops[i].g),
           stops[i].b + f * (stops[i + 1].b - stops[i].b)};
 }
 
+Rgb HeightColor(double t) {
+  // A perceptually ordered ramp (dark blue, teal, yellow).
+  return RampColor(std::array<Rgb, 4>{Rgb{0.18, 0.2, 0.55}, Rgb{0.13, 0.57, 0.55},
+                                      Rgb{0.55, 0.8, 0.3}, Rgb{0.99, 0.9, 0.14}},
+                   t);
+}
+
 Eigen::Vector3d Flat(const Eigen::Vector2d& v, double z = 0) { return {v.x(), v.y(), z}; }
 
+QColor ToQColor(const Rgb& c) { return QColor::fromRgbF(c.r, c.g, c.b); }
+
+// The coverage overlay's legend: the colour ramp from poor to good and the flag marker.
+class CoverageLegend : public QWidget {
+ public:
+  explicit CoverageLegend(QWidget* parent) : QWidget(parent) {
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+    setAccessibleName(MapView::tr("Coverage legend"));
+    setFixedSize(230, 74);
+  }
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter p(this);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(20, 22, 26, 210));
+    p.drawRoundedRect(rect(), 6, 6);
+    p.setPen(QColor(240, 240, 240));
+    QFont f = font();
+    f.setBold(true);
+    p.setFont(f);
+    p.drawText(QRect(10, 4, width() - 20, 18), Qt::AlignLeft | Qt::AlignVCenter,
+               MapView::tr("Predicted view coverage"));
+    p.setFont(font());
+    const QRect bar(10, 26, width() - 20, 12);
+    QLinearGradient g(bar.topLeft(), bar.topRight());
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+      g.setColorAt(t, ToQColor(MapView::CoverageColor(t)));
+    p.fillRect(bar, g);
+    p.drawText(QRect(10, 40, width() / 2, 14), Qt::AlignLeft | Qt::AlignVCenter,
+               MapView::tr("poor"));
+    p.drawText(QRect(width() / 2, 40, width() / 2 - 10, 14), Qt::AlignRight | Qt::AlignVCenter,
+               MapView::tr("good"));
+    p.setPen(QPen(QColor(235, 40, 40), 2.5));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(QPoint(17, 63), 5, 5);
+    p.setPen(QColor(240, 240, 240));
+    p.drawText(QRect(28, 56, width() - 38, 14), Qt::AlignLeft | Qt::AlignVCenter,
+               MapView::tr("route leaves the covered area"));
+  }
+};
+
 }  // namespace
+
+Rgb MapView::CoverageColor(double t) {
+  return RampColor(
+      std::array<Rgb, 3>{Rgb{0.85, 0.18, 0.15}, Rgb{0.96, 0.76, 0.2}, Rgb{0.2, 0.72, 0.32}}, t);
+}
 
 QString MapPick::Describe() const {
   const QString where = QStringLiteral("(%1, %2, %3) m")
@@ -180,7 +235,14 @@ struct MapView::Impl {
   Eigen::Vector3d bounds_min = -Eigen::Vector3d::Ones(), bounds_max = Eigen::Vector3d::Ones();
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
-      grid, overlay, overlay_patches, route_highlight, handle_highlight;
+      grid, overlay, overlay_patches, route_highlight, handle_highlight, coverage_cells,
+      coverage_flags, measure_line;
+  MapCoverage coverage;
+  bool coverage_visible = false;
+  CoverageLegend* legend = nullptr;
+  bool measure_mode = false;
+  std::optional<Eigen::Vector2d> measure_from, measure_to;
+  bool measure_done = false;
   std::vector<vtkSmartPointer<vtkTextActor>> labels;
   // Per label: where it is anchored in the world, its text length, whether it is the
   // selected location's (kept first when labels collide).
@@ -235,11 +297,23 @@ struct MapView::Impl {
     interactor->EnableRenderOff();
     visible.fill(true);
 
-    for (Layer3d* l :
-         {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes, &route_highlight,
-          &handles, &handle_highlight, &locations, &selection, &grid, &overlay_patches, &overlay}) {
+    // The coverage first: it lies on the ground under everything else.
+    for (Layer3d* l : {&coverage_cells, &coverage_flags}) renderer->AddActor(l->actor);
+    coverage_cells.actor->GetProperty()->SetOpacity(0.5);
+    coverage_cells.actor->PickableOff();
+    coverage_flags.actor->GetProperty()->SetLineWidth(3);
+    coverage_flags.actor->PickableOff();
+    coverage_cells.Set(PolyBuilder().Build());
+    coverage_flags.Set(PolyBuilder().Build());
+    for (Layer3d* l : {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes,
+                       &route_highlight, &handles, &handle_highlight, &locations, &selection, &grid,
+                       &overlay_patches, &overlay, &measure_line}) {
       renderer->AddActor(l->actor);
     }
+    measure_line.Set(PolyBuilder().Build());
+    measure_line.actor->GetProperty()->SetLineWidth(2.5);
+    measure_line.actor->GetProperty()->SetPointSize(8);
+    measure_line.actor->PickableOff();
     overlay.Set(PolyBuilder().Build());
     overlay_patches.Set(PolyBuilder().Build());
     estimated.actor->GetProperty()->SetLineWidth(2.5);
@@ -560,7 +634,61 @@ struct MapView::Impl {
     }
   }
 
+  void RebuildCoverage() {
+    PolyBuilder cells, flags;
+    const MapCoverage& c = coverage;
+    const double z = c.ground_z - 0.05;
+    const double h = c.cell_m / 2;
+    for (int r = 0; r < c.rows; ++r) {
+      for (int col = 0; col < c.cols; ++col) {
+        const float v = c.score[static_cast<std::size_t>(r) * c.cols + col];
+        if (!std::isfinite(v)) continue;
+        const Rgb colour = CoverageColor(v / std::max(1e-9, c.full_score));
+        const Eigen::Vector2d m = c.origin + Eigen::Vector2d(col, r) * c.cell_m;
+        cells.Polygon({cells.Add({m.x() - h, m.y() - h, z}, colour),
+                       cells.Add({m.x() + h, m.y() - h, z}, colour),
+                       cells.Add({m.x() + h, m.y() + h, z}, colour),
+                       cells.Add({m.x() - h, m.y() + h, z}, colour)});
+      }
+    }
+    // Rings a little larger than a location arrow.
+    const double radius = 1.4 * ArrowSize();
+    const Rgb red{0.92, 0.16, 0.16};
+    for (const Eigen::Vector2d& f : c.flags) {
+      std::vector<vtkIdType> ring;
+      for (int i = 0; i <= 24; ++i) {
+        const double a = 2 * 3.14159265358979 * i / 24;
+        ring.push_back(flags.Add(
+            {f.x() + radius * std::cos(a), f.y() + radius * std::sin(a), c.ground_z + 0.08}, red));
+      }
+      flags.Polyline(ring);
+    }
+    coverage_cells.Set(cells.Build());
+    coverage_flags.Set(flags.Build());
+  }
+
+  void RebuildMeasure() {
+    PolyBuilder b;
+    const Rgb white{1, 1, 1};
+    if (measure_from) b.Vertex(b.Add(Flat(*measure_from, 0.1), white));
+    if (measure_from && measure_to) {
+      const vtkIdType to = b.Add(Flat(*measure_to, 0.1), white);
+      b.Line(b.Add(Flat(*measure_from, 0.1), white), to);
+      b.Vertex(to);
+    }
+    measure_line.Set(b.Build());
+  }
+
+  void PlaceLegend() {
+    if (legend) legend->move(std::max(0, self->width() - legend->width() - 10), 10);
+  }
+
   void ApplyVisibility() {
+    const bool coverage_shown = coverage_visible && !coverage.empty();
+    coverage_cells.actor->SetVisibility(coverage_shown);
+    coverage_flags.actor->SetVisibility(coverage_shown);
+    if (legend) legend->setVisible(coverage_shown);
+    measure_line.actor->SetVisibility(measure_mode);
     auto vis = [&](MapLayer l) { return visible[static_cast<int>(l)]; };
     points.actor->SetVisibility(vis(MapLayer::kPoints));
     estimated.actor->SetVisibility(vis(MapLayer::kEstimatedTrajectory));
@@ -811,6 +939,9 @@ MapView::MapView(QWidget* parent) : QOpenGLWidget(parent), impl_(std::make_uniqu
   setMinimumSize(200, 150);
   setAccessibleName(tr("Map view"));
   setToolTip(tr("Map: wheel zooms, middle or left drag pans, right drag rotates in 3D view"));
+  impl_->legend = new CoverageLegend(this);
+  impl_->legend->hide();
+  impl_->PlaceLegend();
 }
 
 MapView::~MapView() {
@@ -880,6 +1011,39 @@ void MapView::SetOverlay(const MapOverlay& overlay) {
   impl_->overlay_patches.Set(patches.Build());
   update();
 }
+
+void MapView::SetCoverage(const MapCoverage& coverage) {
+  impl_->coverage = coverage;
+  impl_->RebuildCoverage();
+  impl_->ApplyVisibility();
+  update();
+}
+
+const MapCoverage& MapView::coverage() const { return impl_->coverage; }
+
+void MapView::SetCoverageVisible(bool visible) {
+  impl_->coverage_visible = visible;
+  impl_->ApplyVisibility();
+  update();
+}
+
+bool MapView::IsCoverageVisible() const { return impl_->coverage_visible; }
+
+QWidget* MapView::coverage_legend() const { return impl_->legend; }
+
+void MapView::SetMeasureMode(bool on) {
+  Impl& d = *impl_;
+  d.measure_mode = on;
+  d.measure_from.reset();
+  d.measure_to.reset();
+  d.measure_done = false;
+  d.RebuildMeasure();
+  d.ApplyVisibility();
+  setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+  update();
+}
+
+bool MapView::IsMeasureMode() const { return impl_->measure_mode; }
 
 void MapView::SetSelectedLocation(int route_id, int location_index) {
   impl_->selected_route = route_id;
@@ -1023,7 +1187,8 @@ void MapView::mousePressEvent(QMouseEvent* event) {
   d.moved = false;
   setFocus();
   if (event->button() == Qt::LeftButton) {
-    const MapPick pick = PickAt(d.press_pos);
+    // The measure tool never edits: a press there pans.
+    const MapPick pick = d.measure_mode ? MapPick() : PickAt(d.press_pos);
     if (pick.kind == MapPick::Kind::kRouteVertex) {
       d.drag = Impl::Drag::kVertex;
       d.drag_route = pick.route_id;
@@ -1076,6 +1241,12 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
       update();
       break;
     case Impl::Drag::kNone:
+      if (const auto g = GroundAt(pos); g && d.measure_mode && d.measure_from && !d.measure_done) {
+        d.measure_to = *g;
+        d.RebuildMeasure();
+        update();
+        emit MeasureChanged(*d.measure_from, *g);
+      }
       if (const auto g = GroundAt(pos)) {
         emit HoverChanged(tr("x %1 m, y %2 m").arg(g->x(), 0, 'f', 2).arg(g->y(), 0, 'f', 2));
       }
@@ -1106,6 +1277,22 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
     return;
   }
   if (event->button() == Qt::LeftButton && !d.moved) {
+    if (d.measure_mode) {
+      if (const auto g = GroundAt(pos)) {
+        if (!d.measure_from || d.measure_done) {
+          d.measure_from = *g;
+          d.measure_to.reset();
+          d.measure_done = false;
+        } else {
+          d.measure_to = *g;
+          d.measure_done = true;
+          emit Measured(*d.measure_from, *g);
+        }
+        d.RebuildMeasure();
+        update();
+      }
+      return;
+    }
     if (d.draw_mode) {
       if (const auto g = GroundAt(pos)) emit GroundClicked(*g);
     } else {
@@ -1122,6 +1309,11 @@ void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
     return;
   }
   QOpenGLWidget::mouseDoubleClickEvent(event);
+}
+
+void MapView::resizeEvent(QResizeEvent* event) {
+  QOpenGLWidget::resizeEvent(event);
+  impl_->PlaceLegend();
 }
 
 void MapView::wheelEvent(QWheelEvent* event) {
@@ -1143,6 +1335,15 @@ void MapView::keyPressEvent(QKeyEvent* event) {
       emit FinishRequested();
       return;
     case Qt::Key_Escape:
+      if (impl_->measure_mode) {
+        impl_->measure_from.reset();
+        impl_->measure_to.reset();
+        impl_->measure_done = false;
+        impl_->RebuildMeasure();
+        update();
+        emit MeasureCancelled();
+        return;
+      }
       emit CancelRequested();
       return;
     case Qt::Key_Plus:

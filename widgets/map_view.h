@@ -6,6 +6,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -37,6 +38,19 @@ struct MapOverlay {
   std::vector<Eigen::Vector3d> points;                   // drawn as large red points
   std::vector<std::array<Eigen::Vector3d, 4>> patches;   // drawn as translucent cyan quads
   bool empty() const { return segments.empty() && points.empty() && patches.empty(); }
+};
+
+// The coverage prediction (engine ViewCoverageGrid as plain data), drawn translucent on the
+// ground under every other layer, and the places flagged on routes (red rings).
+struct MapCoverage {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // centre of cell (0, 0)
+  double cell_m = 1;
+  int cols = 0, rows = 0;
+  double ground_z = 0;
+  std::vector<float> score;  // row-major, row 0 at the smallest y; NaN cells are not drawn
+  double full_score = 0.5;   // drawn as fully covered (the top of the colour ramp)
+  std::vector<Eigen::Vector2d> flags;
+  bool empty() const { return score.empty(); }
 };
 
 // What a click hit.
@@ -90,6 +104,16 @@ class MapView : public QOpenGLWidget {
   double point_size() const;
   // Replaces the overlay; an empty one clears it.
   void SetOverlay(const MapOverlay& overlay);
+  // Replaces the coverage overlay (an empty one clears it); drawn while coverage is visible,
+  // with a legend in the view's top right corner.
+  void SetCoverage(const MapCoverage& coverage);
+  const MapCoverage& coverage() const;
+  void SetCoverageVisible(bool visible);
+  bool IsCoverageVisible() const;
+  // The legend widget (for tests); shown with the coverage.
+  QWidget* coverage_legend() const;
+  // The overlay's colour of a coverage fraction in [0, 1] (red, amber, green).
+  static Rgb CoverageColor(double fraction);
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
   // Highlights a route (drawn wider and brighter, its handles larger) and one of its vertices
@@ -111,6 +135,11 @@ class MapView : public QOpenGLWidget {
 
   void SetDrawMode(bool on);
   bool IsDrawMode() const;
+  // The measure tool: a click sets the start, the line follows the cursor (MeasureChanged),
+  // a second click ends it (Measured) and the next click starts a new one; Escape clears it
+  // (MeasureCancelled). Nothing is edited. Dragging still pans.
+  void SetMeasureMode(bool on);
+  bool IsMeasureMode() const;
 
   // Picking at a position in logical widget pixels (as in mouse events).
   MapPick PickAt(const QPoint& logical_pos) const;
@@ -134,6 +163,9 @@ class MapView : public QOpenGLWidget {
   void FinishRequested();
   void CancelRequested();
   void HoverChanged(const QString& text);
+  void MeasureChanged(const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+  void Measured(const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+  void MeasureCancelled();
 
  protected:
   void initializeGL() override;
@@ -144,6 +176,7 @@ class MapView : public QOpenGLWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
 
  private:
