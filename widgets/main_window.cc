@@ -898,7 +898,8 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   AddInspectionDocks(jobs_menu, jobs_separator);
   // The workflow above the list, so that it stays in sight when the dock is short.
   d.route_page_layout->insertWidget(0, AddRouteWorkflow(jobs_menu, tools));
-  d.route_page_layout->insertWidget(1, AddMapTools(d.view_menu, route_menu, tools, tool_group));
+  d.route_page_layout->insertWidget(
+      1, AddMapTools(d.view_menu, route_menu, tools, tool_group, d.options.show_coverage));
   route_dock->widget()->setMinimumWidth(route_page->minimumSizeHint().width());
   QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
   help_menu->addAction(getting_started);

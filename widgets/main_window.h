@@ -26,11 +26,12 @@ struct ImportRequest;
 
 // How the studio starts.
 struct StudioOptions {
-  QString open_path;          // dataset folder, Strecha scene or .vsproj; empty = campus demo
-  bool build_campus = true;   // with no path: simulate and map the campus in background jobs
-  int campus_frames = 0;      // 0 = the full acquisition route; small numbers for tests
-  int campus_width = 512;     // simulated equirectangular image size
-  bool restore_state = true;  // window state from QSettings, recovery offer, message boxes
+  QString open_path;           // dataset folder, Strecha scene or .vsproj; empty = campus demo
+  bool build_campus = true;    // with no path: simulate and map the campus in background jobs
+  int campus_frames = 0;       // 0 = the full acquisition route; small numbers for tests
+  int campus_width = 512;      // simulated equirectangular image size
+  bool restore_state = true;   // window state from QSettings, recovery offer, message boxes
+  bool show_coverage = false;  // View > Coverage on from the start
 };
 
 // The studio's window: map view in the centre, layer panel, route list and log docks, the
@@ -117,10 +118,10 @@ class MainWindow : public QMainWindow {
   // The workflow's actions in `jobs_menu` and `tools`, and its panel (buttons and the hint
   // of what to do next), returned for the Routes dock (mainwindow_workflow.cc).
   QWidget* AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools);
-  // The map tools (mainwindow_map_tools.cc): View > Coverage and the measure tool in
-  // `tool_group`; returns the coverage warning for the Routes dock.
+  // The map tools (mainwindow_map_tools.cc): View > Coverage (on when `show_coverage`) and
+  // the measure tool in `tool_group`; returns the coverage warning for the Routes dock.
   QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
-                       QActionGroup* tool_group);
+                       QActionGroup* tool_group, bool show_coverage);
   // Records the generated views folder of a route in the project (unsaved change).
   void RecordRouteViews(const QString& route_name, const QString& views_dir);
   // Whether the studio may show dialogs (false in tests and --screenshot: defaults are used).

@@ -24,12 +24,13 @@
 namespace viewseq::widgets {
 namespace {
 
-// The score drawn as fully covered: about the acquisition road's own (half the windows of a
-// level view are sky, which holds no map points).
-constexpr double kFullCoverageScore = 0.4;
-// Below this a place is flagged: the study's views 20-30 m from the road (localisation rates
-// fall below half of those on the road) score about a third of the road's.
-constexpr double kPoorCoverageScore = 0.12;
+// The score drawn as fully covered: about the acquisition road's own on the campus's
+// visual-odometry map (0.83; 0.71, 0.48, 0.32, 0.14 and 0.07 at the study's bands 3, 6, 10,
+// 20 and 30 m beside it).
+constexpr double kFullCoverageScore = 0.8;
+// Below this a place is flagged: from the study's 20 m band on, the generated views localise
+// at half the rate they do on the road, or worse.
+constexpr double kPoorCoverageScore = 0.15;
 
 // What identifies the map a grid was computed for.
 struct MapKey {
@@ -51,7 +52,7 @@ struct CoverageState {
 }  // namespace
 
 QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
-                                 QActionGroup* tool_group) {
+                                 QActionGroup* tool_group, bool show_coverage) {
   auto state = std::make_shared<CoverageState>();
   MapView* view = map_view();
 
@@ -203,6 +204,7 @@ QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* 
   connect(jobs(), &JobRunner::Idle, this, [this, state, refresh] {
     if (state->pending) QTimer::singleShot(0, this, refresh);
   });
+  coverage->setChecked(show_coverage);
   return warning;
 }
 

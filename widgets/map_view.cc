@@ -168,7 +168,7 @@ class CoverageLegend : public QWidget {
 
 Rgb MapView::CoverageColor(double t) {
   return RampColor(
-      std::array<Rgb, 3>{Rgb{0.85, 0.18, 0.15}, Rgb{0.96, 0.76, 0.2}, Rgb{0.2, 0.72, 0.32}}, t);
+      std::array<Rgb, 3>{Rgb{0.62, 0.17, 0.15}, Rgb{0.7, 0.56, 0.2}, Rgb{0.2, 0.55, 0.28}}, t);
 }
 
 QString MapPick::Describe() const {
@@ -299,7 +299,8 @@ struct MapView::Impl {
 
     // The coverage first: it lies on the ground under everything else.
     for (Layer3d* l : {&coverage_cells, &coverage_flags}) renderer->AddActor(l->actor);
-    coverage_cells.actor->GetProperty()->SetOpacity(0.5);
+    // Opaque, in colours muted towards the background: on the ground under everything, and
+    // translucent cells would be blended with the translucent buildings unpredictably.
     coverage_cells.actor->PickableOff();
     coverage_flags.actor->GetProperty()->SetLineWidth(3);
     coverage_flags.actor->PickableOff();
@@ -1120,7 +1121,16 @@ std::optional<QPointF> MapView::ProjectToWidget(const Eigen::Vector3d& point_in_
   return QPointF(d->x() / dpr, (impl_->HeightPx() - 1 - d->y()) / dpr);
 }
 
-QImage MapView::Snapshot() { return grabFramebuffer(); }
+QImage MapView::Snapshot() {
+  QImage image = grabFramebuffer();
+  QPainter painter(&image);
+  const double scale = image.width() / std::max(1.0, static_cast<double>(width()));
+  painter.scale(scale, scale);
+  for (QWidget* child : findChildren<QWidget*>(Qt::FindDirectChildrenOnly)) {
+    if (child->isVisible()) painter.drawImage(child->pos(), child->grab().toImage());
+  }
+  return image;
+}
 
 void MapView::initializeGL() {
   vtkGenericOpenGLRenderWindow* w = impl_->window;

@@ -40,8 +40,8 @@ struct MapOverlay {
   bool empty() const { return segments.empty() && points.empty() && patches.empty(); }
 };
 
-// The coverage prediction (engine ViewCoverageGrid as plain data), drawn translucent on the
-// ground under every other layer, and the places flagged on routes (red rings).
+// The coverage prediction (engine ViewCoverageGrid as plain data), drawn on the ground under
+// every other layer, and the places flagged on routes (red rings).
 struct MapCoverage {
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // centre of cell (0, 0)
   double cell_m = 1;
@@ -112,7 +112,8 @@ class MapView : public QOpenGLWidget {
   bool IsCoverageVisible() const;
   // The legend widget (for tests); shown with the coverage.
   QWidget* coverage_legend() const;
-  // The overlay's colour of a coverage fraction in [0, 1] (red, amber, green).
+  // The overlay's colour of a coverage fraction in [0, 1] (muted red, amber, green; drawn
+  // opaque on the ground).
   static Rgb CoverageColor(double fraction);
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
@@ -148,7 +149,8 @@ class MapView : public QOpenGLWidget {
   // Logical widget position of a world point (for tests and overlays).
   std::optional<QPointF> ProjectToWidget(const Eigen::Vector3d& point_in_world) const;
 
-  // Renders the current view off screen at the widget's size and returns it.
+  // Renders the current view off screen at the widget's size and returns it, with the
+  // visible child widgets (the coverage legend) drawn over it.
   QImage Snapshot();
 
  signals:

@@ -52,6 +52,7 @@ QString StudioUsage() {
       "  --campus-frames N    campus demo: frames to simulate (0 = the whole route)\n"
       "  --campus-width W     campus demo: equirectangular image width (default 512)\n"
       "  --no-restore         ignore saved window state and recovery files\n"
+      "  --coverage           show the predicted coverage (View > Coverage) from the start\n"
       "  --help, --version\n");
 }
 
@@ -104,6 +105,8 @@ StudioArgs ParseStudioArgs(const QStringList& args) {
       out.window.campus_width = integer(64);
     } else if (a == "--no-restore") {
       out.window.restore_state = false;
+    } else if (a == "--coverage") {
+      out.window.show_coverage = true;
     } else if (a.startsWith("--")) {
       throw std::invalid_argument("unknown option " + a.toStdString());
     } else if (out.window.open_path.isEmpty()) {

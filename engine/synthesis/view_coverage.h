@@ -33,9 +33,10 @@ struct ViewCoverageOptions {
   // A candidate keyframe is a source only when the prism of this half width around the
   // segment from the viewpoint to it (0.5 m from either end) holds fewer than
   // line_of_sight_block_points map points: from inside or behind a building the walls the
-  // acquisition saw stand between. 0 points turns the check off.
-  double line_of_sight_half_width_m = 0.6;
-  int line_of_sight_block_points = 2;
+  // acquisition saw stand between (and from the square, the tree rows beside the road).
+  // 0 points turns the check off.
+  double line_of_sight_half_width_m = 0.5;
+  int line_of_sight_block_points = 3;
   // The plane of a window is put at this quantile of its point depths (the synthesizer's
   // front surface takes the nearest group holding a quarter of the points).
   double depth_quantile = 0.25;

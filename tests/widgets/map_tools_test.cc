@@ -49,11 +49,10 @@ class MapToolsTest : public QObject {
     return n;
   }
 
-  // The overlay's colour at half opacity over the map's background (top of its gradient).
-  static QColor Blended(double fraction) {
+  // The overlay's colour of a fraction, as drawn.
+  static QColor Drawn(double fraction) {
     const Rgb c = MapView::CoverageColor(fraction);
-    const double bg = 0.2;
-    return QColor::fromRgbF(0.5 * c.r + 0.5 * bg, 0.5 * c.g + 0.5 * bg, 0.5 * c.b + 0.5 * bg);
+    return QColor::fromRgbF(c.r, c.g, c.b);
   }
 
   static void Click(MapView* view, QPoint at) {
@@ -127,9 +126,9 @@ class MapToolsTest : public QObject {
     QCoreApplication::processEvents();
     const QImage after = view->Snapshot();
     const int tolerance = 30;
-    const int red_before = CountNear(before, Blended(0), tolerance);
-    const int red_after = CountNear(after, Blended(0), tolerance);
-    const int green_after = CountNear(after, Blended(1), tolerance);
+    const int red_before = CountNear(before, Drawn(0), tolerance);
+    const int red_after = CountNear(after, Drawn(0), tolerance);
+    const int green_after = CountNear(after, Drawn(1), tolerance);
     QVERIFY2(red_after > red_before + after.width() * after.height() / 20,
              qPrintable(QStringLiteral("%1 -> %2").arg(red_before).arg(red_after)));
     QVERIFY2(green_after > 200, qPrintable(QString::number(green_after)));
@@ -140,7 +139,7 @@ class MapToolsTest : public QObject {
     shot.save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/coverage_overlay.png"));
     const QPoint bar_left = legend->mapTo(&w, QPoint(14, 32));
     const QColor poor = shot.pixelColor(bar_left);
-    QVERIFY2(poor.red() > 180 && poor.green() < 90, qPrintable(poor.name()));
+    QVERIFY2(poor.red() > 130 && poor.green() < 70, qPrintable(poor.name()));
 
     // A route drawn far from the road is flagged when it is added; undo removes the flag.
     const std::size_t flags = view->coverage().flags.size();

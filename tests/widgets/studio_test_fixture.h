@@ -30,18 +30,13 @@ inline QPoint WidgetPosition(MapView* view, const Eigen::Vector2d& p) {
   return q ? q->toPoint() : QPoint(-1, -1);
 }
 
-// The window as shown: QWidget::grab() leaves the GL map blank, so its snapshot is drawn in.
+// The window as shown: QWidget::grab() leaves the GL map blank, so its snapshot (with the
+// legend over it) is drawn in.
 inline QImage GrabWindow(MainWindow& w) {
   QImage shot = w.grab().toImage();
   QPainter painter(&shot);
   painter.drawImage(QRect(w.map_view()->mapTo(&w, QPoint(0, 0)), w.map_view()->size()),
                     w.map_view()->Snapshot());
-  // Child widgets over the map (the coverage legend) are painted again on top.
-  for (QWidget* child : w.map_view()->findChildren<QWidget*>()) {
-    if (child->isVisible()) {
-      painter.drawImage(child->mapTo(&w, QPoint(0, 0)), child->grab().toImage());
-    }
-  }
   painter.end();
   return shot;
 }
