@@ -113,6 +113,20 @@ RouteFolders FoldersOf(const StudioProject& project, const StudioRoute& route) {
   return f;
 }
 
+// What a workflow step works on: the project, the route the workflow acts on and its folders.
+struct StepInputs {
+  StudioProject project;
+  StudioRoute route;
+  RouteFolders folders;
+};
+
+// Requires the workflow route to exist (WhyNot of the step is empty).
+StepInputs StepInputsOf(const MainWindow& window, const RouteDocument& routes) {
+  StepInputs in{window.project(), *routes.Find(window.WorkflowRoute()), {}};
+  in.folders = FoldersOf(in.project, in.route);
+  return in;
+}
+
 // An object model for a route without label images: its own, else another route's.
 fs::path ObjectModelFor(const StudioProject& project, const RouteFolders& folders) {
   if (folders.has_models) return folders.root / "models" / "objects.svm";
@@ -223,9 +237,7 @@ bool MainWindow::StartGenerateViews(int route_id) {
     ReportError(tr("Generate views"), why);
     return false;
   }
-  const StudioProject p = project();
-  const StudioRoute route = *routes()->Find(WorkflowRoute());
-  const RouteFolders folders = FoldersOf(p, route);
+  const auto [p, route, folders] = StepInputsOf(*this, *routes());
   RouteFoldersOptions options;
   options.map_dir = p.map;
   options.dataset_dir = p.dataset;
@@ -267,9 +279,7 @@ bool MainWindow::StartEvaluation(int route_id) {
   }
   auto* panel = findChild<EvaluationPanel*>();
   if (panel == nullptr || panel->IsRunning()) return false;
-  const StudioProject& p = project();
-  const StudioRoute route = *routes()->Find(WorkflowRoute());
-  const RouteFolders folders = FoldersOf(p, route);
+  const auto [p, route, folders] = StepInputsOf(*this, *routes());
   EvaluateRouteOptions options;
   options.dataset_dir = p.dataset;
   options.map_dir = p.map;

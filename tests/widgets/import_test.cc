@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/atomic_file.h"
+#include "tests/widgets/studio_test_fixture.h"
 #include "tests/widgets/widget_test_support.h"
 #include "widgets/import_dialog.h"
 #include "widgets/map_view.h"
@@ -24,12 +25,7 @@ class ImportTest : public QObject {
   Q_OBJECT
 
  private:
-  static StudioOptions SmallCampus() {
-    StudioOptions o;
-    o.build_campus = false;
-    o.restore_state = false;
-    return o;
-  }
+  static StudioOptions SmallCampus() { return testing::SmallCampus(); }
 
   // A COLMAP project: images/ and sparse/0 with two images seeing three points.
   static fs::path WriteColmapProject(const fs::path& root) {

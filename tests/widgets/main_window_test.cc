@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/package/route_package.h"
 #include "tests/engine/package/package_fixture.h"
+#include "tests/widgets/studio_test_fixture.h"
 #include "tests/widgets/widget_test_support.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/job_runner.h"
@@ -28,14 +29,7 @@ class MainWindowTest : public QObject {
   Q_OBJECT
 
  private:
-  static StudioOptions SmallCampus() {
-    StudioOptions o;
-    o.build_campus = false;
-    o.restore_state = false;
-    o.campus_frames = 3;
-    o.campus_width = 64;
-    return o;
-  }
+  static StudioOptions SmallCampus() { return testing::SmallCampus(3, 64); }
 
  private slots:
   void initTestCase() {

@@ -12,7 +12,6 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
-#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScreen>
@@ -26,6 +25,7 @@
 
 #include "engine/package/route_package.h"
 #include "tests/engine/package/package_fixture.h"
+#include "tests/widgets/studio_test_fixture.h"
 #include "tests/widgets/widget_test_support.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/job_runner.h"
@@ -43,19 +43,10 @@ class StudioWorkflowTest : public QObject {
   Q_OBJECT
 
  private:
-  static StudioOptions SmallCampus() {
-    StudioOptions o;
-    o.build_campus = false;
-    o.restore_state = false;
-    o.campus_frames = 24;
-    o.campus_width = 256;
-    return o;
-  }
+  static StudioOptions SmallCampus() { return testing::SmallCampus(24, 256); }
 
-  // The logical widget position of a ground point.
   static QPoint At(MapView* view, const Eigen::Vector2d& p) {
-    const auto q = view->ProjectToWidget(Eigen::Vector3d(p.x(), p.y(), 0));
-    return q ? q->toPoint() : QPoint(-1, -1);
+    return testing::WidgetPosition(view, p);
   }
 
   static void Drag(MapView* view, QPoint from, QPoint to) {
@@ -371,16 +362,9 @@ class StudioWorkflowTest : public QObject {
     QTest::qWait(50);
     QCoreApplication::processEvents();
     // For a person to look at: the window as shown (the GL map composed in).
-    {
-      QImage shot = w.grab().toImage();
-      QPainter painter(&shot);
-      painter.drawImage(QRect(w.map_view()->mapTo(&w, QPoint(0, 0)), w.map_view()->size()),
-                        w.map_view()->Snapshot());
-      painter.end();
-      shot.save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/layout_%1x%2.png")
-                    .arg(size.width())
-                    .arg(size.height()));
-    }
+    testing::GrabWindow(w).save(QStringLiteral(VIEWSEQ_TEST_OUTPUT_DIR "/layout_%1x%2.png")
+                                    .arg(size.width())
+                                    .arg(size.height()));
     QVERIFY2(w.size().width() <= size.width() && w.size().height() <= size.height(),
              qPrintable(QStringLiteral("window grew to %1x%2").arg(w.width()).arg(w.height())));
     QVERIFY(w.frameGeometry().width() <= screen.width());
