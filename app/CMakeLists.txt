@@ -3,7 +3,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc")
 add_executable(viewseq ${cli_sources})
 set(viewseq_engine_modules "")
-foreach(module core geometry io world mapping route synthesis recognition localization package)
+foreach(module core geometry io world mapping route synthesis recognition localization package pipeline)
   if(TARGET viewseq_${module})
     list(APPEND viewseq_engine_modules viewseq_${module})
     string(TOUPPER ${module} module_upper)

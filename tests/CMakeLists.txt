@@ -6,7 +6,7 @@ add_library(viewseq_test_main STATIC test_main.cc)
 target_link_libraries(viewseq_test_main PUBLIC GTest::gtest viewseq_core)
 viewseq_set_warnings(viewseq_test_main)
 
-foreach(module core geometry io world mapping route synthesis recognition localization package)
+foreach(module core geometry io world mapping route synthesis recognition localization package pipeline)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/engine/${module}/CMakeLists.txt")
     add_subdirectory(engine/${module})
   endif()

@@ -8,7 +8,7 @@ target_link_libraries(viewseq_widgets PUBLIC Qt6::Widgets Qt6::OpenGLWidgets Qt6
                                               Qt6::Svg Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_link_libraries(viewseq_widgets PRIVATE ${VTK_LIBRARIES} opencv_core opencv_imgproc
                                                opencv_imgcodecs viewseq_libsvm)
-foreach(module core geometry io world mapping route synthesis recognition localization package)
+foreach(module core geometry io world mapping route synthesis recognition localization package pipeline)
   if(TARGET viewseq_${module})
     target_link_libraries(viewseq_widgets PUBLIC viewseq_${module})
   endif()

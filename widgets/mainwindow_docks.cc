@@ -23,7 +23,7 @@
 #include <optional>
 
 #include "engine/mapping/map_io.h"
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/recognition/training_set.h"
 #include "engine/route/placement.h"

@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "engine/core/error.h"
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 #include "widgets/job_runner.h"
 #include "widgets/main_window.h"
 #include "widgets/route_document.h"

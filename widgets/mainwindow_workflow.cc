@@ -30,7 +30,7 @@
 #include "engine/core/error.h"
 #include "engine/io/json_util.h"
 #include "engine/localization/route_folders.h"
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 #include "widgets/evaluation_panel.h"

@@ -5,7 +5,7 @@
 
 #include "app/cli/command.h"
 #include "engine/core/error.h"
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 
 namespace viewseq::cli {
 namespace {

@@ -87,6 +87,7 @@ void ExperimentOptions::Check() const {
   placement.Check();
   mapping.Check();
   synthesis.Check();
+  scaling.Check();
   CheckOption(!recognizer_conditions.empty(), "recognizer_conditions", "must not be empty");
   // Conditions are world presets; a misspelt name must fail here, before minutes of
   // simulation, not when the recogniser images are rendered.

@@ -50,6 +50,9 @@ struct ExperimentOptions {
   // demo and study); `paper` applies the paper's rules over them. The camera and window size
   // always come from the view fields above.
   SynthesisOptions synthesis;
+  // The scaling baseline (the library defaults); its camera and window size come from the
+  // view fields above.
+  ScalingOptions scaling;
   // Map building of the acquisition (the library defaults, changed by the mapping flags).
   MappingOptions mapping;
   FeatureOptions features;

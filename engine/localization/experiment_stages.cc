@@ -223,7 +223,7 @@ SynthesisOptions ExperimentSynthesisOptions(const ExperimentOptions& options,
 }
 
 ScalingOptions ExperimentScalingOptions(const ExperimentOptions& options, const Camera& camera) {
-  ScalingOptions scaling;
+  ScalingOptions scaling = options.scaling;
   scaling.camera = camera;
   scaling.window_px = options.window_px;
   return scaling;

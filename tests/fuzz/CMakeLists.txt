@@ -8,7 +8,7 @@
 #   once: the smoke of every target that CI runs (under the asan preset with sanitizers).
 file(GLOB harnesses CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cc")
 set(readers viewseq_io viewseq_mapping viewseq_route viewseq_world viewseq_recognition
-            viewseq_localization viewseq_package)
+            viewseq_localization viewseq_package viewseq_pipeline)
 foreach(source IN LISTS harnesses)
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_fuzzer$" "" name ${stem})

@@ -1,6 +1,6 @@
 // Project files (.vsproj, docs/formats.md, Project file) and their experiment settings.
 #include "engine/io/project_file.h"
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,4 +1,4 @@
-#include "engine/package/project_export.h"
+#include "engine/pipeline/project_export.h"
 
 #include <algorithm>
 #include <optional>
@@ -15,6 +15,7 @@
 #include "engine/mapping/map_io.h"
 #include "engine/package/package_export.h"
 #include "engine/package/package_signature.h"
+#include "engine/pipeline/pipeline_settings.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 
@@ -57,51 +58,7 @@ struct RouteFileBeside {
 
 ExperimentOptions ExperimentOptionsFromSettings(const nlohmann::json& settings,
                                                 const std::string& source) {
-  ExperimentOptions o;
-  if (!settings.is_object() || !settings.contains("demo")) return o;
-  const JsonView root(settings, source, "settings");
-  const JsonView s = root.Object("demo");
-  if (s.BoolOr("quick", false)) o = ExperimentOptions::Quick();
-  if (s.Has("seed")) {
-    if (!s.value()["seed"].is_number_unsigned()) s.Fail("seed", "must be a non-negative integer");
-    o.seed = s.value()["seed"].get<std::uint64_t>();
-  }
-  o.view_width = s.IntOr("view_width", o.view_width);
-  o.view_height = s.IntOr("view_height", o.view_height);
-  o.view_hfov_deg = s.DoubleOr("view_hfov_deg", o.view_hfov_deg);
-  o.window_px = s.IntOr("window_px", o.window_px);
-  o.inputs_per_location = s.IntOr("inputs_per_location", o.inputs_per_location);
-  if (s.Has("filter")) o.filter = FilterOptionsFromJson(s.value()["filter"], source);
-  if (s.Has("location")) {
-    o.location.encoding =
-        LocationEncodingFromName(s.Object("location").StringOr("encoding", "onehot"));
-  }
-  if (s.Has("placement")) {
-    const JsonView p = s.Object("placement");
-    o.placement.spacing_m = p.DoubleOr("spacing_m", o.placement.spacing_m);
-    o.placement.turn_threshold_deg =
-        p.DoubleOr("turn_threshold_deg", o.placement.turn_threshold_deg);
-    o.placement.training_views = p.IntOr("training_views", o.placement.training_views);
-    o.placement.training_spacing_m =
-        p.DoubleOr("training_spacing_m", o.placement.training_spacing_m);
-  }
-  // Values out of range are the project's fault, not an internal one: name the field there
-  // (a hfov of -5 would otherwise make a package that `package verify` refuses).
-  try {
-    o.Check();
-  } catch (const OptionsError& e) {
-    std::string message = e.what(), field;
-    const std::string prefix = "option '";
-    if (message.rfind(prefix, 0) == 0) {
-      const std::size_t close = message.find('\'', prefix.size());
-      if (close != std::string::npos) {
-        field = message.substr(prefix.size(), close - prefix.size());
-        message = message.substr(close + 2);
-      }
-    }
-    throw InputError(source, 0, "settings.demo" + (field.empty() ? "" : "." + field), message);
-  }
-  return o;
+  return ExperimentOptionsFor(PipelineSettingsFromProject(settings, source));
 }
 
 ViewMethod ViewMethodFromName(const std::string& name) {

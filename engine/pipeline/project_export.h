@@ -12,8 +12,8 @@
 
 namespace viewseq {
 
-// The experiment settings a project was made with (its settings "demo", as `viewseq demo`
-// writes them) over the defaults. Throws InputError naming `source` for a malformed filter.
+// The experiment settings a project was made with: ExperimentOptionsFor its pipeline settings
+// (PipelineSettingsFromProject). Throws InputError naming `source` and the field.
 ExperimentOptions ExperimentOptionsFromSettings(const nlohmann::json& settings,
                                                 const std::string& source);
 

@@ -1,0 +1,1 @@
+viewseq_add_gtest_dir(NAME pipeline LIBS viewseq_pipeline)
