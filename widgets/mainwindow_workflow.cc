@@ -30,6 +30,7 @@
 #include "engine/core/error.h"
 #include "engine/io/json_util.h"
 #include "engine/localization/route_folders.h"
+#include "engine/pipeline/generate_views.h"
 #include "engine/pipeline/project_export.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
@@ -239,18 +240,14 @@ bool MainWindow::StartGenerateViews(int route_id) {
   }
   const auto [p, route, folders] = StepInputsOf(*this, *routes());
   RouteFoldersOptions options;
-  options.map_dir = p.map;
-  options.dataset_dir = p.dataset;
-  options.world = p.world;
-  options.route = EngineRoute(route);
-  options.test_stream = static_cast<std::uint64_t>(route.id);
   try {
-    options.experiment = ExperimentOptionsFromSettings(p.settings, p.file.string());
+    options = GenerateViewsOptionsForProject(p.settings, p.file.string(), p.map, p.dataset, p.world,
+                                             EngineRoute(route), route.spacing_m,
+                                             static_cast<std::uint64_t>(route.id));
   } catch (const std::exception& e) {
     ReportError(tr("Generate views"), QString::fromStdString(e.what()));
     return false;
   }
-  options.experiment.placement.spacing_m = route.spacing_m;
   const fs::path root = folders.root;
   const QString name = route.name;
   return jobs()->Start(tr("Generate views of %1").arg(name), [this, options, root,

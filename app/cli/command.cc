@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include "app/cli/settings_arguments.h"
+
 namespace viewseq::cli {
 
 std::optional<std::string> Args::Get(const std::string& name) const {
@@ -165,7 +167,11 @@ std::vector<Command>& MutableCommands() {
   return commands;
 }
 
-void RegisterCommand(Command command) { MutableCommands().push_back(std::move(command)); }
+void RegisterCommand(Command command) {
+  // Every command reads the pipeline settings tree; its flags override it.
+  command.options.push_back(SettingsOptionSpec());
+  MutableCommands().push_back(std::move(command));
+}
 const std::vector<Command>& Commands() { return MutableCommands(); }
 
 namespace {

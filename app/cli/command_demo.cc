@@ -5,6 +5,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
+#include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/io/project_file.h"
@@ -17,20 +18,13 @@
 namespace viewseq::cli {
 namespace {
 
-ExperimentOptions OptionsFromArgs(const Args& args) {
-  ExperimentOptions o = args.Has("quick") ? ExperimentOptions::Quick() : ExperimentOptions();
-  o.seed = static_cast<std::uint64_t>(args.GetInt("seed", static_cast<long long>(o.seed)));
-  o.window_px = static_cast<int>(args.GetInt("window-px", o.window_px));
-  if (args.Has("encoding")) {
-    o.location.encoding = ParseOptionValue(args, "encoding", "", LocationEncodingFromName);
-  }
-  o.sensitivity = args.Has("sensitivity");
-  o.synthesis_method = ParseOptionValue(args, "method", "ours", SynthesisMethodFromName);
-  o.inputs_per_location =
-      static_cast<int>(args.GetInt("inputs-per-location", o.inputs_per_location));
-  ApplyLearningArgs(args, o);
-  ApplyExperimentBuildArgs(args, o);
-  return o;
+// The tree of the run: --settings, then the flags; `--method` names are checked here (a
+// misspelt one is wrong use, exit 2).
+PipelineSettings SettingsOfDemo(const Args& args) {
+  PipelineSettings settings = SettingsFromArgs(args);
+  settings.synthesis_method = ParseOptionValue(
+      args, "method", SynthesisMethodName(settings.synthesis_method), SynthesisMethodFromName);
+  return settings;
 }
 
 int RunDemo(const Args& args) {
@@ -38,7 +32,8 @@ int RunDemo(const Args& args) {
   // The demo replaces DIR/dataset, DIR/map, DIR/views and the reports: only in a folder it
   // wrote before, an empty one, or with --force.
   RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kDemo, args.Has("force"));
-  const ExperimentOptions options = OptionsFromArgs(args);
+  const PipelineSettings settings = SettingsOfDemo(args);
+  const ExperimentOptions options = ExperimentOptionsFor(settings);
   options.Check();
   const Progress progress = MakeTerminalProgress();
   const ExperimentReport report = RunExperiment(options, out, progress);
@@ -53,7 +48,7 @@ int RunDemo(const Args& args) {
   project.map_dir = report.map_dir;
   project.routes.push_back(RouteToJson(report.route));
   project.views_dirs[report.route.name] = out / "views";
-  project.settings["demo"] = options.ToJson();
+  project.settings["pipeline"] = PipelineSettingsToJson(settings);
   WriteProject(project);
   // The test route as a trained package, so that one command gives a newcomer a package.
   TrainedRoute trained = TrainedRouteFromExperiment(report, ViewMethod::kProposed);

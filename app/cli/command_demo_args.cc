@@ -8,11 +8,11 @@
 
 namespace viewseq::cli {
 
-void ApplyLearningArgs(const Args& args, ExperimentOptions& o) {
-  o.recognizer_jitter_copies =
-      static_cast<int>(args.GetInt("jitter-copies", o.recognizer_jitter_copies));
+void ApplyLearningArgs(const Args& args, PipelineSettings& o) {
+  o.experiment.recognizer_jitter_copies =
+      static_cast<int>(args.GetInt("jitter-copies", o.experiment.recognizer_jitter_copies));
   if (args.Has("stratified-folds")) o.recognizer.group_folds = false;
-  if (auto p = args.Get("recognizer-poses")) o.recognizer_poses = *p;
+  if (auto p = args.Get("recognizer-poses")) o.experiment.recognizer_poses = *p;
   if (auto l = args.Get("likelihood")) {
     if (*l == "probability") {
       o.location.likelihood = LikelihoodSource::kProbability;
@@ -42,17 +42,6 @@ std::vector<OptionSpec> WithLearningOptions(std::vector<OptionSpec> own) {
       {"epsilon", "E", "belief above which a location counts as non-zero", "0.001"}};
   own.insert(own.end(), learning.begin(), learning.end());
   return own;
-}
-
-void ApplyExperimentBuildArgs(const Args& args, ExperimentOptions& o) {
-  ApplySynthesisRuleArgs(args, &o.synthesis);
-  MappingOptions& m = o.mapping;
-  m.min_track_length = static_cast<int>(args.GetInt("min-track", m.min_track_length));
-  m.tracker.features_per_bucket =
-      static_cast<int>(args.GetInt("features-per-bucket", m.tracker.features_per_bucket));
-  m.tracker.max_features = static_cast<int>(args.GetInt("max-features", m.tracker.max_features));
-  m.min_parallax_deg = args.GetDouble("min-parallax", m.min_parallax_deg);
-  ApplyFlowPointArgs(args, &m);
 }
 
 std::vector<OptionSpec> WithExperimentBuildOptions(std::vector<OptionSpec> own) {

@@ -4,6 +4,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
+#include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/localization/experiment.h"
@@ -21,15 +22,7 @@ int RunEvaluate(const Args& args) {
   o.map_dir = args.GetOr("map", "");
   o.recognizer_model = args.GetOr("recognizer", "");
   o.window_labels = args.GetOr("window-labels", "");
-  if (args.Has("quick")) o.experiment = ExperimentOptions::Quick();
-  o.experiment.window_px = static_cast<int>(args.GetInt("window-px", o.experiment.window_px));
-  o.experiment.view_hfov_deg = args.GetDouble("hfov", o.experiment.view_hfov_deg);
-  if (args.Has("encoding")) {
-    o.experiment.location.encoding =
-        ParseOptionValue(args, "encoding", "", LocationEncodingFromName);
-  }
-  o.experiment.sensitivity = args.Has("sensitivity");
-  ApplyLearningArgs(args, o.experiment);
+  o.experiment = ExperimentOptionsFor(SettingsFromArgs(args));
   const std::filesystem::path out = args.Require("out");
   // What the outputs would overwrite: none of it may be an input.
   const std::vector<NamedPath> inputs = {{o.route_file, "--route"},

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/cli/command.h"
+#include "app/cli/settings_arguments.h"
 #include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
@@ -46,20 +47,17 @@ int RunGenerate(const Args& args) {
     }
   }
   options.training_views = args.Has("training");
-  options.placement.spacing_m = args.GetDouble("spacing", options.placement.spacing_m);
+  const PipelineSettings settings = SettingsFromArgs(args);
+  options.placement = settings.placement;
   options.threads = static_cast<int>(args.GetInt("threads", 0));
   for (const std::string& w : CheckRouteAgainstMap(route, map)) LogWarning(w);
   const std::vector<Location> locations = PlaceLocations(route, options.placement);
 
-  const Camera camera =
-      ParseOptionValue(args, "camera", "pinhole:640x480:hfov=70", [](const std::string& text) {
-        const Camera camera = Camera::Parse(text);
-        CheckImagePixels(camera);
-        return camera;
-      });
+  const Camera camera = ViewCameraFromArgs(args, settings);
   const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
-  const SynthesisOptions synthesis = SynthesisOptionsFromArgs(args, camera);
-  const ScalingOptions scaling_options = ScalingOptionsFromArgs(args, camera);
+  SynthesisOptions synthesis = ViewSynthesisOptions(settings);
+  ScalingOptions scaling_options = ViewScalingOptions(settings);
+  synthesis.camera = scaling_options.camera = camera;
   const ViewSynthesizer proposed(map, images, synthesis);
   const ScalingSynthesizer scaling(map, images, scaling_options);
 
@@ -107,10 +105,10 @@ const CommandRegistrar kRegistrar({
         {"out", "VIEWS", "output folder (docs/formats.md, Generated views folder)", ""},
         {"force", "", "replace an existing --out that is not a views folder", ""},
         {"method", "LIST", "proposed, scaling or both", "proposed,scaling"},
-        {"camera", "SPEC", "camera of the generated views", "pinhole:640x480:hfov=70"},
-        {"window", "PX", "window edge", "32"},
+        {"camera", "SPEC", "camera of the generated views",
+         "the settings' views, pinhole:320x240:hfov=80"},
+        {"window", "PX", "window edge", "the settings' views, 20"},
         {"min-points", "N", "points a window needs for a plane (fewer: as without points)", "1"},
-        {"method", "NAME", "synthesis method: ours or paper (the paper's rules)", "ours"},
         {"spacing", "M", "location spacing along the route", "10"},
         {"nominal-depth", "M", "scene depth of the scaling formula", "20"},
         {"training", "", "also generate the five training viewpoints per location", ""},

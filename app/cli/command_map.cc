@@ -7,6 +7,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/flow_point_arguments.h"
+#include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/dataset_io.h"
 #include "engine/io/output_guard.h"
@@ -18,7 +19,7 @@ namespace viewseq::cli {
 namespace {
 
 MappingOptions MappingOptionsFromArgs(const Args& args) {
-  MappingOptions o;
+  MappingOptions o = SettingsFromArgs(args).mapping;
   o.tracker.features_per_bucket =
       static_cast<int>(args.GetInt("features-per-bucket", o.tracker.features_per_bucket));
   o.tracker.max_features = static_cast<int>(args.GetInt("max-features", o.tracker.max_features));

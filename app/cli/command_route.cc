@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/cli/command.h"
+#include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/io/json_util.h"
@@ -20,11 +21,7 @@ int RunRoutePlace(const Args& args) {
   RefuseOutputOverInputs({out, "--out"}, {{args.Require("route"), "--route"}});
   const Route route = ReadRoute(args.Require("route"));
   for (const std::string& warning : ValidateRoute(route)) LogWarning(warning);
-  PlacementOptions options;
-  options.spacing_m = args.GetDouble("spacing", options.spacing_m);
-  options.turn_threshold_deg = args.GetDouble("turn-threshold", options.turn_threshold_deg);
-  options.training_views = static_cast<int>(args.GetInt("training-views", options.training_views));
-  options.training_spacing_m = args.GetDouble("training-spacing", options.training_spacing_m);
+  const PlacementOptions options = SettingsFromArgs(args).placement;
   const std::vector<Location> locations = PlaceLocations(route, options);
   nlohmann::json json = LocationsToJson(route, options, locations);
   if (args.Has("with-training")) {

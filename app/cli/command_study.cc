@@ -6,6 +6,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/command_demo_args.h"
+#include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/localization/study.h"
@@ -44,10 +45,10 @@ int RunStudyCommand(const Args& args) {
       args.GetInt("first-seed", static_cast<long long>(options.first_seed)));
   if (auto bands = args.Get("bands")) options.bands_m = ParseBands(*bands);
   options.include_test_route = !args.Has("no-test-route");
-  options.experiment.synthesis_method =
-      ParseOptionValue(args, "method", "ours", SynthesisMethodFromName);
-  ApplyLearningArgs(args, options.experiment);
-  ApplyExperimentBuildArgs(args, options.experiment);
+  PipelineSettings settings = SettingsFromArgs(args);
+  settings.synthesis_method = ParseOptionValue(
+      args, "method", SynthesisMethodName(settings.synthesis_method), SynthesisMethodFromName);
+  options.experiment = ExperimentOptionsFor(settings);
   options.Check();  // an OptionsError is reported by main as the option typed ("--seeds 0")
   const Progress progress = MakeTerminalProgress();
   const StudyReport report = RunStudy(options, out, progress);

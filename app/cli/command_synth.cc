@@ -8,6 +8,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/pose_argument.h"
+#include "app/cli/settings_arguments.h"
 #include "app/cli/synthesis_arguments.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
@@ -51,21 +52,19 @@ int RunSynth(const Args& args) {
   for (const NamedPath& output : outputs)
     RefuseOutputOverInputs(output, SynthesisInputs(args, map));
   const Rigid3d pose = ParsePoseArgument(args.Require("pose"));
-  const Camera camera =
-      ParseOptionValue(args, "camera", "pinhole:640x480:hfov=70", [](const std::string& text) {
-        const Camera camera = Camera::Parse(text);
-        CheckImagePixels(camera);
-        return camera;
-      });
+  const PipelineSettings settings = SettingsFromArgs(args);
+  const Camera camera = ViewCameraFromArgs(args, settings);
   const std::string method = args.GetOr("method", "proposed");
   const std::shared_ptr<KeyframeImages> images = KeyframeImagesFromArgs(args, map);
   GeneratedView view;
   if (method == "proposed" || method == "ours" || method == "paper") {
-    const SynthesisOptions options = SynthesisOptionsFromArgs(args, camera);
+    SynthesisOptions options = ViewSynthesisOptions(settings);
+    options.camera = camera;
     const ViewSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else if (method == "scaling") {
-    const ScalingOptions options = ScalingOptionsFromArgs(args, camera);
+    ScalingOptions options = ViewScalingOptions(settings);
+    options.camera = camera;
     const ScalingSynthesizer synthesizer(map, images, options);
     view = synthesizer.Generate(pose);
   } else {
@@ -98,10 +97,10 @@ const CommandRegistrar kRegistrar({
         {"map", "MAP", "map folder", ""},
         {"pose", "\"x y z qx qy qz qw\"", "world_from_cam in TUM order (camera z forward)", ""},
         {"camera", "SPEC", "pinhole:WxH:hfov=DEG or pinhole:WxH:fx=..,fy=..,cx=..,cy=..",
-         "pinhole:640x480:hfov=70"},
+         "the settings' views, pinhole:320x240:hfov=80"},
         {"method", "NAME",
          "proposed (our rules, also 'ours'), paper (the paper's rules) or scaling", "proposed"},
-        {"window", "PX", "window edge (proposed)", "32"},
+        {"window", "PX", "window edge", "the settings' views, 20"},
         {"near", "M", "nearest point depth used (proposed)", "0.5"},
         {"far", "M", "farthest point depth used (proposed)", "200"},
         {"sky-angle", "DEG", "angle limit of the rotation-only rule (proposed)", "5"},

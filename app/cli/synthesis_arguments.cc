@@ -12,21 +12,6 @@ std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const M
   return KeyframeImagesForMap(map, nullptr);
 }
 
-SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera) {
-  SynthesisOptions o;
-  // `viewseq synth --method proposed` means our rules too.
-  const std::string method = args.GetOr("method", "ours");
-  ApplySynthesisMethod(SynthesisMethodFromName(method == "proposed" ? "ours" : method), &o);
-  o.camera = camera;
-  o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
-  o.min_points_per_window = static_cast<int>(args.GetInt("min-points", o.min_points_per_window));
-  o.near_m = args.GetDouble("near", o.near_m);
-  o.far_m = args.GetDouble("far", o.far_m);
-  o.sky_max_angle_deg = args.GetDouble("sky-angle", o.sky_max_angle_deg);
-  ApplySynthesisRuleArgs(args, &o);
-  return o;
-}
-
 void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   SynthesisOptions& o = *options;
   if (args.Has("ground")) o.ground_fallback = true;
@@ -99,14 +84,6 @@ std::vector<NamedPath> SynthesisInputs(const Args& args, const Map& map) {
     inputs.push_back({keyframe.image_path, "keyframe image " + std::to_string(keyframe.id)});
   }
   return inputs;
-}
-
-ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera) {
-  ScalingOptions o;
-  o.camera = camera;
-  o.window_px = static_cast<int>(args.GetInt("window", o.window_px));
-  o.nominal_depth_m = args.GetDouble("nominal-depth", o.nominal_depth_m);
-  return o;
 }
 
 }  // namespace viewseq::cli

@@ -12,18 +12,14 @@
 namespace viewseq::cli {
 
 // What `viewseq synth` and `viewseq generate` share: the keyframe images of a map (with the
-// label images of `--dataset` when given) and the synthesis options from their flags
-// (--method, then --window, --min-points, --near, --far, --sky-angle, --sky-5deg, --source,
-// --ground,
-// --ground-distance, --nominal-depth); a flag a command does not declare keeps its default.
+// label images of `--dataset` when given). Their synthesis options come from the settings
+// tree (settings_arguments.h).
 std::shared_ptr<KeyframeImages> KeyframeImagesFromArgs(const Args& args, const Map& map);
-SynthesisOptions SynthesisOptionsFromArgs(const Args& args, const Camera& camera);
 // The rule flags every synthesising command shares (--source, --sky-5deg, --ground,
 // --ground-distance, --ground-under-planes, --line-of-sight), applied onto `options`, and their
 // `own` options followed by their help lines.
 void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options);
 std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own);
-ScalingOptions ScalingOptionsFromArgs(const Args& args, const Camera& camera);
 // The inputs of a view synthesis, which no output may replace: the --map folder, the
 // dataset it was built from, every keyframe image and the --dataset folder.
 std::vector<NamedPath> SynthesisInputs(const Args& args, const Map& map);
