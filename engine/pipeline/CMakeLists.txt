@@ -1,3 +1,3 @@
-#The orchestration : the settings tree and the jobs the command line and the studio call.
+# The orchestration: the settings tree and the jobs the command line and the studio call.
 viewseq_add_engine_module(
     NAME pipeline DEPS core geometry io mapping route synthesis recognition localization package)
