@@ -20,33 +20,12 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
 #include "widgets/job_runner.h"
 #include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
 namespace {
-
-// Writes text to `path` through a temporary file beside it and a rename.
-void WriteTextFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError("cannot write " + tmp.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw IoError("cannot write " + tmp.string());
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(tmp, path, error);
-  if (error) {
-    std::filesystem::remove(tmp, error);
-    throw IoError("cannot rename " + tmp.string() + " to " + path.string());
-  }
-}
 
 // A perceptual ramp from dark violet (0) through teal to yellow (1).
 QColor BeliefColour(double v) {
@@ -121,9 +100,9 @@ void WriteEvaluationReportFiles(const ExperimentReport& report,
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw IoError("cannot create folder " + folder.string() + ": " + error.message());
-  WriteTextFileAtomically(folder / "report.json", report.ToJson().dump(2) + "\n");
-  WriteTextFileAtomically(folder / "report.md", report.ToMarkdown());
-  WriteTextFileAtomically(folder / "table1.txt", report.TableText());
+  WriteFileAtomically(folder / "report.json", report.ToJson().dump(2) + "\n");
+  WriteFileAtomically(folder / "report.md", report.ToMarkdown());
+  WriteFileAtomically(folder / "table1.txt", report.TableText());
 }
 
 std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(

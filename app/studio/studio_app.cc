@@ -14,8 +14,11 @@
 #include <QTimer>
 #include <QTranslator>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
 #include "widgets/map_view.h"
 
 namespace viewseq::studio {
@@ -170,17 +173,12 @@ int RunStudio(const StudioArgs& args) {
     QPainter painter(&image);
     painter.drawImage(QRect(view->mapTo(&window, QPoint(0, 0)), view->size()), map);
   }
-  const QFileInfo info(args.screenshot);
-  QDir().mkpath(info.absolutePath());
-  const QString tmp = info.absoluteFilePath() + ".tmp.png";
-  if (image.isNull() || !image.save(tmp, "PNG")) {
-    QFile::remove(tmp);
-    throw std::runtime_error("cannot write screenshot " + args.screenshot.toStdString());
-  }
-  QFile::remove(info.absoluteFilePath());
-  if (!QFile::rename(tmp, info.absoluteFilePath())) {
-    throw std::runtime_error("cannot write screenshot " + args.screenshot.toStdString());
-  }
+  const std::filesystem::path path = QFileInfo(args.screenshot).absoluteFilePath().toStdString();
+  WriteAtomicallyWith(path, [&](const std::filesystem::path& temporary) {
+    if (image.isNull() || !image.save(QString::fromStdString(temporary.string()), "PNG")) {
+      throw IoError("cannot write screenshot " + args.screenshot.toStdString());
+    }
+  });
   return 0;
 }
 

@@ -72,7 +72,32 @@ fs::path TemporaryPathKeepingExtension(const fs::path& path) {
 
 }  // namespace
 
-void WriteAtomicallyWith(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+namespace {
+
+// Moves the written temporary file to `path` when no file is there; throws IoError otherwise.
+void LinkIntoPlace(const fs::path& temporary, const fs::path& path) {
+  std::error_code error;
+  fs::create_hard_link(temporary, path, error);
+  if (!error) {
+    RemoveQuietly(temporary);
+    return;
+  }
+  const bool exists = error == std::errc::file_exists || fs::exists(path);
+  if (!exists) {
+    error.clear();
+    fs::rename(temporary, path, error);
+  }
+  if (exists || error) {
+    RemoveQuietly(temporary);
+    if (exists) throw IoError(path.string() + ": file exists (use force to replace it)");
+    throw IoError("cannot move the written file to '" + path.string() + "': " + error.message());
+  }
+}
+
+}  // namespace
+
+void WriteAtomicallyWith(const fs::path& path, const std::function<void(const fs::path&)>& write,
+                         ExistingTarget existing) {
   EnsureParent(path);
   const fs::path temporary = TemporaryPathKeepingExtension(path);
   try {
@@ -84,6 +109,10 @@ void WriteAtomicallyWith(const fs::path& path, const std::function<void(const fs
   std::error_code error;
   if (!fs::exists(temporary, error)) {
     throw IoError("writing '" + path.string() + "' produced no file");
+  }
+  if (existing == ExistingTarget::kKeep) {
+    LinkIntoPlace(temporary, path);
+    return;
   }
   fs::rename(temporary, path, error);
   if (error) {

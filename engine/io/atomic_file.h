@@ -18,13 +18,22 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::vector<unsigned char>& bytes);
 
+// What an atomic write does when the target exists.
+enum class ExistingTarget {
+  kReplace,  // renamed over
+  kKeep,     // never replaced, not even when it appears while the file is written: IoError
+};
+
 // For writers that need a file name (cv::imwrite, libzip): calls `write(temporary_path)`
 // (a name beside `path` with the same extension, e.g. `out.tmp-1f3a...png`),
 // then renames the temporary file over `path`. If `write` throws or leaves no file, the
 // temporary file is removed, the target is untouched and the exception propagates (an
-// IoError when no file was written).
+// IoError when no file was written). With ExistingTarget::kKeep the temporary file is
+// hard-linked to `path` instead, which fails when `path` exists (IoError "file exists");
+// file systems without hard links fall back to a checked rename.
 void WriteAtomicallyWith(const std::filesystem::path& path,
-                         const std::function<void(const std::filesystem::path&)>& write);
+                         const std::function<void(const std::filesystem::path&)>& write,
+                         ExistingTarget existing = ExistingTarget::kReplace);
 
 // Reads a whole file. Throws IoError naming the path when it cannot be read.
 std::string ReadFileToString(const std::filesystem::path& path);

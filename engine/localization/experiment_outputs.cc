@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
-#include "engine/recognition/file_util.h"
+#include "engine/io/atomic_file.h"
 
 namespace viewseq {
 namespace {
@@ -15,8 +15,7 @@ namespace {
 void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", image, bytes)) throw IoError("could not encode " + path.string());
-  recognition_internal::WriteTextAtomically(
-      path, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WriteFileAtomically(path, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 std::string TwoDigits(int i) {
@@ -142,8 +141,8 @@ void WriteExperimentOutputs(const ExperimentReport& report, const std::filesyste
                belief);
     }
   }
-  recognition_internal::WriteTextAtomically(dir / "report.md", report.ToMarkdown());
-  recognition_internal::WriteTextAtomically(dir / "report.json", report.ToJson().dump(1) + "\n");
+  WriteFileAtomically(dir / "report.md", report.ToMarkdown());
+  WriteFileAtomically(dir / "report.json", report.ToJson().dump(1) + "\n");
 }
 
 }  // namespace viewseq

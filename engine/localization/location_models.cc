@@ -5,6 +5,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
+#include "engine/io/atomic_file.h"
 #include "engine/recognition/file_util.h"
 
 namespace viewseq {
@@ -145,7 +146,7 @@ void LocationModels::Save(const std::filesystem::path& dir) const {
   if (svms_.empty()) throw ComputationError("cannot save empty location models");
   std::filesystem::create_directories(dir);
   for (int l = 0; l < LocationCount(); ++l) svms_[l].Save(dir / ModelFileName(l));
-  recognition_internal::WriteTextAtomically(dir / "locations.json", MetadataJson().dump(2) + "\n");
+  WriteFileAtomically(dir / "locations.json", MetadataJson().dump(2) + "\n");
 }
 
 LocationModels LocationModels::Load(const std::filesystem::path& dir) {

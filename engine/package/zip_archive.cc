@@ -9,7 +9,7 @@
 #include <zip.h>
 
 #include "engine/core/error.h"
-#include "engine/core/rng.h"
+#include "engine/io/atomic_file.h"
 
 namespace viewseq {
 namespace {
@@ -23,17 +23,6 @@ std::string ZipErrorText(int code) {
 }
 
 std::string ArchiveErrorText(zip_t* archive) { return zip_error_strerror(zip_get_error(archive)); }
-
-// A temporary path beside `path` that no other writer picks.
-std::filesystem::path TemporaryPathBeside(const std::filesystem::path& path) {
-  static std::uint64_t counter = 0;
-  const std::uint64_t tag =
-      HashMix(reinterpret_cast<std::uintptr_t>(&path), HashMix(++counter, std::random_device{}()));
-  char suffix[32];
-  std::snprintf(suffix, sizeof(suffix), ".tmp-%08llx",
-                static_cast<unsigned long long>(tag & 0xffffffffull));
-  return path.parent_path() / (path.filename().string() + suffix);
-}
 
 struct ProgressState {
   const Progress* progress = nullptr;
@@ -123,72 +112,43 @@ void WriteZipArchive(const std::filesystem::path& path, const std::vector<ZipEnt
   }
   progress.ThrowIfCancelled();
 
-  const std::filesystem::path temporary = TemporaryPathBeside(path);
-  int error_code = 0;
-  zip_t* archive = zip_open(temporary.c_str(), ZIP_CREATE | ZIP_EXCL, &error_code);
-  if (!archive) {
-    throw IoError(temporary.string() + ": cannot create: " + ZipErrorText(error_code));
-  }
-  auto fail = [&](const std::string& message) {
-    zip_discard(archive);
-    std::filesystem::remove(temporary, ec);
-    throw IoError(path.string() + ": " + message);
-  };
-  for (const ZipEntry& entry : entries) {
-    zip_source_t* source = zip_source_buffer(archive, entry.data.data(), entry.data.size(), 0);
-    if (!source) fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
-    const zip_int64_t index =
-        zip_file_add(archive, entry.name.c_str(), source, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
-    if (index < 0) {
-      zip_source_free(source);
-      fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
+  // The archive is written to a temporary file that engine/io moves into place.
+  const auto write = [&](const std::filesystem::path& temporary) {
+    int error_code = 0;
+    zip_t* archive = zip_open(temporary.c_str(), ZIP_CREATE | ZIP_EXCL, &error_code);
+    if (!archive) {
+      throw IoError(temporary.string() + ": cannot create: " + ZipErrorText(error_code));
     }
-    const zip_int32_t method = IsCompressedFormat(entry.name) ? ZIP_CM_STORE : ZIP_CM_DEFLATE;
-    if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 0) != 0) {
-      fail("cannot set compression of " + entry.name + ": " + ArchiveErrorText(archive));
-    }
-  }
-  ProgressState state{&progress, false};
-  zip_register_progress_callback_with_state(archive, 0.02, OnZipProgress, nullptr, &state);
-  zip_register_cancel_callback_with_state(archive, OnZipCancel, nullptr, &state);
-  if (zip_close(archive) != 0) {
-    const std::string message = ArchiveErrorText(archive);
-    zip_discard(archive);
-    std::filesystem::remove(temporary, ec);
-    if (state.cancelled) throw CancelledError();
-    throw IoError(path.string() + ": cannot write: " + message);
-  }
-  if (state.cancelled || progress.IsCancelled()) {
-    std::filesystem::remove(temporary, ec);
-    throw CancelledError();
-  }
-  if (overwrite) {
-    std::filesystem::rename(temporary, path, ec);
-  } else {
-    // A hard link fails when the target appeared meanwhile, so an existing file is never
-    // replaced; file systems without hard links fall back to a checked rename.
-    std::filesystem::create_hard_link(temporary, path, ec);
-    if (ec == std::errc::file_exists) {
-      std::filesystem::remove(temporary, ec);
-      throw IoError(path.string() + ": file exists (use force to replace it)");
-    }
-    if (ec) {
-      ec.clear();
-      if (std::filesystem::exists(path)) {
-        std::filesystem::remove(temporary, ec);
-        throw IoError(path.string() + ": file exists (use force to replace it)");
+    auto fail = [&](const std::string& message) {
+      zip_discard(archive);
+      throw IoError(path.string() + ": " + message);
+    };
+    for (const ZipEntry& entry : entries) {
+      zip_source_t* source = zip_source_buffer(archive, entry.data.data(), entry.data.size(), 0);
+      if (!source) fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
+      const zip_int64_t index =
+          zip_file_add(archive, entry.name.c_str(), source, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
+      if (index < 0) {
+        zip_source_free(source);
+        fail("cannot add " + entry.name + ": " + ArchiveErrorText(archive));
       }
-      std::filesystem::rename(temporary, path, ec);
-    } else {
-      std::filesystem::remove(temporary, ec);
-      ec.clear();
+      const zip_int32_t method = IsCompressedFormat(entry.name) ? ZIP_CM_STORE : ZIP_CM_DEFLATE;
+      if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 0) != 0) {
+        fail("cannot set compression of " + entry.name + ": " + ArchiveErrorText(archive));
+      }
     }
-  }
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw IoError(path.string() + ": cannot move the written package into place: " + ec.message());
-  }
+    ProgressState state{&progress, false};
+    zip_register_progress_callback_with_state(archive, 0.02, OnZipProgress, nullptr, &state);
+    zip_register_cancel_callback_with_state(archive, OnZipCancel, nullptr, &state);
+    if (zip_close(archive) != 0) {
+      const std::string message = ArchiveErrorText(archive);
+      zip_discard(archive);
+      if (state.cancelled) throw CancelledError();
+      throw IoError(path.string() + ": cannot write: " + message);
+    }
+    if (state.cancelled || progress.IsCancelled()) throw CancelledError();
+  };
+  WriteAtomicallyWith(path, write, overwrite ? ExistingTarget::kReplace : ExistingTarget::kKeep);
 }
 
 ZipReader::ZipReader(const std::filesystem::path& path, ZipReadLimits limits)

@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/core/rng.h"
+#include "engine/io/atomic_file.h"
 #include "engine/recognition/file_util.h"
 
 namespace viewseq {
@@ -142,7 +143,7 @@ void ObjectRecognizer::Save(const std::filesystem::path& model_path) const {
   svm_.Save(model_path);
   std::filesystem::path meta = model_path;
   meta += ".json";
-  recognition_internal::WriteTextAtomically(meta, MetadataJson().dump(2) + "\n");
+  WriteFileAtomically(meta, MetadataJson().dump(2) + "\n");
 }
 
 ObjectRecognizer ObjectRecognizer::Load(const std::filesystem::path& model_path) {

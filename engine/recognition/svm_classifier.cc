@@ -16,7 +16,7 @@
 #include "engine/core/options.h"
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
-#include "engine/recognition/file_util.h"
+#include "engine/io/atomic_file.h"
 #include "engine/recognition/libsvm_model_text.h"
 
 namespace viewseq {
@@ -316,7 +316,7 @@ double SvmClassifier::DecisionValue(const std::vector<double>& row, int positive
 
 void SvmClassifier::Save(const std::filesystem::path& path) const {
   if (!model_) throw ComputationError("cannot save an untrained SVM");
-  recognition_internal::WriteAtomically(path, [&](const std::filesystem::path& tmp) {
+  WriteAtomicallyWith(path, [&](const std::filesystem::path& tmp) {
     if (svm_save_model(tmp.c_str(), model_.get()) != 0) {
       throw IoError("could not write the SVM model " + path.string());
     }

@@ -9,6 +9,7 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/core/rng.h"
+#include "engine/io/atomic_file.h"
 #include "engine/recognition/file_util.h"
 
 namespace viewseq {
@@ -185,7 +186,7 @@ void WindowLabelFile::Write(const std::filesystem::path& path) const {
                          {"version", 1},
                          {"grid", grid.ToJson()},
                          {"images", images}};
-  recognition_internal::WriteTextAtomically(path, json.dump(1) + "\n");
+  WriteFileAtomically(path, json.dump(1) + "\n");
 }
 
 int AddWindowLabelFile(WindowTrainingSet& set, const std::filesystem::path& label_file) {

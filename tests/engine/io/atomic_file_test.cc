@@ -62,6 +62,38 @@ TEST(AtomicFile, TemporaryNameKeepsTheExtension) {
   EXPECT_EQ(ReadFileToString(file), "x");
 }
 
+// ExistingTarget::kKeep (the package writer without --force): a new file is written, an
+// existing one is never replaced, not even one that appears while the file is written.
+TEST(AtomicFile, KeepModeNeverReplacesAnExistingTarget) {
+  TestFolder folder;
+  const fs::path file = folder / "out.vsroute";
+  const auto write = [](const std::string& text) {
+    return [text](const fs::path& temporary) { std::ofstream(temporary) << text; };
+  };
+  WriteAtomicallyWith(file, write("first"), ExistingTarget::kKeep);
+  EXPECT_EQ(ReadFileToString(file), "first");
+  try {
+    WriteAtomicallyWith(file, write("second"), ExistingTarget::kKeep);
+    ADD_FAILURE() << "an existing file was replaced";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("file exists"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFileToString(file), "first");
+  const fs::path racing = folder / "racing.vsroute";
+  EXPECT_THROW(WriteAtomicallyWith(
+                   racing,
+                   [&](const fs::path& temporary) {
+                     std::ofstream(temporary) << "mine";
+                     std::ofstream(racing) << "theirs";  // another writer got there first
+                   },
+                   ExistingTarget::kKeep),
+               IoError);
+  EXPECT_EQ(ReadFileToString(racing), "theirs");
+  EXPECT_EQ(CountEntries(folder.path()), 2);  // no temporary file left
+  WriteAtomicallyWith(file, write("third"));  // kReplace
+  EXPECT_EQ(ReadFileToString(file), "third");
+}
+
 TEST(AtomicDirectory, CommitReplacesAndUncommittedIsRemoved) {
   TestFolder folder;
   const fs::path target = folder / "map";
