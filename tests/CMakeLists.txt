@@ -29,3 +29,18 @@ endforeach()
 if(VIEWSEQ_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()
+
+# The layers hold: each engine module declares in CMake exactly the modules it includes, and
+# only below itself; and every atomic write goes through engine/io. The drift fixture proves
+# the dependency check fails when they do not match.
+add_test(NAME engine/module_dependencies_match_includes
+         COMMAND ${CMAKE_COMMAND} -DENGINE_DIR=${PROJECT_SOURCE_DIR}/engine
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_module_deps.cmake)
+add_test(NAME engine/module_dependencies_check_fails_on_drift
+         COMMAND ${CMAKE_COMMAND} -DENGINE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/module_deps_drift
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_module_deps.cmake)
+set_tests_properties(engine/module_dependencies_check_fails_on_drift PROPERTIES
+                     PASS_REGULAR_EXPRESSION "high: includes low \\(high/high.cc\\) without declaring it")
+add_test(NAME engine/single_atomic_writer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_single_writer.cmake)

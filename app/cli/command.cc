@@ -144,7 +144,8 @@ std::string UsageMessageForOptionsError(const Command& command, const Args& args
   const std::size_t close = message.find('\'', prefix.size());
   if (close == std::string::npos) return message;
   const std::string field = message.substr(prefix.size(), close - prefix.size());
-  const std::string option = OptionForField(command, field);
+  // The settings tree names the section ("placement.spacing_m"); the flag sets its field.
+  const std::string option = OptionForField(command, field.substr(field.rfind('.') + 1));
   if (option.empty()) return message;
   std::string requirement = message.substr(close + 1);
   while (!requirement.empty() && requirement.front() == ' ') requirement.erase(0, 1);

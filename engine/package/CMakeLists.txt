@@ -1,2 +1,2 @@
-viewseq_add_engine_module(NAME package DEPS core io route recognition localization
+viewseq_add_engine_module(NAME package DEPS core geometry io mapping route recognition localization
   LIBS PkgConfig::LIBZIP OpenSSL::Crypto)

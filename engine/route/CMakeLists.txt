@@ -1,1 +1,1 @@
-viewseq_add_engine_module(NAME route DEPS core geometry io mapping)
+viewseq_add_engine_module(NAME route DEPS core geometry io)

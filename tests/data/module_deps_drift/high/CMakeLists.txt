@@ -1,0 +1,1 @@
+viewseq_add_engine_module(NAME high LIBS Threads::Threads)

@@ -1,0 +1,1 @@
+#include "engine/low/low.h"
