@@ -159,6 +159,7 @@ void Fields(V& v, SynthesisOptions& o) {
   v("sky_visibility_candidates", o.sky_visibility_candidates);
   v("sky_fewest_points", o.sky_fewest_points);
   v("sky_visibility_margin_px", o.sky_visibility_margin_px);
+  v("sky_visibility_column", o.sky_visibility_column);
   v("sky_lift_max_deg", o.sky_lift_max_deg);
   v("ground_fallback", o.ground_fallback);
   v("ground_max_source_distance_m", o.ground_max_source_distance_m);
