@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include "app/cli/settings_arguments.h"
+
 namespace viewseq::cli {
 
 std::optional<std::string> Args::Get(const std::string& name) const {
@@ -142,7 +144,8 @@ std::string UsageMessageForOptionsError(const Command& command, const Args& args
   const std::size_t close = message.find('\'', prefix.size());
   if (close == std::string::npos) return message;
   const std::string field = message.substr(prefix.size(), close - prefix.size());
-  const std::string option = OptionForField(command, field);
+  // The settings tree names the section ("placement.spacing_m"); the flag sets its field.
+  const std::string option = OptionForField(command, field.substr(field.rfind('.') + 1));
   if (option.empty()) return message;
   std::string requirement = message.substr(close + 1);
   while (!requirement.empty() && requirement.front() == ' ') requirement.erase(0, 1);
@@ -165,7 +168,11 @@ std::vector<Command>& MutableCommands() {
   return commands;
 }
 
-void RegisterCommand(Command command) { MutableCommands().push_back(std::move(command)); }
+void RegisterCommand(Command command) {
+  // Every command reads the pipeline settings tree; its flags override it.
+  command.options.push_back(SettingsOptionSpec());
+  MutableCommands().push_back(std::move(command));
+}
 const std::vector<Command>& Commands() { return MutableCommands(); }
 
 namespace {
