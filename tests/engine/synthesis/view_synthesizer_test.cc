@@ -516,23 +516,34 @@ TEST(ViewSynthesizer, SkyAboveTheHorizonFromTheNearestPanorama) {
   }
 }
 
+// The scene of the sky-visibility tests: the new view 1.2 m above the origin, panorama 0
+// 2 m to its side and panorama 1 30 m behind, both facing as it does; no map points yet.
+struct SkyScene {
+  SkyScene() {
+    AddPanoramaKeyframes({near_pose, far_pose}, Camera::Equirectangular(1024, 512), &map, &images);
+  }
+  Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
+  Rigid3d far_pose = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
+  Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+  SynthesisOptions options = SmallOptions();
+  Map map;
+  std::vector<cv::Mat> images;
+};
+
 TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   // The new view at the origin, no map point in its frustum. Panorama 0 stands 2 m to the
   // side with a cluster of map points 3 m in front of it, above the horizon; panorama 1
   // stands 30 m behind with a free view. With the visibility check, an empty window above
   // the horizon whose directions, seen from panorama 0, hold cluster points is copied from
   // panorama 1; every other one from panorama 0 (the nearest).
-  const Camera equirect = Camera::Equirectangular(1024, 512);
-  const Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
-  const Rigid3d far_pose = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
-  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
-  SynthesisOptions options = SmallOptions();
-  Map map;
-  std::vector<cv::Mat> images;
-  AddPanoramaKeyframes({near_pose, far_pose}, equirect, &map, &images);
+  SkyScene scene;
+  const Rigid3d &near_pose = scene.near_pose, &target = scene.target;
+  SynthesisOptions& options = scene.options;
+  Map& map = scene.map;
+  const Eigen::Vector3d &forward = scene.forward, &left = scene.left;
   // A 1 m x 1 m cluster 3 m ahead of panorama 0, 1-2 m above it (off the window borders).
-  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < 5; ++j) {
       MapPoint p;
@@ -541,7 +552,7 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
       map.points.push_back(p);
     }
   }
-  const auto sources = std::make_shared<KeyframeImages>(images);
+  const auto sources = std::make_shared<KeyframeImages>(scene.images);
   const Rigid3d cam_from_world = target.Inverse();
   // Whether a world point lies in window `rect`'s directions seen from `apex`.
   auto in_window = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& apex,
@@ -578,16 +589,11 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
   // checked over its column up to 80 degrees: from panorama 0 the roof line lies above some
   // windows, which come from panorama 1 (30 m behind) instead; windows the new view itself
   // sees under the far building's top come from the nearest panorama (0) whatever it sees.
-  const Camera equirect = Camera::Equirectangular(1024, 512);
-  const Rigid3d near_pose = WorldFromCamFromHeading(Eigen::Vector3d(0, 2, 1.2), 0.0);
-  const Rigid3d far_pose = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
-  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
-  SynthesisOptions options = SmallOptions();
-  Map map;
-  std::vector<cv::Mat> images;
-  AddPanoramaKeyframes({near_pose, far_pose}, equirect, &map, &images);
-  const Eigen::Vector3d forward = target.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+  SkyScene scene;
+  const Rigid3d &near_pose = scene.near_pose, &far_pose = scene.far_pose, &target = scene.target;
+  SynthesisOptions& options = scene.options;
+  Map& map = scene.map;
+  const Eigen::Vector3d &forward = scene.forward, &left = scene.left;
   auto add_point = [&](const Eigen::Vector3d& point) {
     MapPoint p;
     p.point_in_world = point;
@@ -601,7 +607,7 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
     add_point(target.translation + 40.0 * forward - (8.0 + 0.1 * i) * left +
               Eigen::Vector3d(0, 0, 26.0));
   }
-  const auto sources = std::make_shared<KeyframeImages>(images);
+  const auto sources = std::make_shared<KeyframeImages>(scene.images);
   const Rigid3d cam_from_world = target.Inverse();
   const Camera& camera = options.camera;
   // Whether a map point lies in the directions of `rect`'s columns between pixel rows `top`
