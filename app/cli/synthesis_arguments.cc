@@ -51,7 +51,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "0"},
       {"sky-column", "",
        "the nearby panoramas' check for map points covers the window's column up to 80 degrees "
-       "elevation; an empty window under map points takes the nearest panorama",
+       "elevation",
        ""},
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "

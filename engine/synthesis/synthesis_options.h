@@ -96,9 +96,7 @@ struct SynthesisOptions {
   // With sky_visibility_candidates: the directions checked are the window's column from the
   // window up to 80 degrees above the horizon, not the window alone. A sparse map has few
   // points on a facade but many on its roof line: a panorama that sees map points above the
-  // window's directions sees an object there that rises higher. And when the new viewpoint
-  // itself sees map points above the empty window, the window lies on such an object, and the
-  // nearest panorama (not the nearest free one) fills it.
+  // window's directions sees an object there that rises higher.
   bool sky_visibility_column = false;
   // With sky_visibility_candidates: when no candidate sees the directions free, the nearest
   // panorama's directions are turned upwards (5-degree steps, at most this many degrees)

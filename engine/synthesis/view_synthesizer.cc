@@ -625,23 +625,16 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         const int margin = options_.sky_visibility_margin_px;
         cv::Rect checked(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
         // sky_visibility_column: the directions up to kSkyColumnTopDeg above the horizon.
-        bool under_points = false;
         if (options_.sky_visibility_column) {
           const int top = std::min(
               checked.y,
               static_cast<int>(std::floor(cy - fy * std::tan(DegToRad(kSkyColumnTopDeg)))));
-          const cv::Rect above(r.x, top, r.width, r.y - top);
           checked = cv::Rect(checked.x, top, checked.width, checked.y + checked.height - top);
-          under_points = above.height > 0 &&
-                         index_.CountInside(Frustum::ForWindow(camera, world_from_cam, above,
-                                                               options_.near_m, options_.far_m),
-                                            1) > 0;
         }
         int panorama = nearest_panorama;
         int fewest = options_.sky_fewest_points ? kSkyPointCap : 1;
-        bool free = under_points;  // under map points: the nearest panorama, no search
-        for (std::size_t i = 0; i < (under_points ? 0 : panoramas_by_distance.size()); ++i) {
-          const int k = panoramas_by_distance[i];
+        bool free = false;
+        for (int k : panoramas_by_distance) {
           const Rigid3d at_panorama(world_from_cam.rotation, geometry[k].centre);
           const Frustum directions =
               Frustum::ForWindow(camera, at_panorama, checked, options_.near_m, options_.far_m);

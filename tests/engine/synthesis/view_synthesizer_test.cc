@@ -583,12 +583,11 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
 }
 
 TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
-  // As above, but no window's own directions hold a map point: a roof line 2.4-2.6 m above
-  // panorama 0, 3 m in front of it, and a tall building's top 40 m ahead to the right, above
-  // the new view's image. With sky_visibility_column an empty window above the horizon is
-  // checked over its column up to 80 degrees: from panorama 0 the roof line lies above some
-  // windows, which come from panorama 1 (30 m behind) instead; windows the new view itself
-  // sees under the far building's top come from the nearest panorama (0) whatever it sees.
+  // As above, but the map points are a roof line 2.4-2.6 m above panorama 0, 3 m in front of
+  // it, and a tall building's top 40 m ahead to the right, above the new view's image. With
+  // sky_visibility_column an empty window above the horizon is checked over its column up to
+  // 80 degrees: from panorama 0 the roof line lies above some windows whose own directions
+  // are free, which come from panorama 1 (30 m behind) instead.
   SkyScene scene;
   const Rigid3d &near_pose = scene.near_pose, &far_pose = scene.far_pose, &target = scene.target;
   SynthesisOptions& options = scene.options;
@@ -627,7 +626,7 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
     return false;
   };
   options.sky_visibility_candidates = 2;
-  int switched = 0, under_blocked = 0, checked = 0;
+  int switched = 0, checked = 0;
   for (const bool column : {false, true}) {
     options.sky_visibility_column = column;
     const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
@@ -637,33 +636,29 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
       const double sky = -1e9, top = w.rect.y - 0.5, bottom = w.rect.y + w.rect.height - 0.5;
       // Each decision with the directions shrunk and grown by a pixel: windows where they
       // differ are left out (a point on a border).
-      bool decided[5][2];
+      bool decided[4][2];  // near column, far column, near window, far window
       for (int g = 0; g < 2; ++g) {
         const double grow = g == 0 ? -1.0 : 1.0;
-        decided[0][g] = any_in(target.translation, w.rect, sky, top, grow);
-        decided[1][g] = any_in(near_pose.translation, w.rect, sky, bottom, grow);
-        decided[2][g] = any_in(far_pose.translation, w.rect, sky, bottom, grow);
-        decided[3][g] = any_in(near_pose.translation, w.rect, top, bottom, grow);
-        decided[4][g] = any_in(far_pose.translation, w.rect, top, bottom, grow);
+        decided[0][g] = any_in(near_pose.translation, w.rect, sky, bottom, grow);
+        decided[1][g] = any_in(far_pose.translation, w.rect, sky, bottom, grow);
+        decided[2][g] = any_in(near_pose.translation, w.rect, top, bottom, grow);
+        decided[3][g] = any_in(far_pose.translation, w.rect, top, bottom, grow);
       }
       bool ambiguous = false;
       for (const auto& d : decided) ambiguous |= d[0] != d[1];
       if (ambiguous) continue;
-      const bool under = decided[0][0];
-      const int by_window = decided[3][0] && !decided[4][0] ? 1 : 0;
-      const int by_column = under || !decided[1][0] || decided[2][0] ? 0 : 1;
+      const int by_window = decided[2][0] && !decided[3][0] ? 1 : 0;
+      const int by_column = decided[0][0] && !decided[1][0] ? 1 : 0;
       EXPECT_EQ(w.source_keyframe, column ? by_column : by_window)
           << "window " << w.rect.x << "," << w.rect.y << (column ? " (column)" : "");
       if (column) {
         ++checked;
         switched += by_column != by_window;
-        under_blocked += under && decided[1][0];
       }
     }
   }
   EXPECT_GT(checked, 50);
   EXPECT_GT(switched, 0);
-  EXPECT_GT(under_blocked, 0);
 }
 
 TEST(ViewSynthesizer, SkyLiftedAboveWhatTheOnlyPanoramaSees) {
