@@ -17,7 +17,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
-  if (args.Has("sky-column")) o.sky_visibility_column = true;
+  if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.sky_visibility_margin_px =
       static_cast<int>(args.GetInt("sky-margin", o.sky_visibility_margin_px));
@@ -49,9 +49,9 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"sky-margin", "PX",
        "the nearby panoramas' check for map points covers the window widened by PX on every side",
        "0"},
-      {"sky-column", "",
-       "the nearby panoramas' check for map points covers the window's column up to 80 degrees "
-       "elevation",
+      {"no-sky-column", "",
+       "the nearby panoramas' check for map points covers the window only, not its column up to "
+       "80 degrees elevation",
        ""},
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "

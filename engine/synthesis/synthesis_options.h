@@ -96,8 +96,9 @@ struct SynthesisOptions {
   // With sky_visibility_candidates: the directions checked are the window's column from the
   // window up to 80 degrees above the horizon, not the window alone. A sparse map has few
   // points on a facade but many on its roof line: a panorama that sees map points above the
-  // window's directions sees an object there that rises higher.
-  bool sky_visibility_column = false;
+  // window's directions sees an object there that rises higher (docs/modules/synthesis.md,
+  // "The third round": +3.1 points of highest-score rate over five seeds of the study).
+  bool sky_visibility_column = true;
   // With sky_visibility_candidates: when no candidate sees the directions free, the nearest
   // panorama's directions are turned upwards (5-degree steps, at most this many degrees)
   // until its window frustum holds no map point (rule sky_lifted): the new view sees nothing
@@ -132,7 +133,7 @@ struct SynthesisOptions {
 // planes at the mean point depth, the keyframe nearest to the patch, the 5-degree sky rule
 // for windows without points. kOurs is the best measured (docs/modules/synthesis.md): the
 // nearest surface of a window's points, the keyframe closest in direction with a clear line
-// of sight, and sky from a nearby panorama that sees the window's directions free of map
+// of sight, and sky from a nearby panorama that sees the window's column free of map
 // points. The defaults of SynthesisOptions are kOurs.
 enum class SynthesisMethod { kPaper, kOurs };
 const char* SynthesisMethodName(SynthesisMethod method);  // "paper", "ours"
