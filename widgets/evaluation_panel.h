@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/core/progress.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 class QLabel;
 class QPushButton;

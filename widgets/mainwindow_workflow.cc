@@ -29,7 +29,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/json_util.h"
-#include "engine/localization/route_folders.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/pipeline/generate_views.h"
 #include "engine/pipeline/project_export.h"
 #include "engine/route/placement.h"

@@ -9,9 +9,10 @@
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/io/project_file.h"
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_outputs.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_outputs.h"
 #include "engine/package/package_export.h"
+#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/package/route_package.h"
 #include "engine/route/route.h"
 

@@ -7,8 +7,8 @@
 #include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_outputs.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_outputs.h"
 
 namespace viewseq::cli {
 namespace {

@@ -9,7 +9,7 @@
 #include "app/cli/settings_arguments.h"
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
-#include "engine/localization/study.h"
+#include "engine/pipeline/study.h"
 
 namespace viewseq::cli {
 namespace {

@@ -9,7 +9,6 @@
 
 #include "engine/core/progress.h"
 #include "engine/geometry/camera.h"
-#include "engine/localization/experiment.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
 #include "engine/package/route_package.h"
@@ -47,12 +46,6 @@ inline constexpr std::string_view kPackageLocationModelsDir = "models/locations"
 // InputError naming what disagrees, CancelledError.
 RoutePackageContents BuildRoutePackageContents(const TrainedRoute& trained,
                                                const Progress& progress = {});
-
-// The trained parts of `method` from a complete experiment report, with its figures (Table I
-// column, recognition accuracy) as the evaluation. `source_map_id` is read from the report's
-// map folder when empty. Throws InputError when the report is incomplete or lacks the method.
-TrainedRoute TrainedRouteFromExperiment(const ExperimentReport& report, ViewMethod method,
-                                        std::string source_map_id = "");
 
 // Parses the Markov filter options a package carries (manifest "localization.filter"), with
 // the defaults for absent fields. Throws InputError naming `source` and the field.

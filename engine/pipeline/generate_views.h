@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/localization/route_folders.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/pipeline/pipeline_settings.h"
 #include "engine/route/route.h"
 

@@ -7,7 +7,7 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/io/json_util.h"
-#include "engine/localization/experiment_stages.h"
+#include "engine/pipeline/experiment_stages.h"
 
 namespace viewseq {
 namespace {

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/geometry/camera.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
 #include "engine/mapping/visual_odometry.h"
@@ -32,7 +32,7 @@ struct ViewSettings {
 
 // The settings of the experiment itself (Sec. V), beyond the modules' options: the seed, the
 // simulated acquisition, the recogniser's training images and the evaluation traversal. The
-// fields and their meaning are ExperimentOptions' (engine/localization/experiment.h).
+// fields and their meaning are ExperimentOptions' (engine/pipeline/experiment.h).
 struct ExperimentSettings {
   std::uint64_t seed = 1;
   bool quick = false;

@@ -14,6 +14,7 @@
 #include "engine/io/project_file.h"
 #include "engine/mapping/map_io.h"
 #include "engine/package/package_export.h"
+#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/package/package_signature.h"
 #include "engine/pipeline/pipeline_settings.h"
 #include "engine/route/placement.h"

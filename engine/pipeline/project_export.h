@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/progress.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 #include "engine/package/route_package.h"
 
 namespace viewseq {

@@ -19,7 +19,7 @@ if(TARGET viewseq_widgets)
 endif()
 
 add_executable(package_bench package_bench.cc)
-target_link_libraries(package_bench PRIVATE viewseq_package benchmark::benchmark)
+target_link_libraries(package_bench PRIVATE viewseq_pipeline benchmark::benchmark)
 viewseq_set_warnings(package_bench)
 
 add_executable(synthesis_bench synthesis_bench.cc)

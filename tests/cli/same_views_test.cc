@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/json_util.h"
-#include "engine/localization/experiment_stages.h"
-#include "engine/localization/route_folders.h"
+#include "engine/pipeline/experiment_stages.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/mapping/map_io.h"
 #include "engine/pipeline/generate_views.h"
 #include "engine/pipeline/pipeline_settings.h"

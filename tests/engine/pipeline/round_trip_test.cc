@@ -13,10 +13,11 @@
 
 #include "engine/core/rng.h"
 #include "engine/io/project_file.h"
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_data.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_data.h"
 #include "engine/package/navigation_run.h"
 #include "engine/package/package_export.h"
+#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/package/route_navigator.h"
 #include "engine/package/route_package.h"
 #include "engine/pipeline/project_export.h"

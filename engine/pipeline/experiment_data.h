@@ -9,7 +9,7 @@
 
 #include "engine/core/progress.h"
 #include "engine/geometry/camera.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 // The part of the experiment shared by RunExperiment and EvaluateRoute: everything after the
 // images exist. Private to the localization module.

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_data.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_data.h"
 #include "engine/synthesis/view_synthesizer.h"
 #include "engine/world/renderer.h"
 #include "engine/world/scene.h"

@@ -1,4 +1,4 @@
-#include "engine/localization/study_views.h"
+#include "engine/pipeline/study_views.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "engine/localization/experiment_outputs.h"
+#include "engine/pipeline/experiment_outputs.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "engine/localization/study.h"
+#include "engine/pipeline/study.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,10 +17,10 @@
 #include "engine/core/rng.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/dataset_io.h"
-#include "engine/localization/experiment_data.h"
-#include "engine/localization/experiment_outputs.h"
-#include "engine/localization/experiment_stages.h"
-#include "engine/localization/study_views.h"
+#include "engine/pipeline/experiment_data.h"
+#include "engine/pipeline/experiment_outputs.h"
+#include "engine/pipeline/experiment_stages.h"
+#include "engine/pipeline/study_views.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_synthesizer.h"

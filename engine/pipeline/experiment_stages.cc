@@ -1,4 +1,4 @@
-#include "engine/localization/experiment_stages.h"
+#include "engine/pipeline/experiment_stages.h"
 
 #include <algorithm>
 #include <array>

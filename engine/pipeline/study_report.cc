@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
-#include "engine/localization/study.h"
+#include "engine/pipeline/study.h"
 
 namespace viewseq {
 namespace {

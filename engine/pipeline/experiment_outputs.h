@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 namespace viewseq {
 

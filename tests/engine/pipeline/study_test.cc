@@ -1,4 +1,4 @@
-#include "engine/localization/study.h"
+#include "engine/pipeline/study.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "engine/localization/route_folders.h"
+#include "engine/pipeline/route_folders.h"
 
 #include <atomic>
 #include <cstdio>
@@ -13,8 +13,8 @@
 #include "engine/core/rng.h"
 #include "engine/io/atomic_file.h"
 #include "engine/io/dataset_io.h"
-#include "engine/localization/experiment_data.h"
-#include "engine/localization/experiment_stages.h"
+#include "engine/pipeline/experiment_data.h"
+#include "engine/pipeline/experiment_stages.h"
 #include "engine/mapping/map_io.h"
 #include "engine/route/placement.h"
 #include "engine/synthesis/route_views.h"

@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "engine/core/progress.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 namespace viewseq {
 

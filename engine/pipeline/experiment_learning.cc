@@ -11,8 +11,8 @@
 #include "engine/core/log.h"
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_data.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_data.h"
 
 namespace viewseq {
 namespace {

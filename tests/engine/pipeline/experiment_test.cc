@@ -1,4 +1,4 @@
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
-#include "engine/localization/experiment_outputs.h"
+#include "engine/pipeline/experiment_outputs.h"
 #include "engine/route/route.h"
 
 namespace viewseq {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "engine/core/progress.h"
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 #include "engine/route/route.h"
 
 namespace viewseq {

@@ -4,8 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/error.h"
-#include "engine/localization/experiment.h"
-#include "engine/localization/experiment_data.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/experiment_data.h"
 
 namespace viewseq {
 namespace {

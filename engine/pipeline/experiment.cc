@@ -1,4 +1,4 @@
-#include "engine/localization/experiment.h"
+#include "engine/pipeline/experiment.h"
 
 #include <algorithm>
 #include <array>
@@ -18,8 +18,8 @@
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
 #include "engine/io/dataset_io.h"
-#include "engine/localization/experiment_data.h"
-#include "engine/localization/experiment_stages.h"
+#include "engine/pipeline/experiment_data.h"
+#include "engine/pipeline/experiment_stages.h"
 #include "engine/mapping/map_io.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/recognition/training_set.h"
