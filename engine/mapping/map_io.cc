@@ -7,6 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/camera_json.h"
 #include "engine/io/json_util.h"
 #include "engine/io/ply_io.h"
 #include "engine/io/trajectory_io.h"
@@ -17,40 +18,6 @@ namespace {
 constexpr int kMapFormatVersion = 1;
 constexpr const char* kPlyHeaderStart =
     "ply\nformat binary_little_endian 1.0\ncomment viewseq map points\n";
-
-nlohmann::json CameraToJson(const Camera& camera) {
-  nlohmann::json j = {
-      {"model", camera.model() == CameraModel::kEquirectangular ? "equirectangular" : "pinhole"},
-      {"width", camera.width()},
-      {"height", camera.height()}};
-  if (camera.model() == CameraModel::kPinhole) {
-    j["fx"] = camera.fx();
-    j["fy"] = camera.fy();
-    j["cx"] = camera.cx();
-    j["cy"] = camera.cy();
-    j["k1"] = camera.k1();
-    j["k2"] = camera.k2();
-    j["p1"] = camera.p1();
-    j["p2"] = camera.p2();
-  }
-  j["description"] = camera.ToString();
-  return j;
-}
-
-Camera CameraFromJson(const JsonView& view) {
-  const std::string model = view.String("model");
-  const int width = view.Int("width");
-  const int height = view.Int("height");
-  if (width <= 0 || height <= 0) view.Fail("width", "image size must be positive");
-  if (model == "equirectangular") return Camera::Equirectangular(width, height);
-  if (model != "pinhole") view.Fail("model", "must be 'pinhole' or 'equirectangular'");
-  Camera camera = Camera::Pinhole(width, height, view.Double("fx"), view.Double("fy"),
-                                  view.Double("cx"), view.Double("cy"));
-  const double k1 = view.DoubleOr("k1", 0), k2 = view.DoubleOr("k2", 0);
-  const double p1 = view.DoubleOr("p1", 0), p2 = view.DoubleOr("p2", 0);
-  if (k1 != 0 || k2 != 0 || p1 != 0 || p2 != 0) camera = camera.WithDistortion(k1, k2, p1, p2);
-  return camera;
-}
 
 nlohmann::json PoseToJson(const Rigid3d& pose) {
   return {{"qw", pose.rotation.w()},   {"qx", pose.rotation.x()},    {"qy", pose.rotation.y()},

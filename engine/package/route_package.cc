@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/io/camera_json.h"
+#include "engine/io/json_util.h"
 #include "engine/package/package_signature.h"
 #include "engine/package/sha256.h"
 #include "engine/package/zip_archive.h"
@@ -17,78 +19,23 @@ namespace {
 
 using nlohmann::json;
 
-// Field access with errors that name the manifest and the field path.
-class Fields {
- public:
-  Fields(const json& object, std::string source, std::string path)
-      : object_(object), source_(std::move(source)), path_(std::move(path)) {
-    if (!object_.is_object()) Fail(path_.empty() ? "manifest" : path_, "must be an object");
+// An integer field of at least `min_value` (and at most 10^9: counts and sizes of a package).
+int IntAtLeast(const JsonView& view, const std::string& key, int min_value) {
+  const int number = view.Int(key);
+  if (number < min_value || number > 1000000000) {
+    view.Fail(key, "must be an integer of at least " + std::to_string(min_value));
   }
+  return number;
+}
 
-  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
-    throw InputError(source_, 0, field, problem);
-  }
-  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  bool Has(const std::string& key) const { return object_.contains(key); }
-
-  const json& Raw(const std::string& key) const {
-    auto it = object_.find(key);
-    if (it == object_.end()) Fail(Path(key), "is missing");
-    return *it;
-  }
-  std::string String(const std::string& key) const {
-    const json& value = Raw(key);
-    if (!value.is_string()) Fail(Path(key), "must be a string");
-    return value.get<std::string>();
-  }
-  double Number(const std::string& key) const {
-    const json& value = Raw(key);
-    if (!value.is_number()) Fail(Path(key), "must be a number");
-    const double number = value.get<double>();
-    if (!std::isfinite(number)) Fail(Path(key), "must be finite");
-    return number;
-  }
-  int Int(const std::string& key, int min_value = 0) const {
-    const json& value = Raw(key);
-    if (!value.is_number_integer()) Fail(Path(key), "must be an integer");
-    const long long number = value.get<long long>();
-    if (number < min_value || number > 1000000000) {
-      Fail(Path(key), "must be an integer of at least " + std::to_string(min_value));
-    }
-    return static_cast<int>(number);
-  }
-  bool Bool(const std::string& key) const {
-    const json& value = Raw(key);
-    if (!value.is_boolean()) Fail(Path(key), "must be true or false");
-    return value.get<bool>();
-  }
-  const json& Array(const std::string& key) const {
-    const json& value = Raw(key);
-    if (!value.is_array()) Fail(Path(key), "must be an array");
-    return value;
-  }
-  Fields Object(const std::string& key) const { return Fields(Raw(key), source_, Path(key)); }
-  std::vector<double> Numbers(const std::string& key, std::size_t expected_size) const {
-    const json& array = Array(key);
-    if (expected_size && array.size() != expected_size) {
-      Fail(Path(key), "must hold " + std::to_string(expected_size) + " numbers");
-    }
-    std::vector<double> numbers;
-    for (const json& value : array) {
-      if (!value.is_number() || !std::isfinite(value.get<double>())) {
-        Fail(Path(key), "must hold finite numbers only");
-      }
-      numbers.push_back(value.get<double>());
-    }
-    return numbers;
-  }
-  const std::string& source() const { return source_; }
-
- private:
-  const json& object_;
-  std::string source_;
-  std::string path_;
-};
+// An array of exactly `size` finite numbers.
+std::vector<double> Numbers(const JsonView& view, const std::string& key, std::size_t size) {
+  const JsonView array = view.Array(key);
+  if (array.size() != size) view.Fail(key, "must hold " + std::to_string(size) + " numbers");
+  std::vector<double> numbers;
+  for (std::size_t i = 0; i < size; ++i) numbers.push_back(array.DoubleAt(i));
+  return numbers;
+}
 
 std::string NowUtc() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -99,42 +46,10 @@ std::string NowUtc() {
   return text;
 }
 
-json CameraToJson(const Camera& camera) {
-  json j;
-  j["model"] = camera.model() == CameraModel::kPinhole ? "pinhole" : "equirectangular";
-  j["width"] = camera.width();
-  j["height"] = camera.height();
-  if (camera.model() == CameraModel::kPinhole) {
-    j["fx"] = camera.fx();
-    j["fy"] = camera.fy();
-    j["cx"] = camera.cx();
-    j["cy"] = camera.cy();
-    j["distortion_k1_k2_p1_p2"] = {camera.k1(), camera.k2(), camera.p1(), camera.p2()};
-  }
-  j["spec"] = camera.ToString();
-  return j;
-}
-
-Camera CameraFromJson(const Fields& f) {
-  const std::string model = f.String("model");
-  const int width = f.Int("width", 1);
-  const int height = f.Int("height", 1);
-  if (model == "equirectangular") return Camera::Equirectangular(width, height);
-  if (model != "pinhole") f.Fail(f.Path("model"), "must be 'pinhole' or 'equirectangular'");
-  const double fx = f.Number("fx"), fy = f.Number("fy");
-  if (fx <= 0 || fy <= 0) f.Fail(f.Path("fx"), "focal lengths must be positive");
-  Camera camera = Camera::Pinhole(width, height, fx, fy, f.Number("cx"), f.Number("cy"));
-  if (f.Has("distortion_k1_k2_p1_p2")) {
-    const auto d = f.Numbers("distortion_k1_k2_p1_p2", 4);
-    camera = camera.WithDistortion(d[0], d[1], d[2], d[3]);
-  }
-  return camera;
-}
-
-std::string CheckedName(const Fields& f, const std::string& key) {
-  const std::string name = f.String(key);
+std::string CheckedName(const JsonView& view, const std::string& key) {
+  const std::string name = view.String(key);
   if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
-    f.Fail(f.Path(key), "'" + name + "' is not a safe relative file name inside the package");
+    view.Fail(key, "'" + name + "' is not a safe relative file name inside the package");
   }
   return name;
 }
@@ -207,7 +122,8 @@ json ManifestToJson(const RoutePackageManifest& m) {
 }
 
 RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) {
-  const Fields f(j, source, "");
+  const JsonView f(j, source);
+  if (!f.IsObject()) f.Fail("the manifest must be an object");
   RoutePackageManifest m;
   m.format_name = f.String("format");
   if (m.format_name != kRoutePackageFormatName) {
@@ -233,44 +149,44 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
   }
   m.created_utc = f.String("created_utc");
   m.generator = f.String("generator");
-  const Fields route = f.Object("route");
+  const JsonView route = f.Object("route");
   m.route_name = route.String("name");
-  for (const json& p : route.Array("polyline_xy_m")) {
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      f.Fail("route.polyline_xy_m", "must hold [x, y] pairs");
-    }
-    m.route_polyline.emplace_back(p[0].get<double>(), p[1].get<double>());
-    if (!m.route_polyline.back().allFinite()) f.Fail("route.polyline_xy_m", "must be finite");
+  const JsonView polyline = route.Array("polyline_xy_m");
+  for (std::size_t i = 0; i < polyline.size(); ++i) {
+    const JsonView p = polyline.At(i);
+    if (!p.IsArray() || p.size() != 2) p.Fail("must be an [x, y] pair");
+    m.route_polyline.emplace_back(p.DoubleAt(0), p.DoubleAt(1));
   }
-  const json& locations = f.Array("locations");
-  if (locations.empty()) f.Fail("locations", "a package needs at least one location");
+  const JsonView locations = f.Array("locations");
+  if (locations.size() == 0) f.Fail("locations", "a package needs at least one location");
   for (std::size_t i = 0; i < locations.size(); ++i) {
-    const Fields l(locations[i], source, "locations[" + std::to_string(i) + "]");
+    const JsonView l = locations.At(i);
+    if (!l.IsObject()) l.Fail("must be an object");
     PackageLocation location;
-    location.id = l.Int("id");
+    location.id = IntAtLeast(l, "id", 0);
     if (location.id != static_cast<int>(i)) {
-      l.Fail(l.Path("id"), "must be " + std::to_string(i) + " (ids are 0..n-1 in route order)");
+      l.Fail("id", "must be " + std::to_string(i) + " (ids are 0..n-1 in route order)");
     }
     location.name = l.String("name");
-    location.position_index = l.Int("position_index");
-    const Fields pose = l.Object("world_from_cam");
-    const auto t = pose.Numbers("translation", 3);
-    const auto q = pose.Numbers("rotation_xyzw", 4);
+    location.position_index = IntAtLeast(l, "position_index", 0);
+    const JsonView pose = l.Object("world_from_cam");
+    const auto t = Numbers(pose, "translation", 3);
+    const auto q = Numbers(pose, "rotation_xyzw", 4);
     const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
     if (std::abs(rotation.norm() - 1.0) > 1e-3) {
-      pose.Fail(pose.Path("rotation_xyzw"), "must be a unit quaternion");
+      pose.Fail("rotation_xyzw", "must be a unit quaternion");
     }
     location.world_from_cam = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
-    location.heading_rad = l.Number("heading_rad");
-    location.distance_along_route_m = l.Number("distance_along_route_m");
+    location.heading_rad = l.Double("heading_rad");
+    location.distance_along_route_m = l.Double("distance_along_route_m");
     location.at_turn = l.Bool("at_turn");
-    const json& views = l.Array("views");
+    const JsonView views = l.Array("views");
     for (std::size_t v = 0; v < views.size(); ++v) {
-      const std::string field = l.Path("views[" + std::to_string(v) + "]");
-      if (!views[v].is_string()) l.Fail(field, "must be a file name");
-      const std::string name = views[v].get<std::string>();
+      const JsonView view = views.At(v);
+      if (!view.value().is_string()) view.Fail("must be a file name");
+      const std::string name = view.AsString();
       if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
-        l.Fail(field, "'" + name + "' is not a safe relative file name inside the package");
+        view.Fail("'" + name + "' is not a safe relative file name inside the package");
       }
       location.view_files.push_back(name);
     }
@@ -278,65 +194,63 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
     m.locations.push_back(std::move(location));
   }
   m.camera = CameraFromJson(f.Object("camera"));
-  const Fields grid = f.Object("window_grid");
-  m.window_grid.image_width = grid.Int("image_width", 1);
-  m.window_grid.image_height = grid.Int("image_height", 1);
-  m.window_grid.cols = grid.Int("cols", 1);
-  m.window_grid.rows = grid.Int("rows", 1);
-  m.window_grid.window_width_px = grid.Int("window_width_px", 1);
-  m.window_grid.window_height_px = grid.Int("window_height_px", 1);
-  const json& classes = f.Array("object_classes");
+  const JsonView grid = f.Object("window_grid");
+  m.window_grid.image_width = IntAtLeast(grid, "image_width", 1);
+  m.window_grid.image_height = IntAtLeast(grid, "image_height", 1);
+  m.window_grid.cols = IntAtLeast(grid, "cols", 1);
+  m.window_grid.rows = IntAtLeast(grid, "rows", 1);
+  m.window_grid.window_width_px = IntAtLeast(grid, "window_width_px", 1);
+  m.window_grid.window_height_px = IntAtLeast(grid, "window_height_px", 1);
+  const JsonView classes = f.Array("object_classes");
   for (std::size_t i = 0; i < classes.size(); ++i) {
-    const Fields c(classes[i], source, "object_classes[" + std::to_string(i) + "]");
-    const int id = c.Int("id", 1);
+    const JsonView c = classes.At(i);
+    const int id = IntAtLeast(c, "id", 1);
     const std::string name = c.String("name");
     const auto by_name = ObjectClassFromName(name);
     if (!by_name || static_cast<int>(*by_name) != id || *by_name == ObjectClass::kVoid) {
-      c.Fail(c.Path("name"), "'" + name + "' with id " + std::to_string(id) +
-                                 " is not an object class of this reader");
+      c.Fail("name", "'" + name + "' with id " + std::to_string(id) +
+                         " is not an object class of this reader");
     }
     m.object_classes.push_back(*by_name);
   }
-  const Fields scaling = f.Object("feature_scaling");
-  m.feature_scaling.target_lower = scaling.Number("target_lower");
-  m.feature_scaling.target_upper = scaling.Number("target_upper");
+  const JsonView scaling = f.Object("feature_scaling");
+  m.feature_scaling.target_lower = scaling.Double("target_lower");
+  m.feature_scaling.target_upper = scaling.Double("target_upper");
   if (!(m.feature_scaling.target_lower < m.feature_scaling.target_upper)) {
-    scaling.Fail(scaling.Path("target_upper"), "must exceed target_lower");
+    scaling.Fail("target_upper", "must exceed target_lower");
   }
-  const json& features = scaling.Array("features");
+  const JsonView features = scaling.Array("features");
   for (std::size_t i = 0; i < features.size(); ++i) {
-    const Fields feature(features[i], source,
-                         "feature_scaling.features[" + std::to_string(i) + "]");
+    const JsonView feature = features.At(i);
     m.feature_scaling.feature_names.push_back(feature.String("name"));
-    m.feature_scaling.lower.push_back(feature.Number("lower"));
-    m.feature_scaling.upper.push_back(feature.Number("upper"));
+    m.feature_scaling.lower.push_back(feature.Double("lower"));
+    m.feature_scaling.upper.push_back(feature.Double("upper"));
     if (m.feature_scaling.upper.back() < m.feature_scaling.lower.back()) {
-      feature.Fail(feature.Path("upper"), "must not be below lower");
+      feature.Fail("upper", "must not be below lower");
     }
   }
   m.object_model_file = CheckedName(f, "object_model");
-  m.location_feature_dim = f.Int("location_feature_dim", 1);
+  m.location_feature_dim = IntAtLeast(f, "location_feature_dim", 1);
   m.view_method = f.String("view_method");
   m.source_map_id = f.String("source_map_id");
-  m.localization = f.Raw("localization");
-  if (!m.localization.is_object()) f.Fail("localization", "must be an object");
-  m.evaluation = f.Raw("evaluation");
+  m.localization = f.Object("localization").value();
+  // "evaluation" must be present; null when the package carries no figures.
+  if (!j.contains("evaluation")) f.Fail("evaluation", "is missing");
+  m.evaluation = j["evaluation"];
   if (!m.evaluation.is_null() && !m.evaluation.is_object()) {
     f.Fail("evaluation", "must be an object or null");
   }
-  const Fields files = f.Object("files");
-  for (const auto& [name, value] : f.Raw("files").items()) {
-    const std::string field = "files." + name;
+  const JsonView files = f.Object("files");
+  for (const auto& [name, value] : files.value().items()) {
     if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
-      f.Fail(field, "'" + name + "' is not a safe relative file name inside the package");
+      files.Fail(name, "'" + name + "' is not a safe relative file name inside the package");
     }
-    if (name == kRoutePackageManifestName) f.Fail(field, "the manifest cannot list itself");
-    const Fields entry(value, source, field);
+    if (name == kRoutePackageManifestName) files.Fail(name, "the manifest cannot list itself");
+    const JsonView entry = files.Object(name);
     const std::string sha = entry.String("sha256");
-    if (!IsSha256Hex(sha)) entry.Fail(entry.Path("sha256"), "must be 64 lowercase hex digits");
+    if (!IsSha256Hex(sha)) entry.Fail("sha256", "must be 64 lowercase hex digits");
     m.checksums[name] = sha;
   }
-  (void)files;
   return m;
 }
 

@@ -27,7 +27,7 @@ inline constexpr std::string_view kRoutePackageFormatName = "viewseq-route";
 // Versioning rule: readers accept every package of their major version (minor versions only
 // add optional fields, which older readers ignore) and refuse any other major version.
 inline constexpr int kRoutePackageVersionMajor = 1;
-inline constexpr int kRoutePackageVersionMinor = 0;
+inline constexpr int kRoutePackageVersionMinor = 1;
 inline constexpr std::string_view kRoutePackageManifestName = "manifest.json";
 inline constexpr std::string_view kRoutePackageReadmeName = "README.txt";
 
