@@ -59,6 +59,78 @@ int LineOfOffset(std::string_view text, std::size_t offset) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
 }
 
+// One entry of the manifest's "locations", the index-th.
+PackageLocation LocationFromJson(const JsonView& l, std::size_t index) {
+  if (!l.IsObject()) l.Fail("must be an object");
+  PackageLocation location;
+  location.id = IntAtLeast(l, "id", 0);
+  if (location.id != static_cast<int>(index)) {
+    l.Fail("id", "must be " + std::to_string(index) + " (ids are 0..n-1 in route order)");
+  }
+  location.name = l.String("name");
+  location.position_index = IntAtLeast(l, "position_index", 0);
+  const JsonView pose = l.Object("world_from_cam");
+  const auto t = Numbers(pose, "translation", 3);
+  const auto q = Numbers(pose, "rotation_xyzw", 4);
+  const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
+  if (std::abs(rotation.norm() - 1.0) > 1e-3) {
+    pose.Fail("rotation_xyzw", "must be a unit quaternion");
+  }
+  location.world_from_cam = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
+  location.heading_rad = l.Double("heading_rad");
+  location.distance_along_route_m = l.Double("distance_along_route_m");
+  location.at_turn = l.Bool("at_turn");
+  const JsonView views = l.Array("views");
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const JsonView view = views.At(v);
+    if (!view.value().is_string()) view.Fail("must be a file name");
+    const std::string name = view.AsString();
+    if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
+      view.Fail("'" + name + "' is not a safe relative file name inside the package");
+    }
+    location.view_files.push_back(name);
+  }
+  location.model_file = CheckedName(l, "model");
+  return location;
+}
+
+// The manifest's "files": entry name -> SHA-256 of every entry but the manifest.
+std::map<std::string, std::string> ChecksumsFromJson(const JsonView& files) {
+  std::map<std::string, std::string> checksums;
+  for (const auto& [name, value] : files.value().items()) {
+    if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
+      files.Fail(name, "'" + name + "' is not a safe relative file name inside the package");
+    }
+    if (name == kRoutePackageManifestName) files.Fail(name, "the manifest cannot list itself");
+    const JsonView entry = files.Object(name);
+    const std::string sha = entry.String("sha256");
+    if (!IsSha256Hex(sha)) entry.Fail("sha256", "must be 64 lowercase hex digits");
+    checksums[name] = sha;
+  }
+  return checksums;
+}
+
+// The manifest's "feature_scaling": the recogniser's per-feature bounds.
+PackageFeatureScaling FeatureScalingFromJson(const JsonView& scaling) {
+  PackageFeatureScaling s;
+  s.target_lower = scaling.Double("target_lower");
+  s.target_upper = scaling.Double("target_upper");
+  if (!(s.target_lower < s.target_upper)) {
+    scaling.Fail("target_upper", "must exceed target_lower");
+  }
+  const JsonView features = scaling.Array("features");
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const JsonView feature = features.At(i);
+    s.feature_names.push_back(feature.String("name"));
+    s.lower.push_back(feature.Double("lower"));
+    s.upper.push_back(feature.Double("upper"));
+    if (s.upper.back() < s.lower.back()) {
+      feature.Fail("upper", "must not be below lower");
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 json ManifestToJson(const RoutePackageManifest& m) {
@@ -160,38 +232,7 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
   const JsonView locations = f.Array("locations");
   if (locations.size() == 0) f.Fail("locations", "a package needs at least one location");
   for (std::size_t i = 0; i < locations.size(); ++i) {
-    const JsonView l = locations.At(i);
-    if (!l.IsObject()) l.Fail("must be an object");
-    PackageLocation location;
-    location.id = IntAtLeast(l, "id", 0);
-    if (location.id != static_cast<int>(i)) {
-      l.Fail("id", "must be " + std::to_string(i) + " (ids are 0..n-1 in route order)");
-    }
-    location.name = l.String("name");
-    location.position_index = IntAtLeast(l, "position_index", 0);
-    const JsonView pose = l.Object("world_from_cam");
-    const auto t = Numbers(pose, "translation", 3);
-    const auto q = Numbers(pose, "rotation_xyzw", 4);
-    const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
-    if (std::abs(rotation.norm() - 1.0) > 1e-3) {
-      pose.Fail("rotation_xyzw", "must be a unit quaternion");
-    }
-    location.world_from_cam = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
-    location.heading_rad = l.Double("heading_rad");
-    location.distance_along_route_m = l.Double("distance_along_route_m");
-    location.at_turn = l.Bool("at_turn");
-    const JsonView views = l.Array("views");
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      const JsonView view = views.At(v);
-      if (!view.value().is_string()) view.Fail("must be a file name");
-      const std::string name = view.AsString();
-      if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
-        view.Fail("'" + name + "' is not a safe relative file name inside the package");
-      }
-      location.view_files.push_back(name);
-    }
-    location.model_file = CheckedName(l, "model");
-    m.locations.push_back(std::move(location));
+    m.locations.push_back(LocationFromJson(locations.At(i), i));
   }
   m.camera = CameraFromJson(f.Object("camera"));
   const JsonView grid = f.Object("window_grid");
@@ -213,22 +254,7 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
     }
     m.object_classes.push_back(*by_name);
   }
-  const JsonView scaling = f.Object("feature_scaling");
-  m.feature_scaling.target_lower = scaling.Double("target_lower");
-  m.feature_scaling.target_upper = scaling.Double("target_upper");
-  if (!(m.feature_scaling.target_lower < m.feature_scaling.target_upper)) {
-    scaling.Fail("target_upper", "must exceed target_lower");
-  }
-  const JsonView features = scaling.Array("features");
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    const JsonView feature = features.At(i);
-    m.feature_scaling.feature_names.push_back(feature.String("name"));
-    m.feature_scaling.lower.push_back(feature.Double("lower"));
-    m.feature_scaling.upper.push_back(feature.Double("upper"));
-    if (m.feature_scaling.upper.back() < m.feature_scaling.lower.back()) {
-      feature.Fail("upper", "must not be below lower");
-    }
-  }
+  m.feature_scaling = FeatureScalingFromJson(f.Object("feature_scaling"));
   m.object_model_file = CheckedName(f, "object_model");
   m.location_feature_dim = IntAtLeast(f, "location_feature_dim", 1);
   m.view_method = f.String("view_method");
@@ -240,17 +266,7 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
   if (!m.evaluation.is_null() && !m.evaluation.is_object()) {
     f.Fail("evaluation", "must be an object or null");
   }
-  const JsonView files = f.Object("files");
-  for (const auto& [name, value] : files.value().items()) {
-    if (!IsSafeArchiveEntryName(name) || name.back() == '/') {
-      files.Fail(name, "'" + name + "' is not a safe relative file name inside the package");
-    }
-    if (name == kRoutePackageManifestName) files.Fail(name, "the manifest cannot list itself");
-    const JsonView entry = files.Object(name);
-    const std::string sha = entry.String("sha256");
-    if (!IsSha256Hex(sha)) entry.Fail("sha256", "must be 64 lowercase hex digits");
-    m.checksums[name] = sha;
-  }
+  m.checksums = ChecksumsFromJson(f.Object("files"));
   return m;
 }
 

@@ -13,8 +13,8 @@ Camera RoundTrip(const Camera& camera) {
 }
 
 TEST(CameraJson, RoundTripsPinholeWithDistortionAndEquirectangular) {
-  const Camera pinhole =
-      Camera::Pinhole(640, 480, 500.5, 501.25, 319.5, 239.75).WithDistortion(-0.1, 0.02, 1e-3, -2e-3);
+  const Camera pinhole = Camera::Pinhole(640, 480, 500.5, 501.25, 319.5, 239.75)
+                             .WithDistortion(-0.1, 0.02, 1e-3, -2e-3);
   EXPECT_TRUE(RoundTrip(pinhole) == pinhole);
   const Camera panorama = Camera::Equirectangular(1024, 512);
   EXPECT_TRUE(RoundTrip(panorama) == panorama);
@@ -24,9 +24,10 @@ TEST(CameraJson, RoundTripsPinholeWithDistortionAndEquirectangular) {
 }
 
 TEST(CameraJson, ReadsTheDistortionArrayOfOlderPackages) {
-  const nlohmann::json j = {{"model", "pinhole"}, {"width", 320},  {"height", 240},
-                            {"fx", 250.0},        {"fy", 250.0},   {"cx", 159.5},
-                            {"cy", 119.5},        {"spec", "old"}, {"distortion_k1_k2_p1_p2", {0.1, 0.0, 0.0, 0.0}}};
+  const nlohmann::json j = {
+      {"model", "pinhole"}, {"width", 320},  {"height", 240},
+      {"fx", 250.0},        {"fy", 250.0},   {"cx", 159.5},
+      {"cy", 119.5},        {"spec", "old"}, {"distortion_k1_k2_p1_p2", {0.1, 0.0, 0.0, 0.0}}};
   const Camera camera = CameraFromJson(JsonView(j, "manifest.json", "camera"));
   EXPECT_DOUBLE_EQ(camera.k1(), 0.1);
   EXPECT_TRUE(camera.HasDistortion());
