@@ -29,9 +29,9 @@
 
 #include "engine/core/error.h"
 #include "engine/io/json_util.h"
-#include "engine/pipeline/route_folders.h"
 #include "engine/pipeline/generate_views.h"
 #include "engine/pipeline/project_export.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 #include "widgets/evaluation_panel.h"

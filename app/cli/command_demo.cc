@@ -9,11 +9,11 @@
 #include "engine/core/error.h"
 #include "engine/io/output_guard.h"
 #include "engine/io/project_file.h"
+#include "engine/package/package_export.h"
+#include "engine/package/route_package.h"
 #include "engine/pipeline/experiment.h"
 #include "engine/pipeline/experiment_outputs.h"
-#include "engine/package/package_export.h"
 #include "engine/pipeline/trained_route_from_experiment.h"
-#include "engine/package/route_package.h"
 #include "engine/route/route.h"
 
 namespace viewseq::cli {

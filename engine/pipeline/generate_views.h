@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/pipeline/route_folders.h"
 #include "engine/pipeline/pipeline_settings.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/route/route.h"
 
 namespace viewseq {

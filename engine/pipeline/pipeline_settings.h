@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/geometry/camera.h"
-#include "engine/pipeline/experiment.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
 #include "engine/mapping/visual_odometry.h"
+#include "engine/pipeline/experiment.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/recognition/window_features.h"
 #include "engine/route/placement.h"

@@ -14,9 +14,9 @@
 #include "engine/io/project_file.h"
 #include "engine/mapping/map_io.h"
 #include "engine/package/package_export.h"
-#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/package/package_signature.h"
 #include "engine/pipeline/pipeline_settings.h"
+#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
 

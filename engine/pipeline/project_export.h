@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/progress.h"
-#include "engine/pipeline/experiment.h"
 #include "engine/package/route_package.h"
+#include "engine/pipeline/experiment.h"
 
 namespace viewseq {
 

@@ -8,12 +8,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/pipeline/experiment.h"
 #include "engine/package/navigation_run.h"
 #include "engine/package/package_export.h"
-#include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/package/route_navigator.h"
 #include "engine/package/route_package.h"
+#include "engine/pipeline/experiment.h"
+#include "engine/pipeline/trained_route_from_experiment.h"
 
 namespace viewseq {
 namespace {

@@ -9,11 +9,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/json_util.h"
-#include "engine/pipeline/experiment_stages.h"
-#include "engine/pipeline/route_folders.h"
 #include "engine/mapping/map_io.h"
+#include "engine/pipeline/experiment_stages.h"
 #include "engine/pipeline/generate_views.h"
 #include "engine/pipeline/pipeline_settings.h"
+#include "engine/pipeline/route_folders.h"
 #include "engine/route/placement.h"
 #include "engine/synthesis/scaling_synthesizer.h"
 #include "engine/synthesis/view_synthesizer.h"
