@@ -2,17 +2,11 @@
 
 #include <QUndoCommand>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
-#include "engine/io/atomic_file.h"
 #include "engine/route/placement.h"
 #include "engine/route/route.h"
-#include "widgets/studio_project.h"
 
 namespace viewseq::widgets {
 namespace {
@@ -285,74 +279,58 @@ std::vector<SceneRoute> RouteDocument::SceneRoutes() const {
   return out;
 }
 
-std::vector<StudioRoute> ReadRoutesJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot open routes file " + path);
-  nlohmann::json json;
-  try {
-    in >> json;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, 0, "json", e.what());
-  }
-  return RoutesFromJson(json, path);
+StoredRoute ToStoredRoute(const StudioRoute& r) {
+  StoredRoute s;
+  s.id = r.id;
+  s.route.name = r.name.toStdString();
+  s.route.vertices = r.vertices;
+  s.spacing_m = r.spacing_m;
+  s.visible = r.visible;
+  s.editable = r.editable;
+  return s;
 }
 
-void WriteRoutesJson(const std::string& path, const std::vector<StudioRoute>& routes) {
-  WriteFileAtomically(path, RoutesToJson(routes).dump(2) + "\n");
+StudioRoute FromStoredRoute(const StoredRoute& s) {
+  StudioRoute r;
+  r.id = s.id;
+  r.name = QString::fromStdString(s.route.name);
+  r.vertices = s.route.vertices;
+  r.spacing_m = s.spacing_m;
+  r.visible = s.visible;
+  r.editable = s.editable;
+  return r;
 }
 
-std::vector<StudioRoute> ReadRoutesCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot open routes file " + path);
-  std::string line;
-  int line_no = 0;
+namespace {
+
+std::vector<StudioRoute> FromStored(const std::vector<StoredRoute>& stored) {
   std::vector<StudioRoute> routes;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    if (line_no == 1 && line.rfind("route", 0) == 0) continue;  // header
-    std::stringstream ss(line);
-    std::string name, xs, ys;
-    if (!std::getline(ss, name, ',') || !std::getline(ss, xs, ',') || !std::getline(ss, ys, ',')) {
-      throw InputError(path, line_no, "route,x,y", "expected three comma-separated fields");
-    }
-    auto number = [&](const std::string& text, const char* field) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
-        return v;
-      } catch (const std::exception&) {
-        throw InputError(path, line_no, field, "'" + text + "' is not a finite number");
-      }
-    };
-    const Eigen::Vector2d p(number(xs, "x"), number(ys, "y"));
-    const QString qname = QString::fromStdString(name);
-    if (routes.empty() || routes.back().name != qname) {
-      StudioRoute r;
-      r.id = static_cast<int>(routes.size()) + 1;
-      r.name = qname;
-      routes.push_back(r);
-    }
-    routes.back().vertices.push_back(p);
-  }
-  if (routes.empty()) throw InputError(path, line_no, "route", "no vertices in the file");
+  for (const StoredRoute& s : stored) routes.push_back(FromStoredRoute(s));
   return routes;
 }
 
+std::vector<StoredRoute> ToStored(const std::vector<StudioRoute>& routes) {
+  std::vector<StoredRoute> stored;
+  for (const StudioRoute& r : routes) stored.push_back(ToStoredRoute(r));
+  return stored;
+}
+
+}  // namespace
+
+std::vector<StudioRoute> ReadRoutesJson(const std::string& path) {
+  return FromStored(ReadStoredRoutesJson(path));
+}
+
+void WriteRoutesJson(const std::string& path, const std::vector<StudioRoute>& routes) {
+  WriteStoredRoutesJson(path, ToStored(routes));
+}
+
+std::vector<StudioRoute> ReadRoutesCsv(const std::string& path) {
+  return FromStored(ReadStoredRoutesCsv(path));
+}
+
 void WriteRoutesCsv(const std::string& path, const std::vector<StudioRoute>& routes) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "route,x,y\n";
-  for (const StudioRoute& r : routes) {
-    QString name = r.name;
-    name.replace(',', ' ');
-    for (const Eigen::Vector2d& v : r.vertices) {
-      out << name.toStdString() << ',' << v.x() << ',' << v.y() << '\n';
-    }
-  }
-  WriteFileAtomically(path, out.str());
+  WriteStoredRoutesCsv(path, ToStored(routes));
 }
 
 }  // namespace viewseq::widgets

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/route/route_files.h"
 #include "widgets/map_scene.h"
 
 namespace viewseq::widgets {
@@ -97,8 +98,14 @@ class RouteDocument : public QObject {
   bool move_open_ = false;
 };
 
-// Routes files: the engine's JSON route format and a CSV of vertices (`route,x,y` with a
-// header). Readers throw InputError naming file, line and field; writers are atomic.
+// The engine's form of a route (engine/route/route_files.h) and back; the studio keeps no
+// camera height (the engine's default is written, a stored one is not kept).
+StoredRoute ToStoredRoute(const StudioRoute& route);
+StudioRoute FromStoredRoute(const StoredRoute& route);
+
+// Routes files, read and written by the engine (engine/route/route_files.h): its JSON route
+// format and a CSV of vertices (`route,x,y` with a header). Readers throw InputError naming
+// file, line and field; writers are atomic.
 std::vector<StudioRoute> ReadRoutesJson(const std::string& path);
 void WriteRoutesJson(const std::string& path, const std::vector<StudioRoute>& routes);
 std::vector<StudioRoute> ReadRoutesCsv(const std::string& path);
