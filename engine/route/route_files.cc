@@ -163,11 +163,12 @@ void WriteStoredRoutesCsv(const std::filesystem::path& path,
                           const std::vector<StoredRoute>& routes) {
   std::string out = "route,x,y\n";
   for (const StoredRoute& r : routes) {
-    // Commas and line breaks would end the field or the row: written as spaces. A leading '#'
-    // would make the row a comment: a space goes before it.
+    // A comma or a line feed would end the field or the row: written as a space (a carriage
+    // return inside a name is read back as it is; only one ending a line is dropped, and a name
+    // never ends a line). A leading '#' would make the row a comment: a space goes before it.
     std::string name = r.route.name;
     std::replace_if(
-        name.begin(), name.end(), [](char c) { return c == ',' || c == '\n' || c == '\r'; }, ' ');
+        name.begin(), name.end(), [](char c) { return c == ',' || c == '\n'; }, ' ');
     if (!name.empty() && name[0] == '#') name.insert(name.begin(), ' ');
     for (const Eigen::Vector2d& v : r.route.vertices) {
       out += name + ',' + Number(v.x()) + ',' + Number(v.y()) + '\n';

@@ -97,13 +97,17 @@ TEST(RouteFiles, CsvNamesThatWouldBreakARowAreWrittenReadably) {
   // A route named "#1" was written as comment rows: its vertices were lost on import.
   const fs::path path = Scratch("names.csv");
   WriteStoredRoutesCsv(path,
-                       {Sample(1, "#1", {{0, 0}, {1, 0}}), Sample(2, "a,b\nc", {{2, 0}, {3, 0}})});
+                       {Sample(1, "#1", {{0, 0}, {1, 0}}), Sample(2, "a,b\nc", {{2, 0}, {3, 0}}),
+                        Sample(3, "d\re", {{4, 0}, {5, 0}})});
   const std::vector<StoredRoute> read = ReadStoredRoutesCsv(path);
-  ASSERT_EQ(read.size(), 2u);
+  ASSERT_EQ(read.size(), 3u);
   EXPECT_EQ(read[0].route.name, " #1");
   EXPECT_EQ(read[0].route.vertices.size(), 2u);
   EXPECT_EQ(read[1].route.name, "a b c");
   EXPECT_EQ(read[1].route.vertices.size(), 2u);
+  // A carriage return inside a name reads back as it is (fuzz finding
+  // tests/fuzz/findings/route_csv/crash-9dc8a9..: the writer once replaced it).
+  EXPECT_EQ(read[2].route.name, "d\re");
 }
 
 TEST(RouteFiles, CsvErrorsNameFileLineAndField) {
