@@ -9,9 +9,11 @@
 #include <QPushButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "widgets/map_scene.h"
 #include "widgets/route_editor.h"
+#include "widgets/route_heading.h"
 #include "widgets/widget_resources.h"
 
 namespace viewseq::widgets {
@@ -80,6 +82,25 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   vertex->addWidget(vertex_y_);
   layout->addLayout(vertex);
 
+  // The heading at the selected vertex: typing one turns the route after it about the vertex.
+  auto* heading = new QHBoxLayout();
+  heading->addWidget(new QLabel(tr("Heading"), this));
+  heading_ = new QDoubleSpinBox(this);
+  heading_->setRange(-180, 180);
+  heading_->setWrapping(true);
+  heading_->setDecimals(1);
+  heading_->setSingleStep(5);
+  heading_->setSuffix(tr(" deg"));
+  heading_->setKeyboardTracking(false);
+  heading_->setEnabled(false);
+  heading_->setAccessibleName(tr("Vertex heading"));
+  heading_->setToolTip(
+      tr("Direction of the route leaving the selected vertex, counter-clockwise from east; "
+         "typing one turns the rest of the route about the vertex"));
+  heading->addWidget(heading_);
+  heading->addStretch(1);
+  layout->addLayout(heading);
+
   options = new QHBoxLayout();
   snap_ = new QCheckBox(tr("Snap to grid"), this);
   snap_->setAccessibleName(tr("Snap to grid"));
@@ -115,6 +136,17 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
     document_->MoveVertex(id, v, p);
     document_->EndVertexMove();
   };
+  connect(heading_, &QDoubleSpinBox::valueChanged, this, [this](double degrees) {
+    if (rebuilding_) return;
+    const StudioRoute* r = document_->Find(editor_->selected_route());
+    const int v = editor_->selected_vertex();
+    if (r == nullptr || !r->editable) return;
+    const std::optional<double> now = VertexHeading(r->vertices, v);
+    if (!now || std::abs(std::remainder(degrees * M_PI / 180 - *now, 2 * M_PI)) < 1e-9) return;
+    const int id = r->id;
+    document_->SetVertices(id, WithVertexHeading(r->vertices, v, degrees * M_PI / 180),
+                           tr("Set heading of vertex %1").arg(v + 1));
+  });
   connect(vertex_x_, &QDoubleSpinBox::valueChanged, this, move_vertex);
   connect(vertex_y_, &QDoubleSpinBox::valueChanged, this, move_vertex);
   connect(editor_, &RouteEditor::SelectionChanged, this, [this](int route_id, int) {
@@ -204,6 +236,9 @@ void RouteListPanel::ShowSelection() {
     vertex_x_->setValue(r->vertices[v].x());
     vertex_y_->setValue(r->vertices[v].y());
   }
+  const std::optional<double> heading = has_vertex ? VertexHeading(r->vertices, v) : std::nullopt;
+  heading_->setEnabled(heading.has_value() && editable);
+  if (heading) heading_->setValue(*heading * 180 / M_PI);
   rebuilding_ = was;
 }
 

@@ -17,7 +17,7 @@ class RouteEditor;
 
 // The route list: one row per route with its visibility, name (editable in place), length and
 // location count; buttons to add (draw), duplicate, delete; the properties of the selection
-// for numeric entry (the selected vertex's x and y, the route's spacing) and the snapping
+// for numeric entry (the selected vertex's x, y and heading, the route's spacing) and the snapping
 // toggle of the draw tool. The list and the map share the editor's selection. Routes that are
 // not editable show their properties read-only. GUI thread only.
 class RouteListPanel : public QWidget {
@@ -41,6 +41,7 @@ class RouteListPanel : public QWidget {
   QDoubleSpinBox* spacing_ = nullptr;
   QDoubleSpinBox* vertex_x_ = nullptr;
   QDoubleSpinBox* vertex_y_ = nullptr;
+  QDoubleSpinBox* heading_ = nullptr;  // degrees counter-clockwise from east (route_heading.h)
   QLabel* vertex_label_ = nullptr;
   QPushButton* duplicate_ = nullptr;
   QPushButton* remove_ = nullptr;
