@@ -795,7 +795,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.view_menu->addAction(route_dock->toggleViewAction());
   d.view_menu->addAction(log_dock->toggleViewAction());
   d.view_menu->addAction(d.package_dock->toggleViewAction());
-  d.view_menu->addSeparator();
+  QAction* layout_separator = d.view_menu->addSeparator();
   d.view_menu->addAction(reset_layout);
   QMenu* jobs_menu = menuBar()->addMenu(tr("&Jobs"));
   jobs_menu->addAction(d.simulate);
@@ -896,6 +896,7 @@ MainWindow::MainWindow(const StudioOptions& options, QWidget* parent)
   d.autosave.start(120 * 1000);
 
   AddInspectionDocks(jobs_menu, jobs_separator);
+  AddImageBrowser(d.view_menu, layout_separator);
   // The workflow above the list, so that it stays in sight when the dock is short.
   d.route_page_layout->insertWidget(0, AddRouteWorkflow(jobs_menu, tools));
   d.route_page_layout->insertWidget(
@@ -1081,6 +1082,10 @@ void MainWindow::StartSimulation(bool then_map) { impl_->StartSimulate(then_map)
 void MainWindow::StartMapBuilding() { impl_->StartBuildMap(); }
 
 const Map* MainWindow::CurrentMap() const { return impl_->map ? &*impl_->map : nullptr; }
+
+const Dataset* MainWindow::CurrentDataset() const {
+  return impl_->dataset ? &*impl_->dataset : nullptr;
+}
 
 QString MainWindow::last_error() const { return impl_->last_error; }
 

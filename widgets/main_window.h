@@ -11,8 +11,9 @@ class QMenu;
 class QToolBar;
 
 namespace viewseq {
+struct Dataset;
 struct Map;
-}
+}  // namespace viewseq
 
 namespace viewseq::widgets {
 
@@ -75,6 +76,8 @@ class MainWindow : public QMainWindow {
   bool OpenDatasetAndMap(const QString& dataset, const QString& map, bool throw_errors = false);
   // The project's map (not the partial one of a running Build map); null without one.
   const Map* CurrentMap() const;
+  // The project's dataset; null without one.
+  const Dataset* CurrentDataset() const;
   // The last error shown to the user (empty when none); for --screenshot and tests.
   QString last_error() const;
 
@@ -122,6 +125,10 @@ class MainWindow : public QMainWindow {
   // the measure tool in `tool_group`; returns the coverage warning for the Routes dock.
   QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
                        QActionGroup* tool_group, bool show_coverage);
+  // Linked browsing (mainwindow_browse.cc): the Images dock (ImageBrowser) tabbed with the
+  // inspection docks, its entry in `view_menu` before `before`; a click on a keyframe or a
+  // map point shows its images, the time scrubber's frame is marked on the map.
+  void AddImageBrowser(QMenu* view_menu, QAction* before);
   // Records the generated views folder of a route in the project (unsaved change).
   void RecordRouteViews(const QString& route_name, const QString& views_dir);
   // Whether the studio may show dialogs (false in tests and --screenshot: defaults are used).

@@ -236,7 +236,9 @@ struct MapView::Impl {
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
       grid, overlay, overlay_patches, route_highlight, handle_highlight, coverage_cells,
-      coverage_flags, measure_line;
+      coverage_flags, measure_line, frame_marker;
+  std::optional<Eigen::Vector3d> marker_at;  // SetFrameMarker
+  Eigen::Vector3d marker_forward = Eigen::Vector3d::UnitX();
   MapCoverage coverage;
   bool coverage_visible = false;
   CoverageLegend* legend = nullptr;
@@ -308,9 +310,12 @@ struct MapView::Impl {
     coverage_flags.Set(PolyBuilder().Build());
     for (Layer3d* l : {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes,
                        &route_highlight, &handles, &handle_highlight, &locations, &selection, &grid,
-                       &overlay_patches, &overlay, &measure_line}) {
+                       &overlay_patches, &overlay, &measure_line, &frame_marker}) {
       renderer->AddActor(l->actor);
     }
+    frame_marker.Set(PolyBuilder().Build());
+    frame_marker.actor->GetProperty()->SetLineWidth(3);
+    frame_marker.actor->PickableOff();
     measure_line.Set(PolyBuilder().Build());
     measure_line.actor->GetProperty()->SetLineWidth(2.5);
     measure_line.actor->GetProperty()->SetPointSize(8);
@@ -680,6 +685,24 @@ struct MapView::Impl {
     measure_line.Set(b.Build());
   }
 
+  // The time scrubber's frame: a large cyan arrow in a ring, over everything.
+  void RebuildFrameMarker() {
+    PolyBuilder b;
+    if (marker_at) {
+      const Rgb cyan{0.1, 0.95, 1.0};
+      const double size = 1.7 * ArrowSize();
+      const Eigen::Vector3d at(marker_at->x(), marker_at->y(), marker_at->z() + 0.3);
+      AddArrow(b, at, std::atan2(marker_forward.y(), marker_forward.x()), size, cyan);
+      std::vector<vtkIdType> ring;
+      for (int i = 0; i <= 32; ++i) {
+        const double a = 2 * 3.14159265358979 * i / 32;
+        ring.push_back(b.Add(at + 0.8 * size * Eigen::Vector3d(std::cos(a), std::sin(a), 0), cyan));
+      }
+      b.Polyline(ring);
+    }
+    frame_marker.Set(b.Build());
+  }
+
   void PlaceLegend() {
     if (legend) legend->move(std::max(0, self->width() - legend->width() - 10), 10);
   }
@@ -837,6 +860,14 @@ struct MapView::Impl {
         }
       }
     }
+    // Keyframes before a route's line: the acquisition route runs along them, and a click on
+    // a keyframe shows its image (linked browsing).
+    if (vis(MapLayer::kCameras)) {
+      for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
+        consider(scene.cameras[i].position, MapPick::Kind::kCamera, static_cast<int>(i), -1,
+                 scene.cameras[i].id, 1 * Dpr());
+      }
+    }
     // A route's line is picked where nothing else is near (a click on the route selects it).
     if (best.kind == MapPick::Kind::kNothing && vis(MapLayer::kRoutes)) {
       for (const SceneRoute& r : scene.routes) {
@@ -861,12 +892,6 @@ struct MapView::Impl {
         }
       }
       if (best.kind == MapPick::Kind::kRouteSegment) return best;
-    }
-    if (vis(MapLayer::kCameras)) {
-      for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
-        consider(scene.cameras[i].position, MapPick::Kind::kCamera, static_cast<int>(i), -1,
-                 scene.cameras[i].id, 1 * Dpr());
-      }
     }
     if (vis(MapLayer::kPoints)) {
       for (std::size_t i = 0; i < scene.points.size(); ++i) {
@@ -1012,6 +1037,16 @@ void MapView::SetOverlay(const MapOverlay& overlay) {
   impl_->overlay_patches.Set(patches.Build());
   update();
 }
+
+void MapView::SetFrameMarker(const std::optional<Eigen::Vector3d>& position,
+                             const Eigen::Vector3d& forward) {
+  impl_->marker_at = position;
+  impl_->marker_forward = forward;
+  impl_->RebuildFrameMarker();
+  update();
+}
+
+std::optional<Eigen::Vector3d> MapView::frame_marker() const { return impl_->marker_at; }
 
 void MapView::SetCoverage(const MapCoverage& coverage) {
   impl_->coverage = coverage;

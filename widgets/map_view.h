@@ -115,6 +115,12 @@ class MapView : public QOpenGLWidget {
   // The overlay's colour of a coverage fraction in [0, 1] (muted red, amber, green; drawn
   // opaque on the ground).
   static Rgb CoverageColor(double fraction);
+  // Marks one frame of the acquisition run (the time scrubber's, ImageBrowser): a large cyan
+  // arrow in a ring at `position`, facing the ground-plane part of `forward`, drawn over every
+  // layer; nullopt clears it.
+  void SetFrameMarker(const std::optional<Eigen::Vector3d>& position,
+                      const Eigen::Vector3d& forward = Eigen::Vector3d::UnitX());
+  std::optional<Eigen::Vector3d> frame_marker() const;
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
   // Highlights a route (drawn wider and brighter, its handles larger) and one of its vertices
