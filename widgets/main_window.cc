@@ -477,6 +477,11 @@ struct MainWindow::Impl {
            "<tr><td><b>Ctrl+Shift+C</b></td><td>Coverage: where views can be generated "
            "well</td></tr>"
            "</table>");
+    text +=
+        tr("<table>"
+           "<tr><td><b>Ctrl+I</b></td><td>Images: click a keyframe or a map point to see its "
+           "images; the slider scrubs through the acquisition</td></tr>"
+           "</table>");
     if (options.restore_state) QMessageBox::information(self, tr("Keyboard shortcuts"), text);
   }
 

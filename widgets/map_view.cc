@@ -252,6 +252,8 @@ struct MapView::Impl {
     Eigen::Vector3d at;
     int characters = 0;
     bool selected = false;
+    int route = 0;  // index of its route in the scene
+    std::array<double, 4> rect{};  // where it was drawn (display pixels), when shown
   };
   std::vector<LabelPlace> label_places;
   vtkNew<vtkPolyDataMapper2D> scale_mapper;
@@ -585,8 +587,8 @@ struct MapView::Impl {
         label->PickableOff();
         renderer->AddActor2D(label);
         labels.push_back(label);
-        label_places.push_back(
-            {at, static_cast<int>(loc.name.empty() ? 2 : loc.name.size()), is_selected});
+        label_places.push_back({at, static_cast<int>(loc.name.empty() ? 2 : loc.name.size()),
+                                is_selected, static_cast<int>(&route - scene.routes.data())});
       }
     }
     routes.Set(lines.Build());
@@ -598,21 +600,14 @@ struct MapView::Impl {
   }
 
   // Hides location labels that would overlap a label already shown or a keyframe glyph (at
-  // low zoom a route's labels would pile up into an unreadable block); the selected
-  // location's label is placed first. Runs before every render, so zooming in brings them
-  // back.
+  // low zoom a route's labels would pile up into an unreadable block). The selected
+  // location's label is placed first, then every route's first label that fits (so that each
+  // route keeps a name on the map even beside a parallel one), then the others in order.
+  // Runs before every render, so zooming in brings them back.
   void DeclutterLabels() {
     if (labels.empty()) return;
-    const bool shown = visible[static_cast<int>(MapLayer::kLocations)];
     const double dpr = Dpr();
-    const double h = 14 * dpr;
     std::vector<std::array<double, 4>> taken;  // x0, y0, x1, y1 in display pixels
-    auto collides = [&](const std::array<double, 4>& r) {
-      for (const auto& t : taken) {
-        if (r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return true;
-      }
-      return false;
-    };
     if (visible[static_cast<int>(MapLayer::kCameras)]) {
       for (const SceneCamera& c : scene.cameras) {
         const auto d = WorldToDisplay(c.position);
@@ -620,24 +615,41 @@ struct MapView::Impl {
           taken.push_back({d->x() - 3 * dpr, d->y() - 3 * dpr, d->x() + 3 * dpr, d->y() + 3 * dpr});
       }
     }
-    std::vector<std::size_t> order(labels.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_partition(order.begin(), order.end(),
-                          [&](std::size_t i) { return label_places[i].selected; });
-    for (const std::size_t i : order) {
-      bool keep = shown;
-      if (keep) {
-        const auto d = WorldToDisplay(label_places[i].at);
-        keep = d.has_value();
-        if (keep) {
-          const std::array<double, 4> r = {
-              d->x(), d->y(), d->x() + 7.5 * dpr * label_places[i].characters, d->y() + h};
-          keep = label_places[i].selected || !collides(r);
-          if (keep) taken.push_back(r);
-        }
+    std::vector<char> shown(labels.size(), 0);
+    if (visible[static_cast<int>(MapLayer::kLocations)]) {
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (label_places[i].selected) shown[i] = PlaceLabel(i, /*force=*/true, &taken);
       }
-      labels[i]->SetVisibility(keep);
+      std::vector<char> named(scene.routes.size(), 0);
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (shown[i]) named[label_places[i].route] = 1;
+      }
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (named[label_places[i].route] || shown[i]) continue;
+        shown[i] = PlaceLabel(i, false, &taken);
+        named[label_places[i].route] = shown[i];
+      }
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (!shown[i]) shown[i] = PlaceLabel(i, false, &taken);
+      }
     }
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i]->SetVisibility(shown[i] != 0);
+  }
+
+  // Places label i unless it collides with `taken` (or `force`); records its rectangle.
+  bool PlaceLabel(std::size_t i, bool force, std::vector<std::array<double, 4>>* taken) {
+    const auto d = WorldToDisplay(label_places[i].at);
+    if (!d) return false;
+    const double dpr = Dpr();
+    const std::array<double, 4> r = {d->x(), d->y(),
+                                     d->x() + 7.5 * dpr * label_places[i].characters,
+                                     d->y() + 14 * dpr};
+    for (const auto& t : *taken) {
+      if (!force && r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return false;
+    }
+    taken->push_back(r);
+    label_places[i].rect = r;
+    return true;
   }
 
   void RebuildCoverage() {
@@ -1047,6 +1059,21 @@ void MapView::SetFrameMarker(const std::optional<Eigen::Vector3d>& position,
 }
 
 std::optional<Eigen::Vector3d> MapView::frame_marker() const { return impl_->marker_at; }
+
+std::vector<MapLabel> MapView::VisibleLocationLabels() const {
+  std::vector<MapLabel> out;
+  const Impl& d = *impl_;
+  const double dpr = d.Dpr();
+  for (std::size_t i = 0; i < d.labels.size(); ++i) {
+    if (!d.labels[i]->GetVisibility()) continue;
+    const auto& r = d.label_places[i].rect;
+    // Display pixels (y up) to logical widget pixels (y down).
+    out.push_back({QString::fromUtf8(d.labels[i]->GetInput()),
+                   QRectF(QPointF(r[0] / dpr, (d.HeightPx() - 1 - r[3]) / dpr),
+                          QPointF(r[2] / dpr, (d.HeightPx() - 1 - r[1]) / dpr))});
+  }
+  return out;
+}
 
 void MapView::SetCoverage(const MapCoverage& coverage) {
   impl_->coverage = coverage;

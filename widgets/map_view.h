@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QImage>
+#include <QRectF>
 #include <QOpenGLWidget>
 #include <QString>
 #include <array>
@@ -51,6 +52,13 @@ struct MapCoverage {
   double full_score = 0.5;   // drawn as fully covered (the top of the colour ramp)
   std::vector<Eigen::Vector2d> flags;
   bool empty() const { return score.empty(); }
+};
+
+// A location label as drawn: its text and where (logical widget pixels, as the declutter
+// reserved it).
+struct MapLabel {
+  QString text;
+  QRectF rect;
 };
 
 // What a click hit.
@@ -154,6 +162,9 @@ class MapView : public QOpenGLWidget {
   std::optional<Eigen::Vector2d> GroundAt(const QPoint& logical_pos) const;
   // Logical widget position of a world point (for tests and overlays).
   std::optional<QPointF> ProjectToWidget(const Eigen::Vector3d& point_in_world) const;
+
+  // The location labels shown at the last render (decluttered: none overlaps another).
+  std::vector<MapLabel> VisibleLocationLabels() const;
 
   // Renders the current view off screen at the widget's size and returns it, with the
   // visible child widgets (the coverage legend) drawn over it.
