@@ -91,6 +91,10 @@
         <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Measure a distance: click two points; Esc clears&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+C&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Coverage: where views can be generated well&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</source>
         <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;距離の計測: 2点をクリック、Esc で消去&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Shift+C&lt;/b&gt;&lt;/td&gt;&lt;td&gt;カバレッジ: 視野画像をうまく生成できる場所&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</translation>
     </message>
+    <message>
+        <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+I&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Images: click a keyframe or a map point to see its images; the slider scrubs through the acquisition&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</source>
+        <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+I&lt;/b&gt;&lt;/td&gt;&lt;td&gt;画像: キーフレームかマップ点をクリックするとその画像を表示。スライダーで取得走行をたどる&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;</translation>
+    </message>
 </context>
 <context>
     <name>ObjectClass</name>
@@ -500,6 +504,69 @@
     <message>
         <source>unfilled pixels: %1</source>
         <translation>未充填の画素: %1</translation>
+    </message>
+</context>
+<context>
+    <name>viewseq::widgets::ImageBrowser</name>
+    <message>
+        <source>Click a keyframe or a map point on the map to see its images; the slider runs through the acquisition.</source>
+        <translation>地図上のキーフレームかマップ点をクリックすると画像を表示します。スライダーで取得走行をたどれます。</translation>
+    </message>
+    <message>
+        <source>Acquisition image</source>
+        <translation>取得画像</translation>
+    </message>
+    <message>
+        <source>Images that observed the point</source>
+        <translation>この点を観測した画像</translation>
+    </message>
+    <message>
+        <source>The images that observed the clicked map point, nearest first</source>
+        <translation>クリックしたマップ点を観測した画像 (近い順)</translation>
+    </message>
+    <message>
+        <source>Time</source>
+        <translation>時刻</translation>
+    </message>
+    <message>
+        <source>Acquisition time</source>
+        <translation>取得時刻</translation>
+    </message>
+    <message>
+        <source>Scrub through the acquisition run: the map marks the frame</source>
+        <translation>取得走行をたどる: 地図にそのフレームを表示します</translation>
+    </message>
+    <message>
+        <source>Frame %1: the image %2 cannot be read</source>
+        <translation>フレーム %1: 画像 %2 を読み込めません</translation>
+    </message>
+    <message>
+        <source>Frame %1 at (%2, %3) m, t = %4 s</source>
+        <translation>フレーム %1 (%2, %3) m, t = %4 秒</translation>
+    </message>
+    <message>
+        <source>frame %1, %2 m</source>
+        <translation>フレーム %1, %2 m</translation>
+    </message>
+    <message>
+        <source>Map point %1 at (%2, %3, %4) m</source>
+        <translation>マップ点 %1 (%2, %3, %4) m</translation>
+    </message>
+    <message>
+        <source>%1: no keyframe sees it</source>
+        <translation>%1: これを見るキーフレームはありません</translation>
+    </message>
+    <message>
+        <source>%1: seen in %2 images (nearest first)</source>
+        <translation>%1: %2 枚の画像に写っています (近い順)</translation>
+    </message>
+    <message>
+        <source>%1 frames</source>
+        <translation>%1 フレーム</translation>
+    </message>
+    <message>
+        <source>%1 / %2  %3 s</source>
+        <translation>%1 / %2  %3 秒</translation>
     </message>
 </context>
 <context>
@@ -1408,6 +1475,18 @@
         <source>Predict coverage</source>
         <translation>カバレッジの予測</translation>
     </message>
+    <message>
+        <source>Images</source>
+        <translation>画像</translation>
+    </message>
+    <message>
+        <source>Ctrl+I</source>
+        <translation>Ctrl+I</translation>
+    </message>
+    <message>
+        <source>Acquisition images: click a keyframe or a map point; scrub through the run (Ctrl+I)</source>
+        <translation>取得画像: キーフレームかマップ点をクリック。走行をたどる (Ctrl+I)</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::MapView</name>
@@ -1718,6 +1797,26 @@
     <message>
         <source>Vertex %1</source>
         <translation>頂点 %1</translation>
+    </message>
+    <message>
+        <source>Heading</source>
+        <translation>向き</translation>
+    </message>
+    <message>
+        <source> deg</source>
+        <translation> 度</translation>
+    </message>
+    <message>
+        <source>Vertex heading</source>
+        <translation>頂点の向き</translation>
+    </message>
+    <message>
+        <source>Direction of the route leaving the selected vertex, counter-clockwise from east; typing one turns the rest of the route about the vertex</source>
+        <translation>選択した頂点から出るルートの向き (東から反時計回り)。入力するとそれ以降のルートが頂点を中心に回転します</translation>
+    </message>
+    <message>
+        <source>Set heading of vertex %1</source>
+        <translation>頂点 %1 の向きを設定</translation>
     </message>
 </context>
 <context>
