@@ -57,7 +57,8 @@ class ImageCanvas : public QWidget {
     const double s = static_cast<double>(fitted.width()) / image_.width();
     const QPointF at = target.topLeft() + QPointF(marker_->x() + 0.5, marker_->y() + 0.5) * s;
     p.setRenderHint(QPainter::Antialiasing);
-    for (const auto& [colour, width] : {std::pair{QColor(0, 0, 0), 4.0}, {QColor(0, 240, 255), 2.0}}) {
+    for (const auto& [colour, width] :
+         {std::pair{QColor(0, 0, 0), 4.0}, {QColor(0, 240, 255), 2.0}}) {
       p.setPen(QPen(colour, width));
       p.drawEllipse(at, 9, 9);
       p.drawLine(at - QPointF(15, 0), at - QPointF(5, 0));
@@ -75,10 +76,10 @@ class ImageCanvas : public QWidget {
 ImageBrowser::ImageBrowser(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
-  caption_ = new QLabel(
-      tr("Click a keyframe or a map point on the map to see its images; the slider runs "
-         "through the acquisition."),
-      this);
+  caption_ =
+      new QLabel(tr("Click a keyframe or a map point on the map to see its images; the slider runs "
+                    "through the acquisition."),
+                 this);
   caption_->setObjectName("ImageCaption");
   caption_->setWordWrap(true);
   layout->addWidget(caption_);
@@ -107,7 +108,8 @@ ImageBrowser::ImageBrowser(QWidget* parent) : QWidget(parent) {
   slider_->setEnabled(false);
   bar->addWidget(slider_, 1);
   time_ = new QLabel(this);
-  time_->setMinimumWidth(time_->fontMetrics().horizontalAdvance(QStringLiteral("000 / 000  0000.0 s")));
+  time_->setMinimumWidth(
+      time_->fontMetrics().horizontalAdvance(QStringLiteral("000 / 000  0000.0 s")));
   bar->addWidget(time_);
   layout->addLayout(bar);
 
@@ -163,13 +165,13 @@ void ImageBrowser::ShowIndex(int index) {
   double scale = 1;
   const QImage image = ReadScaled(f.image_path, 2048, &scale);
   canvas_->Show(image, std::nullopt);
-  caption_->setText(
-      (image.isNull() ? tr("Frame %1: the image %2 cannot be read").arg(f.id).arg(f.image_path)
-                      : tr("Frame %1 at (%2, %3) m, t = %4 s")
-                            .arg(f.id)
-                            .arg(f.position.x(), 0, 'f', 1)
-                            .arg(f.position.y(), 0, 'f', 1)
-                            .arg(f.timestamp, 0, 'f', 2)));
+  caption_->setText((image.isNull()
+                         ? tr("Frame %1: the image %2 cannot be read").arg(f.id).arg(f.image_path)
+                         : tr("Frame %1 at (%2, %3) m, t = %4 s")
+                               .arg(f.id)
+                               .arg(f.position.x(), 0, 'f', 1)
+                               .arg(f.position.y(), 0, 'f', 1)
+                               .arg(f.timestamp, 0, 'f', 2)));
   UpdateTimeLabel();
   emit FrameShown(index);
 }
@@ -182,9 +184,9 @@ void ImageBrowser::ShowPoint(int point_index, const Eigen::Vector3d& p,
   for (const PointSighting& s : seen_) {
     double scale = 1;
     const QImage thumb = ReadScaled(s.image_path, 240, &scale);
-    auto* item = new QListWidgetItem(QIcon(QPixmap::fromImage(thumb)),
-                                     tr("frame %1, %2 m").arg(s.frame_id).arg(s.distance_m, 0, 'f', 1),
-                                     list_);
+    auto* item = new QListWidgetItem(
+        QIcon(QPixmap::fromImage(thumb)),
+        tr("frame %1, %2 m").arg(s.frame_id).arg(s.distance_m, 0, 'f', 1), list_);
     item->setToolTip(s.image_path);
   }
   moving_ = false;

@@ -28,8 +28,9 @@ void MainWindow::AddImageBrowser(QMenu* view_menu, QAction* before) {
   dock->hide();
   QAction* toggle = dock->toggleViewAction();
   toggle->setShortcut(QKeySequence(tr("Ctrl+I")));
-  toggle->setToolTip(tr("Acquisition images: click a keyframe or a map point; scrub through "
-                        "the run (Ctrl+I)"));
+  toggle->setToolTip(
+      tr("Acquisition images: click a keyframe or a map point; scrub through "
+         "the run (Ctrl+I)"));
   view_menu->insertAction(before, toggle);
 
   // Shown the first time, the bottom area gets a third of the window's height (like the

@@ -252,7 +252,7 @@ struct MapView::Impl {
     Eigen::Vector3d at;
     int characters = 0;
     bool selected = false;
-    int route = 0;  // index of its route in the scene
+    int route = 0;                 // index of its route in the scene
     std::array<double, 4> rect{};  // where it was drawn (display pixels), when shown
   };
   std::vector<LabelPlace> label_places;
@@ -641,9 +641,8 @@ struct MapView::Impl {
     const auto d = WorldToDisplay(label_places[i].at);
     if (!d) return false;
     const double dpr = Dpr();
-    const std::array<double, 4> r = {d->x(), d->y(),
-                                     d->x() + 7.5 * dpr * label_places[i].characters,
-                                     d->y() + 14 * dpr};
+    const std::array<double, 4> r = {
+        d->x(), d->y(), d->x() + 7.5 * dpr * label_places[i].characters, d->y() + 14 * dpr};
     for (const auto& t : *taken) {
       if (!force && r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return false;
     }

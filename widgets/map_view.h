@@ -1,8 +1,8 @@
 #pragma once
 
 #include <QImage>
-#include <QRectF>
 #include <QOpenGLWidget>
+#include <QRectF>
 #include <QString>
 #include <array>
 #include <memory>

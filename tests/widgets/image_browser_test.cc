@@ -11,8 +11,8 @@
 #include <QDockWidget>
 #include <QListWidget>
 #include <QSlider>
+#include <QTemporaryDir>
 #include <QWheelEvent>
-#include <QStandardPaths>
 #include <QtTest>
 #include <cmath>
 
@@ -31,6 +31,8 @@ class ImageBrowserTest : public QObject {
   Q_OBJECT
 
  private:
+  QTemporaryDir cache_;
+
   static QPoint At(MapView* view, const Eigen::Vector3d& p) {
     const auto q = view->ProjectToWidget(p);
     return q ? q->toPoint() : QPoint(-1, -1);
@@ -64,8 +66,10 @@ class ImageBrowserTest : public QObject {
   }
 
  private slots:
+  // A cache of its own: the other studio tests clear theirs while they run (ctest -j).
   void initTestCase() {
-    QDir(QStandardPaths::writableLocation(QStandardPaths::CacheLocation)).removeRecursively();
+    QVERIFY(cache_.isValid());
+    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
   }
 
   void KeyframeClickShowsItsImage() {
@@ -114,8 +118,7 @@ class ImageBrowserTest : public QObject {
       if (!view->rect().contains(at)) continue;
       const MapPick pick = view->PickAt(at);
       if (pick.kind == MapPick::Kind::kPoint && pick.index == static_cast<int>(i) &&
-          !KeyframesSeeing(map, map.points[i].point_in_world, map.points[i].observations)
-               .empty()) {
+          !KeyframesSeeing(map, map.points[i].point_in_world, map.points[i].observations).empty()) {
         chosen = static_cast<int>(i);
       }
     }

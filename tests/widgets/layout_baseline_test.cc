@@ -15,6 +15,7 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QtTest>
+
 #include <opencv2/core.hpp>
 
 #include "engine/synthesis/view_quality.h"
