@@ -236,7 +236,9 @@ struct MapView::Impl {
 
   Layer3d points, estimated, truth, cameras, boxes, trees, routes, handles, locations, selection,
       grid, overlay, overlay_patches, route_highlight, handle_highlight, coverage_cells,
-      coverage_flags, measure_line;
+      coverage_flags, measure_line, frame_marker;
+  std::optional<Eigen::Vector3d> marker_at;  // SetFrameMarker
+  Eigen::Vector3d marker_forward = Eigen::Vector3d::UnitX();
   MapCoverage coverage;
   bool coverage_visible = false;
   CoverageLegend* legend = nullptr;
@@ -250,6 +252,8 @@ struct MapView::Impl {
     Eigen::Vector3d at;
     int characters = 0;
     bool selected = false;
+    int route = 0;                 // index of its route in the scene
+    std::array<double, 4> rect{};  // where it was drawn (display pixels), when shown
   };
   std::vector<LabelPlace> label_places;
   vtkNew<vtkPolyDataMapper2D> scale_mapper;
@@ -308,9 +312,12 @@ struct MapView::Impl {
     coverage_flags.Set(PolyBuilder().Build());
     for (Layer3d* l : {&points, &estimated, &truth, &cameras, &boxes, &trees, &routes,
                        &route_highlight, &handles, &handle_highlight, &locations, &selection, &grid,
-                       &overlay_patches, &overlay, &measure_line}) {
+                       &overlay_patches, &overlay, &measure_line, &frame_marker}) {
       renderer->AddActor(l->actor);
     }
+    frame_marker.Set(PolyBuilder().Build());
+    frame_marker.actor->GetProperty()->SetLineWidth(3);
+    frame_marker.actor->PickableOff();
     measure_line.Set(PolyBuilder().Build());
     measure_line.actor->GetProperty()->SetLineWidth(2.5);
     measure_line.actor->GetProperty()->SetPointSize(8);
@@ -580,8 +587,8 @@ struct MapView::Impl {
         label->PickableOff();
         renderer->AddActor2D(label);
         labels.push_back(label);
-        label_places.push_back(
-            {at, static_cast<int>(loc.name.empty() ? 2 : loc.name.size()), is_selected});
+        label_places.push_back({at, static_cast<int>(loc.name.empty() ? 2 : loc.name.size()),
+                                is_selected, static_cast<int>(&route - scene.routes.data())});
       }
     }
     routes.Set(lines.Build());
@@ -593,21 +600,14 @@ struct MapView::Impl {
   }
 
   // Hides location labels that would overlap a label already shown or a keyframe glyph (at
-  // low zoom a route's labels would pile up into an unreadable block); the selected
-  // location's label is placed first. Runs before every render, so zooming in brings them
-  // back.
+  // low zoom a route's labels would pile up into an unreadable block). The selected
+  // location's label is placed first, then every route's first label that fits (so that each
+  // route keeps a name on the map even beside a parallel one), then the others in order.
+  // Runs before every render, so zooming in brings them back.
   void DeclutterLabels() {
     if (labels.empty()) return;
-    const bool shown = visible[static_cast<int>(MapLayer::kLocations)];
     const double dpr = Dpr();
-    const double h = 14 * dpr;
     std::vector<std::array<double, 4>> taken;  // x0, y0, x1, y1 in display pixels
-    auto collides = [&](const std::array<double, 4>& r) {
-      for (const auto& t : taken) {
-        if (r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return true;
-      }
-      return false;
-    };
     if (visible[static_cast<int>(MapLayer::kCameras)]) {
       for (const SceneCamera& c : scene.cameras) {
         const auto d = WorldToDisplay(c.position);
@@ -615,24 +615,40 @@ struct MapView::Impl {
           taken.push_back({d->x() - 3 * dpr, d->y() - 3 * dpr, d->x() + 3 * dpr, d->y() + 3 * dpr});
       }
     }
-    std::vector<std::size_t> order(labels.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_partition(order.begin(), order.end(),
-                          [&](std::size_t i) { return label_places[i].selected; });
-    for (const std::size_t i : order) {
-      bool keep = shown;
-      if (keep) {
-        const auto d = WorldToDisplay(label_places[i].at);
-        keep = d.has_value();
-        if (keep) {
-          const std::array<double, 4> r = {
-              d->x(), d->y(), d->x() + 7.5 * dpr * label_places[i].characters, d->y() + h};
-          keep = label_places[i].selected || !collides(r);
-          if (keep) taken.push_back(r);
-        }
+    std::vector<char> shown(labels.size(), 0);
+    if (visible[static_cast<int>(MapLayer::kLocations)]) {
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (label_places[i].selected) shown[i] = PlaceLabel(i, /*force=*/true, &taken);
       }
-      labels[i]->SetVisibility(keep);
+      std::vector<char> named(scene.routes.size(), 0);
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (shown[i]) named[label_places[i].route] = 1;
+      }
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (named[label_places[i].route] || shown[i]) continue;
+        shown[i] = PlaceLabel(i, false, &taken);
+        named[label_places[i].route] = shown[i];
+      }
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (!shown[i]) shown[i] = PlaceLabel(i, false, &taken);
+      }
     }
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i]->SetVisibility(shown[i] != 0);
+  }
+
+  // Places label i unless it collides with `taken` (or `force`); records its rectangle.
+  bool PlaceLabel(std::size_t i, bool force, std::vector<std::array<double, 4>>* taken) {
+    const auto d = WorldToDisplay(label_places[i].at);
+    if (!d) return false;
+    const double dpr = Dpr();
+    const std::array<double, 4> r = {
+        d->x(), d->y(), d->x() + 7.5 * dpr * label_places[i].characters, d->y() + 14 * dpr};
+    for (const auto& t : *taken) {
+      if (!force && r[0] < t[2] && t[0] < r[2] && r[1] < t[3] && t[1] < r[3]) return false;
+    }
+    taken->push_back(r);
+    label_places[i].rect = r;
+    return true;
   }
 
   void RebuildCoverage() {
@@ -678,6 +694,24 @@ struct MapView::Impl {
       b.Vertex(to);
     }
     measure_line.Set(b.Build());
+  }
+
+  // The time scrubber's frame: a large cyan arrow in a ring, over everything.
+  void RebuildFrameMarker() {
+    PolyBuilder b;
+    if (marker_at) {
+      const Rgb cyan{0.1, 0.95, 1.0};
+      const double size = 1.7 * ArrowSize();
+      const Eigen::Vector3d at(marker_at->x(), marker_at->y(), marker_at->z() + 0.3);
+      AddArrow(b, at, std::atan2(marker_forward.y(), marker_forward.x()), size, cyan);
+      std::vector<vtkIdType> ring;
+      for (int i = 0; i <= 32; ++i) {
+        const double a = 2 * 3.14159265358979 * i / 32;
+        ring.push_back(b.Add(at + 0.8 * size * Eigen::Vector3d(std::cos(a), std::sin(a), 0), cyan));
+      }
+      b.Polyline(ring);
+    }
+    frame_marker.Set(b.Build());
   }
 
   void PlaceLegend() {
@@ -837,6 +871,14 @@ struct MapView::Impl {
         }
       }
     }
+    // Keyframes before a route's line: the acquisition route runs along them, and a click on
+    // a keyframe shows its image (linked browsing).
+    if (vis(MapLayer::kCameras)) {
+      for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
+        consider(scene.cameras[i].position, MapPick::Kind::kCamera, static_cast<int>(i), -1,
+                 scene.cameras[i].id, 1 * Dpr());
+      }
+    }
     // A route's line is picked where nothing else is near (a click on the route selects it).
     if (best.kind == MapPick::Kind::kNothing && vis(MapLayer::kRoutes)) {
       for (const SceneRoute& r : scene.routes) {
@@ -861,12 +903,6 @@ struct MapView::Impl {
         }
       }
       if (best.kind == MapPick::Kind::kRouteSegment) return best;
-    }
-    if (vis(MapLayer::kCameras)) {
-      for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
-        consider(scene.cameras[i].position, MapPick::Kind::kCamera, static_cast<int>(i), -1,
-                 scene.cameras[i].id, 1 * Dpr());
-      }
     }
     if (vis(MapLayer::kPoints)) {
       for (std::size_t i = 0; i < scene.points.size(); ++i) {
@@ -1011,6 +1047,31 @@ void MapView::SetOverlay(const MapOverlay& overlay) {
   impl_->overlay.Set(lines.Build());
   impl_->overlay_patches.Set(patches.Build());
   update();
+}
+
+void MapView::SetFrameMarker(const std::optional<Eigen::Vector3d>& position,
+                             const Eigen::Vector3d& forward) {
+  impl_->marker_at = position;
+  impl_->marker_forward = forward;
+  impl_->RebuildFrameMarker();
+  update();
+}
+
+std::optional<Eigen::Vector3d> MapView::frame_marker() const { return impl_->marker_at; }
+
+std::vector<MapLabel> MapView::VisibleLocationLabels() const {
+  std::vector<MapLabel> out;
+  const Impl& d = *impl_;
+  const double dpr = d.Dpr();
+  for (std::size_t i = 0; i < d.labels.size(); ++i) {
+    if (!d.labels[i]->GetVisibility()) continue;
+    const auto& r = d.label_places[i].rect;
+    // Display pixels (y up) to logical widget pixels (y down).
+    out.push_back({QString::fromUtf8(d.labels[i]->GetInput()),
+                   QRectF(QPointF(r[0] / dpr, (d.HeightPx() - 1 - r[3]) / dpr),
+                          QPointF(r[2] / dpr, (d.HeightPx() - 1 - r[1]) / dpr))});
+  }
+  return out;
 }
 
 void MapView::SetCoverage(const MapCoverage& coverage) {

@@ -2,6 +2,7 @@
 
 #include <QImage>
 #include <QOpenGLWidget>
+#include <QRectF>
 #include <QString>
 #include <array>
 #include <memory>
@@ -51,6 +52,13 @@ struct MapCoverage {
   double full_score = 0.5;   // drawn as fully covered (the top of the colour ramp)
   std::vector<Eigen::Vector2d> flags;
   bool empty() const { return score.empty(); }
+};
+
+// A location label as drawn: its text and where (logical widget pixels, as the declutter
+// reserved it).
+struct MapLabel {
+  QString text;
+  QRectF rect;
 };
 
 // What a click hit.
@@ -115,6 +123,12 @@ class MapView : public QOpenGLWidget {
   // The overlay's colour of a coverage fraction in [0, 1] (muted red, amber, green; drawn
   // opaque on the ground).
   static Rgb CoverageColor(double fraction);
+  // Marks one frame of the acquisition run (the time scrubber's, ImageBrowser): a large cyan
+  // arrow in a ring at `position`, facing the ground-plane part of `forward`, drawn over every
+  // layer; nullopt clears it.
+  void SetFrameMarker(const std::optional<Eigen::Vector3d>& position,
+                      const Eigen::Vector3d& forward = Eigen::Vector3d::UnitX());
+  std::optional<Eigen::Vector3d> frame_marker() const;
   // Highlights one location (route id and location index); (-1, -1) clears.
   void SetSelectedLocation(int route_id, int location_index);
   // Highlights a route (drawn wider and brighter, its handles larger) and one of its vertices
@@ -148,6 +162,9 @@ class MapView : public QOpenGLWidget {
   std::optional<Eigen::Vector2d> GroundAt(const QPoint& logical_pos) const;
   // Logical widget position of a world point (for tests and overlays).
   std::optional<QPointF> ProjectToWidget(const Eigen::Vector3d& point_in_world) const;
+
+  // The location labels shown at the last render (decluttered: none overlaps another).
+  std::vector<MapLabel> VisibleLocationLabels() const;
 
   // Renders the current view off screen at the widget's size and returns it, with the
   // visible child widgets (the coverage legend) drawn over it.
