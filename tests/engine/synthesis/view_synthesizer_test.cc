@@ -543,6 +543,8 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   SynthesisOptions& options = scene.options;
   Map& map = scene.map;
   const Eigen::Vector3d &forward = scene.forward, &left = scene.left;
+  // The window's own directions only (the column check, the default, is tested below).
+  options.sky_visibility_column = false;
   // A 1 m x 1 m cluster 3 m ahead of panorama 0, 1-2 m above it (off the window borders).
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < 5; ++j) {
