@@ -16,6 +16,8 @@ constexpr int kBlockEdge = 8;
 // a node holds before it is split.
 constexpr int kOctreeLevels = 5;
 constexpr int kLeafPoints = 8;
+// Children per group of the tree over the buckets.
+constexpr int kGroupFanout = 8;
 
 // Cell code of a point inside its bucket: the bits of the three cell coordinates interleaved
 // from the coarsest level down, so that each octree node is a contiguous range of codes.
@@ -167,6 +169,63 @@ BucketIndex::BucketIndex(const std::vector<Eigen::Vector3d>& points, double buck
     }
     blocks_[it->second].buckets.push_back(static_cast<int>(b));
   }
+  BuildGroups();
+}
+
+void BucketIndex::BuildGroups() {
+  if (buckets_.empty()) return;
+  Eigen::Vector3i key_min = buckets_.front().key;
+  for (const Bucket& b : buckets_) key_min = key_min.cwiseMin(b.key);
+  std::vector<std::pair<std::uint64_t, int>> order;
+  order.reserve(buckets_.size());
+  for (const Bucket& b : buckets_) {
+    const Eigen::Vector3i k = b.key - key_min;
+    std::uint64_t code = 0;
+    for (int bit = 20; bit >= 0; --bit) {
+      for (int a = 0; a < 3; ++a) {
+        code = (code << 1) | static_cast<std::uint64_t>((static_cast<unsigned>(k[a]) >> bit) & 1u);
+      }
+    }
+    order.push_back({code, b.root});
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& entry : order) group_roots_.push_back(entry.second);
+  // The lowest level over the roots, then levels over groups until one is left.
+  int level_begin = 0;
+  for (std::size_t i = 0; i < group_roots_.size(); i += kGroupFanout) {
+    Group g;
+    g.over_roots = true;
+    g.begin = static_cast<int>(i);
+    g.end = static_cast<int>(std::min(group_roots_.size(), i + kGroupFanout));
+    g.box_min = nodes_[group_roots_[i]].box_min;
+    g.box_max = nodes_[group_roots_[i]].box_max;
+    for (int c = g.begin; c < g.end; ++c) {
+      const Node& n = nodes_[group_roots_[c]];
+      g.box_min = g.box_min.cwiseMin(n.box_min);
+      g.box_max = g.box_max.cwiseMax(n.box_max);
+      g.count += n.end - n.begin;
+    }
+    groups_.push_back(g);
+  }
+  int level_end = static_cast<int>(groups_.size());
+  while (level_end - level_begin > 1) {
+    for (int i = level_begin; i < level_end; i += kGroupFanout) {
+      Group g;
+      g.begin = i;
+      g.end = std::min(level_end, i + kGroupFanout);
+      g.box_min = groups_[i].box_min;
+      g.box_max = groups_[i].box_max;
+      for (int c = g.begin; c < g.end; ++c) {
+        g.box_min = g.box_min.cwiseMin(groups_[c].box_min);
+        g.box_max = g.box_max.cwiseMax(groups_[c].box_max);
+        g.count += groups_[c].count;
+      }
+      groups_.push_back(g);
+    }
+    level_begin = level_end;
+    level_end = static_cast<int>(groups_.size());
+  }
+  top_group_ = static_cast<int>(groups_.size()) - 1;
 }
 
 void BucketIndex::BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes) {
@@ -324,10 +383,105 @@ std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited
   return result;
 }
 
+// Returns false when counting stops (count reached limit).
+bool BucketIndex::CountNode(int node, const Frustum& frustum, int limit, int* count) const {
+  const Node& n = nodes_[node];
+  if (!frustum.MayIntersectBox(n.box_min, n.box_max)) return true;
+  // Every point of a box inside the frustum is inside: the test of a point can only be
+  // larger than that of the box's least corner, also in floating point (same evaluation,
+  // rounding is monotonic).
+  if (BoxInside(frustum, n.box_min, n.box_max)) {
+    *count += n.end - n.begin;
+    return *count < limit;
+  }
+  if (n.first_child < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      if (frustum.Contains(sorted_points_[i]) && ++*count >= limit) return false;
+    }
+    return true;
+  }
+  for (int c = 0; c < n.child_count; ++c) {
+    if (!CountNode(n.first_child + c, frustum, limit, count)) return false;
+  }
+  return true;
+}
+
+bool BucketIndex::CountGroup(int group, const Frustum& frustum, int limit, int* count) const {
+  const Group& g = groups_[group];
+  if (!frustum.MayIntersectBox(g.box_min, g.box_max)) return true;
+  if (BoxInside(frustum, g.box_min, g.box_max)) {
+    *count += g.count;
+    return *count < limit;
+  }
+  for (int c = g.begin; c < g.end; ++c) {
+    if (g.over_roots ? !CountNode(group_roots_[c], frustum, limit, count)
+                     : !CountGroup(c, frustum, limit, count)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
+  // As counting point by point up to the limit: at least the first point found counts.
+  limit = std::max(limit, 1);
   int count = 0;
-  VisitInside(frustum, [&](int) { return ++count < limit; });
-  return count;
+  if (top_group_ >= 0) CountGroup(top_group_, frustum, limit, &count);
+  return std::min(count, limit);
+}
+
+namespace {
+
+void AddRun(int begin, int end, std::vector<std::pair<int, int>>* runs) {
+  if (!runs->empty() && runs->back().second == begin) {
+    runs->back().second = end;
+  } else {
+    runs->push_back({begin, end});
+  }
+}
+
+}  // namespace
+
+void BucketIndex::RunsOfNode(int node, const Frustum& frustum,
+                             std::vector<std::pair<int, int>>* runs) const {
+  const Node& n = nodes_[node];
+  if (!frustum.MayIntersectBox(n.box_min, n.box_max)) return;
+  if (BoxInside(frustum, n.box_min, n.box_max)) {
+    AddRun(n.begin, n.end, runs);
+    return;
+  }
+  if (n.first_child < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      if (frustum.Contains(sorted_points_[i])) AddRun(i, i + 1, runs);
+    }
+    return;
+  }
+  for (int c = 0; c < n.child_count; ++c) RunsOfNode(n.first_child + c, frustum, runs);
+}
+
+void BucketIndex::RunsOfGroup(int group, const Frustum& frustum, bool inside,
+                              std::vector<std::pair<int, int>>* runs) const {
+  const Group& g = groups_[group];
+  if (!inside) {
+    if (!frustum.MayIntersectBox(g.box_min, g.box_max)) return;
+    inside = BoxInside(frustum, g.box_min, g.box_max);
+  }
+  for (int c = g.begin; c < g.end; ++c) {
+    if (!g.over_roots) {
+      RunsOfGroup(c, frustum, inside, runs);
+    } else if (inside) {
+      const Node& n = nodes_[group_roots_[c]];
+      AddRun(n.begin, n.end, runs);
+    } else {
+      RunsOfNode(group_roots_[c], frustum, runs);
+    }
+  }
+}
+
+void BucketIndex::InsideRuns(const Frustum& frustum,
+                             std::vector<std::pair<int, int>>* runs) const {
+  runs->clear();
+  if (top_group_ >= 0) RunsOfGroup(top_group_, frustum, false, runs);
 }
 
 std::vector<int> BruteForceFrustumQuery(const std::vector<Eigen::Vector3d>& points,

@@ -49,8 +49,17 @@ class BucketIndex {
   // by point.
   std::vector<int> Query(const Frustum& frustum, int* buckets_visited = nullptr) const;
   // The number of points inside `frustum`, counting stops at `limit` (a line-of-sight test
-  // asks whether any point blocks a view: limit 1).
+  // asks whether any point blocks a view: limit 1): min(points inside, max(limit, 1)).
+  // Walks the tree of bucket groups and the buckets' octrees with their tight boxes; a box
+  // inside the frustum counts all its points at once.
   int CountInside(const Frustum& frustum, int limit) const;
+  // The points inside `frustum` as runs [begin, end) of positions in sorted_points(): together
+  // exactly the points of Query (sorted_indices() maps a position to the point's index), in
+  // another order. Boxes inside the frustum are taken whole, without a test per point.
+  void InsideRuns(const Frustum& frustum, std::vector<std::pair<int, int>>* runs) const;
+  // The points grouped by bucket (the order of the runs) and their indices.
+  const std::vector<Eigen::Vector3d>& sorted_points() const { return sorted_points_; }
+  const std::vector<int>& sorted_indices() const { return sorted_; }
 
   // The points inside `frustum` (built by Frustum::ForView for `camera` at the inverse of
   // `cam_from_world`), binned into the camera's window grid of `window_px` (window column
@@ -87,6 +96,12 @@ class BucketIndex {
     int first_child = -1, child_count = 0;
   };
   void BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes);
+  void BuildGroups();
+  bool CountNode(int node, const Frustum& frustum, int limit, int* count) const;
+  bool CountGroup(int group, const Frustum& frustum, int limit, int* count) const;
+  void RunsOfNode(int node, const Frustum& frustum, std::vector<std::pair<int, int>>* runs) const;
+  void RunsOfGroup(int group, const Frustum& frustum, bool inside,
+                   std::vector<std::pair<int, int>>* runs) const;
   // Calls visit(point index) for the points inside `frustum` until it returns false;
   // returns the number of buckets tested point by point.
   template <class Visit>
@@ -107,6 +122,19 @@ class BucketIndex {
     std::vector<int> buckets;
   };
   std::vector<Block> blocks_;
+  // A tree over the buckets for CountInside and InsideRuns: the bucket roots in Morton order
+  // of their keys, grouped by kGroupFanout into groups with tight boxes, and so on up to one
+  // group (top_group_). A group's children are groups_[begin, end) or, with over_roots,
+  // group_roots_[begin, end) (nodes_ indices).
+  struct Group {
+    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
+    int count = 0;
+    int begin = 0, end = 0;
+    bool over_roots = false;
+  };
+  std::vector<Group> groups_;
+  std::vector<int> group_roots_;
+  int top_group_ = -1;
   double bucket_size_m_ = 2.0;
 };
 

@@ -14,6 +14,7 @@
 #include "engine/core/options.h"
 #include "engine/core/parallel.h"
 #include "engine/synthesis/second_source.h"
+#include "engine/synthesis/window_front.h"
 #include "engine/synthesis/window_sampling.h"
 
 namespace viewseq {
@@ -342,7 +343,12 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   const double fx = camera.fx(), fy = camera.fy(), cx = camera.cx(), cy = camera.cy();
   // Per-window points in this camera's frame, for the front-surface rule and plane fits.
   std::vector<std::vector<Eigen::Vector3f>> window_points;
-  if (options_.window_depth == WindowDepth::kFrontSurface || options_.plane_fit_min_points > 0) {
+  // The front surface without plane fits comes from the index (window_front.h), below.
+  const bool fronts_from_index =
+      options_.window_depth == WindowDepth::kFrontSurface && options_.plane_fit_min_points == 0;
+  if (fronts_from_index) {
+  } else if (options_.window_depth == WindowDepth::kFrontSurface ||
+             options_.plane_fit_min_points > 0) {
     const int cols = (camera.width() + window_px - 1) / window_px;
     const int rows = (camera.height() + window_px - 1) / window_px;
     window_points.resize(rects.size());
@@ -464,8 +470,26 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   std::vector<char> front_on_ground(rects.size(), 0);
   std::vector<float> depths;
   std::vector<Eigen::Vector3f> front;
+  synthesis_detail::WindowFronts fronts;
+  if (fronts_from_index) {
+    synthesis_detail::FrontSurfaceSettings settings;
+    settings.gap = options_.front_surface_gap;
+    settings.min_points = options_.min_points_per_window;
+    settings.check_ground = planes_on_ground;
+    settings.ground_normal = ground_normal;
+    settings.ground_distance = ground_distance;
+    synthesis_detail::FrontSurfaces(index_, frustum, cam_from_world, camera, window_px, settings,
+                                    &fronts);
+    counts = fronts.counts;
+    view.points_in_view = fronts.points_in_view;
+  }
   for (std::size_t w = 0; w < rects.size(); ++w) {
     if (counts[w] < options_.min_points_per_window) continue;
+    if (fronts_from_index) {
+      plane_depth[w] = fronts.plane_depth[w];
+      front_on_ground[w] = fronts.on_ground[w];
+      continue;
+    }
     if (window_points.empty()) {
       plane_depth[w] = depth_sums[w] / counts[w];
       continue;
