@@ -383,54 +383,45 @@ std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited
   return result;
 }
 
-// Returns false when counting stops (count reached limit).
-bool BucketIndex::CountNode(int node, const Frustum& frustum, int limit, int* count) const {
-  const Node& n = nodes_[node];
-  if (!frustum.MayIntersectBox(n.box_min, n.box_max)) return true;
-  // Every point of a box inside the frustum is inside: the test of a point can only be
-  // larger than that of the box's least corner, also in floating point (same evaluation,
-  // rounding is monotonic).
-  if (BoxInside(frustum, n.box_min, n.box_max)) {
-    *count += n.end - n.begin;
-    return *count < limit;
-  }
-  if (n.first_child < 0) {
-    for (int i = n.begin; i < n.end; ++i) {
-      if (frustum.Contains(sorted_points_[i]) && ++*count >= limit) return false;
-    }
-    return true;
-  }
-  for (int c = 0; c < n.child_count; ++c) {
-    if (!CountNode(n.first_child + c, frustum, limit, count)) return false;
-  }
-  return true;
-}
-
-bool BucketIndex::CountGroup(int group, const Frustum& frustum, int limit, int* count) const {
-  const Group& g = groups_[group];
-  if (!frustum.MayIntersectBox(g.box_min, g.box_max)) return true;
-  if (BoxInside(frustum, g.box_min, g.box_max)) {
-    *count += g.count;
-    return *count < limit;
-  }
-  for (int c = g.begin; c < g.end; ++c) {
-    if (g.over_roots ? !CountNode(group_roots_[c], frustum, limit, count)
-                     : !CountGroup(c, frustum, limit, count)) {
-      return false;
-    }
-  }
-  return true;
-}
-
-int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
-  // As counting point by point up to the limit: at least the first point found counts.
-  limit = std::max(limit, 1);
-  int count = 0;
-  if (top_group_ >= 0) CountGroup(top_group_, frustum, limit, &count);
-  return std::min(count, limit);
-}
-
 namespace {
+
+// The planes of `frustum` among `mask` (bit i: plane i) that the box is not wholly inside, or
+// -1 when it lies wholly outside one of them: the box corner farthest along a plane's normal
+// decides as in Frustum::MayIntersectBox, the least far one as in BoxInside. A box inside a
+// plane has every point in it (and every box of a subset of them) inside it too, also in
+// floating point (the same evaluation, rounding is monotonic), so its children test only the
+// planes left.
+std::int64_t Classify(const Frustum& frustum, const Eigen::Vector3d& box_min,
+                      const Eigen::Vector3d& box_max, std::int64_t mask) {
+  for (std::size_t i = 0; i < frustum.planes.size(); ++i) {
+    if (!((mask >> i) & 1)) continue;
+    const Eigen::Vector4d& plane = frustum.planes[i];
+    const Eigen::Vector3d far(plane.x() >= 0 ? box_max.x() : box_min.x(),
+                              plane.y() >= 0 ? box_max.y() : box_min.y(),
+                              plane.z() >= 0 ? box_max.z() : box_min.z());
+    if (plane.head<3>().dot(far) + plane.w() < 0) return -1;
+    const Eigen::Vector3d near(plane.x() >= 0 ? box_min.x() : box_max.x(),
+                               plane.y() >= 0 ? box_min.y() : box_max.y(),
+                               plane.z() >= 0 ? box_min.z() : box_max.z());
+    if (!(plane.head<3>().dot(near) + plane.w() < 0)) mask &= ~(std::int64_t{1} << i);
+  }
+  return mask;
+}
+
+// Frustum::Contains for the planes of `mask` (the point lies inside the others).
+bool ContainsMasked(const Frustum& frustum, const Eigen::Vector3d& point, std::int64_t mask) {
+  for (std::size_t i = 0; i < frustum.planes.size(); ++i) {
+    if (!((mask >> i) & 1)) continue;
+    const Eigen::Vector4d& plane = frustum.planes[i];
+    if (plane.head<3>().dot(point) + plane.w() < 0) return false;
+  }
+  return true;
+}
+
+std::int64_t AllPlanes(const Frustum& frustum) {
+  if (frustum.planes.size() > 62) throw InputError("bucket index: a frustum of over 62 planes");
+  return (std::int64_t{1} << frustum.planes.size()) - 1;
+}
 
 void AddRun(int begin, int end, std::vector<std::pair<int, int>>* runs) {
   if (!runs->empty() && runs->back().second == begin) {
@@ -442,38 +433,87 @@ void AddRun(int begin, int end, std::vector<std::pair<int, int>>* runs) {
 
 }  // namespace
 
-void BucketIndex::RunsOfNode(int node, const Frustum& frustum,
+// Returns false when counting stops (count reached limit).
+bool BucketIndex::CountNode(int node, const Frustum& frustum, std::int64_t mask, int limit,
+                            int* count) const {
+  const Node& n = nodes_[node];
+  mask = Classify(frustum, n.box_min, n.box_max, mask);
+  if (mask < 0) return true;
+  if (mask == 0) {
+    *count += n.end - n.begin;
+    return *count < limit;
+  }
+  if (n.first_child < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      if (ContainsMasked(frustum, sorted_points_[i], mask) && ++*count >= limit) return false;
+    }
+    return true;
+  }
+  for (int c = 0; c < n.child_count; ++c) {
+    if (!CountNode(n.first_child + c, frustum, mask, limit, count)) return false;
+  }
+  return true;
+}
+
+bool BucketIndex::CountGroup(int group, const Frustum& frustum, std::int64_t mask, int limit,
+                             int* count) const {
+  const Group& g = groups_[group];
+  mask = Classify(frustum, g.box_min, g.box_max, mask);
+  if (mask < 0) return true;
+  if (mask == 0) {
+    *count += g.count;
+    return *count < limit;
+  }
+  for (int c = g.begin; c < g.end; ++c) {
+    if (g.over_roots ? !CountNode(group_roots_[c], frustum, mask, limit, count)
+                     : !CountGroup(c, frustum, mask, limit, count)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
+  // As counting point by point up to the limit: at least the first point found counts.
+  limit = std::max(limit, 1);
+  int count = 0;
+  if (top_group_ >= 0) CountGroup(top_group_, frustum, AllPlanes(frustum), limit, &count);
+  return std::min(count, limit);
+}
+
+void BucketIndex::RunsOfNode(int node, const Frustum& frustum, std::int64_t mask,
                              std::vector<std::pair<int, int>>* runs) const {
   const Node& n = nodes_[node];
-  if (!frustum.MayIntersectBox(n.box_min, n.box_max)) return;
-  if (BoxInside(frustum, n.box_min, n.box_max)) {
+  mask = Classify(frustum, n.box_min, n.box_max, mask);
+  if (mask < 0) return;
+  if (mask == 0) {
     AddRun(n.begin, n.end, runs);
     return;
   }
   if (n.first_child < 0) {
     for (int i = n.begin; i < n.end; ++i) {
-      if (frustum.Contains(sorted_points_[i])) AddRun(i, i + 1, runs);
+      if (ContainsMasked(frustum, sorted_points_[i], mask)) AddRun(i, i + 1, runs);
     }
     return;
   }
-  for (int c = 0; c < n.child_count; ++c) RunsOfNode(n.first_child + c, frustum, runs);
+  for (int c = 0; c < n.child_count; ++c) RunsOfNode(n.first_child + c, frustum, mask, runs);
 }
 
-void BucketIndex::RunsOfGroup(int group, const Frustum& frustum, bool inside,
+void BucketIndex::RunsOfGroup(int group, const Frustum& frustum, std::int64_t mask,
                               std::vector<std::pair<int, int>>* runs) const {
   const Group& g = groups_[group];
-  if (!inside) {
-    if (!frustum.MayIntersectBox(g.box_min, g.box_max)) return;
-    inside = BoxInside(frustum, g.box_min, g.box_max);
+  if (mask != 0) {
+    mask = Classify(frustum, g.box_min, g.box_max, mask);
+    if (mask < 0) return;
   }
   for (int c = g.begin; c < g.end; ++c) {
     if (!g.over_roots) {
-      RunsOfGroup(c, frustum, inside, runs);
-    } else if (inside) {
+      RunsOfGroup(c, frustum, mask, runs);
+    } else if (mask == 0) {
       const Node& n = nodes_[group_roots_[c]];
       AddRun(n.begin, n.end, runs);
     } else {
-      RunsOfNode(group_roots_[c], frustum, runs);
+      RunsOfNode(group_roots_[c], frustum, mask, runs);
     }
   }
 }
@@ -481,7 +521,7 @@ void BucketIndex::RunsOfGroup(int group, const Frustum& frustum, bool inside,
 void BucketIndex::InsideRuns(const Frustum& frustum,
                              std::vector<std::pair<int, int>>* runs) const {
   runs->clear();
-  if (top_group_ >= 0) RunsOfGroup(top_group_, frustum, false, runs);
+  if (top_group_ >= 0) RunsOfGroup(top_group_, frustum, AllPlanes(frustum), runs);
 }
 
 std::vector<int> BruteForceFrustumQuery(const std::vector<Eigen::Vector3d>& points,

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -97,10 +98,14 @@ class BucketIndex {
   };
   void BuildNodes(int node, int depth, const std::vector<std::uint32_t>& codes);
   void BuildGroups();
-  bool CountNode(int node, const Frustum& frustum, int limit, int* count) const;
-  bool CountGroup(int group, const Frustum& frustum, int limit, int* count) const;
-  void RunsOfNode(int node, const Frustum& frustum, std::vector<std::pair<int, int>>* runs) const;
-  void RunsOfGroup(int group, const Frustum& frustum, bool inside,
+  // Below: `mask` holds the frustum planes a box still has to be tested against (bit i:
+  // plane i); the others hold it wholly.
+  bool CountNode(int node, const Frustum& frustum, std::int64_t mask, int limit, int* count) const;
+  bool CountGroup(int group, const Frustum& frustum, std::int64_t mask, int limit,
+                  int* count) const;
+  void RunsOfNode(int node, const Frustum& frustum, std::int64_t mask,
+                  std::vector<std::pair<int, int>>* runs) const;
+  void RunsOfGroup(int group, const Frustum& frustum, std::int64_t mask,
                    std::vector<std::pair<int, int>>* runs) const;
   // Calls visit(point index) for the points inside `frustum` until it returns false;
   // returns the number of buckets tested point by point.

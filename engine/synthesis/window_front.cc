@@ -23,6 +23,24 @@ struct WindowGridOf {
         static_cast<int>(std::floor((fy * pc.y() / pc.z() + cy + 0.5) / window_px)), 0, rows - 1);
     return row * cols + col;
   }
+  // The same with one division: the window coordinates from the reciprocal depth (off by
+  // far less than 1e-9 of a window) decide, except within 1e-7 of a window border, where
+  // Of does.
+  int FastOf(const Eigen::Vector3d& pc) const {
+    const double inverse_depth = 1.0 / pc.z();
+    const double tu = (fx * pc.x() * inverse_depth + cx + 0.5) * inverse_window;
+    const double tv = (fy * pc.y() * inverse_depth + cy + 0.5) * inverse_window;
+    const double fu = std::floor(tu), fv = std::floor(tv);
+    constexpr double kMargin = 1e-7;
+    if (!(tu - fu > kMargin && fu + 1 - tu > kMargin && tv - fv > kMargin &&
+          fv + 1 - tv > kMargin && std::abs(fu) < 1e6 && std::abs(fv) < 1e6)) {
+      return Of(pc);
+    }
+    const int col = std::clamp(static_cast<int>(fu), 0, cols - 1);
+    const int row = std::clamp(static_cast<int>(fv), 0, rows - 1);
+    return row * cols + col;
+  }
+  double inverse_window;
 };
 
 WindowGridOf GridOf(const Camera& camera, int window_px) {
@@ -32,7 +50,8 @@ WindowGridOf GridOf(const Camera& camera, int window_px) {
           camera.cy(),
           window_px,
           (camera.width() + window_px - 1) / window_px,
-          (camera.height() + window_px - 1) / window_px};
+          (camera.height() + window_px - 1) / window_px,
+          1.0 / window_px};
 }
 
 // ViewSynthesizer's test of a front point against the ground plane.
@@ -220,7 +239,7 @@ void FrontSurfaces(const BucketIndex& index, const Frustum& frustum, const Rigid
   for (const auto& [begin, end] : runs) {
     for (int i = begin; i < end; ++i, ++k) {
       const Eigen::Vector3d pc = cam_from_world * points[i];
-      const int w = grid.Of(pc);
+      const int w = grid.FastOf(pc);
       window_of[k] = w;
       in_camera[k] = pc.cast<float>();
       ++counts[w];

@@ -1,5 +1,7 @@
 // Figures of the window-wise synthesis:
 //   synthesis_bench                      ms per 640x480 view, lookup vs warp, 10k..1M points;
+//                                        BM_LookupScaling: 1M against 10k points and the 2 ms
+//                                        target in one run;
 //                                        the scaling baseline (warp only) and a plain
 //                                        cv::remap of the same size (reference for the warp)
 // VIEWSEQ_THREADS=1 also limits OpenCV to one thread (cv::remap is parallel otherwise).
@@ -318,6 +320,54 @@ void BM_WarpAgainstRemap(benchmark::State& state) {
   state.counters["warp_over_remap_fixed"] = warp_ms / remap_fixed_ms;
 }
 BENCHMARK(BM_WarpAgainstRemap)->Unit(benchmark::kMillisecond);
+
+// Issue 20's lookup targets in one run: each iteration generates the view of one of the 16
+// poses of BM_GenerateView from the 10k-point and from the 1M-point map (ours, the defaults),
+// timed in CPU time of this thread; 64 iterations, so every pose counts four times at both
+// sizes. Counters: mean CPU ms per view and of its lookup (Generate's wall-clock lookup_ms
+// scaled to CPU time is not available: lookup_share is lookup_ms / total_ms of the same
+// views), the ratio 1M / 10k (target 1.2) and the 10k view against the 2 ms target.
+void BM_LookupScaling(benchmark::State& state) {
+  const TimingScene& small = SceneWithPoints(10000);
+  const TimingScene& large = SceneWithPoints(1000000);
+  const ViewSynthesizer at_10k(small.map, small.images, BenchOptions(0));
+  const ViewSynthesizer at_1m(large.map, large.images, BenchOptions(0));
+  std::vector<Rigid3d> poses;
+  for (int i = 0; i < 16; ++i) {
+    poses.push_back(WorldFromCamFromHeading(Eigen::Vector3d(-60 + 8 * i, 10, 1.2), 0.4 * i));
+  }
+  // Warm up: source images and per-thread buffers.
+  for (const Rigid3d& pose : poses) {
+    benchmark::DoNotOptimize(at_10k.Generate(pose).image.data);
+    benchmark::DoNotOptimize(at_1m.Generate(pose).image.data);
+  }
+  double ms_10k = 0, ms_1m = 0, lookup_share_10k = 0, lookup_share_1m = 0, points_1m = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const Rigid3d& pose = poses[n % poses.size()];
+    const double t0 = ThreadCpuMs();
+    const GeneratedView a = at_10k.Generate(pose);
+    const double t1 = ThreadCpuMs();
+    const GeneratedView b = at_1m.Generate(pose);
+    const double t2 = ThreadCpuMs();
+    benchmark::DoNotOptimize(a.image.data);
+    benchmark::DoNotOptimize(b.image.data);
+    ms_10k += t1 - t0;
+    ms_1m += t2 - t1;
+    lookup_share_10k += a.timings.lookup_ms / a.timings.total_ms;
+    lookup_share_1m += b.timings.lookup_ms / b.timings.total_ms;
+    points_1m += b.points_in_view;
+    ++n;
+  }
+  state.counters["view_10k_ms"] = ms_10k / n;
+  state.counters["view_1m_ms"] = ms_1m / n;
+  state.counters["lookup_10k_ms"] = ms_10k / n * lookup_share_10k / n;
+  state.counters["lookup_1m_ms"] = ms_1m / n * lookup_share_1m / n;
+  state.counters["1m_over_10k"] = ms_1m / ms_10k;
+  state.counters["10k_over_2ms"] = ms_10k / n / 2.0;
+  state.counters["points_in_view_1m"] = points_1m / n;
+}
+BENCHMARK(BM_LookupScaling)->Iterations(64)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Campus figures: keyframes rendered every 1 m along the acquisition route (equirectangular
