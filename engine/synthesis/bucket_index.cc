@@ -518,8 +518,7 @@ void BucketIndex::RunsOfGroup(int group, const Frustum& frustum, std::int64_t ma
   }
 }
 
-void BucketIndex::InsideRuns(const Frustum& frustum,
-                             std::vector<std::pair<int, int>>* runs) const {
+void BucketIndex::InsideRuns(const Frustum& frustum, std::vector<std::pair<int, int>>* runs) const {
   runs->clear();
   if (top_group_ >= 0) RunsOfGroup(top_group_, frustum, AllPlanes(frustum), runs);
 }

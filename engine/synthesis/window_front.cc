@@ -186,10 +186,9 @@ void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSetting
                    bins->selected.end());
   *plane_depth = bins->selected[rank];
   if (s.check_ground) {
-    *on_ground = FrontOnGround(points, n, bins->min[group_first], bins->max[group_last],
-                               group_size, s)
-                     ? 1
-                     : 0;
+    *on_ground =
+        FrontOnGround(points, n, bins->min[group_first], bins->max[group_last], group_size, s) ? 1
+                                                                                               : 0;
   }
 }
 

@@ -28,7 +28,8 @@ std::vector<Eigen::Vector3d> FrontScene(std::uint64_t stream) {
   for (int crown = 0; crown < 60; ++crown) {
     const Eigen::Vector3d c(xy(rng), xy(rng), 3 + 3 * unit(rng));
     for (int i = 0; i < 300; ++i) {
-      points.push_back(c + 1.5 * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5));
+      points.push_back(c +
+                       1.5 * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5));
     }
   }
   for (int i = 0; i < 20000; ++i) points.emplace_back(xy(rng), xy(rng), 0.3 * (unit(rng) - 0.5));
@@ -64,8 +65,8 @@ TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
     // Every fourth view axis-aligned (equal depths on the lattice).
     const double heading = trial % 4 == 0 ? 0.5 * kPi * (trial / 4 % 4) : 2 * kPi * unit(rng);
     const double pitch = trial % 4 == 0 ? 0.0 : 0.3 * (unit(rng) - 0.5);
-    const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), heading,
-                                                 pitch);
+    const Rigid3d pose =
+        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), heading, pitch);
     const Rigid3d cam_from_world = pose.Inverse();
     const Frustum frustum = Frustum::ForView(camera, pose, 0.5, 200.0);
     const Eigen::Matrix3d R = cam_from_world.RotationMatrix();
@@ -133,7 +134,8 @@ TEST(WindowFront, CountAndRunsEqualBruteForce) {
       const Rigid3d pose = WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2),
                                                    2 * kPi * unit(rng), 0.6 * (unit(rng) - 0.5));
       const cv::Rect rect(static_cast<int>(unit(rng) * 600), static_cast<int>(unit(rng) * 440),
-                          8 + static_cast<int>(unit(rng) * 64), 8 + static_cast<int>(unit(rng) * 64));
+                          8 + static_cast<int>(unit(rng) * 64),
+                          8 + static_cast<int>(unit(rng) * 64));
       for (const Frustum& f :
            {Frustum::ForView(camera, pose, 0.5, 200.0),
             Frustum::ForWindow(camera, pose, rect, 0.2 + unit(rng), 5 + 100 * unit(rng))}) {
