@@ -261,21 +261,6 @@ struct KeyframeGeometry {
   Eigen::Vector3d forward;
 };
 
-// The nearest group of the sorted `depths` (split where a depth exceeds the previous one by
-// more than `gap`) holding at least a quarter of them: [begin, end) into `depths`.
-std::pair<std::size_t, std::size_t> FrontGroup(const std::vector<float>& depths, double gap) {
-  const std::size_t n = depths.size();
-  const std::size_t enough = std::max<std::size_t>(1, (n + 3) / 4);
-  std::size_t begin = 0;
-  for (std::size_t i = 1; i <= n; ++i) {
-    if (i == n || depths[i] > gap * depths[i - 1]) {
-      if (i - begin >= enough) return {begin, i};
-      begin = i;
-    }
-  }
-  return {0, n};
-}
-
 // A plane n . X = d (camera frame, n away from the camera) through `points` when they
 // support one: at least `min_points`, spread over more than a line, residuals within 5 % of
 // their depth, and not seen at a grazing angle along `ray`.
@@ -499,7 +484,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
               [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
     depths.clear();
     for (const Eigen::Vector3f& p : points) depths.push_back(p.z());
-    auto [begin, end] = FrontGroup(depths, options_.front_surface_gap);
+    auto [begin, end] = synthesis_detail::FrontGroupOfSorted(depths, options_.front_surface_gap);
     if (options_.window_depth == WindowDepth::kMean) {
       begin = 0;
       end = depths.size();
