@@ -56,6 +56,18 @@ int Guard(Read&& read) {
 
 // `data` cut at the first `count - 1` occurrences of `separator`: always `count` parts (the
 // missing ones empty), so that one fuzzer input can stand for several files.
+// Writing what was just read and reading it back must not fail: a refusal there is a finding
+// (the input was accepted, so what the writer makes of it must be accepted too).
+template <typename Step>
+auto MustNotFail(Step&& step, const char* what) {
+  try {
+    return step();
+  } catch (const viewseq::Error& e) {
+    std::fprintf(stderr, "finding: %s failed on what was just read: %s\n", what, e.what());
+    std::abort();
+  }
+}
+
 inline std::vector<std::string> Split(std::string_view data, std::string_view separator,
                                       std::size_t count) {
   std::vector<std::string> parts;

@@ -11,17 +11,6 @@
 
 namespace {
 
-// Writing what was read and reading it back must not fail: a refusal here is a finding.
-template <typename Step>
-auto Again(Step&& step, const char* what) {
-  try {
-    return step();
-  } catch (const viewseq::Error& e) {
-    std::fprintf(stderr, "finding: %s failed on routes just read: %s\n", what, e.what());
-    std::abort();
-  }
-}
-
 void Same(const std::vector<viewseq::StoredRoute>& a, const std::vector<viewseq::StoredRoute>& b,
           bool names, const char* what) {
   bool same = a.size() == b.size();
@@ -44,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::vector<viewseq::StoredRoute> routes = viewseq::ReadStoredRoutesCsv(path);
     const auto csv = fuzz::Scratch() / "again.csv", json = fuzz::Scratch() / "again.json";
     Same(routes,
-         Again(
+         fuzz::MustNotFail(
              [&] {
                viewseq::WriteStoredRoutesCsv(csv, routes);
                return viewseq::ReadStoredRoutesCsv(csv);
@@ -52,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
              "the CSV export and import"),
          true, "its CSV");
     Same(routes,
-         Again(
+         fuzz::MustNotFail(
              [&] {
                viewseq::WriteStoredRoutesJson(json, routes);
                return viewseq::ReadStoredRoutesJson(json);

@@ -14,28 +14,13 @@
 #include "engine/route/route_files.h"
 #include "tests/fuzz/fuzz_support.h"
 
-namespace {
-
-// Writing what was read and reading it back must not fail: a refusal here is a finding.
-template <typename Step>
-auto Again(Step&& step, const char* what) {
-  try {
-    return step();
-  } catch (const viewseq::Error& e) {
-    std::fprintf(stderr, "finding: %s failed on routes just read: %s\n", what, e.what());
-    std::abort();
-  }
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fuzz = viewseq::fuzz;
   const auto path = fuzz::WriteInput(fuzz::Bytes(data, size), "routes.json");
   return fuzz::Guard([&] {
     const std::vector<viewseq::StoredRoute> routes = viewseq::ReadStoredRoutesJson(path);
     const auto json = fuzz::Scratch() / "again.json", csv = fuzz::Scratch() / "again.csv";
-    const std::vector<viewseq::StoredRoute> again = Again(
+    const std::vector<viewseq::StoredRoute> again = fuzz::MustNotFail(
         [&] {
           viewseq::WriteStoredRoutesJson(json, routes);
           return viewseq::ReadStoredRoutesJson(json);
@@ -55,7 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       vertices.insert(vertices.end(), r.route.vertices.begin(), r.route.vertices.end());
     }
     if (!vertices.empty()) {
-      const std::vector<viewseq::StoredRoute> from_csv = Again(
+      const std::vector<viewseq::StoredRoute> from_csv = fuzz::MustNotFail(
           [&] {
             viewseq::WriteStoredRoutesCsv(csv, routes);
             return viewseq::ReadStoredRoutesCsv(csv);
