@@ -494,6 +494,10 @@
         <translation>パッチの一部が元画像の外にあります</translation>
     </message>
     <message>
+        <source>line of sight: %1 map points in the way</source>
+        <translation>視線上のマップ点: %1</translation>
+    </message>
+    <message>
         <source>direction angle: %1 deg</source>
         <translation>方向の角度: %1 度</translation>
     </message>

@@ -47,6 +47,8 @@ QColor RuleColour(FillRule rule) {
       return QColor(20, 150, 140);
     case FillRule::kSkyLifted:
       return QColor(150, 210, 255);
+    case FillRule::kGroundNearby:
+      return QColor(120, 120, 200);
   }
   return QColor(230, 30, 30);
 }
@@ -290,7 +292,8 @@ void HomographyInspector::UpdateTints() {
         int n = 0;
         for (const InspectedWindow& w : view_.windows) n += w.record.rule == rule ? 1 : 0;
         if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth ||
-                       rule == FillRule::kPlaneOnGround || rule == FillRule::kSkyLifted)) {
+                       rule == FillRule::kPlaneOnGround || rule == FillRule::kSkyLifted ||
+                       rule == FillRule::kGroundNearby)) {
           continue;
         }
         legend +=
@@ -379,6 +382,8 @@ void HomographyInspector::UpdateDetails() {
     if (r.rule == FillRule::kHomography) {
       lines << tr("distance to patch: %1 m").arg(r.source_distance_m, 0, 'f', 2);
       if (!r.patch_fully_visible) lines << tr("patch partly outside the source image");
+      if (r.line_of_sight_points > 0)
+        lines << tr("line of sight: %1 map points in the way").arg(r.line_of_sight_points);
     } else {
       lines << tr("direction angle: %1 deg").arg(r.direction_angle_deg, 0, 'f', 2);
     }

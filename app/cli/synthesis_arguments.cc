@@ -17,6 +17,8 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
+  if (args.Has("line-of-sight-fewest")) o.line_of_sight_fewest = true;
+  if (args.Has("occluded-ground-nearby")) o.occluded_ground_nearby = true;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.sky_visibility_margin_px =
@@ -56,7 +58,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "
        "sky above them, turned up by at most DEG (0: off)",
-       "0"},
+       "20"},
       {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
       {"no-ground-under-planes", "",
@@ -69,6 +71,12 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
+      {"line-of-sight-fewest", "",
+       "no keyframe with a clear line of sight: the one with the fewest map points in the way", ""},
+      {"occluded-ground-nearby", "",
+       "a ground patch no keyframe sees clear: rotation only from the 5-degree keyframe, as "
+       "empty windows below the horizon",
+       ""},
       {"second-sources", "N",
        "pixels a window's source does not see: from the next N keyframes (0: unfilled)", "8"},
   };

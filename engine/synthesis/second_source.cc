@@ -11,7 +11,8 @@ namespace viewseq::synthesis_detail {
 namespace {
 
 bool IsSkyRule(FillRule rule) {
-  return rule == FillRule::kSkyRotation || rule == FillRule::kSkyRotationBeyond5Deg;
+  return rule == FillRule::kSkyRotation || rule == FillRule::kSkyRotationBeyond5Deg ||
+         rule == FillRule::kGroundNearby;
 }
 
 // The window's centre ray in the new camera's frame (z = 1).

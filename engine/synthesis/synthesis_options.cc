@@ -70,6 +70,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.source_choice = ours.source_choice;
     o.window_depth = ours.window_depth;
     o.line_of_sight_candidates = ours.line_of_sight_candidates;
+    o.line_of_sight_fewest = ours.line_of_sight_fewest;
+    o.occluded_ground_nearby = ours.occluded_ground_nearby;
     o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.sky_fewest_points = ours.sky_fewest_points;
@@ -88,6 +90,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.source_choice = SourceChoice::kNearest;
   o.window_depth = WindowDepth::kMean;
   o.line_of_sight_candidates = 0;
+  o.line_of_sight_fewest = false;
+  o.occluded_ground_nearby = false;
   o.sky_from_nearest_panorama = false;
   o.sky_visibility_candidates = 0;
   o.sky_fewest_points = false;
@@ -124,6 +128,8 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"window_depth", o.window_depth == WindowDepth::kMean ? "mean" : "front_surface"},
           {"source_choice", o.source_choice == SourceChoice::kNearest ? "nearest" : "angle"},
           {"line_of_sight_candidates", o.line_of_sight_candidates},
+          {"line_of_sight_fewest", o.line_of_sight_fewest},
+          {"occluded_ground_nearby", o.occluded_ground_nearby},
           {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"sky_fewest_points", o.sky_fewest_points},

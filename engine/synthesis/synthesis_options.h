@@ -41,6 +41,17 @@ struct SynthesisOptions {
   // when no candidate is clear the rule's choice stands.
   int line_of_sight_candidates = 64;
   double line_of_sight_fraction = 0.85;
+  // With line_of_sight_candidates: when no candidate is clear, the candidate whose pyramid
+  // holds the fewest map points (counted up to 64) instead of the rule's first choice: the
+  // least occluded of the keyframes that see the patch.
+  bool line_of_sight_fewest = false;
+  // With line_of_sight_candidates: a window whose patch lies on the ground (its front points,
+  // or the ground of a plane standing on it at the window's centre) and that no candidate
+  // sees clear is filled as the empty windows below the horizon are, rotation only from the
+  // keyframe of the 5-degree rule (rule ground_nearby): from the acquisition road hedges and
+  // crowns stand in front of the square's paving, and the ground near the keyframe is more
+  // like it than the hedge.
+  bool occluded_ground_nearby = false;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a
@@ -102,8 +113,9 @@ struct SynthesisOptions {
   // With sky_visibility_candidates: when no candidate sees the directions free, the nearest
   // panorama's directions are turned upwards (5-degree steps, at most this many degrees)
   // until its window frustum holds no map point (rule sky_lifted): the new view sees nothing
-  // there, the panoramas on the road see what rises beside it. 0 turns it off.
-  double sky_lift_max_deg = 0;
+  // there, the panoramas on the road see what rises beside it. 0 turns it off. 20 degrees:
+  // five seeds of the study, docs/modules/synthesis.md "The fourth round".
+  double sky_lift_max_deg = 20;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

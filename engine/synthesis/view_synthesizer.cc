@@ -43,6 +43,8 @@ const char* FillRuleName(FillRule rule) {
       return "plane_on_ground";
     case FillRule::kSkyLifted:
       return "sky_lifted";
+    case FillRule::kGroundNearby:
+      return "ground_nearby";
   }
   return "unfilled";
 }
@@ -247,6 +249,8 @@ using Clock = std::chrono::steady_clock;
 
 // sky_fewest_points: counting the points a panorama sees in a window's directions stops here.
 constexpr int kSkyPointCap = 256;
+// Map points in a source's line of sight are counted up to this (line_of_sight_fewest).
+constexpr int kLineOfSightCountLimit = 64;
 // sky_lift_max_deg: the directions are turned upwards in steps of this.
 constexpr double kSkyLiftStepDeg = 5.0;
 // sky_visibility_column: the column checked above an empty window reaches this elevation.
@@ -746,19 +750,47 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       // The first keyframe by the rule that sees the whole patch with nothing in front of it.
       sort_by_score();
       int tried = 0;
+      // Points in the way of the chosen candidate (without the fewest rule 1 means some).
+      int fewest = kLineOfSightCountLimit + 1;
       for (int k : order) {
         if (tried >= options_.line_of_sight_candidates) break;
         if (!sees(k, true)) continue;
-        if (chosen < 0) chosen = k;
+        if (chosen < 0) {
+          chosen = k;
+          fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
+        }
         ++tried;
         const double reach = (patch_in_world[4] - geometry[k].centre).norm();
-        const Frustum line = PyramidTo(geometry[k].centre, patch_in_world, patch_in_world[4], 0.5,
-                                       options_.line_of_sight_fraction * reach);
-        if (reach * options_.line_of_sight_fraction <= 0.5 || index_.CountInside(line, 1) == 0) {
+        if (reach * options_.line_of_sight_fraction <= 0.5) {
           chosen = k;
+          fewest = 0;
           break;
         }
+        const Frustum line = PyramidTo(geometry[k].centre, patch_in_world, patch_in_world[4], 0.5,
+                                       options_.line_of_sight_fraction * reach);
+        const int in_the_way = index_.CountInside(line, options_.line_of_sight_fewest ? fewest : 1);
+        if (in_the_way == 0) {
+          chosen = k;
+          fewest = 0;
+          break;
+        }
+        if (options_.line_of_sight_fewest && in_the_way < fewest) {
+          chosen = k;
+          fewest = in_the_way;
+        }
       }
+      if (chosen >= 0) record.line_of_sight_points = std::min(fewest, kLineOfSightCountLimit);
+    }
+    // occluded_ground_nearby: a ground patch that no candidate sees clear is pasted as the
+    // empty windows below the horizon are (rule ground_nearby).
+    const bool patch_on_ground =
+        points_on_ground || (on_ground && ground_normal.dot(rays[4]) / ground_distance >
+                                              normal.dot(rays[4]) / distance);
+    if (options_.occluded_ground_nearby && patch_on_ground && record.line_of_sight_points > 0) {
+      fill_rotation(&record, sky_keyframe, sky_within_limit);
+      record.rule = FillRule::kGroundNearby;
+      ++view.ground_nearby_windows;
+      continue;
     }
     if (chosen < 0 && sees(nearest, true)) {
       chosen = nearest;
@@ -908,6 +940,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
          {"source_distance_m", w.source_distance_m},
          {"direction_angle_deg", w.direction_angle_deg},
          {"patch_fully_visible", w.patch_fully_visible},
+         {"line_of_sight_points", w.line_of_sight_points},
          {"rule", FillRuleName(w.rule)},
          {"ground_plane", w.ground_plane},
          {"plane_normal", {w.plane_normal.x(), w.plane_normal.y(), w.plane_normal.z()}},
@@ -936,6 +969,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
           {"ground_windows", view.ground_windows},
           {"plane_on_ground_windows", view.plane_on_ground_windows},
           {"sky_lifted_windows", view.sky_lifted_windows},
+          {"ground_nearby_windows", view.ground_nearby_windows},
           {"unfilled_pixels", view.unfilled_pixels},
           {"timings_ms",
            {{"lookup", view.timings.lookup_ms},

@@ -30,14 +30,16 @@ enum class FillRule {
   kScaling,                // the scaling baseline's single mapping (ScalingSynthesizer)
   kNeighbourDepth,         // no points: the plane depth its neighbouring windows agree on
   kPlaneOnGround,          // a plane standing on the ground: per pixel the nearer of the two
-  kSkyLifted,  // no points above the horizon, no panorama sees the directions free: the nearest
-               // panorama's sky above them (SynthesisOptions::sky_lift_max_deg)
+  kSkyLifted,     // no points above the horizon, no panorama sees the directions free: the nearest
+                  // panorama's sky above them (SynthesisOptions::sky_lift_max_deg)
+  kGroundNearby,  // a ground patch no keyframe sees clear: rotation only, as empty windows
+                  // below the horizon (SynthesisOptions::occluded_ground_nearby)
 };
 // Every rule, in the order of the enum (legends, name lookup).
-constexpr std::array<FillRule, 8> kAllFillRules = {
+constexpr std::array<FillRule, 9> kAllFillRules = {
     FillRule::kHomography,    FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
     FillRule::kUnfilled,      FillRule::kScaling,     FillRule::kNeighbourDepth,
-    FillRule::kPlaneOnGround, FillRule::kSkyLifted};
+    FillRule::kPlaneOnGround, FillRule::kSkyLifted,   FillRule::kGroundNearby};
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
 FillRule FillRuleFromName(const std::string& name);
@@ -65,6 +67,10 @@ struct WindowRecord {
   // Rule kSkyLifted: how far the window's directions were turned upwards, degrees.
   double sky_lift_deg = 0;
   bool patch_fully_visible = true;  // every patch corner projects into the source image
+  // Map points in the line of sight from the source to the patch: 0 clear; with
+  // line_of_sight_fewest counted up to 64, else 1 for some; -1 not checked (no plane, or
+  // the check off).
+  int line_of_sight_points = -1;
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d source_from_virtual = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d virtual_K = Eigen::Matrix3d::Identity();
@@ -111,6 +117,7 @@ struct GeneratedView {
   int ground_windows = 0;           // windows without points filled through the ground plane
   int plane_on_ground_windows = 0;  // windows with a plane standing on the ground
   int sky_lifted_windows = 0;       // windows of the rule kSkyLifted
+  int ground_nearby_windows = 0;    // windows of the rule kGroundNearby
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"
 };

@@ -406,6 +406,80 @@ TEST(ViewSynthesizer, PlanesStandOnTheGround) {
   EXPECT_EQ(FillRuleFromName("plane_on_ground"), FillRule::kPlaneOnGround);
 }
 
+TEST(ViewSynthesizer, GroundNoKeyframeSeesClearIsPastedFromNearby) {
+  // The ground of PlanesStandOnTheGround, seen by two panoramas behind the new view, each
+  // with a hedge of points (2 cm apart, x = 0.7 m, 0.05-0.7 m below the panoramas) in front
+  // of it that every line of sight to the ground ahead crosses. The sparser hedge in front of
+  // panorama 1 lets fewer points into each line.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const double h = kPlaneZ + 1.5;
+  PlaneMap scene =
+      MakePlaneMap({{equirect, WorldFromCamFromHeading(Eigen::Vector3d(0, 0, h), 0.0)},
+                    {equirect, WorldFromCamFromHeading(Eigen::Vector3d(0, 1, h), 0.0)}},
+                   40000);
+  const std::size_t ground_points = scene.map.points.size();
+  for (int side = 0; side < 2; ++side) {
+    for (double x : side == 0 ? std::vector<double>{0.7, 0.75, 0.8} : std::vector<double>{0.7}) {
+      for (double y = side == 0 ? -12.0 : 0.5; y < (side == 0 ? 0.5 : 13.0); y += 0.02) {
+        for (double z = h - 0.7; z < h - 0.05; z += 0.02) {
+          MapPoint p;
+          p.point_in_world = Eigen::Vector3d(x, y, z);
+          scene.map.points.push_back(p);
+        }
+      }
+    }
+  }
+  SynthesisOptions options = SmallOptions();
+  options.ground_height_m = kPlaneZ;
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(1.5, 0.5, h), 0.0, DegToRad(-40));
+  auto generate = [&](bool nearby, bool fewest) {
+    options.occluded_ground_nearby = nearby;
+    options.line_of_sight_fewest = fewest;
+    return ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+  };
+  const GeneratedView blocked = generate(false, false);
+  int checked = 0, from_first = 0;
+  for (const WindowRecord& w : blocked.windows) {
+    if (w.line_of_sight_points < 0) continue;
+    ++checked;
+    EXPECT_EQ(w.line_of_sight_points, 1)
+        << "every line crosses a hedge: window " << w.rect.x << "," << w.rect.y;
+    from_first += w.source_keyframe == 0 ? 1 : 0;
+  }
+  ASSERT_GT(checked, static_cast<int>(blocked.windows.size()) / 3);
+  EXPECT_EQ(blocked.ground_nearby_windows, 0);
+  // The least occluded keyframe: panorama 1, behind the sparser hedge, for the windows whose
+  // first choice was panorama 0; the count of points in its line is recorded.
+  const GeneratedView fewest = generate(false, true);
+  int switched = 0;
+  for (std::size_t i = 0; i < fewest.windows.size(); ++i) {
+    const WindowRecord& w = fewest.windows[i];
+    if (w.line_of_sight_points < 0) continue;
+    EXPECT_GE(w.line_of_sight_points, 1);
+    EXPECT_LE(w.line_of_sight_points, 64);
+    if (blocked.windows[i].source_keyframe == 0 && w.source_keyframe == 1) ++switched;
+  }
+  EXPECT_GT(switched, from_first / 2) << "of " << from_first;
+  // Pasted as the empty windows below the horizon: rotation only, the same keyframe for all.
+  const GeneratedView nearby = generate(true, false);
+  int pasted = 0, pasted_source = -1;
+  for (const WindowRecord& w : nearby.windows) {
+    if (w.rule != FillRule::kGroundNearby) continue;
+    ++pasted;
+    EXPECT_GT(w.point_count, 0);
+    if (pasted_source < 0) pasted_source = w.source_keyframe;
+    EXPECT_EQ(w.source_keyframe, pasted_source);
+  }
+  EXPECT_EQ(pasted, nearby.ground_nearby_windows);
+  EXPECT_GT(pasted, checked / 2) << "of " << checked;
+  EXPECT_EQ(FillRuleFromName("ground_nearby"), FillRule::kGroundNearby);
+  // Without the hedges every line is clear and nothing is pasted.
+  scene.map.points.resize(ground_points);
+  const GeneratedView clear = generate(true, false);
+  EXPECT_EQ(clear.ground_nearby_windows, 0);
+  for (const WindowRecord& w : clear.windows) EXPECT_LE(w.line_of_sight_points, 0);
+}
+
 TEST(ViewSynthesizer, PlaneOnGroundTakesTheNearerSurfacePerPixel) {
   // Points of a wall 8 m ahead of a camera 1.98 m above the ground, looking level: the windows
   // at the foot of the wall hold wall points above the line where wall and ground meet and
