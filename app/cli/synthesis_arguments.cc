@@ -17,7 +17,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("ground")) o.ground_fallback = true;
   if (args.Has("no-ground-under-planes")) o.ground_under_planes = false;
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
-  if (args.Has("line-of-sight-fewest")) o.line_of_sight_fewest = true;
+  if (args.Has("no-line-of-sight-fewest")) o.line_of_sight_fewest = false;
   if (args.Has("occluded-ground-nearby")) o.occluded_ground_nearby = true;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);

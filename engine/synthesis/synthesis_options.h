@@ -43,8 +43,9 @@ struct SynthesisOptions {
   double line_of_sight_fraction = 0.85;
   // With line_of_sight_candidates: when no candidate is clear, the candidate whose pyramid
   // holds the fewest map points (counted up to 64) instead of the rule's first choice: the
-  // least occluded of the keyframes that see the patch.
-  bool line_of_sight_fewest = false;
+  // least occluded of the keyframes that see the patch (docs/modules/synthesis.md, "The
+  // fourth round": +4.6 points of highest-score rate over five seeds of the study).
+  bool line_of_sight_fewest = true;
   // With line_of_sight_candidates: a window whose patch lies on the ground (its front points,
   // or the ground of a plane standing on it at the window's centre) and that no candidate
   // sees clear is filled as the empty windows below the horizon are, rotation only from the
