@@ -10,8 +10,8 @@
 #include <QAction>
 #include <QLabel>
 #include <QSignalSpy>
-#include <QStandardPaths>
 #include <QStatusBar>
+#include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
 #include <cmath>
@@ -33,6 +33,8 @@ class MapToolsTest : public QObject {
   Q_OBJECT
 
  private:
+  QTemporaryDir cache_;
+
   // Pixels whose colour is within `tolerance` of `colour` (each channel).
   static int CountNear(const QImage& image, const QColor& colour, int tolerance) {
     int n = 0;
@@ -60,8 +62,11 @@ class MapToolsTest : public QObject {
   }
 
  private slots:
+  // A cache of its own, empty at the start: other studio tests use and clear theirs while
+  // this one runs (ctest -j).
   void initTestCase() {
-    QDir(QStandardPaths::writableLocation(QStandardPaths::CacheLocation)).removeRecursively();
+    QVERIFY(cache_.isValid());
+    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
   }
 
   void CoverageOverlayFlagsTheTestRoute() {

@@ -16,7 +16,6 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QSignalSpy>
-#include <QStandardPaths>
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QToolBar>
@@ -43,6 +42,8 @@ class StudioWorkflowTest : public QObject {
   Q_OBJECT
 
  private:
+  QTemporaryDir cache_;
+
   static StudioOptions SmallCampus() { return testing::SmallCampus(24, 256); }
 
   static QPoint At(MapView* view, const Eigen::Vector2d& p) {
@@ -105,8 +106,11 @@ class StudioWorkflowTest : public QObject {
   }
 
  private slots:
+  // A cache of its own, empty at the start: other studio tests use and clear theirs while
+  // this one runs (ctest -j).
   void initTestCase() {
-    QDir(QStandardPaths::writableLocation(QStandardPaths::CacheLocation)).removeRecursively();
+    QVERIFY(cache_.isValid());
+    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
   }
 
   void DrawGenerateSaveReopenEvaluateExport() {
