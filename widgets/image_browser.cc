@@ -1,7 +1,6 @@
 #include "widgets/image_browser.h"
 
 #include <QHBoxLayout>
-#include <QImageReader>
 #include <QLabel>
 #include <QListWidget>
 #include <QPainter>
@@ -10,23 +9,6 @@
 #include <algorithm>
 
 namespace viewseq::widgets {
-namespace {
-
-// Reads an image, scaled down to at most `max_width` pixels wide (large photographs would
-// make the scrubber slow); `scale` is the factor applied. Null when unreadable.
-QImage ReadScaled(const QString& path, int max_width, double* scale) {
-  QImageReader reader(path);
-  reader.setAutoTransform(true);
-  const QSize size = reader.size();
-  *scale = 1.0;
-  if (size.isValid() && size.width() > max_width) {
-    *scale = static_cast<double>(max_width) / size.width();
-    reader.setScaledSize(size * *scale);
-  }
-  return reader.read();
-}
-
-}  // namespace
 
 // The image at the largest size that fits, and the marked point as a ring with a cross.
 class ImageCanvas : public QWidget {
@@ -73,7 +55,10 @@ class ImageCanvas : public QWidget {
   std::optional<QPointF> marker_;
 };
 
-ImageBrowser::ImageBrowser(QWidget* parent) : QWidget(parent) {
+ImageBrowser::ImageBrowser(QWidget* parent) : ImageBrowser(ReadScaledImage, parent) {}
+
+ImageBrowser::ImageBrowser(ImageReadFunction read, QWidget* parent)
+    : QWidget(parent), loader_(new ImageLoader(std::move(read), this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
   caption_ =
@@ -119,6 +104,8 @@ ImageBrowser::ImageBrowser(QWidget* parent) : QWidget(parent) {
   connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
     if (!moving_) ShowSighting(row);
   });
+  connect(loader_, &ImageLoader::Loaded, this, &ImageBrowser::OnLoaded);
+  connect(loader_, &ImageLoader::ThumbnailsLoaded, this, &ImageBrowser::OnThumbnails);
 }
 
 void ImageBrowser::SetRun(std::vector<RunFrame> run) {
@@ -131,7 +118,7 @@ void ImageBrowser::SetRun(std::vector<RunFrame> run) {
   moving_ = false;
   current_id_ = -1;
   if (keep >= 0 && ShowFrame(keep)) return;
-  canvas_->Show(QImage(), std::nullopt);
+  ClearImage();
   UpdateTimeLabel();
   emit FrameShown(-1);
 }
@@ -156,22 +143,22 @@ void ImageBrowser::ShowIndex(int index) {
   if (index < 0 || index >= static_cast<int>(run_.size())) return;
   const RunFrame& f = run_[index];
   seen_.clear();
+  thumbnail_serial_ = 0;
   list_->clear();
   list_->hide();
   current_id_ = f.id;
   moving_ = true;
   slider_->setValue(index);
   moving_ = false;
-  double scale = 1;
-  const QImage image = ReadScaled(f.image_path, 2048, &scale);
-  canvas_->Show(image, std::nullopt);
-  caption_->setText((image.isNull()
-                         ? tr("Frame %1: the image %2 cannot be read").arg(f.id).arg(f.image_path)
-                         : tr("Frame %1 at (%2, %3) m, t = %4 s")
-                               .arg(f.id)
-                               .arg(f.position.x(), 0, 'f', 1)
-                               .arg(f.position.y(), 0, 'f', 1)
-                               .arg(f.timestamp, 0, 'f', 2)));
+  ImageRequest request;
+  request.path = f.image_path;
+  request.frame_id = f.id;
+  image_serial_ = loader_->Request(request);
+  caption_->setText(tr("Frame %1 at (%2, %3) m, t = %4 s")
+                        .arg(f.id)
+                        .arg(f.position.x(), 0, 'f', 1)
+                        .arg(f.position.y(), 0, 'f', 1)
+                        .arg(f.timestamp, 0, 'f', 2));
   UpdateTimeLabel();
   emit FrameShown(index);
 }
@@ -181,13 +168,12 @@ void ImageBrowser::ShowPoint(int point_index, const Eigen::Vector3d& p,
   seen_ = std::move(sightings);
   moving_ = true;
   list_->clear();
+  QStringList paths;
   for (const PointSighting& s : seen_) {
-    double scale = 1;
-    const QImage thumb = ReadScaled(s.image_path, 240, &scale);
     auto* item = new QListWidgetItem(
-        QIcon(QPixmap::fromImage(thumb)),
         tr("frame %1, %2 m").arg(s.frame_id).arg(s.distance_m, 0, 'f', 1), list_);
     item->setToolTip(s.image_path);
+    paths.push_back(s.image_path);
   }
   moving_ = false;
   list_->setVisible(!seen_.empty());
@@ -197,23 +183,29 @@ void ImageBrowser::ShowPoint(int point_index, const Eigen::Vector3d& p,
                             .arg(p.y(), 0, 'f', 1)
                             .arg(p.z(), 0, 'f', 1);
   if (seen_.empty()) {
+    thumbnail_serial_ = 0;
     current_id_ = -1;
-    canvas_->Show(QImage(), std::nullopt);
+    ClearImage();
     caption_->setText(tr("%1: no keyframe sees it").arg(where));
     emit FrameShown(-1);
     return;
   }
   caption_->setText(tr("%1: seen in %2 images (nearest first)").arg(where).arg(seen_.size()));
+  moving_ = true;
   list_->setCurrentRow(0);
-  ShowSighting(0);
+  moving_ = false;
+  ShowSighting(0);  // first, so that the image is read before the thumbnails
+  thumbnail_serial_ = loader_->RequestThumbnails(paths, 240);
 }
 
 void ImageBrowser::ShowSighting(int row) {
   if (row < 0 || row >= static_cast<int>(seen_.size())) return;
   const PointSighting& s = seen_[row];
-  double scale = 1;
-  const QImage image = ReadScaled(s.image_path, 2048, &scale);
-  canvas_->Show(image, QPointF(s.pixel.x() * scale, s.pixel.y() * scale));
+  ImageRequest request;
+  request.path = s.image_path;
+  request.frame_id = s.frame_id;
+  request.marker_px = QPointF(s.pixel.x(), s.pixel.y());
+  image_serial_ = loader_->Request(request);
   current_id_ = s.frame_id;
   const int index = current_index();
   if (index >= 0) {
@@ -223,6 +215,35 @@ void ImageBrowser::ShowSighting(int row) {
   }
   UpdateTimeLabel();
   emit FrameShown(index);
+}
+
+void ImageBrowser::ClearImage() {
+  loader_->Cancel();
+  shown_id_ = -1;
+  canvas_->Show(QImage(), std::nullopt);
+}
+
+// Every image that arrives is shown, also one the scrubber has passed since it was asked for
+// (the loader reads them in order and skips the waiting ones, so the newest comes last):
+// while scrubbing the picture keeps moving instead of waiting for the scrubber to stop.
+void ImageBrowser::OnLoaded(const LoadedImage& loaded) {
+  const ImageRequest& r = loaded.request;
+  const double scale = loaded.scaled.scale;
+  std::optional<QPointF> marker;
+  if (r.marker_px) marker = QPointF(r.marker_px->x() * scale, r.marker_px->y() * scale);
+  canvas_->Show(loaded.scaled.image, marker);
+  shown_id_ = r.frame_id;
+  if (r.serial == image_serial_ && loaded.scaled.image.isNull() && !r.marker_px) {
+    caption_->setText(tr("Frame %1: the image %2 cannot be read").arg(r.frame_id).arg(r.path));
+  }
+  emit ImageShown(r.frame_id);
+}
+
+void ImageBrowser::OnThumbnails(std::uint64_t serial, const QList<QImage>& thumbnails) {
+  if (serial != thumbnail_serial_) return;
+  for (int row = 0; row < list_->count() && row < thumbnails.size(); ++row) {
+    list_->item(row)->setIcon(QIcon(QPixmap::fromImage(thumbnails[row])));
+  }
 }
 
 void ImageBrowser::UpdateTimeLabel() {

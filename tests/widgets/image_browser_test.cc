@@ -10,11 +10,18 @@
 #include <QAction>
 #include <QDockWidget>
 #include <QListWidget>
+#include <QSignalSpy>
 #include <QSlider>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QWheelEvent>
 #include <QtTest>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
 
 #include "engine/io/dataset.h"
 #include "engine/mapping/map.h"
@@ -54,6 +61,31 @@ class ImageBrowserTest : public QObject {
     return n;
   }
 
+  // Holds the reads of a test's image loader until it is opened.
+  struct Gate {
+    std::mutex mutex;
+    std::condition_variable changed;
+    bool open = false;
+    void Wait() {
+      std::unique_lock<std::mutex> lock(mutex);
+      changed.wait_for(lock, std::chrono::seconds(20), [this] { return open; });
+    }
+    void Set(bool value) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        open = value;
+      }
+      changed.notify_all();
+    }
+  };
+
+  // Waits until the dock has read its image and thumbnails (they load in the background) and
+  // shows the frame asked for.
+  static bool Loaded(ImageBrowser* browser) {
+    return QTest::qWaitFor([browser] { return !browser->loading(); }, 10000) &&
+           browser->shown_frame() == browser->current_frame();
+  }
+
   // A window with the small campus mapped (24 frames of 256 px), shown at 1280x800.
   static void Mapped(MainWindow& w) {
     w.resize(1280, 800);
@@ -90,6 +122,7 @@ class ImageBrowserTest : public QObject {
     QTest::mouseClick(view, Qt::LeftButton, {}, At(view, chosen->world_from_cam.translation));
     QVERIFY(dock->isVisible());
     QCOMPARE(browser->current_frame(), chosen->id);
+    QVERIFY(Loaded(browser));
     const QImage expected(QString::fromStdString(chosen->image_path.string()));
     QVERIFY(!expected.isNull());
     QCOMPARE(browser->shown_image().convertToFormat(QImage::Format_RGB32),
@@ -128,6 +161,7 @@ class ImageBrowserTest : public QObject {
     QVERIFY(w.findChild<QDockWidget*>(QStringLiteral("ImagesDock"))->isVisible());
     QListWidget* list = browser->sightings();
     QVERIFY(list->isVisible());
+    QVERIFY(Loaded(browser));
     const int count = list->count();
     QVERIFY2(count >= 1 && count <= std::max(2, map.points[chosen].observations),
              qPrintable(QString::number(count)));
@@ -138,6 +172,7 @@ class ImageBrowserTest : public QObject {
     double last = 0;
     for (int row = 0; row < count; ++row) {
       list->setCurrentRow(row);
+      QVERIFY(Loaded(browser));
       const Keyframe* k = nullptr;
       for (const Keyframe& kf : map.keyframes) {
         if (kf.id == browser->current_frame()) k = &kf;
@@ -188,6 +223,7 @@ class ImageBrowserTest : public QObject {
     QTest::keyClick(slider, Qt::Key_Right);
     QCOMPARE(browser->current_index(), 1);
     QCOMPARE(browser->current_frame(), run[1].id);
+    QVERIFY(Loaded(browser));
     QVERIFY((*view->frame_marker() - run[1].position).norm() < 1e-9);
     QCOMPARE(browser->shown_image().convertToFormat(QImage::Format_RGB32),
              QImage(run[1].image_path).convertToFormat(QImage::Format_RGB32));
@@ -213,6 +249,7 @@ class ImageBrowserTest : public QObject {
     QTest::keyClick(slider, Qt::Key_End);
     QCOMPARE(browser->current_index(), static_cast<int>(run.size()) - 1);
     QVERIFY((*view->frame_marker() - run.back().position).norm() < 1e-9);
+    QVERIFY(Loaded(browser));
     QCOMPARE(browser->shown_image().convertToFormat(QImage::Format_RGB32),
              QImage(run.back().image_path).convertToFormat(QImage::Format_RGB32));
     shot = view->Snapshot();
@@ -229,6 +266,100 @@ class ImageBrowserTest : public QObject {
     // Closing the dock takes the marker off the map.
     dock->close();
     QVERIFY(!view->frame_marker().has_value());
+  }
+
+  // The scrubber never waits for a file: with reads held on the worker thread, thirty quick
+  // steps move the scrubber, the caption and FrameShown (the map's marker) at once; the frames
+  // passed while the first image is read are never read, and the last frame's image is the
+  // one left shown.
+  void ScrubbingLoadsInTheBackgroundAndTheNewestFrameWins() {
+    QTemporaryDir dir;
+    std::vector<RunFrame> run;
+    for (int i = 0; i < 30; ++i) {
+      QImage image(64, 32, QImage::Format_RGB32);
+      image.fill(QColor(8 * i, 255 - 8 * i, 100));
+      RunFrame f;
+      f.id = 100 + i;
+      f.timestamp = 0.5 * i;
+      f.position = Eigen::Vector3d(i, 0, 0);
+      f.image_path = dir.filePath(QStringLiteral("%1.png").arg(i));
+      QVERIFY(image.save(f.image_path));
+      run.push_back(f);
+    }
+    auto gate = std::make_shared<Gate>();
+    auto reads = std::make_shared<std::vector<QString>>();  // the worker's, read after it
+    auto mutex = std::make_shared<std::mutex>();
+    auto off_gui = std::make_shared<std::atomic<int>>(0);
+    QThread* gui = QThread::currentThread();
+    ImageBrowser browser([=](const QString& path, int max_width) {
+      {
+        std::lock_guard<std::mutex> lock(*mutex);
+        reads->push_back(path);
+      }
+      if (QThread::currentThread() != gui) ++*off_gui;
+      gate->Wait();
+      return ReadScaledImage(path, max_width);
+    });
+    auto read_count = [&] {
+      std::lock_guard<std::mutex> lock(*mutex);
+      return static_cast<int>(reads->size());
+    };
+    browser.resize(600, 300);
+    browser.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&browser));
+    QSignalSpy frames(&browser, &ImageBrowser::FrameShown);
+    QSignalSpy images(&browser, &ImageBrowser::ImageShown);
+    browser.SetRun(run);
+    QVERIFY(browser.ShowFrame(run[0].id));  // returns with the read held
+    QVERIFY(QTest::qWaitFor([&] { return read_count() == 1; }, 5000));
+    QSlider* slider = browser.scrubber();
+    slider->setFocus();
+    for (int i = 1; i < 30; ++i) {
+      QTest::keyClick(slider, Qt::Key_Right);
+      QCOMPARE(browser.current_index(), i);
+      QVERIFY2(browser.caption().contains(QStringLiteral("Frame %1 ").arg(run[i].id)),
+               qPrintable(browser.caption()));
+    }
+    QCOMPARE(frames.count(), 1 + 1 + 29);  // SetRun's -1, then every frame at once
+    QCOMPARE(frames.last().at(0).toInt(), 29);
+    QVERIFY(browser.loading());
+    QVERIFY(browser.shown_image().isNull());
+    QCOMPARE(images.count(), 0);
+    QCOMPARE(read_count(), 1);
+    gate->Set(true);
+    QVERIFY(Loaded(&browser));
+    // Read: the first frame (already running) and the last; the 28 between were skipped.
+    QCOMPARE(read_count(), 2);
+    QCOMPARE(reads->back(), run.back().image_path);
+    QCOMPARE(off_gui->load(), 2);
+    QCOMPARE(browser.loader()->skipped(), 28u);
+    QCOMPARE(images.count(), 2);
+    QCOMPARE(images.last().at(0).toInt(), run.back().id);
+    QCOMPARE(browser.shown_frame(), run.back().id);
+    QCOMPARE(browser.shown_image().pixelColor(10, 10), QColor(8 * 29, 255 - 8 * 29, 100));
+    // A load still running when the run is replaced by one without that frame is dropped.
+    gate->Set(false);
+    QTest::keyClick(slider, Qt::Key_Home);
+    QVERIFY(QTest::qWaitFor([&] { return read_count() == 3; }, 5000));
+    browser.SetRun({});
+    gate->Set(true);
+    QVERIFY(QTest::qWaitFor([&] { return !browser.loading(); }, 10000));
+    QCOMPARE(images.count(), 2);
+    QVERIFY(browser.shown_image().isNull());
+    QCOMPARE(browser.shown_frame(), -1);
+  }
+
+  // Large photographs are scaled to 2048 pixels wide when read (on the worker).
+  void LargeImagesAreReadScaled() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("wide.png"));
+    QImage wide(4096, 64, QImage::Format_RGB32);
+    wide.fill(Qt::red);
+    QVERIFY(wide.save(path));
+    const ScaledImage read = ReadScaledImage(path, 2048);
+    QCOMPARE(read.image.size(), QSize(2048, 32));
+    QCOMPARE(read.scale, 0.5);
+    QVERIFY(ReadScaledImage(dir.filePath(QStringLiteral("missing.png")), 2048).image.isNull());
   }
 };
 
