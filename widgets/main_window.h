@@ -136,6 +136,23 @@ class MainWindow : public QMainWindow {
   // A message box (when the window may show one) and last_error().
   void ReportError(const QString& title, const QString& message);
 
+  // The window built in steps that pass on what they made in `parts`: the docks and the
+  // status bar (mainwindow_layout.cc), the actions, what they do, the menus and the toolbar
+  // (mainwindow_actions.cc), the wiring of the routes, editor and map view (main_window.cc)
+  // and of the jobs (mainwindow_jobs.cc).
+  struct Parts;
+  void AddDocks(Parts& parts);
+  void AddStatusBar();
+  void CreateActions(Parts& parts);
+  void ConnectActions(const Parts& parts);
+  void AddMenus(Parts& parts);
+  void AddToolBar(Parts& parts);
+  void ConnectDocument();
+  void ConnectJobs();
+  // The docks' corners, the layout as built (View > Reset layout), the saved geometry and
+  // state or the default size, kept on the screen; true on the first start.
+  bool RestoreLayout();
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   friend struct Impl;
