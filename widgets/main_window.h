@@ -7,6 +7,7 @@
 
 class QAction;
 class QActionGroup;
+class QLabel;
 class QMenu;
 class QToolBar;
 
@@ -114,6 +115,15 @@ class MainWindow : public QMainWindow {
   // Docks of the inspection tools, and their jobs in `jobs_menu` before `before`
   // (mainwindow_docks.cc).
   void AddInspectionDocks(QMenu* jobs_menu, QAction* before);
+  // Its steps, sharing the docks' widgets: the pages and docks, Jobs > Compare views and its
+  // job, the inspector following the comparison, the live preview of dragged vertices and
+  // locations, the labelling page's buttons.
+  struct InspectionDocks;
+  void AddInspectionPages(InspectionDocks& docks);
+  void AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QAction* before);
+  void ConnectInspector(InspectionDocks& docks);
+  void ConnectLivePreview(InspectionDocks& docks);
+  void ConnectLabelling(InspectionDocks& docks);
   // File > Export route package (mainwindow_export.cc).
   void AddPackageExport(QMenu* file_menu);
   // File > Import data (mainwindow_import.cc).
@@ -121,6 +131,8 @@ class MainWindow : public QMainWindow {
   // The workflow's actions in `jobs_menu` and `tools`, and its panel (buttons and the hint
   // of what to do next), returned for the Routes dock (mainwindow_workflow.cc).
   QWidget* AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools);
+  // The workflow's actions enabled by what their steps need, and the panel's hint.
+  void UpdateWorkflow(QAction* generate, QAction* evaluate, QAction* export_package, QLabel* hint);
   // The map tools (mainwindow_map_tools.cc): View > Coverage (on when `show_coverage`) and
   // the measure tool in `tool_group`; returns the coverage warning for the Routes dock.
   QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,

@@ -1,6 +1,8 @@
 // Docks of the inspection tools (view comparison, homography inspector, live preview, window
 // labelling, evaluation panel), added to the studio's window in one place. MainWindow's
-// constructor calls AddInspectionDocks() after its own docks exist.
+// constructor calls AddInspectionDocks() after its own docks exist; it makes the docks'
+// widgets and their pages, the Compare views job, and connects the inspector, the live preview
+// and the labelling, in steps that share an InspectionDocks.
 //
 // The docks share one InspectionSession: the map of the project (loaded in a job), its two
 // synthesizers, the synthetic world's renderer for actual views when the project has a world,
@@ -153,31 +155,106 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
   return s;
 }
 
+// The views of `chosen`'s locations from session `s`: proposed, scaled and (with a world)
+// actual, with their windows and classes for the comparison (`locations`); the proposed
+// views are kept in the result for the inspector. Runs in the Compare views job.
+std::shared_ptr<ComparedRoute> CompareRoute(const InspectionSession& s, const StudioRoute& chosen,
+                                            const Progress& progress,
+                                            std::vector<ComparisonLocation>* locations) {
+  PlacementOptions placement;
+  placement.spacing_m = chosen.spacing_m;
+  const Route engine_route = EngineRoute(chosen);
+  auto result = std::make_shared<ComparedRoute>();
+  result->route_id = chosen.id;
+  result->locations = PlaceLocations(engine_route, placement);
+  const Camera camera = s.proposed->options().camera;
+  const Condition condition = ConditionPreset("acquisition");
+  for (std::size_t i = 0; i < result->locations.size(); ++i) {
+    const Location& l = result->locations[i];
+    progress.Sub(0.3, 1.0).Update(static_cast<double>(i) / result->locations.size(),
+                                  "generating views");
+    GeneratedView proposed = s.proposed->Generate(l.world_from_cam);
+    const GeneratedView scaled = s.scaling->Generate(l.world_from_cam);
+    ComparisonLocation c;
+    c.name = l.id;
+    if (s.renderer) {
+      const RenderResult actual = s.renderer->Render(camera, l.world_from_cam, condition);
+      c.actual.image_bgr = actual.color;
+      c.actual.window_rects = WindowRects(s, actual.color.size());
+      c.actual.window_classes = WindowClasses(s, actual.color, actual.labels);
+    }
+    c.proposed.image_bgr = proposed.image;
+    c.proposed.window_rects = WindowRects(s, proposed.image.size());
+    c.proposed.window_classes = WindowClasses(s, proposed.image, proposed.labels);
+    c.scaled.image_bgr = scaled.image;
+    c.scaled.window_rects = WindowRects(s, scaled.image.size());
+    c.scaled.window_classes = WindowClasses(s, scaled.image, scaled.labels);
+    ComputeComparisonFigures(&c);
+    locations->push_back(std::move(c));
+    result->proposed.push_back(std::move(proposed));
+  }
+  return result;
+}
+
 }  // namespace
 
-void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
-  auto session = std::make_shared<SessionSlot>();
-  auto compared = std::make_shared<ComparedRoute>();
+// What the inspection docks' steps share: the session, the compared route, the docks' widgets
+// and the buttons of their pages.
+struct MainWindow::InspectionDocks {
+  std::shared_ptr<SessionSlot> session;
+  std::shared_ptr<ComparedRoute> compared;
+  ViewComparison* comparison = nullptr;
+  HomographyInspector* inspector = nullptr;
+  WindowLabelEditor* labelling = nullptr;
+  EvaluationPanel* evaluation = nullptr;
+  LivePreview* preview = nullptr;
+  QPushButton* compare_button = nullptr;
+  QLabel* compare_note = nullptr;
+  QPushButton* open_image = nullptr;
+  QPushButton* save_labels = nullptr;
+};
 
-  auto* comparison = new ViewComparison(this);
-  auto* inspector = new HomographyInspector(this);
-  auto* labelling = new WindowLabelEditor(this);
-  auto* evaluation = new EvaluationPanel(this);
-  auto* preview = new LivePreview(
-      [session](const PreviewRequest& request) {
+void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
+  InspectionDocks docks;
+  docks.session = std::make_shared<SessionSlot>();
+  docks.compared = std::make_shared<ComparedRoute>();
+
+  docks.comparison = new ViewComparison(this);
+  docks.inspector = new HomographyInspector(this);
+  docks.labelling = new WindowLabelEditor(this);
+  docks.evaluation = new EvaluationPanel(this);
+  docks.preview = new LivePreview(
+      [session = docks.session](const PreviewRequest& request) {
         const std::shared_ptr<const InspectionSession> s = session->Get();
         if (!s) throw Error("the map is not loaded: compare a route first");
         return MakeSynthesisPreviewGenerator(s->proposed, s->scaling)(request);
       },
       this);
 
+  AddInspectionPages(docks);
+  AddCompareViews(docks, jobs_menu, before);
+  ConnectInspector(docks);
+  ConnectLivePreview(docks);
+  ConnectLabelling(docks);
+
+  // Evaluation: the workflow (mainwindow_workflow.cc) gives the panel its runner for the
+  // selected route; the panel's own button runs it again.
+}
+
+void MainWindow::AddInspectionPages(InspectionDocks& docks) {
+  auto* comparison = docks.comparison;
+  auto* inspector = docks.inspector;
+  auto* labelling = docks.labelling;
+  auto* evaluation = docks.evaluation;
+  auto* preview = docks.preview;
   // Comparison dock: a button generates the views of the last route's locations.
   auto* comparison_page = new QWidget(this);
   auto* comparison_layout = new QVBoxLayout(comparison_page);
   comparison_layout->setContentsMargins(4, 2, 4, 2);
   auto* compare_bar = new QHBoxLayout();
-  auto* compare_button = new QPushButton(tr("Compare the selected route's views"), this);
-  auto* compare_note = new QLabel(this);
+  auto* compare_button = docks.compare_button =
+      new QPushButton(tr("Compare the selected route's views"), this);
+  auto* compare_note = docks.compare_note = new QLabel(this);
   compare_bar->addWidget(compare_button);
   compare_bar->addWidget(compare_note, 1);
   comparison_layout->addLayout(compare_bar);
@@ -186,8 +263,8 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   auto* labelling_page = new QWidget(this);
   auto* labelling_layout = new QVBoxLayout(labelling_page);
   auto* label_bar = new QHBoxLayout();
-  auto* open_image = new QPushButton(tr("Open image..."), this);
-  auto* save_labels = new QPushButton(tr("Save window labels..."), this);
+  auto* open_image = docks.open_image = new QPushButton(tr("Open image..."), this);
+  auto* save_labels = docks.save_labels = new QPushButton(tr("Save window labels..."), this);
   label_bar->addWidget(open_image);
   label_bar->addWidget(save_labels);
   label_bar->addStretch(1);
@@ -230,7 +307,14 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
       resizeDocks({dock}, {std::max(dock->sizeHint().height(), height() / 2)}, Qt::Vertical);
     });
   }
+}
 
+void MainWindow::AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QAction* before) {
+  auto session = docks.session;
+  auto compared = docks.compared;
+  auto* comparison = docks.comparison;
+  auto* compare_button = docks.compare_button;
+  auto* compare_note = docks.compare_note;
   // Jobs menu: generating a route's views and evaluating localization run in their docks.
   auto show_dock = [this](const char* name) {
     if (auto* dock = findChild<QDockWidget*>(QString::fromLatin1(name))) {
@@ -268,39 +352,8 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
     jobs()->Start(tr("Compare views"), [=](const Progress& progress) -> std::function<void()> {
       std::shared_ptr<const InspectionSession> s = existing;
       if (!s || s->map_dir != project.map) s = LoadSession(project, progress.Sub(0, 0.3));
-      PlacementOptions placement;
-      placement.spacing_m = chosen.spacing_m;
-      const Route engine_route = EngineRoute(chosen);
-      auto result = std::make_shared<ComparedRoute>();
-      result->route_id = chosen.id;
-      result->locations = PlaceLocations(engine_route, placement);
       std::vector<ComparisonLocation> locations;
-      const Camera camera = s->proposed->options().camera;
-      const Condition condition = ConditionPreset("acquisition");
-      for (std::size_t i = 0; i < result->locations.size(); ++i) {
-        const Location& l = result->locations[i];
-        progress.Sub(0.3, 1.0).Update(static_cast<double>(i) / result->locations.size(),
-                                      "generating views");
-        GeneratedView proposed = s->proposed->Generate(l.world_from_cam);
-        const GeneratedView scaled = s->scaling->Generate(l.world_from_cam);
-        ComparisonLocation c;
-        c.name = l.id;
-        if (s->renderer) {
-          const RenderResult actual = s->renderer->Render(camera, l.world_from_cam, condition);
-          c.actual.image_bgr = actual.color;
-          c.actual.window_rects = WindowRects(*s, actual.color.size());
-          c.actual.window_classes = WindowClasses(*s, actual.color, actual.labels);
-        }
-        c.proposed.image_bgr = proposed.image;
-        c.proposed.window_rects = WindowRects(*s, proposed.image.size());
-        c.proposed.window_classes = WindowClasses(*s, proposed.image, proposed.labels);
-        c.scaled.image_bgr = scaled.image;
-        c.scaled.window_rects = WindowRects(*s, scaled.image.size());
-        c.scaled.window_classes = WindowClasses(*s, scaled.image, scaled.labels);
-        ComputeComparisonFigures(&c);
-        locations.push_back(std::move(c));
-        result->proposed.push_back(std::move(proposed));
-      }
+      const std::shared_ptr<ComparedRoute> result = CompareRoute(*s, chosen, progress, &locations);
       return [=] {
         session->Set(s);
         *compared = std::move(*result);
@@ -312,7 +365,13 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
       };
     });
   });
+}
 
+void MainWindow::ConnectInspector(InspectionDocks& docks) {
+  auto session = docks.session;
+  auto compared = docks.compared;
+  auto* comparison = docks.comparison;
+  auto* inspector = docks.inspector;
   connect(comparison, &ViewComparison::CurrentLocationChanged, this, [=, this](int index) {
     const std::shared_ptr<const InspectionSession> s = session->Get();
     if (!s || index < 0 || index >= static_cast<int>(compared->proposed.size())) return;
@@ -333,7 +392,13 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
                                          .arg(g.source_keyframe),
                                      5000);
           });
+}
 
+void MainWindow::ConnectLivePreview(InspectionDocks& docks) {
+  auto session = docks.session;
+  auto compared = docks.compared;
+  auto* comparison = docks.comparison;
+  auto* preview = docks.preview;
   // Live preview: dragging a vertex of the compared route moves its locations; the selected
   // one is regenerated while dragging.
   connect(map_view(), &MapView::VertexDragged, this,
@@ -389,7 +454,12 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
           });
   connect(preview, &LivePreview::StatusMessage, this,
           [this](const QString& text) { statusBar()->showMessage(text, 3000); });
+}
 
+void MainWindow::ConnectLabelling(InspectionDocks& docks) {
+  auto* labelling = docks.labelling;
+  auto* open_image = docks.open_image;
+  auto* save_labels = docks.save_labels;
   connect(open_image, &QPushButton::clicked, this, [=, this] {
     const QString file = QFileDialog::getOpenFileName(this, tr("Open image to label"), {},
                                                       tr("Images (*.png *.jpg *.jpeg *.tif)"));
@@ -413,10 +483,6 @@ void MainWindow::AddInspectionDocks(QMenu* jobs_menu, QAction* before) {
   });
   connect(labelling, &WindowLabelEditor::TrainingFinished, this,
           [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
-
-  // Evaluation: the workflow (mainwindow_workflow.cc) gives the panel its runner for the
-  // selected route; the panel's own button runs it again.
-  (void)evaluation;
 }
 
 }  // namespace viewseq::widgets

@@ -313,6 +313,42 @@ bool MainWindow::StartEvaluation(int route_id) {
   return panel->IsRunning();
 }
 
+// Enables the workflow's actions by what their steps need (WhyNot), their tooltips saying
+// what is missing, and the hint under the buttons: the first thing missing, or that the
+// selected route is ready.
+void MainWindow::UpdateWorkflow(QAction* generate, QAction* evaluate, QAction* export_package,
+                                QLabel* hint) {
+  const struct {
+    QAction* action;
+    const char* step;
+    QString tip;
+  } steps[] = {
+      {generate, "generate",
+       tr("Generate the training views (and, with a world, the test inputs) of the selected "
+          "route beside the project")},
+      {evaluate, "evaluate",
+       tr("Train the location SVMs on the route's views and localise its test inputs")},
+      {export_package, "export",
+       tr("Write the trained route package (.vsroute) of the selected route")},
+  };
+  QString next;
+  for (const auto& s : steps) {
+    if (s.action == nullptr) continue;
+    const QString why = WhyNot(QString::fromLatin1(s.step));
+    s.action->setEnabled(why.isEmpty());
+    s.action->setToolTip(why.isEmpty() ? s.tip : s.tip + "\n" + why);
+    s.action->setStatusTip(why.isEmpty() ? s.tip : why);
+    if (next.isEmpty() && !why.isEmpty()) next = why;
+  }
+  const StudioRoute* route = routes()->Find(WorkflowRoute());
+  if (route != nullptr && generate->isEnabled() && evaluate->isEnabled()) {
+    next = tr("Route %1 is ready to evaluate and export.").arg(route->name);
+  } else if (route != nullptr && generate->isEnabled() && !next.isEmpty()) {
+    next = tr("Route %1: %2").arg(route->name, next);
+  }
+  hint->setText(next);
+}
+
 QWidget* MainWindow::AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools) {
   auto* generate = new QAction(QIcon(QStringLiteral(":/viewseq/icons/generate_views.svg")),
                                tr("&Generate views"), this);
@@ -352,35 +388,7 @@ QWidget* MainWindow::AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools) {
   layout->addWidget(hint);
 
   auto refresh = [this, generate, evaluate, export_package, hint] {
-    const struct {
-      QAction* action;
-      const char* step;
-      QString tip;
-    } steps[] = {
-        {generate, "generate",
-         tr("Generate the training views (and, with a world, the test inputs) of the selected "
-            "route beside the project")},
-        {evaluate, "evaluate",
-         tr("Train the location SVMs on the route's views and localise its test inputs")},
-        {export_package, "export",
-         tr("Write the trained route package (.vsroute) of the selected route")},
-    };
-    QString next;
-    for (const auto& s : steps) {
-      if (s.action == nullptr) continue;
-      const QString why = WhyNot(QString::fromLatin1(s.step));
-      s.action->setEnabled(why.isEmpty());
-      s.action->setToolTip(why.isEmpty() ? s.tip : s.tip + "\n" + why);
-      s.action->setStatusTip(why.isEmpty() ? s.tip : why);
-      if (next.isEmpty() && !why.isEmpty()) next = why;
-    }
-    const StudioRoute* route = routes()->Find(WorkflowRoute());
-    if (route != nullptr && generate->isEnabled() && evaluate->isEnabled()) {
-      next = tr("Route %1 is ready to evaluate and export.").arg(route->name);
-    } else if (route != nullptr && generate->isEnabled() && !next.isEmpty()) {
-      next = tr("Route %1: %2").arg(route->name, next);
-    }
-    hint->setText(next);
+    UpdateWorkflow(generate, evaluate, export_package, hint);
   };
   connect(routes(), &RouteDocument::RoutesChanged, this, refresh);
   connect(route_editor(), &RouteEditor::SelectionChanged, this, refresh);
