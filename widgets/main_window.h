@@ -137,6 +137,10 @@ class MainWindow : public QMainWindow {
   // the measure tool in `tool_group`; returns the coverage warning for the Routes dock.
   QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
                        QActionGroup* tool_group, bool show_coverage);
+  // Its parts: the measure tool; what the Coverage action and its warning do (the
+  // prediction job, the overlay, the flags).
+  void AddMeasureTool(QMenu* route_menu, QToolBar* tools, QActionGroup* tool_group);
+  void ConnectCoverage(QAction* coverage, QLabel* warning);
   // Linked browsing (mainwindow_browse.cc): the Images dock (ImageBrowser) tabbed with the
   // inspection docks, its entry in `view_menu` before `before`; a click on a keyframe or a
   // map point shows its images, the time scrubber's frame is marked on the map.

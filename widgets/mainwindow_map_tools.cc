@@ -49,13 +49,88 @@ struct CoverageState {
   bool pending = false;  // a job is wanted (started when the runner is free)
 };
 
+// Flags every visible route of `routes` on `grid`: where it leaves the covered area and its
+// poorly covered locations (into `flags`); returns one line per problem for the Routes dock.
+QStringList FlagRoutes(const ViewCoverageGrid& grid, const std::vector<SceneRoute>& routes,
+                       const RouteDocument& document, std::vector<Eigen::Vector2d>* flags) {
+  QStringList lines;
+  for (const SceneRoute& route : routes) {
+    const StudioRoute* r = document.Find(route.id);
+    if (r != nullptr && !r->visible) continue;
+    const QString name = QString::fromStdString(route.name);
+    for (const CoverageGap& gap : FindCoverageGaps(grid, route.vertices, kPoorCoverageScore)) {
+      flags->push_back(gap.begin);
+      lines << (std::isnan(grid.ScoreAt(gap.begin))
+                    ? MainWindow::tr("Route %1 leaves the mapped area near (%2, %3) m")
+                    : MainWindow::tr("Route %1 leaves the covered area near (%2, %3) m"))
+                   .arg(name)
+                   .arg(gap.begin.x(), 0, 'f', 1)
+                   .arg(gap.begin.y(), 0, 'f', 1);
+    }
+    int poor = 0;
+    for (const SceneLocation& l : route.locations) {
+      if (!(grid.ScoreAt(l.position.head<2>()) >= kPoorCoverageScore)) {
+        flags->push_back(l.position.head<2>());
+        ++poor;
+      }
+    }
+    if (poor > 0) {
+      lines << MainWindow::tr("Route %1: %2 of %3 locations poorly covered")
+                   .arg(name)
+                   .arg(poor)
+                   .arg(route.locations.size());
+    }
+  }
+  return lines;
+}
+
+// The overlay of the state's grid (none when it is empty).
+MapCoverage CoverageOf(const CoverageState& state) {
+  MapCoverage c;
+  if (!state.grid.empty()) {
+    c.origin = state.grid.origin;
+    c.cell_m = state.grid.cell_m;
+    c.cols = state.grid.cols;
+    c.rows = state.grid.rows;
+    c.score = state.grid.score;
+    c.ground_z = state.ground_z;
+    c.full_score = kFullCoverageScore;
+  }
+  return c;
+}
+
 }  // namespace
 
 QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
                                  QActionGroup* tool_group, bool show_coverage) {
-  auto state = std::make_shared<CoverageState>();
-  MapView* view = map_view();
+  AddMeasureTool(route_menu, tools, tool_group);
 
+  // The coverage overlay.
+  auto* coverage =
+      new QAction(QIcon(QStringLiteral(":/viewseq/icons/coverage.svg")), tr("&Coverage"), this);
+  coverage->setObjectName("CoverageAction");
+  coverage->setShortcut(QKeySequence(tr("Ctrl+Shift+C")));
+  coverage->setCheckable(true);
+  coverage->setToolTip(
+      tr("Show where views can be generated well, predicted from the map (Ctrl+Shift+C)"));
+  coverage->setStatusTip(tr("Show where views can be generated well, predicted from the map"));
+  view_menu->addSeparator();
+  view_menu->addAction(coverage);
+  tools->addAction(coverage);
+
+  auto* warning = new QLabel(this);
+  warning->setObjectName("CoverageWarning");
+  warning->setWordWrap(true);
+  warning->setStyleSheet("color: #e05a3a;");
+  warning->hide();
+
+  ConnectCoverage(coverage, warning);
+  coverage->setChecked(show_coverage);
+  return warning;
+}
+
+void MainWindow::AddMeasureTool(QMenu* route_menu, QToolBar* tools, QActionGroup* tool_group) {
+  MapView* view = map_view();
   // The measure tool: one of the map tools beside Select and Draw.
   auto* measure = new QAction(QIcon(QStringLiteral(":/viewseq/icons/measure.svg")),
                               tr("&Measure distance"), this);
@@ -78,26 +153,11 @@ QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* 
   connect(view, &MapView::MeasureChanged, this, show_distance);
   connect(view, &MapView::Measured, this, show_distance);
   connect(view, &MapView::MeasureCancelled, this, [this] { statusBar()->clearMessage(); });
+}
 
-  // The coverage overlay.
-  auto* coverage =
-      new QAction(QIcon(QStringLiteral(":/viewseq/icons/coverage.svg")), tr("&Coverage"), this);
-  coverage->setObjectName("CoverageAction");
-  coverage->setShortcut(QKeySequence(tr("Ctrl+Shift+C")));
-  coverage->setCheckable(true);
-  coverage->setToolTip(
-      tr("Show where views can be generated well, predicted from the map (Ctrl+Shift+C)"));
-  coverage->setStatusTip(tr("Show where views can be generated well, predicted from the map"));
-  view_menu->addSeparator();
-  view_menu->addAction(coverage);
-  tools->addAction(coverage);
-
-  auto* warning = new QLabel(this);
-  warning->setObjectName("CoverageWarning");
-  warning->setWordWrap(true);
-  warning->setStyleSheet("color: #e05a3a;");
-  warning->hide();
-
+void MainWindow::ConnectCoverage(QAction* coverage, QLabel* warning) {
+  auto state = std::make_shared<CoverageState>();
+  MapView* view = map_view();
   // The flags of every visible route: where it leaves the covered area and its poorly covered
   // locations.
   auto update_flags = [this, state, view, warning] {
@@ -105,34 +165,7 @@ QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* 
     shown.flags.clear();
     QStringList lines;
     if (!state->grid.empty()) {
-      for (const SceneRoute& route : view->scene().routes) {
-        const StudioRoute* r = routes()->Find(route.id);
-        if (r != nullptr && !r->visible) continue;
-        const QString name = QString::fromStdString(route.name);
-        for (const CoverageGap& gap :
-             FindCoverageGaps(state->grid, route.vertices, kPoorCoverageScore)) {
-          shown.flags.push_back(gap.begin);
-          lines << (std::isnan(state->grid.ScoreAt(gap.begin))
-                        ? tr("Route %1 leaves the mapped area near (%2, %3) m")
-                        : tr("Route %1 leaves the covered area near (%2, %3) m"))
-                       .arg(name)
-                       .arg(gap.begin.x(), 0, 'f', 1)
-                       .arg(gap.begin.y(), 0, 'f', 1);
-        }
-        int poor = 0;
-        for (const SceneLocation& l : route.locations) {
-          if (!(state->grid.ScoreAt(l.position.head<2>()) >= kPoorCoverageScore)) {
-            shown.flags.push_back(l.position.head<2>());
-            ++poor;
-          }
-        }
-        if (poor > 0) {
-          lines << tr("Route %1: %2 of %3 locations poorly covered")
-                       .arg(name)
-                       .arg(poor)
-                       .arg(route.locations.size());
-        }
-      }
+      lines = FlagRoutes(state->grid, view->scene().routes, *routes(), &shown.flags);
     }
     view->SetCoverage(shown);
     const bool show = view->IsCoverageVisible() && !lines.isEmpty();
@@ -142,17 +175,7 @@ QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* 
   };
 
   auto show_grid = [state, view, update_flags] {
-    MapCoverage c;
-    if (!state->grid.empty()) {
-      c.origin = state->grid.origin;
-      c.cell_m = state->grid.cell_m;
-      c.cols = state->grid.cols;
-      c.rows = state->grid.rows;
-      c.score = state->grid.score;
-      c.ground_z = state->ground_z;
-      c.full_score = kFullCoverageScore;
-    }
-    view->SetCoverage(c);
+    view->SetCoverage(CoverageOf(*state));
     update_flags();
   };
 
@@ -204,8 +227,6 @@ QWidget* MainWindow::AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* 
   connect(jobs(), &JobRunner::Idle, this, [this, state, refresh] {
     if (state->pending) QTimer::singleShot(0, this, refresh);
   });
-  coverage->setChecked(show_coverage);
-  return warning;
 }
 
 }  // namespace viewseq::widgets

@@ -22,6 +22,14 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
     : QWidget(parent), document_(document), editor_(editor) {
   EnsureWidgetResources();
   auto* layout = new QVBoxLayout(this);
+  AddListAndButtons(layout);
+  AddFields(layout);
+  ConnectFields();
+  ConnectSelection();
+  Rebuild();
+}
+
+void RouteListPanel::AddListAndButtons(QVBoxLayout* layout) {
   tree_ = new QTreeWidget(this);
   tree_->setColumnCount(3);
   tree_->setHeaderLabels({tr("Route"), tr("Length"), tr("Locations")});
@@ -46,6 +54,18 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   buttons->addWidget(remove);
   layout->addLayout(buttons);
 
+  connect(add, &QPushButton::clicked, this, [this] { editor_->Start(); });
+  connect(duplicate, &QPushButton::clicked, this, [this] {
+    if (SelectedRoute() >= 0) SelectRoute(document_->DuplicateRoute(SelectedRoute()));
+  });
+  connect(remove, &QPushButton::clicked, this, [this] {
+    if (SelectedRoute() < 0) return;
+    editor_->Select(SelectedRoute(), -1);
+    editor_->DeleteSelection();
+  });
+}
+
+void RouteListPanel::AddFields(QVBoxLayout* layout) {
   auto* options = new QHBoxLayout();
   options->addWidget(new QLabel(tr("Spacing"), this));
   spacing_ = new QDoubleSpinBox(this);
@@ -107,16 +127,9 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   snap_->setToolTip(tr("Round new and moved vertices to the grid"));
   options->addWidget(snap_);
   layout->addLayout(options);
+}
 
-  connect(add, &QPushButton::clicked, this, [this] { editor_->Start(); });
-  connect(duplicate, &QPushButton::clicked, this, [this] {
-    if (SelectedRoute() >= 0) SelectRoute(document_->DuplicateRoute(SelectedRoute()));
-  });
-  connect(remove, &QPushButton::clicked, this, [this] {
-    if (SelectedRoute() < 0) return;
-    editor_->Select(SelectedRoute(), -1);
-    editor_->DeleteSelection();
-  });
+void RouteListPanel::ConnectFields() {
   connect(spacing_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
     editor_->SetDefaultSpacing(v);
     if (rebuilding_) return;
@@ -149,6 +162,9 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
   });
   connect(vertex_x_, &QDoubleSpinBox::valueChanged, this, move_vertex);
   connect(vertex_y_, &QDoubleSpinBox::valueChanged, this, move_vertex);
+}
+
+void RouteListPanel::ConnectSelection() {
   connect(editor_, &RouteEditor::SelectionChanged, this, [this](int route_id, int) {
     if (route_id >= 0 && route_id != SelectedRoute()) SelectRoute(route_id);
     ShowSelection();
@@ -173,7 +189,6 @@ RouteListPanel::RouteListPanel(RouteDocument* document, RouteEditor* editor, QWi
     emit SelectionChanged(id);
   });
   connect(document_, &RouteDocument::RoutesChanged, this, &RouteListPanel::Rebuild);
-  Rebuild();
 }
 
 int RouteListPanel::SelectedRoute() const {

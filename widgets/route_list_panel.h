@@ -10,6 +10,7 @@ class QDoubleSpinBox;
 class QCheckBox;
 class QLabel;
 class QPushButton;
+class QVBoxLayout;
 
 namespace viewseq::widgets {
 
@@ -32,6 +33,13 @@ class RouteListPanel : public QWidget {
   void SelectionChanged(int route_id);
 
  private:
+  // The constructor's steps: the route list and its buttons (Draw, Duplicate, Delete); the
+  // spacing, vertex, heading and snapping fields; what typing in them does; the selection
+  // shared with the editor and the list.
+  void AddListAndButtons(QVBoxLayout* layout);
+  void AddFields(QVBoxLayout* layout);
+  void ConnectFields();
+  void ConnectSelection();
   void Rebuild();
   void ShowSelection();
 
