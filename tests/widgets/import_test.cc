@@ -25,6 +25,8 @@ class ImportTest : public QObject {
   Q_OBJECT
 
  private:
+  QTemporaryDir cache_;
+
   static StudioOptions SmallCampus() { return testing::SmallCampus(); }
 
   // A COLMAP project: images/ and sparse/0 with two images seeing three points.
@@ -46,6 +48,13 @@ class ImportTest : public QObject {
   }
 
  private slots:
+  // A cache of its own: main_window_test clears the shared one while it runs (ctest -j), and
+  // the window here would load the campus from it.
+  void initTestCase() {
+    QVERIFY(cache_.isValid());
+    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
+  }
+
   void DialogGivesTheRequestItShows() {
     ImportDialog dialog;
     ImportRequest r;
