@@ -7,6 +7,7 @@
 
 class QAction;
 class QActionGroup;
+class QLabel;
 class QMenu;
 class QToolBar;
 
@@ -114,6 +115,15 @@ class MainWindow : public QMainWindow {
   // Docks of the inspection tools, and their jobs in `jobs_menu` before `before`
   // (mainwindow_docks.cc).
   void AddInspectionDocks(QMenu* jobs_menu, QAction* before);
+  // Its steps, sharing the docks' widgets: the pages and docks, Jobs > Compare views and its
+  // job, the inspector following the comparison, the live preview of dragged vertices and
+  // locations, the labelling page's buttons.
+  struct InspectionDocks;
+  void AddInspectionPages(InspectionDocks& docks);
+  void AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QAction* before);
+  void ConnectInspector(InspectionDocks& docks);
+  void ConnectLivePreview(InspectionDocks& docks);
+  void ConnectLabelling(InspectionDocks& docks);
   // File > Export route package (mainwindow_export.cc).
   void AddPackageExport(QMenu* file_menu);
   // File > Import data (mainwindow_import.cc).
@@ -121,10 +131,16 @@ class MainWindow : public QMainWindow {
   // The workflow's actions in `jobs_menu` and `tools`, and its panel (buttons and the hint
   // of what to do next), returned for the Routes dock (mainwindow_workflow.cc).
   QWidget* AddRouteWorkflow(QMenu* jobs_menu, QToolBar* tools);
+  // The workflow's actions enabled by what their steps need, and the panel's hint.
+  void UpdateWorkflow(QAction* generate, QAction* evaluate, QAction* export_package, QLabel* hint);
   // The map tools (mainwindow_map_tools.cc): View > Coverage (on when `show_coverage`) and
   // the measure tool in `tool_group`; returns the coverage warning for the Routes dock.
   QWidget* AddMapTools(QMenu* view_menu, QMenu* route_menu, QToolBar* tools,
                        QActionGroup* tool_group, bool show_coverage);
+  // Its parts: the measure tool; what the Coverage action and its warning do (the
+  // prediction job, the overlay, the flags).
+  void AddMeasureTool(QMenu* route_menu, QToolBar* tools, QActionGroup* tool_group);
+  void ConnectCoverage(QAction* coverage, QLabel* warning);
   // Linked browsing (mainwindow_browse.cc): the Images dock (ImageBrowser) tabbed with the
   // inspection docks, its entry in `view_menu` before `before`; a click on a keyframe or a
   // map point shows its images, the time scrubber's frame is marked on the map.
@@ -135,6 +151,23 @@ class MainWindow : public QMainWindow {
   bool Interactive() const;
   // A message box (when the window may show one) and last_error().
   void ReportError(const QString& title, const QString& message);
+
+  // The window built in steps that pass on what they made in `parts`: the docks and the
+  // status bar (mainwindow_layout.cc), the actions, what they do, the menus and the toolbar
+  // (mainwindow_actions.cc), the wiring of the routes, editor and map view (main_window.cc)
+  // and of the jobs (mainwindow_jobs.cc).
+  struct Parts;
+  void AddDocks(Parts& parts);
+  void AddStatusBar();
+  void CreateActions(Parts& parts);
+  void ConnectActions(const Parts& parts);
+  void AddMenus(Parts& parts);
+  void AddToolBar(Parts& parts);
+  void ConnectDocument();
+  void ConnectJobs();
+  // The docks' corners, the layout as built (View > Reset layout), the saved geometry and
+  // state or the default size, kept on the screen; true on the first start.
+  bool RestoreLayout();
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
