@@ -58,7 +58,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "
        "sky above them, turned up by at most DEG (0: off)",
-       "20"},
+       "40"},
       {"ground", "", "map windows without points through the ground plane (VO maps)", ""},
       {"ground-distance", "M", "ground patches need a keyframe this close", "10"},
       {"no-ground-under-planes", "",

@@ -114,9 +114,9 @@ struct SynthesisOptions {
   // With sky_visibility_candidates: when no candidate sees the directions free, the nearest
   // panorama's directions are turned upwards (5-degree steps, at most this many degrees)
   // until its window frustum holds no map point (rule sky_lifted): the new view sees nothing
-  // there, the panoramas on the road see what rises beside it. 0 turns it off. 20 degrees:
+  // there, the panoramas on the road see what rises beside it. 0 turns it off. 40 degrees:
   // five seeds of the study, docs/modules/synthesis.md "The fourth round".
-  double sky_lift_max_deg = 20;
+  double sky_lift_max_deg = 40;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane
