@@ -71,8 +71,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
-      {"line-of-sight-fewest", "",
-       "no keyframe with a clear line of sight: the one with the fewest map points in the way", ""},
+      {"no-line-of-sight-fewest", "",
+       "no keyframe with a clear line of sight: the rule's first, not the one with the fewest map "
+       "points in the way",
+       ""},
       {"occluded-ground-nearby", "",
        "a ground patch no keyframe sees clear: rotation only from the 5-degree keyframe, as "
        "empty windows below the horizon",
