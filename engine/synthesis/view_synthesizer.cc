@@ -751,14 +751,11 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       sort_by_score();
       int tried = 0;
       // Points in the way of the chosen candidate (without the fewest rule 1 means some).
-      int fewest = kLineOfSightCountLimit + 1;
+      int fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
       for (int k : order) {
         if (tried >= options_.line_of_sight_candidates) break;
         if (!sees(k, true)) continue;
-        if (chosen < 0) {
-          chosen = k;
-          fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
-        }
+        if (chosen < 0) chosen = k;
         ++tried;
         const double reach = (patch_in_world[4] - geometry[k].centre).norm();
         if (reach * options_.line_of_sight_fraction <= 0.5) {

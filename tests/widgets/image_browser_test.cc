@@ -38,7 +38,7 @@ class ImageBrowserTest : public QObject {
   Q_OBJECT
 
  private:
-  QTemporaryDir cache_;
+  testing::OwnCache cache_;
 
   static QPoint At(MapView* view, const Eigen::Vector3d& p) {
     const auto q = view->ProjectToWidget(p);
@@ -99,10 +99,7 @@ class ImageBrowserTest : public QObject {
 
  private slots:
   // A cache of its own: the other studio tests clear theirs while they run (ctest -j).
-  void initTestCase() {
-    QVERIFY(cache_.isValid());
-    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
-  }
+  void initTestCase() { QVERIFY(cache_.Install()); }
 
   void KeyframeClickShowsItsImage() {
     MainWindow w(testing::SmallCampus(24, 256));

@@ -25,7 +25,7 @@ class ImportTest : public QObject {
   Q_OBJECT
 
  private:
-  QTemporaryDir cache_;
+  testing::OwnCache cache_;
 
   static StudioOptions SmallCampus() { return testing::SmallCampus(); }
 
@@ -50,10 +50,7 @@ class ImportTest : public QObject {
  private slots:
   // A cache of its own: main_window_test clears the shared one while it runs (ctest -j), and
   // the window here would load the campus from it.
-  void initTestCase() {
-    QVERIFY(cache_.isValid());
-    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
-  }
+  void initTestCase() { QVERIFY(cache_.Install()); }
 
   void DialogGivesTheRequestItShows() {
     ImportDialog dialog;

@@ -34,7 +34,7 @@ class LayoutBaselineTest : public QObject {
   Q_OBJECT
 
  private:
-  QTemporaryDir cache_;
+  testing::OwnCache cache_;
 
   // The first dock that overlaps another dock, the status bar or leaves the window; empty
   // when none does.
@@ -89,8 +89,7 @@ class LayoutBaselineTest : public QObject {
  private slots:
   void initTestCase() {
     // No cached campus map: the window shows the world and its routes, the same every run.
-    QVERIFY(cache_.isValid());
-    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
+    QVERIFY(cache_.Install());
   }
 
   void MatchesBaselineWithoutOverlap_data() {

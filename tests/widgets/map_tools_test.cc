@@ -33,7 +33,7 @@ class MapToolsTest : public QObject {
   Q_OBJECT
 
  private:
-  QTemporaryDir cache_;
+  testing::OwnCache cache_;
 
   // Pixels whose colour is within `tolerance` of `colour` (each channel).
   static int CountNear(const QImage& image, const QColor& colour, int tolerance) {
@@ -64,10 +64,7 @@ class MapToolsTest : public QObject {
  private slots:
   // A cache of its own, empty at the start: other studio tests use and clear theirs while
   // this one runs (ctest -j).
-  void initTestCase() {
-    QVERIFY(cache_.isValid());
-    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
-  }
+  void initTestCase() { QVERIFY(cache_.Install()); }
 
   void CoverageOverlayFlagsTheTestRoute() {
     MainWindow w(SmallCampus(48, 256));

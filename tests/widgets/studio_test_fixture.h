@@ -5,6 +5,7 @@
 #include <QImage>
 #include <QPainter>
 #include <QPoint>
+#include <QTemporaryDir>
 
 #include <Eigen/Core>
 
@@ -12,6 +13,20 @@
 #include "widgets/map_view.h"
 
 namespace viewseq::widgets::testing {
+
+// A campus cache of one test's own (XDG_CACHE_HOME): the studio tests that ctest -j runs at
+// once would otherwise clear or read each other's. Install() in initTestCase.
+class OwnCache {
+ public:
+  bool Install() {
+    if (!dir_.isValid()) return false;
+    qputenv("XDG_CACHE_HOME", dir_.path().toUtf8());
+    return true;
+  }
+
+ private:
+  QTemporaryDir dir_;
+};
 
 // The built-in campus without background builds, dialogs or saved window state; `frames` and
 // `width` choose a small acquisition (0 frames: the full route).

@@ -42,7 +42,7 @@ class StudioWorkflowTest : public QObject {
   Q_OBJECT
 
  private:
-  QTemporaryDir cache_;
+  testing::OwnCache cache_;
 
   static StudioOptions SmallCampus() { return testing::SmallCampus(24, 256); }
 
@@ -108,10 +108,7 @@ class StudioWorkflowTest : public QObject {
  private slots:
   // A cache of its own, empty at the start: other studio tests use and clear theirs while
   // this one runs (ctest -j).
-  void initTestCase() {
-    QVERIFY(cache_.isValid());
-    qputenv("XDG_CACHE_HOME", cache_.path().toUtf8());
-  }
+  void initTestCase() { QVERIFY(cache_.Install()); }
 
   void DrawGenerateSaveReopenEvaluateExport() {
     QTemporaryDir dir;
