@@ -146,6 +146,7 @@ void Fields(V& v, SynthesisOptions& o) {
   v("line_of_sight_fraction", o.line_of_sight_fraction);
   v("line_of_sight_fewest", o.line_of_sight_fewest);
   v("occluded_ground_nearby", o.occluded_ground_nearby);
+  v("ground_source_nearest", o.ground_source_nearest);
   v("plane_fit_min_points", o.plane_fit_min_points);
   v("neighbour_depth_min", o.neighbour_depth_min);
   v("neighbour_bracket_reach", o.neighbour_bracket_reach);

@@ -72,6 +72,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.line_of_sight_candidates = ours.line_of_sight_candidates;
     o.line_of_sight_fewest = ours.line_of_sight_fewest;
     o.occluded_ground_nearby = ours.occluded_ground_nearby;
+    o.ground_source_nearest = ours.ground_source_nearest;
     o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.sky_fewest_points = ours.sky_fewest_points;
@@ -92,6 +93,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.line_of_sight_candidates = 0;
   o.line_of_sight_fewest = false;
   o.occluded_ground_nearby = false;
+  o.ground_source_nearest = false;
   o.sky_from_nearest_panorama = false;
   o.sky_visibility_candidates = 0;
   o.sky_fewest_points = false;
@@ -130,6 +132,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"line_of_sight_candidates", o.line_of_sight_candidates},
           {"line_of_sight_fewest", o.line_of_sight_fewest},
           {"occluded_ground_nearby", o.occluded_ground_nearby},
+          {"ground_source_nearest", o.ground_source_nearest},
           {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"sky_fewest_points", o.sky_fewest_points},

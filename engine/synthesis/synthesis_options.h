@@ -53,6 +53,11 @@ struct SynthesisOptions {
   // crowns stand in front of the square's paving, and the ground near the keyframe is more
   // like it than the hedge.
   bool occluded_ground_nearby = false;
+  // A window whose patch lies on the ground (as for occluded_ground_nearby) takes its source
+  // by distance to the patch, not by the angle rule: the angle rule prefers a keyframe far
+  // behind the viewpoint on nearly the same ray, which sees the ground at a grazing angle
+  // (on the campus 45 m away at 1.5 degrees, where one 15 m to the side sees it at 4.6).
+  bool ground_source_nearest = false;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a

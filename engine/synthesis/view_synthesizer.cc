@@ -726,9 +726,16 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       return true;
     };
     const Eigen::Vector3d view_ray = (patch_in_world[4] - world_from_cam.translation).normalized();
+    // The patch lies on the ground: its front points do, or the ground of a plane standing on
+    // it at the window's centre.
+    const bool patch_on_ground =
+        points_on_ground || (on_ground && ground_normal.dot(rays[4]) / ground_distance >
+                                              normal.dot(rays[4]) / distance);
+    const bool by_distance = options_.source_choice == SourceChoice::kNearest ||
+                             (options_.ground_source_nearest && (patch_on_ground || ground));
     for (std::size_t k = 0; k < keyframe_count; ++k) {
       distance2[k] = (geometry[k].centre - patch_in_world[4]).squaredNorm();
-      if (options_.source_choice == SourceChoice::kNearest) {
+      if (by_distance) {
         score[k] = distance2[k];
       } else {
         // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
@@ -780,9 +787,6 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
     }
     // occluded_ground_nearby: a ground patch that no candidate sees clear is pasted as the
     // empty windows below the horizon are (rule ground_nearby).
-    const bool patch_on_ground =
-        points_on_ground || (on_ground && ground_normal.dot(rays[4]) / ground_distance >
-                                              normal.dot(rays[4]) / distance);
     if (options_.occluded_ground_nearby && patch_on_ground && record.line_of_sight_points > 0) {
       fill_rotation(&record, sky_keyframe, sky_within_limit);
       record.rule = FillRule::kGroundNearby;

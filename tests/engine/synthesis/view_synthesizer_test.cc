@@ -480,6 +480,42 @@ TEST(ViewSynthesizer, GroundNoKeyframeSeesClearIsPastedFromNearby) {
   for (const WindowRecord& w : clear.windows) EXPECT_LE(w.line_of_sight_points, 0);
 }
 
+TEST(ViewSynthesizer, GroundPatchesFromTheNearestKeyframe) {
+  // The ground of PlanesStandOnTheGround under a view looking 40 degrees down, seen by a
+  // panorama 21.5 m behind the view on its axis (the same direction, the ground at a grazing
+  // angle) and by one 2.5 m beside the patches. The angle rule takes the one behind; with
+  // ground_source_nearest the ground patches come from the one beside them.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const double h = kPlaneZ + 1.5;
+  const PlaneMap scene =
+      MakePlaneMap({{equirect, WorldFromCamFromHeading(Eigen::Vector3d(-20, 0.5, h), 0.0)},
+                    {equirect, WorldFromCamFromHeading(Eigen::Vector3d(3.3, 3.0, h), 0.0)}},
+                   40000);
+  SynthesisOptions options = SmallOptions();
+  options.ground_height_m = kPlaneZ;
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(1.5, 0.5, h), 0.0, DegToRad(-40));
+  const cv::Mat actual = RenderScene(options.camera, target, true);
+  int ground_patches[2] = {0, 0}, from_beside[2] = {0, 0};
+  double ssim[2] = {0, 0};
+  for (int nearest = 0; nearest < 2; ++nearest) {
+    options.ground_source_nearest = nearest == 1;
+    const GeneratedView view = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      if (!w.ground_plane || w.point_count == 0) continue;
+      ++ground_patches[nearest];
+      from_beside[nearest] += w.source_keyframe == 1 ? 1 : 0;
+    }
+    ssim[nearest] = Ssim(view.image, actual);
+  }
+  ASSERT_GT(ground_patches[0], static_cast<int>(actual.total() / 256 / 2));
+  EXPECT_EQ(ground_patches[1], ground_patches[0]);
+  EXPECT_LT(from_beside[0], ground_patches[0] / 10) << "the angle rule: from behind";
+  EXPECT_GT(from_beside[1], ground_patches[1] * 9 / 10) << "nearest: from beside";
+  EXPECT_GT(ssim[1], ssim[0]) << "the grazing view is the blurrier one";
+  std::printf("ground patches %d: from beside %d (angle) / %d (nearest); SSIM %.3f / %.3f\n",
+              ground_patches[0], from_beside[0], from_beside[1], ssim[0], ssim[1]);
+}
+
 TEST(ViewSynthesizer, PlaneOnGroundTakesTheNearerSurfacePerPixel) {
   // Points of a wall 8 m ahead of a camera 1.98 m above the ground, looking level: the windows
   // at the foot of the wall hold wall points above the line where wall and ground meet and
