@@ -19,7 +19,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("sky-fewest-points")) o.sky_fewest_points = true;
   if (args.Has("no-line-of-sight-fewest")) o.line_of_sight_fewest = false;
   if (args.Has("occluded-ground-nearby")) o.occluded_ground_nearby = true;
-  if (args.Has("ground-source-nearest")) o.ground_source_nearest = true;
+  if (args.Has("no-ground-source-nearest")) o.ground_source_nearest = false;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.sky_visibility_margin_px =
@@ -42,7 +42,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
 
 std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
   const std::vector<OptionSpec> rules = {
-      {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
+      {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "nearest"},
       {"sky-5deg", "",
        "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
       {"sky-fewest-points", "",
@@ -80,8 +80,8 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "a ground patch no keyframe sees clear: rotation only from the 5-degree keyframe, as "
        "empty windows below the horizon",
        ""},
-      {"ground-source-nearest", "",
-       "a ground patch takes the keyframe nearest to it, not the one closest in direction", ""},
+      {"no-ground-source-nearest", "",
+       "a ground patch takes the keyframe closest in direction, not the one nearest to it", ""},
       {"second-sources", "N",
        "pixels a window's source does not see: from the next N keyframes (0: unfilled)", "8"},
   };

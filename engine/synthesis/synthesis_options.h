@@ -56,8 +56,10 @@ struct SynthesisOptions {
   // A window whose patch lies on the ground (as for occluded_ground_nearby) takes its source
   // by distance to the patch, not by the angle rule: the angle rule prefers a keyframe far
   // behind the viewpoint on nearly the same ray, which sees the ground at a grazing angle
-  // (on the campus 45 m away at 1.5 degrees, where one 15 m to the side sees it at 4.6).
-  bool ground_source_nearest = false;
+  // (on the campus 45 m away at 1.5 degrees, where one 15 m to the side sees it at 4.6;
+  // docs/modules/synthesis.md, "The fifth round": +8.7 points of Table I's highest-score rate
+  // over seeds 1-5).
+  bool ground_source_nearest = true;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a
@@ -91,7 +93,9 @@ struct SynthesisOptions {
   int mapping_grid_px = 8;
   // Colour of unfilled pixels (BGR).
   int unfilled_gray = 0;
-  SourceChoice source_choice = SourceChoice::kAngle;
+  // The paper's rule, the default again since the fifth round (docs/modules/synthesis.md:
+  // +19 points of Table I's highest-score rate over seeds 1-5 against the angle rule).
+  SourceChoice source_choice = SourceChoice::kNearest;
   // Windows without points above the horizon (world z up) are copied, rotation only, from
   // the equirectangular keyframe nearest to the viewpoint (a panorama sees every direction)
   // instead of the nearest keyframe whose own axis is within sky_max_angle_deg.

@@ -115,10 +115,13 @@ TEST(PipelineSettings, ViewOptionsComeFromTheViewsAndTheMethod) {
   const SynthesisOptions ours = ViewSynthesisOptions(s);
   EXPECT_EQ(ours.camera.width(), 200);
   EXPECT_EQ(ours.window_px, 16);
-  EXPECT_EQ(ours.source_choice, SourceChoice::kAngle);
+  EXPECT_EQ(ours.source_choice, SourceChoice::kNearest);
+  EXPECT_EQ(ours.window_depth, WindowDepth::kFrontSurface);
+  EXPECT_GT(ours.line_of_sight_candidates, 0);
   s.synthesis_method = SynthesisMethod::kPaper;
   EXPECT_EQ(ViewSynthesisOptions(s).source_choice, SourceChoice::kNearest);
   EXPECT_EQ(ViewSynthesisOptions(s).window_depth, WindowDepth::kMean);
+  EXPECT_EQ(ViewSynthesisOptions(s).line_of_sight_candidates, 0);
   EXPECT_EQ(ViewScalingOptions(s).window_px, 16);
   EXPECT_EQ(ViewScalingOptions(s).camera.height(), 100);
 }

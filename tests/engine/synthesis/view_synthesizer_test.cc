@@ -483,8 +483,9 @@ TEST(ViewSynthesizer, GroundNoKeyframeSeesClearIsPastedFromNearby) {
 TEST(ViewSynthesizer, GroundPatchesFromTheNearestKeyframe) {
   // The ground of PlanesStandOnTheGround under a view looking 40 degrees down, seen by a
   // panorama 21.5 m behind the view on its axis (the same direction, the ground at a grazing
-  // angle) and by one 2.5 m beside the patches. The angle rule takes the one behind; with
-  // ground_source_nearest the ground patches come from the one beside them.
+  // angle) and by one 2.5 m beside the patches. The angle rule (`--source angle`) takes the
+  // one behind; with ground_source_nearest (the default) its ground patches come from the one
+  // beside them, as every patch does by the nearest rule (the default).
   const Camera equirect = Camera::Equirectangular(1024, 512);
   const double h = kPlaneZ + 1.5;
   const PlaneMap scene =
@@ -493,6 +494,7 @@ TEST(ViewSynthesizer, GroundPatchesFromTheNearestKeyframe) {
                    40000);
   SynthesisOptions options = SmallOptions();
   options.ground_height_m = kPlaneZ;
+  options.source_choice = SourceChoice::kAngle;
   const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(1.5, 0.5, h), 0.0, DegToRad(-40));
   const cv::Mat actual = RenderScene(options.camera, target, true);
   int ground_patches[2] = {0, 0}, from_beside[2] = {0, 0};
