@@ -8,6 +8,7 @@
 #include <QtConcurrent>
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <mutex>
 
 #include "engine/core/error.h"
@@ -68,6 +69,10 @@ struct JobRunner::State {
   double fraction = 0;
   std::string stage;
   std::atomic<bool> update_posted{false};
+  // Whether the work is still running on the worker (CancelAndWait waits on it).
+  std::mutex work_mutex;
+  std::condition_variable work_done;
+  bool work_running = false;
 };
 
 namespace {
@@ -92,6 +97,10 @@ JobRunner::~JobRunner() {
 bool JobRunner::Start(const QString& name, Work work) {
   if (state_->running) return false;
   state_->running = true;
+  {
+    std::lock_guard<std::mutex> lock(state_->work_mutex);
+    state_->work_running = true;
+  }
   state_->name = name;
   state_->token = CancellationToken();
   std::shared_ptr<State> state = state_;
@@ -144,7 +153,7 @@ bool JobRunner::Start(const QString& name, Work work) {
     }
     emit Idle();
   });
-  watcher->setFuture(QtConcurrent::run([work = std::move(work), progress]() -> Outcome {
+  watcher->setFuture(QtConcurrent::run([work = std::move(work), progress, state]() -> Outcome {
     Outcome outcome;
     try {
       outcome.apply = work(progress);
@@ -156,6 +165,11 @@ bool JobRunner::Start(const QString& name, Work work) {
     } catch (...) {
       outcome = {Outcome::Kind::kFailed, {}, QStringLiteral("unknown error")};
     }
+    {
+      std::lock_guard<std::mutex> lock(state->work_mutex);
+      state->work_running = false;
+    }
+    state->work_done.notify_all();
     return outcome;
   }));
   LogInfo(name.toStdString() + ": started");
@@ -165,6 +179,13 @@ bool JobRunner::Start(const QString& name, Work work) {
 
 void JobRunner::Cancel() {
   if (state_->running) state_->token.Cancel();
+}
+
+void JobRunner::CancelAndWait() {
+  if (!state_->running) return;
+  state_->token.Cancel();
+  std::unique_lock<std::mutex> lock(state_->work_mutex);
+  state_->work_done.wait(lock, [this] { return !state_->work_running; });
 }
 
 bool JobRunner::IsRunning() const { return state_->running; }

@@ -88,26 +88,28 @@ void MainWindow::Impl::StartBuildMap() {
     QMetaObject::invokeMethod(
         self, [this, shared] { ShowLiveMap(*shared); }, Qt::QueuedConnection);
   };
-  jobs->Start(tr("Build map"), [this, data, out, observer](const Progress& progress) {
-    MappingReport report;
-    Map result;
-    if (data.HasOdometry() || data.per_frame_cameras.empty()) {
-      MappingOptions mapping;
-      mapping.camera_height_m = 1.2;
-      result = BuildMapFromSequence(data, mapping, progress, &report, observer);
-    } else {
-      result = BuildPosedMap(data, PosedMapOptions(), progress, &report);
-    }
-    progress.ThrowIfCancelled();
-    SaveMap(result, out);
-    return std::function<void()>([this, result, out] {
-      map = result;
-      live_map.reset();
-      settings_dirty = settings_dirty || project.map != out || !campus_demo;
-      project.map = out;
-      RebuildScene(false);
-    });
-  });
+  // The policy (visual odometry or posed maps, the camera height) is the engine's Build map
+  // job with the project's settings.
+  BuildMapSettings settings;
+  try {
+    settings = BuildMapSettingsFor(
+        PipelineSettingsFromProject(project.settings, project.file.string()), out);
+  } catch (const std::exception& e) {
+    ShowError(tr("Build map"), QString::fromStdString(e.what()));
+    return;
+  }
+  jobs->Run(
+      tr("Build map"),
+      [data, settings, observer](const Progress& progress) {
+        return BuildMap(data, settings, progress, observer);
+      },
+      [this](BuildMapResult result) {
+        map = std::move(result.map);
+        live_map.reset();
+        settings_dirty = settings_dirty || project.map != result.out || !campus_demo;
+        project.map = result.out;
+        RebuildScene(false);
+      });
 }
 
 void MainWindow::Impl::ShowLiveMap(const Map& partial) {

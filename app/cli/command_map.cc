@@ -11,9 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/io/dataset_io.h"
 #include "engine/io/output_guard.h"
-#include "engine/mapping/map_io.h"
-#include "engine/mapping/posed_map.h"
-#include "engine/mapping/visual_odometry.h"
+#include "engine/pipeline/build_map.h"
 
 namespace viewseq::cli {
 namespace {
@@ -88,11 +86,11 @@ int RunMap(const Args& args) {
   const Dataset dataset = ReadDataset(dataset_dir);
   const bool posed = args.Has("posed");
 
-  MappingReport report;
-  Map map;
-  const Progress progress = MakeTerminalProgress();
+  BuildMapSettings settings;
+  settings.out = out;
   if (posed) {
-    PosedMapOptions o;
+    settings.method = MapMethod::kPosed;
+    PosedMapOptions& o = settings.posed;
     o.max_features = static_cast<int>(args.GetInt("max-features", o.max_features));
     o.pair_window = static_cast<int>(args.GetInt("pair-window", o.pair_window));
     o.max_reprojection_px = args.GetDouble("max-reprojection-px", o.max_reprojection_px);
@@ -100,14 +98,14 @@ int RunMap(const Args& args) {
     o.bucket_size_m = args.GetDouble("bucket-size", o.bucket_size_m);
     if (args.Has("no-flow-points")) o.flow_points = false;
     o.flow.grid_step_deg = args.GetDouble("flow-step", o.flow.grid_step_deg);
-    o.Check();
-    map = BuildPosedMap(dataset, o, progress, &report);
   } else {
-    map = BuildMapFromSequence(dataset, MappingOptionsFromArgs(args), progress, &report);
+    settings.method = MapMethod::kVisualOdometry;
+    settings.mapping = MappingOptionsFromArgs(args);
   }
-  // The map folder appears only now, complete (a cancellation above leaves nothing).
-  progress.ThrowIfCancelled();
-  SaveMap(map, out);
+  settings.Check();
+  const Progress progress = MakeTerminalProgress();
+  // The map folder appears only when complete (a cancellation leaves nothing).
+  const MappingReport report = BuildMap(dataset, settings, progress).report;
   FinishTerminalProgress();
 
   std::printf("map: %d keyframes, %d points -> %s\n", report.keyframes, report.points,
