@@ -24,8 +24,11 @@
 #include <mutex>
 #include <optional>
 
+#include "engine/core/log.h"
 #include "engine/mapping/map_io.h"
+#include "engine/pipeline/pipeline_settings.h"
 #include "engine/pipeline/project_export.h"
+#include "engine/pipeline/train_recogniser.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/recognition/training_set.h"
 #include "engine/route/placement.h"
@@ -483,6 +486,17 @@ void MainWindow::ConnectLabelling(InspectionDocks& docks) {
   });
   connect(labelling, &WindowLabelEditor::TrainingFinished, this,
           [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
+  // The recogniser trains with the project's settings; a malformed tree keeps the last ones.
+  auto training_settings = [this, labelling] {
+    try {
+      labelling->SetTrainingOptions(RecogniserTrainingOptionsFor(
+          PipelineSettingsFromProject(project().settings, project().file.string()), {}));
+    } catch (const std::exception& e) {
+      LogWarning(std::string("window labelling keeps its training settings: ") + e.what());
+    }
+  };
+  connect(this, &MainWindow::ProjectChanged, labelling, training_settings);
+  training_settings();
 }
 
 }  // namespace viewseq::widgets

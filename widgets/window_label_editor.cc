@@ -1,7 +1,6 @@
 #include "widgets/window_label_editor.h"
 
 #include <QButtonGroup>
-#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
@@ -14,16 +13,10 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <algorithm>
-#include <numeric>
-#include <random>
-#include <sstream>
 
-#include <QtConcurrent/QtConcurrentRun>
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/error.h"
-#include "engine/core/options.h"
-#include "engine/core/rng.h"
 #include "engine/recognition/training_set.h"
 #include "widgets/job_runner.h"
 #include "widgets/view_comparison_canvas.h"
@@ -85,6 +78,7 @@ QIcon SwatchIcon(const QColor& colour) {
 WindowLabelEditor::WindowLabelEditor(QWidget* parent) : QWidget(parent) {
   EnsureWidgetResources();
   undo_ = new QUndoStack(this);
+  training_ = new JobRunner(this);
   auto* layout = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout();
   palette_ = new QButtonGroup(this);
@@ -152,6 +146,7 @@ WindowLabelEditor::WindowLabelEditor(QWidget* parent) : QWidget(parent) {
   connect(canvas_, &ViewCanvas::PaintFinished, this, &WindowLabelEditor::OnPaintFinished);
   connect(train_button_, &QPushButton::clicked, this, [this] { StartTraining(); });
   connect(cancel_button_, &QPushButton::clicked, this, &WindowLabelEditor::CancelTraining);
+  ConnectTraining();
   RefreshCanvas();
 }
 
@@ -322,8 +317,12 @@ void WindowLabelEditor::Load(const std::filesystem::path& label_path) {
   emit LabelsChanged();
 }
 
+void WindowLabelEditor::SetTrainingOptions(const RecogniserTrainingOptions& options) {
+  training_options_ = options;
+}
+
 void WindowLabelEditor::StartTraining(const QStringList& label_files, const QString& model_path) {
-  if (training_) return;
+  if (training_->IsRunning()) return;
   std::vector<std::filesystem::path> files;
   for (const QString& f : label_files) files.emplace_back(f.toStdString());
   if (files.empty() && !last_saved_.empty()) files.push_back(last_saved_);
@@ -332,133 +331,44 @@ void WindowLabelEditor::StartTraining(const QStringList& label_files, const QStr
     emit TrainingFinished(false, status_->text());
     return;
   }
-  RecogniserTrainingOptions options;
+  RecogniserTrainingOptions options = training_options_;
   options.model_path = model_path.isEmpty() ? files.front().parent_path() / "object_model.svm"
                                             : std::filesystem::path(model_path.toStdString());
-  training_ = true;
-  training_token_ = CancellationToken();
   train_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
   progress_->setValue(0);
   progress_->setVisible(true);
-  const Progress progress = ProgressOnBar(progress_, training_token_);
-  struct Outcome {
-    bool ok = false;
-    QString text;
-  };
-  auto* watcher = new QFutureWatcher<Outcome>(this);
-  connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher] {
-    const Outcome outcome = watcher->result();
-    watcher->deleteLater();
-    training_ = false;
-    train_button_->setEnabled(true);
-    cancel_button_->setEnabled(false);
-    progress_->setVisible(false);
-    status_->setText(outcome.ok ? tr("recogniser trained") : outcome.text);
-    emit TrainingFinished(outcome.ok, outcome.text);
+  training_->Run(
+      tr("Train recogniser"),
+      [files, options](const Progress& progress) {
+        return TrainRecogniserFromLabelFiles(files, options, progress);
+      },
+      [this](const RecogniserTrainingReport& report) {
+        FinishTraining(true, QString::fromStdString(FormatTrainingReport(report)));
+      });
+}
+
+void WindowLabelEditor::CancelTraining() { training_->Cancel(); }
+
+void WindowLabelEditor::ConnectTraining() {
+  connect(training_, &JobRunner::ProgressChanged, this, [this](double f, const QString& stage) {
+    progress_->setValue(static_cast<int>(1000 * std::clamp(f, 0.0, 1.0)));
+    progress_->setFormat(stage + QStringLiteral(" %p%"));
   });
-  watcher->setFuture(QtConcurrent::run([files, options, progress]() -> Outcome {
-    try {
-      const RecogniserTrainingReport report =
-          TrainRecogniserFromLabelFiles(files, options, progress);
-      return {true, QString::fromStdString(FormatTrainingReport(report))};
-    } catch (const CancelledError&) {
-      return {false, QObject::tr("training cancelled; nothing was written")};
-    } catch (const std::exception& e) {
-      return {false, QObject::tr("training failed: %1").arg(QString::fromUtf8(e.what()))};
-    }
-  }));
+  connect(training_, &JobRunner::Cancelled, this, [this] {
+    FinishTraining(false, QObject::tr("training cancelled; nothing was written"));
+  });
+  connect(training_, &JobRunner::Failed, this, [this](const QString&, const QString& message) {
+    FinishTraining(false, QObject::tr("training failed: %1").arg(message));
+  });
 }
 
-void WindowLabelEditor::CancelTraining() { training_token_.Cancel(); }
-
-std::string FormatTrainingReport(const RecogniserTrainingReport& report) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(1);
-  out << "object recogniser trained from " << report.images << " labelled image(s)\n";
-  out << "windows: " << report.training_windows << " for training, " << report.evaluation_windows
-      << " held out\n";
-  out << "overall accuracy on held-out windows: " << 100.0 * report.overall_accuracy << " %\n";
-  out << "per class (held-out windows, correct, accuracy):\n";
-  for (const auto& c : report.classes) {
-    out << "  " << ObjectClassName(c.object_class) << ": " << c.windows << ", " << c.correct
-        << ", ";
-    if (c.windows > 0) {
-      out << 100.0 * c.accuracy << " %\n";
-    } else {
-      out << "-\n";
-    }
-  }
-  if (!report.model_path.empty()) out << "model: " << report.model_path.string() << "\n";
-  return out.str();
-}
-
-void RecogniserTrainingOptions::Check() const {
-  recognizer.Check();
-  features.Check();
-  CheckOption(evaluation_fraction > 0 && evaluation_fraction < 1, "evaluation_fraction",
-              "must lie in (0, 1)");
-}
-
-RecogniserTrainingReport TrainRecogniserFromLabelFiles(
-    const std::vector<std::filesystem::path>& label_files, const RecogniserTrainingOptions& options,
-    const Progress& progress, ObjectRecognizer* trained) {
-  options.Check();
-  if (label_files.empty()) throw InputError("no window-label file given");
-  progress.Update(0.0, "reading labelled windows");
-  WindowTrainingSet all;
-  all.grid = WindowLabelFile::Read(label_files.front()).grid;
-  all.features = options.features;
-  RecogniserTrainingReport report;
-  for (std::size_t i = 0; i < label_files.size(); ++i) {
-    report.images += static_cast<int>(WindowLabelFile::Read(label_files[i]).images.size());
-    AddWindowLabelFile(all, label_files[i]);
-    progress.Update(0.2 * static_cast<double>(i + 1) / label_files.size(),
-                    "reading labelled windows");
-  }
-  // Stratified split: every class keeps evaluation_fraction of its windows for the report
-  // (at least one when it has two or more).
-  WindowTrainingSet train{all.grid, all.features, {}};
-  WindowTrainingSet test{all.grid, all.features, {}};
-  Rng rng = MakeRng(options.seed, 0x1abe1);
-  for (ObjectClass c : kObjectClasses) {
-    std::vector<std::size_t> members;
-    for (std::size_t i = 0; i < all.samples.size(); ++i) {
-      if (all.samples[i].label == c) members.push_back(i);
-    }
-    std::shuffle(members.begin(), members.end(), rng);
-    std::size_t held = static_cast<std::size_t>(options.evaluation_fraction * members.size());
-    if (held == 0 && members.size() >= 2) held = 1;
-    for (std::size_t j = 0; j < members.size(); ++j) {
-      (j < held ? test : train).samples.push_back(all.samples[members[j]]);
-    }
-  }
-  report.training_windows = static_cast<int>(train.samples.size());
-  report.evaluation_windows = static_cast<int>(test.samples.size());
-  ObjectRecognizer recognizer =
-      ObjectRecognizer::Train(train, options.recognizer, progress.Sub(0.2, 0.9));
-  progress.Update(0.9, "evaluating");
-  if (!test.samples.empty()) {
-    const RecognitionEvaluation evaluation = EvaluateRecognizer(recognizer, test);
-    report.overall_accuracy = evaluation.accuracy;
-    for (int k = 0; k < kObjectClassCount; ++k) {
-      RecogniserTrainingReport::ClassFigures figures;
-      figures.object_class = kObjectClasses[k];
-      figures.windows = evaluation.support[k];
-      figures.correct = evaluation.confusion[k][k];
-      figures.accuracy =
-          figures.windows > 0 ? static_cast<double>(figures.correct) / figures.windows : 0.0;
-      report.classes.push_back(figures);
-    }
-  }
-  if (!options.model_path.empty()) {
-    recognizer.Save(options.model_path);
-    report.model_path = options.model_path;
-  }
-  progress.Update(1.0, "done");
-  if (trained) *trained = std::move(recognizer);
-  return report;
+void WindowLabelEditor::FinishTraining(bool ok, const QString& text) {
+  train_button_->setEnabled(true);
+  cancel_button_->setEnabled(false);
+  progress_->setVisible(false);
+  status_->setText(ok ? tr("recogniser trained") : text);
+  emit TrainingFinished(ok, text);
 }
 
 }  // namespace viewseq::widgets

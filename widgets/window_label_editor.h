@@ -11,7 +11,7 @@
 
 #include "engine/core/object_class.h"
 #include "engine/core/progress.h"
-#include "engine/recognition/object_recognizer.h"
+#include "engine/pipeline/train_recogniser.h"
 #include "engine/recognition/window_grid.h"
 
 class QButtonGroup;
@@ -22,6 +22,7 @@ class QUndoStack;
 
 namespace viewseq::widgets {
 
+class JobRunner;
 class ViewCanvas;
 
 // Window labelling for real images without label images: shows the recognition window grid
@@ -70,8 +71,13 @@ class WindowLabelEditor : public QWidget {
 
  public slots:
   void SetPaletteClass(viewseq::ObjectClass object_class);
-  // Runs TrainRecogniserFromLabelFiles on a worker thread with progress and Cancel in the
-  // editor; `label_files` empty = the file last saved. The report is shown and emitted.
+  // The training settings (RecogniserTrainingOptionsFor the project's tree); the model path
+  // is chosen per run. The library defaults until set.
+  void SetTrainingOptions(const RecogniserTrainingOptions& options);
+  // Runs the engine's TrainRecogniserFromLabelFiles as a JobRunner job with progress and
+  // Cancel in the editor; `label_files` empty = the file last saved; the model goes to
+  // `model_path`, else beside the first file (object_model.svm). The report is shown and
+  // emitted.
   void StartTraining(const QStringList& label_files = {}, const QString& model_path = {});
   void CancelTraining();
 
@@ -85,6 +91,8 @@ class WindowLabelEditor : public QWidget {
   void OnPainted(int window);
   void OnPaintFinished();
   void RefreshCanvas();
+  void ConnectTraining();
+  void FinishTraining(bool ok, const QString& text);
 
   cv::Mat image_;
   WindowGrid grid_;
@@ -103,48 +111,8 @@ class WindowLabelEditor : public QWidget {
   QPushButton* train_button_ = nullptr;
   QPushButton* cancel_button_ = nullptr;
   mutable std::filesystem::path last_saved_;
-  CancellationToken training_token_;
-  bool training_ = false;
+  RecogniserTrainingOptions training_options_;
+  JobRunner* training_ = nullptr;
 };
-
-// Per-class figures of a trained object recogniser, as the training job reports them.
-struct RecogniserTrainingReport {
-  struct ClassFigures {
-    ObjectClass object_class = ObjectClass::kVoid;
-    int windows = 0;  // labelled windows of this class in the evaluation split
-    int correct = 0;
-    double accuracy = 0;  // correct / windows, 0..1
-  };
-  int images = 0;
-  int training_windows = 0;
-  int evaluation_windows = 0;
-  double overall_accuracy = 0;
-  std::vector<ClassFigures> classes;
-  std::filesystem::path model_path;  // where the trained recogniser was saved (if any)
-};
-
-// Formats the report as plain text lines (the job's report dialog and the log).
-std::string FormatTrainingReport(const RecogniserTrainingReport& report);
-
-struct RecogniserTrainingOptions {
-  ObjectRecognizerOptions recognizer;
-  FeatureOptions features;
-  // Share of each class's labelled windows held out for the per-class accuracy (stratified,
-  // seeded); the final model is trained on the rest.
-  double evaluation_fraction = 0.25;
-  std::uint64_t seed = 1;
-  std::filesystem::path model_path;  // where to save the model; empty = not saved
-
-  void Check() const;
-};
-
-// The training job of the labelling tool: reads the labelled windows of every window-label
-// file (images from each file's folder), trains an object recogniser on a stratified split and
-// reports per-class accuracy on the held-out windows; saves the model when a path is given.
-// Throws InputError (bad file, image missing, grids differ), ComputationError (fewer than two
-// classes labelled), CancelledError, IoError. `trained` (optional) receives the recogniser.
-RecogniserTrainingReport TrainRecogniserFromLabelFiles(
-    const std::vector<std::filesystem::path>& label_files, const RecogniserTrainingOptions& options,
-    const Progress& progress, ObjectRecognizer* trained = nullptr);
 
 }  // namespace viewseq::widgets

@@ -1,8 +1,10 @@
 // Tests of the window-labelling tool: clicking and painting with the palette, undo, the saved
-// window-label file (read back through engine/recognition) and the training job's report.
+// window-label file (read back through engine/recognition) and the training job run from the
+// editor.
 #include "widgets/window_label_editor.h"
 
 #include <QMouseEvent>
+#include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
 #include <filesystem>
@@ -132,7 +134,7 @@ class WindowLabelEditorTest : public QObject {
     std::filesystem::remove_all(folder);
   }
 
-  void TrainingReportsPerClassAccuracy() {
+  void TrainingRunsAsAJobAndReports() {
     const auto folder = TempFolder("train");
     // Two photographs whose windows are clearly separable: sky above, trees, road below.
     WindowLabelFile file;
@@ -160,31 +162,32 @@ class WindowLabelEditorTest : public QObject {
       file.images[name] = labels;
     }
     file.Write(folder / "labels.json");
+    // The editor runs the engine's training job (engine/pipeline/train_recogniser.h, tested
+    // there) through its JobRunner: the report arrives on the GUI thread, the model is saved.
+    WindowLabelEditor editor;
     RecogniserTrainingOptions options;
     options.recognizer.svm.cross_validate = false;
-    options.model_path = folder / "object_model.svm";
-    const RecogniserTrainingReport report =
-        TrainRecogniserFromLabelFiles({folder / "labels.json"}, options, Progress());
-    QCOMPARE(report.images, 2);
-    QCOMPARE(report.training_windows + report.evaluation_windows, 48);
-    QVERIFY(report.evaluation_windows >= 3);
-    QVERIFY(report.overall_accuracy >= 0.99);
-    QCOMPARE(static_cast<int>(report.classes.size()), 5);
-    int classes_held_out = 0;
-    for (const auto& c : report.classes) {
-      if (c.windows == 0) continue;
-      ++classes_held_out;
-      QVERIFY2(c.accuracy >= 0.99, ObjectClassName(c.object_class).data());
-    }
-    QCOMPARE(classes_held_out, 3);
-    QVERIFY(std::filesystem::exists(options.model_path));
-    QVERIFY(FormatTrainingReport(report).find("tree") != std::string::npos);
-    // The job refuses a file of one class only.
+    editor.SetTrainingOptions(options);
+    QSignalSpy finished(&editor, &WindowLabelEditor::TrainingFinished);
+    const QString model = QString::fromStdString((folder / "object_model.svm").string());
+    editor.StartTraining({QString::fromStdString((folder / "labels.json").string())}, model);
+    QVERIFY(finished.wait(20000));
+    QVERIFY(finished.at(0).at(0).toBool());
+    const QString report = finished.at(0).at(1).toString();
+    QVERIFY2(report.contains("overall accuracy on held-out windows: 100.0 %"), qPrintable(report));
+    QVERIFY2(report.contains("tree: 6, 6, 100.0 %"), qPrintable(report));
+    QVERIFY(std::filesystem::exists(folder / "object_model.svm"));
+    // A file of one class only fails with the engine's message; nothing is written.
     WindowLabelFile one = file;
     for (auto& [name, labels] : one.images) labels.assign(labels.size(), ObjectClass::kTree);
     one.Write(folder / "one.json");
-    QVERIFY_THROWS_EXCEPTION(ComputationError, TrainRecogniserFromLabelFiles({folder / "one.json"},
-                                                                             options, Progress()));
+    editor.StartTraining({QString::fromStdString((folder / "one.json").string())},
+                         QString::fromStdString((folder / "one.svm").string()));
+    QVERIFY(finished.wait(20000));
+    QVERIFY(!finished.at(1).at(0).toBool());
+    QVERIFY2(finished.at(1).at(1).toString().startsWith("training failed: "),
+             qPrintable(finished.at(1).at(1).toString()));
+    QVERIFY(!std::filesystem::exists(folder / "one.svm"));
     std::filesystem::remove_all(folder);
   }
 };
