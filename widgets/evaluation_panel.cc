@@ -2,7 +2,6 @@
 
 #include <QComboBox>
 #include <QFileDialog>
-#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -14,13 +13,9 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <mutex>
 
-#include <QtConcurrent/QtConcurrentRun>
-
 #include "engine/core/error.h"
-#include "engine/io/atomic_file.h"
 #include "widgets/job_runner.h"
 #include "widgets/widget_resources.h"
 
@@ -95,36 +90,16 @@ EvaluationFigures FiguresFromReport(const ExperimentReport& report) {
   return figures;
 }
 
-void WriteEvaluationReportFiles(const ExperimentReport& report,
-                                const std::filesystem::path& folder) {
-  std::error_code error;
-  std::filesystem::create_directories(folder, error);
-  if (error) throw IoError("cannot create folder " + folder.string() + ": " + error.message());
-  WriteFileAtomically(folder / "report.json", report.ToJson().dump(2) + "\n");
-  WriteFileAtomically(folder / "report.md", report.ToMarkdown());
-  WriteFileAtomically(folder / "table1.txt", report.TableText());
-}
-
 std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(
-    EvaluateRouteOptions options, std::filesystem::path keep_dir) {
+    RouteEvaluationSettings settings) {
   struct Shared {
     std::mutex mutex;
     std::shared_ptr<const ExperimentReport> report;
   };
   auto shared = std::make_shared<Shared>();
-  EvaluationRunner runner = [options = std::move(options), keep_dir = std::move(keep_dir),
-                             shared](const Progress& progress) {
-    auto report = std::make_shared<ExperimentReport>(EvaluateRoute(options, progress));
-    if (!report->complete) throw ComputationError(report->error);
-    if (!keep_dir.empty()) {
-      progress.Update(1.0, "saving the models");
-      if (report->recognizer) report->recognizer->Save(keep_dir / "models" / "objects.svm");
-      for (int m = 0; m < kViewMethodCount; ++m) {
-        const MethodResult& r = report->methods[m];
-        if (r.models) r.models->Save(keep_dir / "models" / ViewMethodName(r.method));
-      }
-      WriteEvaluationReportFiles(*report, keep_dir);
-    }
+  EvaluationRunner runner = [settings = std::move(settings), shared](const Progress& progress) {
+    auto report =
+        std::make_shared<const ExperimentReport>(EvaluateRouteAndKeep(settings, progress));
     EvaluationFigures figures = FiguresFromReport(*report);
     std::lock_guard<std::mutex> lock(shared->mutex);
     shared->report = std::move(report);
@@ -142,16 +117,9 @@ std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(
   return {std::move(runner), std::move(exporter)};
 }
 
-struct EvaluationPanel::Job {
-  QFutureWatcher<void>* watcher = nullptr;
-  EvaluationFigures figures;
-  bool ok = false;
-  bool cancelled = false;
-  QString message;
-};
-
 EvaluationPanel::EvaluationPanel(QWidget* parent) : QWidget(parent) {
   EnsureWidgetResources();
+  jobs_ = new JobRunner(this);
   auto* layout = new QVBoxLayout(this);
   auto* bar = new QHBoxLayout();
   run_button_ = new QPushButton(QIcon(QStringLiteral(":/viewseq/icons/evaluate.svg")),
@@ -212,21 +180,21 @@ EvaluationPanel::EvaluationPanel(QWidget* parent) : QWidget(parent) {
     const QImage image = BeliefHeatMap(m);
     heat_map_->setPixmap(image.isNull() ? QPixmap() : QPixmap::fromImage(image));
   });
+  ConnectJobs();
   SetRunner({});
   ShowFigures();
 }
 
-EvaluationPanel::~EvaluationPanel() {
-  token_.Cancel();
-  if (job_ && job_->watcher) job_->watcher->waitForFinished();
-  delete job_;
-}
+// The runner given by SetRunner may use what its owner keeps: wait for it.
+EvaluationPanel::~EvaluationPanel() { jobs_->CancelAndWait(); }
+
+bool EvaluationPanel::IsRunning() const { return jobs_->IsRunning(); }
 
 void EvaluationPanel::SetRunner(EvaluationRunner runner, EvaluationExporter exporter) {
   runner_ = std::move(runner);
   exporter_ = std::move(exporter);
-  run_button_->setEnabled(static_cast<bool>(runner_) && !running_);
-  cancel_button_->setEnabled(running_);
+  run_button_->setEnabled(static_cast<bool>(runner_) && !IsRunning());
+  cancel_button_->setEnabled(IsRunning());
   export_button_->setEnabled(static_cast<bool>(exporter_) && !figures_.methods.empty());
   if (!runner_) status_->setText(tr("Generate the route's views first: nothing to evaluate."));
 }
@@ -237,52 +205,37 @@ void EvaluationPanel::SetFigures(EvaluationFigures figures) {
 }
 
 void EvaluationPanel::Run() {
-  if (running_ || !runner_) return;
-  running_ = true;
-  token_ = CancellationToken();
+  if (IsRunning() || !runner_) return;
   run_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
   export_button_->setEnabled(false);
   progress_->setValue(0);
   progress_->setVisible(true);
   status_->setText(tr("evaluating..."));
-  delete job_;
-  job_ = new Job();
-  const Progress progress = ProgressOnBar(progress_, token_);
-  Job* job = job_;
-  job->watcher = new QFutureWatcher<void>(this);
-  connect(job->watcher, &QFutureWatcher<void>::finished, this, &EvaluationPanel::OnJobDone);
-  EvaluationRunner runner = runner_;
-  job->watcher->setFuture(QtConcurrent::run([job, runner, progress] {
-    try {
-      job->figures = runner(progress);
-      job->ok = true;
-    } catch (const CancelledError&) {
-      job->cancelled = true;
-      job->message = QObject::tr("evaluation cancelled; the previous figures are kept");
-    } catch (const std::exception& e) {
-      job->message = QObject::tr("evaluation failed: %1").arg(QString::fromUtf8(e.what()));
-    }
-  }));
-}
-
-void EvaluationPanel::Cancel() {
-  if (running_) token_.Cancel();
-}
-
-void EvaluationPanel::OnJobDone() {
-  running_ = false;
-  progress_->setVisible(false);
-  Job* job = job_;
-  job->watcher->deleteLater();
-  job->watcher = nullptr;
-  const bool ok = job->ok;
-  QString message = job->message;
-  if (ok) {
-    figures_ = std::move(job->figures);
-    message = tr("evaluation finished");
+  jobs_->Run(tr("Evaluate route"), runner_, [this](EvaluationFigures figures) {
+    figures_ = std::move(figures);
     ShowFigures();
-  }
+    FinishRun(true, tr("evaluation finished"));
+  });
+}
+
+void EvaluationPanel::Cancel() { jobs_->Cancel(); }
+
+void EvaluationPanel::ConnectJobs() {
+  connect(jobs_, &JobRunner::ProgressChanged, this, [this](double f, const QString& stage) {
+    progress_->setValue(static_cast<int>(1000 * std::clamp(f, 0.0, 1.0)));
+    progress_->setFormat(stage + QStringLiteral(" %p%"));
+  });
+  connect(jobs_, &JobRunner::Cancelled, this, [this] {
+    FinishRun(false, QObject::tr("evaluation cancelled; the previous figures are kept"));
+  });
+  connect(jobs_, &JobRunner::Failed, this, [this](const QString&, const QString& message) {
+    FinishRun(false, QObject::tr("evaluation failed: %1").arg(message));
+  });
+}
+
+void EvaluationPanel::FinishRun(bool ok, const QString& message) {
+  progress_->setVisible(false);
   status_->setText(message);
   run_button_->setEnabled(static_cast<bool>(runner_));
   cancel_button_->setEnabled(false);
@@ -398,7 +351,7 @@ void EvaluationPanel::ShowFigures() {
   const QImage image = BeliefHeatMap(shown);
   heat_map_->setPixmap(image.isNull() ? QPixmap() : QPixmap::fromImage(image));
   export_button_->setEnabled(static_cast<bool>(exporter_) && !figures_.methods.empty() &&
-                             !running_);
+                             !IsRunning());
 }
 
 }  // namespace viewseq::widgets

@@ -9,6 +9,7 @@
 
 #include "engine/core/progress.h"
 #include "engine/pipeline/experiment.h"
+#include "engine/pipeline/route_evaluation.h"
 
 class QLabel;
 class QPushButton;
@@ -17,6 +18,8 @@ class QTableWidget;
 class QComboBox;
 
 namespace viewseq::widgets {
+
+class JobRunner;
 
 // What the evaluation panel shows: Table I, per-location results and beliefs over time.
 struct EvaluationFigures {
@@ -45,8 +48,7 @@ struct PaperTableRow {
 inline constexpr PaperTableRow kPaperTableI[] = {
     {"actual", 100.0, 95.0}, {"proposed", 100.0, 88.3}, {"scaling", 71.3, 63.3}};
 
-// Runs the evaluation on a worker thread; returns the figures. `export_dir` receives the
-// same files as `viewseq evaluate` when the runner writes them (may be empty).
+// The panel's job: runs on the JobRunner's worker and returns the figures to show.
 using EvaluationRunner = std::function<EvaluationFigures(const Progress& progress)>;
 // Writes the report files of the last run into a folder (atomic). Throws IoError.
 using EvaluationExporter = std::function<void(const std::filesystem::path& folder)>;
@@ -54,20 +56,14 @@ using EvaluationExporter = std::function<void(const std::filesystem::path& folde
 // The panel's figures from an experiment or EvaluateRoute report (engine/localization).
 EvaluationFigures FiguresFromReport(const ExperimentReport& report);
 
-// Writes the report files of `viewseq evaluate` into `folder`: report.json (every figure,
-// ExperimentReport::ToJson), report.md (ToMarkdown) and table1.txt (TableText). Each file is
-// written atomically; the folder is created. Throws IoError.
-void WriteEvaluationReportFiles(const ExperimentReport& report,
-                                const std::filesystem::path& folder);
-
-// A runner and exporter pair for the panel that runs EvaluateRoute with `options` and keeps
-// the last report for the exporter. With `keep_dir`, a finished run also leaves its trained
-// models (models/objects.svm, models/<method>/) and report files there, where the route
-// package export reuses them.
+// A runner and exporter pair for the panel over the engine's Evaluate job
+// (EvaluateRouteAndKeep, engine/pipeline/route_evaluation.h): the runner runs it and keeps the
+// last report for the exporter, which writes its report files (WriteEvaluationReportFiles).
 std::pair<EvaluationRunner, EvaluationExporter> MakeEvaluateRouteJob(
-    EvaluateRouteOptions options, std::filesystem::path keep_dir = {});
+    RouteEvaluationSettings settings);
 
-// Runs the localization evaluation of the current route as a cancellable job and shows
+// Runs the localization evaluation of the current route as a cancellable job (a JobRunner of
+// its own, so its progress and Cancel are in the panel) and shows
 // Table I (actual, proposed, scaling) beside the paper's figures, the per-location results
 // and the belief over time of each method as a heat map; exports the report. GUI thread.
 class EvaluationPanel : public QWidget {
@@ -81,7 +77,7 @@ class EvaluationPanel : public QWidget {
   // Shows figures without running (a loaded report).
   void SetFigures(EvaluationFigures figures);
   const EvaluationFigures& figures() const { return figures_; }
-  bool IsRunning() const { return running_; }
+  bool IsRunning() const;
 
   // Table I as displayed: the text of cell (row, column); rows are methods in report order,
   // columns: method, recognition, highest score, paper recognition, paper highest score.
@@ -104,15 +100,13 @@ class EvaluationPanel : public QWidget {
 
  private:
   void ShowFigures();
-  void OnJobDone();
+  void ConnectJobs();
+  void FinishRun(bool ok, const QString& message);
 
-  struct Job;
   EvaluationRunner runner_;
   EvaluationExporter exporter_;
   EvaluationFigures figures_;
-  bool running_ = false;
-  CancellationToken token_;
-  Job* job_ = nullptr;
+  JobRunner* jobs_ = nullptr;
   QPushButton* run_button_ = nullptr;
   QPushButton* cancel_button_ = nullptr;
   QPushButton* export_button_ = nullptr;

@@ -6,7 +6,6 @@
 #include <QPointer>
 #include <QThread>
 #include <QtConcurrent>
-#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -198,22 +197,6 @@ void JobRunner::WaitForIdle() {
     QThread::msleep(5);
   }
   QCoreApplication::processEvents();
-}
-
-Progress ProgressOnBar(QProgressBar* bar, CancellationToken token) {
-  QPointer<QProgressBar> target(bar);
-  return Progress(
-      [target](double fraction, const std::string& stage) {
-        QMetaObject::invokeMethod(
-            target,
-            [target, fraction, stage] {
-              if (!target) return;
-              target->setValue(static_cast<int>(1000 * std::clamp(fraction, 0.0, 1.0)));
-              target->setFormat(StageText(stage) + " %p%");
-            },
-            Qt::QueuedConnection);
-      },
-      std::move(token));
 }
 
 }  // namespace viewseq::widgets

@@ -1,8 +1,6 @@
 #pragma once
 
 #include <QObject>
-#include <QPointer>
-#include <QProgressBar>
 #include <QString>
 #include <functional>
 #include <memory>
@@ -67,10 +65,5 @@ class JobRunner : public QObject {
 // An engine stage text ("loading the map") in the interface language; unknown texts as they
 // are. Any thread.
 QString StageText(const std::string& stage);
-
-// An engine Progress (callable from any thread) that shows the fraction and stage text on
-// `bar` on the GUI thread (range 0..1000), cancelled through `token`. Safe if the bar is
-// destroyed while the work still runs.
-Progress ProgressOnBar(QProgressBar* bar, CancellationToken token);
 
 }  // namespace viewseq::widgets

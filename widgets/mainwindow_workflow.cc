@@ -302,7 +302,7 @@ bool MainWindow::StartEvaluation(int route_id) {
     ReportError(tr("Evaluate"), QString::fromStdString(e.what()));
     return false;
   }
-  auto [runner, exporter] = MakeEvaluateRouteJob(options, folders.root);
+  auto [runner, exporter] = MakeEvaluateRouteJob({options, folders.root});
   panel->SetRunner(std::move(runner), std::move(exporter));
   if (auto* dock = findChild<QDockWidget*>(QStringLiteral("EvaluationDock"))) {
     dock->show();
