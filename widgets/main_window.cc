@@ -15,8 +15,8 @@ fs::path MainWindow::Impl::CampusCacheDir() const {
 }
 
 void MainWindow::Impl::UpdateTitle() {
-  const QString name = project.file.empty() ? QString::fromStdString(project.name)
-                                            : QFileInfo(ToQString(project.file)).fileName();
+  const QString name = project.io.file.empty() ? QString::fromStdString(project.io.name)
+                                               : QFileInfo(ToQString(project.io.file)).fileName();
   self->setWindowTitle(QStringLiteral("%1[*] - ViewSeq Studio").arg(name));
   self->setWindowModified(self->IsDirty());
 }
@@ -35,14 +35,14 @@ void MainWindow::Impl::RebuildScene(bool fit) {
 
 void MainWindow::Impl::SyncProjectFromState() {
   project.routes = routes->routes();
-  project.settings["route_spacing_m"] = editor->default_spacing();
-  project.settings["snap_to_grid"] = editor->snap_to_grid();
-  project.settings["grid_spacing_m"] = view->grid_spacing();
-  project.settings["point_size_px"] = view->point_size();
+  project.io.settings["route_spacing_m"] = editor->default_spacing();
+  project.io.settings["snap_to_grid"] = editor->snap_to_grid();
+  project.io.settings["grid_spacing_m"] = view->grid_spacing();
+  project.io.settings["point_size_px"] = view->point_size();
 }
 
 void MainWindow::Impl::ApplyProjectSettings() {
-  const nlohmann::json& s = project.settings;
+  const nlohmann::json& s = project.io.settings;
   if (s.contains("grid_spacing_m") && s["grid_spacing_m"].is_number()) {
     view->SetGridSpacing(s["grid_spacing_m"].get<double>());
   }
@@ -68,11 +68,12 @@ void MainWindow::Impl::LoadProjectData() {
   dataset.reset();
   map.reset();
   world.reset();
-  if (!project.world.empty()) world = ResolveWorld(project.world);
-  if (!project.dataset.empty() && fs::exists(project.dataset)) {
-    dataset = ReadDataset(project.dataset);
+  if (!project.io.world.empty()) world = ResolveWorld(project.io.world);
+  if (!project.io.dataset_dir.empty() && fs::exists(project.io.dataset_dir)) {
+    dataset = ReadDataset(project.io.dataset_dir);
   }
-  if (!project.map.empty() && fs::exists(project.map / "map.json")) map = LoadMap(project.map);
+  if (!project.io.map_dir.empty() && fs::exists(project.io.map_dir / "map.json"))
+    map = LoadMap(project.io.map_dir);
   editor->Select(-1, -1);
   routes->Reset(project.routes);
   settings_dirty = false;
@@ -124,8 +125,8 @@ bool MainWindow::Impl::MaybeSave() {
 }
 
 bool MainWindow::Impl::Save() {
-  if (project.file.empty()) return SaveAs();
-  return self->SaveProjectAs(ToQString(project.file));
+  if (project.io.file.empty()) return SaveAs();
+  return self->SaveProjectAs(ToQString(project.io.file));
 }
 
 bool MainWindow::Impl::SaveAs() {
@@ -168,9 +169,9 @@ void MainWindow::Impl::OfferRecovery() {
       tr("ViewSeq Studio did not exit normally. Restore the autosaved project?"));
   if (answer == QMessageBox::Yes) {
     try {
-      const fs::path file = project.file;
+      const fs::path file = project.io.file;
       project = ReadStudioProject(ToPath(RecoveryFile()));
-      project.file = file;
+      project.io.file = file;
       LoadProjectData();
       settings_dirty = true;
       UpdateTitle();
@@ -184,8 +185,8 @@ void MainWindow::Impl::OfferRecovery() {
 void MainWindow::Impl::StartCampus() {
   world = BuildCampusScene(1);
   project = StudioProject();
-  project.name = tr("campus demo").toStdString();
-  project.world = "campus";
+  project.io.name = tr("campus demo").toStdString();
+  project.io.world = "campus";
   std::vector<StudioRoute> demo;
   for (const char* name : {"acquisition", "test"}) {
     const auto it = world->routes.find(name);
@@ -199,12 +200,12 @@ void MainWindow::Impl::StartCampus() {
   }
   project.routes = demo;
   const fs::path cache = CampusCacheDir();
-  project.dataset = cache / "dataset";
-  project.map = cache / "map";
+  project.io.dataset_dir = cache / "dataset";
+  project.io.map_dir = cache / "map";
   routes->Reset(project.routes);
   try {
-    if (IsDatasetFolder(project.dataset)) dataset = ReadDataset(project.dataset);
-    if (fs::exists(project.map / "map.json")) map = LoadMap(project.map);
+    if (IsDatasetFolder(project.io.dataset_dir)) dataset = ReadDataset(project.io.dataset_dir);
+    if (fs::exists(project.io.map_dir / "map.json")) map = LoadMap(project.io.map_dir);
   } catch (const std::exception& e) {
     // A damaged cache is rebuilt.
     LogWarning(std::string("campus cache unusable, rebuilding: ") + e.what());
@@ -366,13 +367,13 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
     if (p.extension() == ".vsproj") {
       d.project = ReadStudioProject(p);
       d.LoadProjectData();
-      d.AddRecent(ToQString(d.project.file));
+      d.AddRecent(ToQString(d.project.io.file));
     } else if (p.extension() == ".vsroute") {
       // A route package opens read-only: its route and locations on the map, nothing to save
       // back into it. Reading validates the whole package (checksums, models, views).
       const RoutePackageContents package = ReadRoutePackage(p);
       d.project = StudioProject();
-      d.project.name = package.manifest.route_name + " (" + p.filename().string() + ")";
+      d.project.io.name = package.manifest.route_name + " (" + p.filename().string() + ")";
       StudioRoute route;
       route.id = 1;
       route.name = QString::fromStdString(package.manifest.route_name);
@@ -399,9 +400,9 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
     } else {
       Dataset data = ReadDataset(p);
       d.project = StudioProject();
-      d.project.name = data.name.empty() ? p.filename().string() : data.name;
-      d.project.dataset = fs::absolute(p);
-      if (data.synthetic && !data.world.empty()) d.project.world = data.world;
+      d.project.io.name = data.name.empty() ? p.filename().string() : data.name;
+      d.project.io.dataset_dir = fs::absolute(p);
+      if (data.synthetic && !data.world.empty()) d.project.io.world = data.world;
       d.LoadProjectData();
     }
     d.package_views->Clear();
@@ -420,9 +421,9 @@ bool MainWindow::OpenDatasetAndMap(const QString& dataset, const QString& map, b
   try {
     StudioProject project;
     const Dataset data = ReadDataset(ToPath(dataset));
-    project.name = data.name.empty() ? ToPath(dataset).filename().string() : data.name;
-    project.dataset = fs::absolute(ToPath(dataset));
-    project.map = fs::absolute(ToPath(map));
+    project.io.name = data.name.empty() ? ToPath(dataset).filename().string() : data.name;
+    project.io.dataset_dir = fs::absolute(ToPath(dataset));
+    project.io.map_dir = fs::absolute(ToPath(map));
     d.project = project;
     d.LoadProjectData();
     d.package_views->Clear();
@@ -441,14 +442,14 @@ bool MainWindow::SaveProjectAs(const QString& file) {
   try {
     d.SyncProjectFromState();
     WriteStudioProject(d.project, ToPath(file));
-    d.project.file = fs::absolute(ToPath(file));
-    if (d.project.name == "untitled" || d.project.name.empty()) {
-      d.project.name = QFileInfo(file).completeBaseName().toStdString();
+    d.project.io.file = fs::absolute(ToPath(file));
+    if (d.project.io.name == "untitled" || d.project.io.name.empty()) {
+      d.project.io.name = QFileInfo(file).completeBaseName().toStdString();
     }
     d.routes->undo_stack()->setClean();
     d.settings_dirty = false;
     QFile::remove(d.RecoveryFile());
-    d.AddRecent(ToQString(d.project.file));
+    d.AddRecent(ToQString(d.project.io.file));
     d.UpdateTitle();
     d.status_text->setText(tr("Saved %1").arg(file));
     emit ProjectChanged();
@@ -487,7 +488,7 @@ QString MainWindow::last_error() const { return impl_->last_error; }
 bool MainWindow::Interactive() const { return impl_->options.restore_state; }
 
 void MainWindow::RecordRouteViews(const QString& route_name, const QString& views_dir) {
-  impl_->project.views_dirs[route_name.toStdString()] = ToPath(views_dir);
+  impl_->project.io.views_dirs[route_name.toStdString()] = ToPath(views_dir);
   impl_->settings_dirty = true;
   impl_->campus_demo = false;
   impl_->UpdateTitle();

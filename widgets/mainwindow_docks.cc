@@ -127,24 +127,25 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
                                                const Progress& progress) {
   auto s = std::make_shared<InspectionSession>();
   progress.Update(0.0, "loading the map");
-  s->map_dir = project.map;
-  s->map = LoadMap(project.map);
+  s->map_dir = project.io.map_dir;
+  s->map = LoadMap(project.io.map_dir);
   for (const MapPoint& p : s->map.points) s->points.push_back(p.point_in_world);
   progress.Update(0.3, "indexing map points");
   s->proposed = std::make_shared<ViewSynthesizer>(s->map);
   s->scaling = std::make_shared<ScalingSynthesizer>(s->map, s->proposed->shared_images());
   progress.Update(0.5, "loading keyframe images");
   s->proposed->images().LoadAll();
-  if (!project.world.empty()) {
+  if (!project.io.world.empty()) {
     progress.Update(0.8, "building the world");
-    s->renderer = std::make_shared<Renderer>(ResolveWorld(project.world));
+    s->renderer = std::make_shared<Renderer>(ResolveWorld(project.io.world));
   }
   fs::path model;
-  if (project.settings.contains("object_model") && project.settings["object_model"].is_string()) {
-    model = project.settings["object_model"].get<std::string>();
+  if (project.io.settings.contains("object_model") &&
+      project.io.settings["object_model"].is_string()) {
+    model = project.io.settings["object_model"].get<std::string>();
   } else {
     // The model an evaluation (or `viewseq demo`) left beside a route's views.
-    for (const auto& [name, views] : project.views_dirs) {
+    for (const auto& [name, views] : project.io.views_dirs) {
       if (fs::exists(views.parent_path() / "models" / "objects.svm")) {
         model = views.parent_path() / "models" / "objects.svm";
         break;
@@ -346,7 +347,7 @@ void MainWindow::AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QActi
         if (r.editable && r.vertices.size() >= 2) route = &r;
       }
     }
-    if (project.map.empty() || !route) {
+    if (project.io.map_dir.empty() || !route) {
       compare_note->setText(tr("Needs a map and a drawn route."));
       return;
     }
@@ -354,7 +355,7 @@ void MainWindow::AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QActi
     std::shared_ptr<const InspectionSession> existing = session->Get();
     jobs()->Start(tr("Compare views"), [=](const Progress& progress) -> std::function<void()> {
       std::shared_ptr<const InspectionSession> s = existing;
-      if (!s || s->map_dir != project.map) s = LoadSession(project, progress.Sub(0, 0.3));
+      if (!s || s->map_dir != project.io.map_dir) s = LoadSession(project, progress.Sub(0, 0.3));
       std::vector<ComparisonLocation> locations;
       const std::shared_ptr<ComparedRoute> result = CompareRoute(*s, chosen, progress, &locations);
       return [=] {
@@ -490,7 +491,7 @@ void MainWindow::ConnectLabelling(InspectionDocks& docks) {
   auto training_settings = [this, labelling] {
     try {
       labelling->SetTrainingOptions(RecogniserTrainingOptionsFor(
-          PipelineSettingsFromProject(project().settings, project().file.string()), {}));
+          PipelineSettingsFromProject(project().io.settings, project().io.file.string()), {}));
     } catch (const std::exception& e) {
       LogWarning(std::string("window labelling keeps its training settings: ") + e.what());
     }

@@ -53,13 +53,13 @@ void MainWindow::AddPackageExport(QMenu* file_menu) {
 
 bool MainWindow::StartPackageExport(const QString& route, const QString& method,
                                     const QString& out_file, bool force) {
-  if (project().file.empty()) {
+  if (project().io.file.empty()) {
     ReportError(tr("Export route package"), tr("Save the project first."));
     return false;
   }
-  if (IsDirty() && !SaveProjectAs(QString::fromStdString(project().file.string()))) return false;
+  if (IsDirty() && !SaveProjectAs(QString::fromStdString(project().io.file.string()))) return false;
   ProjectExportOptions options;
-  options.project_file = project().file;
+  options.project_file = project().io.file;
   options.route_name = route.toStdString();
   options.out = std::filesystem::absolute(out_file.toStdString());
   options.force = force;

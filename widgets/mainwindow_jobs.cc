@@ -47,12 +47,13 @@ void MainWindow::ConnectJobs() {
 
 void MainWindow::Impl::StartSimulate(bool then_map) {
   const Scene scene = world ? *world : BuildCampusScene(1);
-  const fs::path out = project.dataset.empty() ? CampusCacheDir() / "dataset" : project.dataset;
+  const fs::path out =
+      project.io.dataset_dir.empty() ? CampusCacheDir() / "dataset" : project.io.dataset_dir;
   SimulationOptions sim;
   sim.camera = Camera::Equirectangular(options.campus_width, options.campus_width / 2);
   sim.max_frames = options.campus_frames;
   sim.write_depth = false;
-  const std::string world_name = project.world.empty() ? "campus" : project.world;
+  const std::string world_name = project.io.world.empty() ? "campus" : project.io.world;
   jobs->Start(tr("Simulate acquisition"),
               [this, scene, out, sim, then_map, world_name](const Progress& progress) {
                 SimulateAcquisition(scene, viewseq::SceneRoute(scene, "acquisition"),
@@ -60,9 +61,9 @@ void MainWindow::Impl::StartSimulate(bool then_map) {
                 Dataset result = ReadDataset(out);
                 return std::function<void()>([this, result, out, world_name, then_map] {
                   dataset = result;
-                  settings_dirty = settings_dirty || project.dataset != out || !campus_demo;
-                  project.dataset = out;
-                  if (project.world.empty()) project.world = world_name;
+                  settings_dirty = settings_dirty || project.io.dataset_dir != out || !campus_demo;
+                  project.io.dataset_dir = out;
+                  if (project.io.world.empty()) project.io.world = world_name;
                   RebuildScene(false);
                   if (then_map) QTimer::singleShot(0, self, [this] { StartBuildMap(); });
                 });
@@ -76,10 +77,11 @@ void MainWindow::Impl::StartBuildMap() {
   }
   const Dataset data = *dataset;
   const fs::path out =
-      project.map.empty()
-          ? (project.dataset.empty() ? CampusCacheDir() : project.dataset.parent_path()) /
+      project.io.map_dir.empty()
+          ? (project.io.dataset_dir.empty() ? CampusCacheDir()
+                                            : project.io.dataset_dir.parent_path()) /
                 (data.name.empty() ? std::string("map") : data.name + "-map")
-          : project.map;
+          : project.io.map_dir;
   // About twenty views of the growing map per run, drawn on the GUI thread.
   MappingObserver observer;
   observer.every_frames = std::max(1, static_cast<int>(data.frames.size()) / 20);
@@ -93,7 +95,7 @@ void MainWindow::Impl::StartBuildMap() {
   BuildMapSettings settings;
   try {
     settings = BuildMapSettingsFor(
-        PipelineSettingsFromProject(project.settings, project.file.string()), out);
+        PipelineSettingsFromProject(project.io.settings, project.io.file.string()), out);
   } catch (const std::exception& e) {
     ShowError(tr("Build map"), QString::fromStdString(e.what()));
     return;
@@ -106,8 +108,8 @@ void MainWindow::Impl::StartBuildMap() {
       [this](BuildMapResult result) {
         map = std::move(result.map);
         live_map.reset();
-        settings_dirty = settings_dirty || project.map != result.out || !campus_demo;
-        project.map = result.out;
+        settings_dirty = settings_dirty || project.io.map_dir != result.out || !campus_demo;
+        project.io.map_dir = result.out;
         RebuildScene(false);
       });
 }

@@ -98,13 +98,13 @@ bool MadeFor(const fs::path& file, const StudioRoute& route) {
 
 RouteFolders FoldersOf(const StudioProject& project, const StudioRoute& route) {
   RouteFolders f;
-  const auto it = project.views_dirs.find(route.name.toStdString());
-  if (it != project.views_dirs.end()) {
+  const auto it = project.io.views_dirs.find(route.name.toStdString());
+  if (it != project.io.views_dirs.end()) {
     f.views = it->second;
     f.root = f.views.parent_path();
-  } else if (!project.file.empty()) {
-    f.root =
-        project.file.parent_path() / (project.file.stem().string() + "-routes") / Slug(route.name);
+  } else if (!project.io.file.empty()) {
+    f.root = project.io.file.parent_path() / (project.io.file.stem().string() + "-routes") /
+             Slug(route.name);
   }
   if (f.views.empty()) return f;
   f.has_views = fs::is_directory(f.views / "proposed") || fs::is_directory(f.views / "actual");
@@ -131,11 +131,12 @@ StepInputs StepInputsOf(const MainWindow& window, const RouteDocument& routes) {
 // An object model for a route without label images: its own, else another route's.
 fs::path ObjectModelFor(const StudioProject& project, const RouteFolders& folders) {
   if (folders.has_models) return folders.root / "models" / "objects.svm";
-  if (project.settings.contains("object_model") && project.settings["object_model"].is_string()) {
-    const fs::path model = project.settings["object_model"].get<std::string>();
+  if (project.io.settings.contains("object_model") &&
+      project.io.settings["object_model"].is_string()) {
+    const fs::path model = project.io.settings["object_model"].get<std::string>();
     if (fs::exists(model)) return model;
   }
-  for (const auto& [name, views] : project.views_dirs) {
+  for (const auto& [name, views] : project.io.views_dirs) {
     const fs::path model = views.parent_path() / "models" / "objects.svm";
     if (fs::exists(model)) return model;
   }
@@ -153,7 +154,7 @@ int MainWindow::WorkflowRoute() const {
   const StudioRoute* editable = nullptr;
   int views_count = 0, editable_count = 0;
   for (const StudioRoute& r : routes()->routes()) {
-    if (p.views_dirs.count(r.name.toStdString())) {
+    if (p.io.views_dirs.count(r.name.toStdString())) {
       with_views = &r;
       ++views_count;
     }
@@ -187,10 +188,10 @@ QString MainWindow::WhyNot(const QString& step) const {
   }
   const RouteFolders f = FoldersOf(p, *route);
   if (step == QLatin1String("generate")) {
-    if (p.map.empty() || !fs::exists(p.map / "map.json")) {
+    if (p.io.map_dir.empty() || !fs::exists(p.io.map_dir / "map.json")) {
       return tr("The project has no map yet: Build map (Jobs menu) first.");
     }
-    if (p.file.empty()) {
+    if (p.io.file.empty()) {
       return tr("Save the project first: the views are written beside it.");
     }
     return {};
@@ -202,7 +203,8 @@ QString MainWindow::WhyNot(const QString& step) const {
   }
   if (step == QLatin1String("evaluate") || (step == QLatin1String("export") && !f.has_models)) {
     // Real data (no world to render them): Evaluate asks for a folder of recorded inputs.
-    if (!f.has_test && !(p.world.empty() && Interactive() && step == QLatin1String("evaluate"))) {
+    if (!f.has_test &&
+        !(p.io.world.empty() && Interactive() && step == QLatin1String("evaluate"))) {
       return tr("Route %1 has no test inputs (%2/test/<location>/NN.png): generate its views "
                 "in a project with a world, or put recorded test images there.")
           .arg(route->name, ToQString(f.root));
@@ -218,14 +220,15 @@ QString MainWindow::WhyNot(const QString& step) const {
 
 QString MainWindow::DefaultPackageFile(int route_id) const {
   const StudioRoute* route = routes()->Find(route_id < 0 ? WorkflowRoute() : route_id);
-  const fs::path dir = project().file.empty() ? fs::current_path() : project().file.parent_path();
+  const fs::path dir =
+      project().io.file.empty() ? fs::current_path() : project().io.file.parent_path();
   const std::string name = route ? Slug(route->name) : std::string("route");
   return ToQString(dir / (name + ".vsroute"));
 }
 
 bool MainWindow::StartGenerateViews(int route_id) {
   if (route_id >= 0) route_editor()->Select(route_id, -1);
-  if (project().file.empty() && Interactive()) {
+  if (project().io.file.empty() && Interactive()) {
     // The views go beside the project, so it needs a file first.
     const QString file =
         QFileDialog::getSaveFileName(this, tr("Save the project before generating views"),
@@ -241,9 +244,9 @@ bool MainWindow::StartGenerateViews(int route_id) {
   const auto [p, route, folders] = StepInputsOf(*this, *routes());
   RouteFoldersOptions options;
   try {
-    options = GenerateViewsOptionsForProject(p.settings, p.file.string(), p.map, p.dataset, p.world,
-                                             EngineRoute(route), route.spacing_m,
-                                             static_cast<std::uint64_t>(route.id));
+    options = GenerateViewsOptionsForProject(p.io.settings, p.io.file.string(), p.io.map_dir,
+                                             p.io.dataset_dir, p.io.world, EngineRoute(route),
+                                             route.spacing_m, static_cast<std::uint64_t>(route.id));
   } catch (const std::exception& e) {
     ReportError(tr("Generate views"), QString::fromStdString(e.what()));
     return false;
@@ -278,8 +281,8 @@ bool MainWindow::StartEvaluation(int route_id) {
   if (panel == nullptr || panel->IsRunning()) return false;
   const auto [p, route, folders] = StepInputsOf(*this, *routes());
   EvaluateRouteOptions options;
-  options.dataset_dir = p.dataset;
-  options.map_dir = p.map;
+  options.dataset_dir = p.io.dataset_dir;
+  options.map_dir = p.io.map_dir;
   options.views_dir = folders.views;
   options.test_dir = folders.root / "test";
   if (!folders.has_test) {
@@ -292,7 +295,7 @@ bool MainWindow::StartEvaluation(int route_id) {
   if (!fs::is_directory(folders.views / "actual"))
     options.recognizer_model = ObjectModelFor(p, folders);
   try {
-    options.experiment = ExperimentOptionsFromSettings(p.settings, p.file.string());
+    options.experiment = ExperimentOptionsFromSettings(p.io.settings, p.io.file.string());
     options.experiment.placement.spacing_m = route.spacing_m;
     const fs::path cache =
         QStandardPaths::writableLocation(QStandardPaths::CacheLocation).toStdString();

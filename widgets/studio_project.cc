@@ -1,10 +1,8 @@
 #include "widgets/studio_project.h"
 
-#include <cmath>
+#include <algorithm>
 
 #include "engine/core/error.h"
-#include "engine/io/atomic_file.h"
-#include "engine/io/project_file.h"
 #include "engine/route/route.h"
 #include "engine/route/route_files.h"
 
@@ -12,9 +10,11 @@ namespace viewseq::widgets {
 namespace fs = std::filesystem;
 
 bool StudioProject::operator==(const StudioProject& other) const {
-  return name == other.name && dataset == other.dataset && map == other.map &&
-         views == other.views && views_dirs == other.views_dirs && world == other.world &&
-         routes == other.routes && settings == other.settings;
+  Project mine = io;
+  Project theirs = other.io;
+  mine.file.clear();
+  theirs.file.clear();
+  return mine == theirs && routes == other.routes;
 }
 
 nlohmann::json RouteToStudioJson(const StudioRoute& r) {
@@ -36,40 +36,23 @@ std::vector<StudioRoute> RoutesFromJson(const nlohmann::json& json, const std::s
 }
 
 void WriteStudioProject(const StudioProject& project, const fs::path& file) {
-  Project p;
-  p.file = fs::absolute(file);
-  p.name = project.name;
-  p.world = project.world;
-  p.dataset_dir = project.dataset;
-  p.map_dir = project.map;
+  Project p = project.io;
+  p.routes.clear();
   for (const StudioRoute& r : project.routes) p.routes.push_back(RouteToStudioJson(r));
-  p.views_dirs = project.views_dirs;
-  if (!project.views.empty()) p.views_dirs["*"] = project.views;
-  p.settings = project.settings;
-  WriteProject(p, p.file);
+  WriteProject(p, file);
 }
 
 StudioProject ReadStudioProject(const fs::path& file) {
-  const Project p = ReadProject(file);
   StudioProject out;
-  out.file = p.file;
-  out.name = p.name;
-  out.world = p.world;
-  out.dataset = p.dataset_dir;
-  out.map = p.map_dir;
-  out.views_dirs = p.views_dirs;
-  if (auto it = out.views_dirs.find("*"); it != out.views_dirs.end()) {
-    out.views = it->second;
-    out.views_dirs.erase(it);
-  }
-  out.settings = p.settings;
+  out.io = ReadProject(file);
   int next_id = 1;
-  for (std::size_t i = 0; i < p.routes.size(); ++i) {
+  for (std::size_t i = 0; i < out.io.routes.size(); ++i) {
     StudioRoute r = FromStoredRoute(StoredRouteFromJson(
-        p.routes[i], p.file.string(), "routes[" + std::to_string(i) + "]", next_id));
+        out.io.routes[i], out.io.file.string(), "routes[" + std::to_string(i) + "]", next_id));
     next_id = std::max(next_id, r.id) + 1;
     out.routes.push_back(std::move(r));
   }
+  out.io.routes.clear();
   return out;
 }
 

@@ -1,40 +1,39 @@
 #pragma once
 
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/project_file.h"
 #include "widgets/route_document.h"
 
 namespace viewseq::widgets {
 
-// What a `.vsproj` file ties together (engine/io/project_file.h, docs/formats.md): the
-// dataset, the map, the world it was simulated in, the routes, the generated views and
-// settings. Paths are absolute in memory and relative to the project file on disk. Routes are
-// stored as the engine's route JSON plus the studio's fields (id, spacing_m, visible,
-// editable), which the engine ignores.
+// The studio's project: engine/io's Project, the one project model and `.vsproj` format
+// (engine/io/project_file.h, docs/formats.md: the dataset, the map, the world it was simulated
+// in, the generated views folders and the settings), with its routes in the studio's editable
+// form. In memory `io.routes` stays empty: the routes are `routes`, stored as the engine's
+// route JSON plus the studio's fields (id, spacing_m, visible, editable), which the engine
+// ignores. Paths are absolute in memory and relative to the project file on disk.
 struct StudioProject {
-  std::filesystem::path file;  // the .vsproj; empty for an unsaved project
-  std::string name = "untitled";
-  std::filesystem::path dataset;  // dataset folder or Strecha scene; may be empty
-  std::filesystem::path map;      // map folder; may be empty
-  std::filesystem::path views;    // generated views folder of the selected route; may be empty
-  std::map<std::string, std::filesystem::path> views_dirs;  // route name -> views folder
-  std::string world;  // world name ("campus") or scene file; may be empty
+  Project io = [] {
+    Project untitled;
+    untitled.name = "untitled";
+    return untitled;
+  }();
   std::vector<StudioRoute> routes;
-  nlohmann::json settings = nlohmann::json::object();  // view and tool settings
 
+  // Equal contents; where the project was read from (`io.file`) does not count.
   bool operator==(const StudioProject& other) const;
 };
 
-// Reads a project file. Throws InputError naming the file and field when it is malformed,
-// IoError when it cannot be read.
+// Reads a project file through engine/io's ReadProject and parses its routes. Throws
+// InputError naming the file and field when it is malformed, IoError when it cannot be read.
 StudioProject ReadStudioProject(const std::filesystem::path& file);
-// Writes atomically (temporary file + rename), making paths relative to `file`. Throws
-// IoError. Does not change `project.file`.
+// Writes through engine/io's WriteProject (atomic, paths relative to `file`). Throws IoError.
+// Does not change `project.io.file`.
 void WriteStudioProject(const StudioProject& project, const std::filesystem::path& file);
 
 // One route object (engine route JSON + studio fields) and a list {"routes": [..]}.

@@ -24,6 +24,8 @@ struct Project {
   std::vector<nlohmann::json> routes;  // route objects, owned and parsed by engine/route
   std::map<std::string, std::filesystem::path> views_dirs;  // route name -> views folder
   nlohmann::json settings = nlohmann::json::object();       // job options by name
+
+  bool operator==(const Project& other) const = default;
 };
 
 // The JSON form (paths relative to `project_folder`):

@@ -85,9 +85,9 @@ class ImportTest : public QObject {
     QVERIFY(w.StartImport(r));
     w.WaitForJobs();
     QVERIFY2(w.last_error().isEmpty(), qPrintable(w.last_error()));
-    QCOMPARE(QString::fromStdString(w.project().dataset.string()),
+    QCOMPARE(QString::fromStdString(w.project().io.dataset_dir.string()),
              QString::fromStdString(r.out.string()));
-    QCOMPARE(QString::fromStdString(w.project().map.string()),
+    QCOMPARE(QString::fromStdString(w.project().io.map_dir.string()),
              QString::fromStdString((root / "scene-map").string()));
     QCOMPARE(static_cast<int>(w.map_view()->scene().points.size()), 3);
     QVERIFY(!w.map_view()->scene().cameras.empty());

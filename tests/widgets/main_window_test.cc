@@ -53,7 +53,7 @@ class MainWindowTest : public QObject {
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     const StudioProject before = w.project();
-    const fs::path dataset = before.dataset;
+    const fs::path dataset = before.io.dataset_dir;
     QVERIFY(!dataset.empty());
     QVERIFY(!fs::exists(dataset));
     QSignalSpy cancelled(w.jobs(), &JobRunner::Cancelled);
@@ -76,7 +76,7 @@ class MainWindowTest : public QObject {
     w.StartSimulation(false);
     w.WaitForJobs();
     QCOMPARE(ok.count(), 1);
-    QVERIFY(fs::exists(w.project().dataset / "dataset.json"));
+    QVERIFY(fs::exists(w.project().io.dataset_dir / "dataset.json"));
     QCOMPARE(static_cast<int>(w.map_view()->scene().truth_trajectory.size()), 3);
     QVERIFY(w.last_error().isEmpty());
   }

@@ -17,12 +17,11 @@ namespace {
 
 StudioProject SampleProject(const fs::path& dir) {
   StudioProject p;
-  p.name = "sample";
-  p.dataset = dir / "data" / "dataset";
-  p.map = dir / "data" / "map";
-  p.views = dir / "views";
-  p.views_dirs["test"] = dir / "views" / "test";
-  p.world = "campus";
+  p.io.name = "sample";
+  p.io.dataset_dir = dir / "data" / "dataset";
+  p.io.map_dir = dir / "data" / "map";
+  p.io.views_dirs["test"] = dir / "views" / "test";
+  p.io.world = "campus";
   StudioRoute a;
   a.id = 3;
   a.name = "test route";
@@ -35,7 +34,7 @@ StudioProject SampleProject(const fs::path& dir) {
   b.visible = false;
   b.editable = false;
   p.routes = {a, b};
-  p.settings = {{"grid_spacing_m", 2.5}, {"snap_to_grid", true}};
+  p.io.settings = {{"grid_spacing_m", 2.5}, {"snap_to_grid", true}};
   return p;
 }
 
@@ -70,7 +69,10 @@ class StudioProjectTest : public QObject {
     WriteStudioProject(p, file);
     const StudioProject back = ReadStudioProject(file);
     QVERIFY(back == p);
-    QCOMPARE(back.file, fs::absolute(file));
+    QCOMPARE(back.io.file, fs::absolute(file));
+    // The routes are the studio's, parsed; engine/io's route objects are not kept beside them.
+    QVERIFY(back.io.routes.empty());
+    QCOMPARE(static_cast<int>(back.routes.size()), 2);
     // Paths are stored relative to the project, so the folder can move.
     std::ifstream in(file);
     const std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -79,7 +81,7 @@ class StudioProjectTest : public QObject {
     fs::create_directories(moved);
     fs::copy_file(file, moved / "sample.vsproj");
     const StudioProject relocated = ReadStudioProject(moved / "sample.vsproj");
-    QCOMPARE(relocated.dataset, moved / "data" / "dataset");
+    QCOMPARE(relocated.io.dataset_dir, moved / "data" / "dataset");
     // Writing what was read gives the same bytes.
     WriteStudioProject(back, dir / "again.vsproj");
     std::ifstream again(dir / "again.vsproj");

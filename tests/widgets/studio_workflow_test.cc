@@ -125,7 +125,7 @@ class StudioWorkflowTest : public QObject {
     w.StartSimulation(true);
     w.WaitForJobs();
     QVERIFY2(w.last_error().isEmpty(), qPrintable(w.last_error()));
-    QVERIFY(fs::exists(w.project().map / "map.json"));
+    QVERIFY(fs::exists(w.project().io.map_dir / "map.json"));
     const std::vector<Eigen::Vector3d> road = view->scene().estimated_trajectory;
     QVERIFY(road.size() >= 10);
 
@@ -181,7 +181,7 @@ class StudioWorkflowTest : public QObject {
     // --quick` records them), written into the project as a user would edit it.
     {
       StudioProject p = ReadStudioProject(file.toStdString());
-      p.settings["demo"] = {{"quick", true}};
+      p.io.settings["demo"] = {{"quick", true}};
       WriteStudioProject(p, file.toStdString());
     }
     QVERIFY(w.OpenPath(file));
@@ -215,7 +215,7 @@ class StudioWorkflowTest : public QObject {
     w.WaitForJobs();
     QObject::disconnect(w.jobs(), &JobRunner::ProgressChanged, &w, nullptr);
     QCOMPARE(cancelled.count(), 1);
-    QVERIFY(w.project().views_dirs.empty());
+    QVERIFY(w.project().io.views_dirs.empty());
     const std::string route_name = w.routes()->Find(route_id)->name.toStdString();
     const fs::path route_dir = fs::path(dir.path().toStdString()) / "walk-routes" /
                                QString::fromStdString(route_name).replace(' ', '-').toStdString();
@@ -228,8 +228,8 @@ class StudioWorkflowTest : public QObject {
     w.WaitForJobs();
     QVERIFY2(w.last_error().isEmpty(), qPrintable(w.last_error()));
     QCOMPARE(ok.count(), 1);
-    QVERIFY(w.project().views_dirs.count(route_name));
-    const fs::path views = w.project().views_dirs.at(route_name);
+    QVERIFY(w.project().io.views_dirs.count(route_name));
+    const fs::path views = w.project().io.views_dirs.at(route_name);
     // Beside the project, all three methods for every location, and the test inputs.
     QCOMPARE(views.parent_path(), route_dir);
     const std::vector<Location> placed = [&] {
@@ -264,7 +264,7 @@ class StudioWorkflowTest : public QObject {
     Shortcut(view, Qt::Key_S);
     QVERIFY(!w.IsDirty());
     QVERIFY(w.OpenPath(file));
-    QCOMPARE(w.project().views_dirs.at(route_name), views);
+    QCOMPARE(w.project().io.views_dirs.at(route_name), views);
     QVERIFY(Enabled(w, "EvaluateAction"));
 
     // Evaluate the selected route: select it by clicking its line on the map.
