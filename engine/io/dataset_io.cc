@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -48,11 +50,17 @@ void RequireFile(const fs::path& path, const std::string& what) {
   }
 }
 
-Dataset ReadDatasetFolder(const fs::path& root) {
-  const fs::path json_path = root / "dataset.json";
-  const std::string file = json_path.string();
-  const nlohmann::json json = ReadJsonFile(json_path);
-  const JsonView view(json, file);
+// What dataset.json says about the files of the frames.
+struct FrameFiles {
+  int count = 0;
+  std::string image_format;  // png or jpg
+  bool has_labels = false;
+  bool has_depth = false;
+};
+
+// The fields of dataset.json other than the frames' timestamps: the format, the camera, units
+// and provenance, into `dataset`; returns what it says of the frames' files.
+FrameFiles ReadDatasetFields(const JsonView& view, const std::string& file, Dataset& dataset) {
   if (!view.IsObject()) view.Fail("must be a JSON object");
   if (view.String("format") != kDatasetFormatName) {
     view.Fail("format", "must be \"" + std::string(kDatasetFormatName) + "\"");
@@ -63,114 +71,142 @@ Dataset ReadDatasetFolder(const fs::path& root) {
                              " is not supported (this build reads version " +
                              std::to_string(kDatasetFormatVersion) + ")");
   }
-  Dataset dataset;
-  dataset.root = root;
-  dataset.name = view.StringOr("name", root.filename().string());
+  dataset.name = view.StringOr("name", dataset.root.filename().string());
   try {
     dataset.camera = Camera::Parse(view.String("camera"));
   } catch (const InputError& e) {
     throw InputError(file, 0, "camera", e.what());
   }
-  const int frame_count = view.Int("frames");
-  if (frame_count < 1) view.Fail("frames", "must be at least 1");
+  FrameFiles frames;
+  frames.count = view.Int("frames");
+  if (frames.count < 1) view.Fail("frames", "must be at least 1");
   dataset.units = view.StringOr("units", "m");
   if (dataset.units != "m") view.Fail("units", "only metres (\"m\") are supported");
   dataset.synthetic = view.BoolOr("synthetic", false);
   dataset.world = view.StringOr("world", "");
   dataset.condition = view.StringOr("condition", "");
-  const std::string image_format = view.StringOr("image_format", "png");
-  if (image_format != "png" && image_format != "jpg") {
+  frames.image_format = view.StringOr("image_format", "png");
+  if (frames.image_format != "png" && frames.image_format != "jpg") {
     view.Fail("image_format", "must be \"png\" or \"jpg\"");
   }
-  const bool has_labels = view.BoolOr("has_labels", false);
-  const bool has_depth = view.BoolOr("has_depth", false);
+  frames.has_labels = view.BoolOr("has_labels", false);
+  frames.has_depth = view.BoolOr("has_depth", false);
+  return frames;
+}
 
+// The frames and their image, label and depth files, which must all be there; one image more
+// than declared means the count is wrong.
+void ListFrames(const JsonView& view, const FrameFiles& files, Dataset& dataset) {
+  const fs::path& root = dataset.root;
+  const char* extension = files.image_format.c_str();
   // The declared count is checked against the images really there before anything is
   // allocated for it: a count of millions with three images fails at the fourth image.
-  for (int i = 0; i < frame_count; ++i) {
-    RequireFile(root / "images" / Numbered(i, image_format.c_str()),
-                "image of frame " + std::to_string(i));
+  for (int i = 0; i < files.count; ++i) {
+    RequireFile(root / "images" / Numbered(i, extension), "image of frame " + std::to_string(i));
   }
-  dataset.frames.resize(static_cast<std::size_t>(frame_count));
-  for (int i = 0; i < frame_count; ++i) {
+  dataset.frames.resize(static_cast<std::size_t>(files.count));
+  for (int i = 0; i < files.count; ++i) {
     DatasetFrame& frame = dataset.frames[static_cast<std::size_t>(i)];
     frame.index = i;
-    frame.image_path = root / "images" / Numbered(i, image_format.c_str());
-    if (has_labels) {
+    frame.image_path = root / "images" / Numbered(i, extension);
+    if (files.has_labels) {
       frame.label_path = root / "labels" / DatasetImageName(i);
       RequireFile(*frame.label_path, "label image of frame " + std::to_string(i));
     }
-    if (has_depth) {
+    if (files.has_depth) {
       frame.depth_path = root / "depth" / DatasetDepthName(i);
       RequireFile(*frame.depth_path, "depth image of frame " + std::to_string(i));
     }
   }
-  // Extra images beyond the declared count mean the count is wrong.
-  {
-    const fs::path extra = root / "images" / Numbered(frame_count, image_format.c_str());
-    std::error_code error;
-    if (fs::exists(extra, error)) {
-      view.Fail("frames", "declares " + std::to_string(frame_count) + " frames but '" +
-                              extra.filename().string() + "' exists");
-    }
-  }
-
-  std::vector<double> timestamps(static_cast<std::size_t>(frame_count));
-  bool have_timestamps = false;
-  if (view.Has("timestamps")) {
-    const JsonView list = view.Array("timestamps");
-    if (list.size() != static_cast<std::size_t>(frame_count)) {
-      list.Fail("has " + std::to_string(list.size()) + " entries for " +
-                std::to_string(frame_count) + " frames");
-    }
-    for (std::size_t i = 0; i < list.size(); ++i) timestamps[i] = list.DoubleAt(i);
-    have_timestamps = true;
-  }
-
-  auto check_timestamp = [&](std::size_t i, double t, const std::string& where, int line) {
-    if (!have_timestamps) return;
-    if (std::abs(t - timestamps[i]) > kTimestampTolerance * std::max(1.0, std::abs(t))) {
-      throw InputError(where, line, "timestamp",
-                       FormatDouble(t) + " differs from frame " + std::to_string(i) +
-                           "'s timestamp " + FormatDouble(timestamps[i]) + " in dataset.json");
-    }
-  };
-
-  const fs::path odometry_path = root / "odometry.csv";
+  const fs::path extra = root / "images" / Numbered(files.count, extension);
   std::error_code error;
-  if (fs::exists(odometry_path, error)) {
-    const auto samples = ReadOdometryCsv(odometry_path);
-    if (samples.size() != static_cast<std::size_t>(frame_count)) {
-      throw InputError(
-          odometry_path.string(), static_cast<int>(samples.size()) + 1, "rows",
-          std::to_string(samples.size()) + " rows for " + std::to_string(frame_count) + " frames");
-    }
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      check_timestamp(i, samples[i].timestamp, odometry_path.string(), static_cast<int>(i) + 2);
-      dataset.frames[i].odometry = samples[i];
-      if (!have_timestamps) dataset.frames[i].timestamp = samples[i].timestamp;
+  if (fs::exists(extra, error)) {
+    view.Fail("frames", "declares " + std::to_string(files.count) + " frames but '" +
+                            extra.filename().string() + "' exists");
+  }
+}
+
+// dataset.json's "timestamps", one per frame, when it has them.
+std::optional<std::vector<double>> ReadTimestamps(const JsonView& view, int frame_count) {
+  if (!view.Has("timestamps")) return std::nullopt;
+  const JsonView list = view.Array("timestamps");
+  if (list.size() != static_cast<std::size_t>(frame_count)) {
+    list.Fail("has " + std::to_string(list.size()) + " entries for " + std::to_string(frame_count) +
+              " frames");
+  }
+  std::vector<double> timestamps(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) timestamps[i] = list.DoubleAt(i);
+  return timestamps;
+}
+
+// A timestamp of frame `i` read from `where` (line `line`) must be dataset.json's, if any.
+void CheckTimestamp(const std::optional<std::vector<double>>& timestamps, std::size_t i, double t,
+                    const std::string& where, int line) {
+  if (!timestamps) return;
+  const double expected = (*timestamps)[i];
+  if (std::abs(t - expected) > kTimestampTolerance * std::max(1.0, std::abs(t))) {
+    throw InputError(where, line, "timestamp",
+                     FormatDouble(t) + " differs from frame " + std::to_string(i) +
+                         "'s timestamp " + FormatDouble(expected) + " in dataset.json");
+  }
+}
+
+// odometry.csv, when there: one row per frame.
+void AddOdometry(const std::optional<std::vector<double>>& timestamps, Dataset& dataset) {
+  const fs::path odometry_path = dataset.root / "odometry.csv";
+  std::error_code error;
+  if (!fs::exists(odometry_path, error)) return;
+  const auto samples = ReadOdometryCsv(odometry_path);
+  if (samples.size() != dataset.frames.size()) {
+    throw InputError(odometry_path.string(), static_cast<int>(samples.size()) + 1, "rows",
+                     std::to_string(samples.size()) + " rows for " +
+                         std::to_string(dataset.frames.size()) + " frames");
+  }
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    CheckTimestamp(timestamps, i, samples[i].timestamp, odometry_path.string(),
+                   static_cast<int>(i) + 2);
+    dataset.frames[i].odometry = samples[i];
+    if (!timestamps) dataset.frames[i].timestamp = samples[i].timestamp;
+  }
+}
+
+// groundtruth.tum, when there: one pose per frame.
+void AddGroundTruth(const std::optional<std::vector<double>>& timestamps, Dataset& dataset) {
+  const fs::path truth_path = dataset.root / "groundtruth.tum";
+  std::error_code error;
+  if (!fs::exists(truth_path, error)) return;
+  const std::string text = ReadFileToString(truth_path);
+  const Trajectory truth = ParseTumTrajectory(text, truth_path.string());
+  if (truth.size() != dataset.frames.size()) {
+    throw InputError(truth_path.string(), 0, "poses",
+                     std::to_string(truth.size()) + " poses for " +
+                         std::to_string(dataset.frames.size()) + " frames");
+  }
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    CheckTimestamp(timestamps, i, truth[i].timestamp, truth_path.string(), TumLineOfPose(text, i));
+    dataset.frames[i].world_from_cam_truth = truth[i].world_from_cam;
+    if (!timestamps && !dataset.frames[i].odometry) {
+      dataset.frames[i].timestamp = truth[i].timestamp;
     }
   }
-  const fs::path truth_path = root / "groundtruth.tum";
-  if (fs::exists(truth_path, error)) {
-    const std::string text = ReadFileToString(truth_path);
-    const Trajectory truth = ParseTumTrajectory(text, truth_path.string());
-    if (truth.size() != static_cast<std::size_t>(frame_count)) {
-      throw InputError(
-          truth_path.string(), 0, "poses",
-          std::to_string(truth.size()) + " poses for " + std::to_string(frame_count) + " frames");
-    }
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      check_timestamp(i, truth[i].timestamp, truth_path.string(), TumLineOfPose(text, i));
-      dataset.frames[i].world_from_cam_truth = truth[i].world_from_cam;
-      if (!have_timestamps && !dataset.frames[i].odometry) {
-        dataset.frames[i].timestamp = truth[i].timestamp;
-      }
-    }
-  }
+}
+
+Dataset ReadDatasetFolder(const fs::path& root) {
+  const fs::path json_path = root / "dataset.json";
+  const std::string file = json_path.string();
+  const nlohmann::json json = ReadJsonFile(json_path);
+  const JsonView view(json, file);
+  Dataset dataset;
+  dataset.root = root;
+  const FrameFiles files = ReadDatasetFields(view, file, dataset);
+  ListFrames(view, files, dataset);
+  const std::optional<std::vector<double>> timestamps = ReadTimestamps(view, files.count);
+  AddOdometry(timestamps, dataset);
+  AddGroundTruth(timestamps, dataset);
+  // dataset.json's timestamps, else the odometry's or the ground truth's, else the index.
   for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
-    if (have_timestamps) {
-      dataset.frames[i].timestamp = timestamps[i];
+    if (timestamps) {
+      dataset.frames[i].timestamp = (*timestamps)[i];
     } else if (!dataset.frames[i].odometry && !dataset.frames[i].world_from_cam_truth) {
       dataset.frames[i].timestamp = static_cast<double>(i);
     }

@@ -146,28 +146,82 @@ void WritePly(const std::filesystem::path& path, const PointCloud& cloud) {
 
 namespace {
 
-PointCloud ReadPlyBody(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::string data = ReadFileToString(path);
-  // Header: text lines up to and including "end_header".
-  std::size_t position = 0;
-  int line_number = 0;
-  auto next_line = [&]() -> std::optional<std::string_view> {
-    if (position >= data.size()) return std::nullopt;
-    std::size_t end = data.find('\n', position);
-    if (end == std::string::npos) end = data.size();
-    std::string_view line(data.data() + position, end - position);
+// The file's text lines, numbered from 1, with the offset of the first byte not yet read.
+class PlyLines {
+ public:
+  explicit PlyLines(const std::string& data) : data_(data) {}
+
+  std::optional<std::string_view> Next() {
+    if (position_ >= data_.size()) return std::nullopt;
+    std::size_t end = data_.find('\n', position_);
+    if (end == std::string::npos) end = data_.size();
+    std::string_view line(data_.data() + position_, end - position_);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    position = std::min(end + 1, data.size() + 1);
-    ++line_number;
+    position_ = std::min(end + 1, data_.size() + 1);
+    ++line_number_;
     return line;
-  };
-  const auto magic = next_line();
-  if (!magic || *magic != "ply") throw InputError(file, 1, "magic", "not a PLY file (no 'ply')");
-  std::string format;
+  }
+  std::size_t position() const { return position_; }
+  int line_number() const { return line_number_; }
+
+ private:
+  const std::string& data_;
+  std::size_t position_ = 0;
+  int line_number_ = 0;
+};
+
+struct PlyHeader {
+  std::string format;  // binary_little_endian or ascii
   std::vector<PlyElement> elements;
+};
+
+// `element NAME COUNT`.
+PlyElement ParseElementLine(const std::vector<std::string_view>& words, const std::string& file,
+                            int line_number) {
+  if (words.size() != 3)
+    throw InputError(file, line_number, "element", "expected 'element NAME COUNT'");
+  PlyElement element;
+  element.name = std::string(words[1]);
+  element.count =
+      ParseInteger(words[2], file, line_number, "element " + element.name, 0, 2000000000LL);
+  element.line = line_number;
+  return element;
+}
+
+// `property TYPE NAME` or `property list COUNT_TYPE TYPE NAME`.
+PlyProperty ParsePropertyLine(const std::vector<std::string_view>& words, const std::string& file,
+                              int line_number) {
+  PlyProperty property;
+  if (words.size() == 5 && words[1] == "list") {
+    const auto count_type = ParsePlyType(words[2]);
+    const auto type = ParsePlyType(words[3]);
+    if (!count_type || !type) throw InputError(file, line_number, "property", "unknown list type");
+    property.is_list = true;
+    property.count_type = *count_type;
+    property.type = *type;
+    property.name = std::string(words[4]);
+  } else if (words.size() == 3) {
+    const auto type = ParsePlyType(words[1]);
+    if (!type) {
+      throw InputError(file, line_number, "property " + std::string(words[2]),
+                       "unknown type '" + std::string(words[1]) + "'");
+    }
+    property.type = *type;
+    property.name = std::string(words[2]);
+  } else {
+    throw InputError(file, line_number, "property", "expected 'property TYPE NAME'");
+  }
+  return property;
+}
+
+// The header: text lines from "ply" up to and including "end_header".
+PlyHeader ReadPlyHeader(PlyLines& lines, const std::string& file) {
+  const auto magic = lines.Next();
+  if (!magic || *magic != "ply") throw InputError(file, 1, "magic", "not a PLY file (no 'ply')");
+  PlyHeader header;
   bool header_done = false;
-  while (auto line = next_line()) {
+  while (auto line = lines.Next()) {
+    const int line_number = lines.line_number();
     const auto words = SplitWhitespace(*line);
     if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
     if (words[0] == "end_header") {
@@ -177,163 +231,175 @@ PointCloud ReadPlyBody(const std::filesystem::path& path) {
     if (words[0] == "format") {
       if (words.size() != 3)
         throw InputError(file, line_number, "format", "expected 'format TYPE 1.0'");
-      format = std::string(words[1]);
-      if (format != "binary_little_endian" && format != "ascii") {
-        throw InputError(file, line_number, "format",
-                         "'" + format + "' is not supported (binary_little_endian or ascii)");
+      header.format = std::string(words[1]);
+      if (header.format != "binary_little_endian" && header.format != "ascii") {
+        throw InputError(
+            file, line_number, "format",
+            "'" + header.format + "' is not supported (binary_little_endian or ascii)");
       }
     } else if (words[0] == "element") {
-      if (words.size() != 3)
-        throw InputError(file, line_number, "element", "expected 'element NAME COUNT'");
-      PlyElement element;
-      element.name = std::string(words[1]);
-      element.count =
-          ParseInteger(words[2], file, line_number, "element " + element.name, 0, 2000000000LL);
-      element.line = line_number;
-      elements.push_back(element);
+      header.elements.push_back(ParseElementLine(words, file, line_number));
     } else if (words[0] == "property") {
-      if (elements.empty())
+      if (header.elements.empty())
         throw InputError(file, line_number, "property", "property before any element");
-      PlyProperty property;
-      if (words.size() == 5 && words[1] == "list") {
-        const auto count_type = ParsePlyType(words[2]);
-        const auto type = ParsePlyType(words[3]);
-        if (!count_type || !type)
-          throw InputError(file, line_number, "property", "unknown list type");
-        property.is_list = true;
-        property.count_type = *count_type;
-        property.type = *type;
-        property.name = std::string(words[4]);
-      } else if (words.size() == 3) {
-        const auto type = ParsePlyType(words[1]);
-        if (!type) {
-          throw InputError(file, line_number, "property " + std::string(words[2]),
-                           "unknown type '" + std::string(words[1]) + "'");
-        }
-        property.type = *type;
-        property.name = std::string(words[2]);
-      } else {
-        throw InputError(file, line_number, "property", "expected 'property TYPE NAME'");
-      }
-      elements.back().properties.push_back(property);
+      header.elements.back().properties.push_back(ParsePropertyLine(words, file, line_number));
     } else {
       throw InputError(file, line_number, "header",
                        "unknown keyword '" + std::string(words[0]) + "'");
     }
   }
-  if (!header_done) throw InputError(file, line_number, "end_header", "header has no 'end_header'");
-  if (format.empty()) throw InputError(file, 2, "format", "header has no 'format' line");
-  const bool ascii = format == "ascii";
+  if (!header_done)
+    throw InputError(file, lines.line_number(), "end_header", "header has no 'end_header'");
+  if (header.format.empty()) throw InputError(file, 2, "format", "header has no 'format' line");
+  return header;
+}
 
-  auto vertex_it = std::find_if(elements.begin(), elements.end(),
-                                [](const PlyElement& e) { return e.name == "vertex"; });
-  if (vertex_it == elements.end())
-    throw InputError(file, line_number, "vertex", "no 'element vertex'");
+// Where the vertex element is and which of its properties are the coordinates and colours.
+struct VertexLayout {
+  std::size_t element = 0;  // index in the header's elements
+  int x = -1, y = -1, z = -1, r = -1, g = -1, b = -1;
+  bool HasColors() const { return r >= 0 && g >= 0 && b >= 0; }
+};
+
+// Finds the vertex element and its x, y, z (float or double) and colour properties.
+VertexLayout FindVertexLayout(const PlyHeader& header, const std::string& file,
+                              int header_end_line) {
+  const auto vertex_it = std::find_if(header.elements.begin(), header.elements.end(),
+                                      [](const PlyElement& e) { return e.name == "vertex"; });
+  if (vertex_it == header.elements.end())
+    throw InputError(file, header_end_line, "vertex", "no 'element vertex'");
+  VertexLayout layout;
+  layout.element = static_cast<std::size_t>(vertex_it - header.elements.begin());
   const PlyElement& vertex = *vertex_it;
-  int index_x = -1, index_y = -1, index_z = -1, index_r = -1, index_g = -1, index_b = -1;
   for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
     const PlyProperty& p = vertex.properties[k];
     const int index = static_cast<int>(k);
     if (p.is_list) continue;
-    if (p.name == "x") index_x = index;
-    if (p.name == "y") index_y = index;
-    if (p.name == "z") index_z = index;
-    if (p.name == "red" || p.name == "r" || p.name == "diffuse_red") index_r = index;
-    if (p.name == "green" || p.name == "g" || p.name == "diffuse_green") index_g = index;
-    if (p.name == "blue" || p.name == "b" || p.name == "diffuse_blue") index_b = index;
+    if (p.name == "x") layout.x = index;
+    if (p.name == "y") layout.y = index;
+    if (p.name == "z") layout.z = index;
+    if (p.name == "red" || p.name == "r" || p.name == "diffuse_red") layout.r = index;
+    if (p.name == "green" || p.name == "g" || p.name == "diffuse_green") layout.g = index;
+    if (p.name == "blue" || p.name == "b" || p.name == "diffuse_blue") layout.b = index;
   }
-  for (auto [index, name] : {std::pair{index_x, "x"}, {index_y, "y"}, {index_z, "z"}}) {
+  for (auto [index, name] : {std::pair{layout.x, "x"}, {layout.y, "y"}, {layout.z, "z"}}) {
     if (index < 0)
       throw InputError(file, vertex.line, std::string("vertex.") + name, "property is missing");
   }
-  for (int index : {index_x, index_y, index_z}) {
+  for (int index : {layout.x, layout.y, layout.z}) {
     const PlyType type = vertex.properties[index].type;
     if (type != PlyType::kFloat32 && type != PlyType::kFloat64) {
       throw InputError(file, vertex.line, "vertex." + vertex.properties[index].name,
                        "coordinates must be float or double");
     }
   }
-  const bool has_colors = index_r >= 0 && index_g >= 0 && index_b >= 0;
+  return layout;
+}
 
-  PointCloud cloud;
-  // Reserve no more than the body can hold: an ASCII vertex takes at least two bytes per
+// Collects the vertices: each call of Add takes one vertex's property values.
+class VertexSink {
+ public:
+  // Reserves no more than the body can hold: an ASCII vertex takes at least two bytes per
   // property ("0 "), a binary one its stride. The declared count alone decides nothing.
-  std::size_t min_vertex_bytes = 0;
-  for (const PlyProperty& p : vertex.properties) min_vertex_bytes += ascii ? 2 : SizeOf(p.type);
-  const std::size_t body_bytes = data.size() > position ? data.size() - position : 0;
-  const std::size_t plausible = std::min(static_cast<std::size_t>(vertex.count),
-                                         body_bytes / std::max<std::size_t>(1, min_vertex_bytes));
-  cloud.positions.reserve(plausible);
-  if (has_colors) cloud.colors.reserve(plausible);
-  std::vector<double> values(vertex.properties.size());
-  auto store = [&](long long i, int line) {
-    const Eigen::Vector3d p(values[index_x], values[index_y], values[index_z]);
+  VertexSink(const std::string& file, const PlyElement& vertex, const VertexLayout& layout,
+             bool ascii, std::size_t body_bytes)
+      : file_(file), layout_(layout), values_(vertex.properties.size()) {
+    std::size_t min_vertex_bytes = 0;
+    for (const PlyProperty& p : vertex.properties) min_vertex_bytes += ascii ? 2 : SizeOf(p.type);
+    const std::size_t plausible = std::min(static_cast<std::size_t>(vertex.count),
+                                           body_bytes / std::max<std::size_t>(1, min_vertex_bytes));
+    cloud_.positions.reserve(plausible);
+    if (layout.HasColors()) cloud_.colors.reserve(plausible);
+  }
+
+  // The values of the vertex being read, one per property.
+  std::vector<double>& values() { return values_; }
+  // Stores vertex `i` from values(); `line` names it in errors (0 in binary files).
+  void Add(long long i, int line) {
+    const Eigen::Vector3d p(values_[layout_.x], values_[layout_.y], values_[layout_.z]);
     if (!p.allFinite()) {
-      throw InputError(file, line, "vertex " + std::to_string(i), "coordinates are not finite");
+      throw InputError(file_, line, "vertex " + std::to_string(i), "coordinates are not finite");
     }
-    cloud.positions.push_back(p);
-    if (has_colors) {
-      cloud.colors.push_back(
-          {ToColor(values[index_r]), ToColor(values[index_g]), ToColor(values[index_b])});
+    cloud_.positions.push_back(p);
+    if (layout_.HasColors()) {
+      cloud_.colors.push_back(
+          {ToColor(values_[layout_.r]), ToColor(values_[layout_.g]), ToColor(values_[layout_.b])});
     }
-  };
-
-  if (ascii) {
-    // Elements before the vertex element are skipped line by line.
-    for (auto it = elements.begin(); it != vertex_it; ++it) {
-      for (long long i = 0; i < it->count; ++i) {
-        if (!next_line()) throw InputError(file, line_number, it->name, "file ends early");
-      }
-    }
-    for (long long i = 0; i < vertex.count; ++i) {
-      const auto line = next_line();
-      if (!line) {
-        throw InputError(file, line_number + 1, "vertex",
-                         "file ends after " + std::to_string(i) + " of " +
-                             std::to_string(vertex.count) + " vertices");
-      }
-      const auto words = SplitWhitespace(*line);
-      std::size_t w = 0;
-      for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-        const PlyProperty& p = vertex.properties[k];
-        const std::string field = "vertex." + p.name;
-        if (w >= words.size()) throw InputError(file, line_number, field, "value is missing");
-        if (p.is_list) {
-          const long long n = ParseInteger(words[w++], file, line_number, field, 0, 1 << 20);
-          w += static_cast<std::size_t>(n);
-          continue;
-        }
-        values[k] = ParseFiniteDouble(words[w++], file, line_number, field);
-      }
-      store(i, line_number);
-    }
-    return cloud;
   }
+  PointCloud Take() { return std::move(cloud_); }
 
-  // Binary body.
-  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(data.data());
-  std::size_t offset = position;
-  auto fixed_stride = [&](const PlyElement& element) -> std::size_t {
-    std::size_t stride = 0;
-    for (const PlyProperty& p : element.properties) {
+ private:
+  const std::string& file_;
+  VertexLayout layout_;
+  std::vector<double> values_;
+  PointCloud cloud_;
+};
+
+// An ASCII body: elements before the vertex element are skipped line by line, then one vertex
+// per line (list properties skipped).
+void ReadAsciiVertices(PlyLines& lines, const PlyHeader& header, const VertexLayout& layout,
+                       const std::string& file, VertexSink& sink) {
+  for (std::size_t e = 0; e < layout.element; ++e) {
+    for (long long i = 0; i < header.elements[e].count; ++i) {
+      if (!lines.Next())
+        throw InputError(file, lines.line_number(), header.elements[e].name, "file ends early");
+    }
+  }
+  const PlyElement& vertex = header.elements[layout.element];
+  for (long long i = 0; i < vertex.count; ++i) {
+    const auto line = lines.Next();
+    if (!line) {
+      throw InputError(file, lines.line_number() + 1, "vertex",
+                       "file ends after " + std::to_string(i) + " of " +
+                           std::to_string(vertex.count) + " vertices");
+    }
+    const int line_number = lines.line_number();
+    const auto words = SplitWhitespace(*line);
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
+      const PlyProperty& p = vertex.properties[k];
+      const std::string field = "vertex." + p.name;
+      if (w >= words.size()) throw InputError(file, line_number, field, "value is missing");
       if (p.is_list) {
-        throw InputError(file, element.line, element.name,
-                         "list properties before the vertex element are not supported");
+        const long long n = ParseInteger(words[w++], file, line_number, field, 0, 1 << 20);
+        w += static_cast<std::size_t>(n);
+        continue;
       }
-      stride += SizeOf(p.type);
+      sink.values()[k] = ParseFiniteDouble(words[w++], file, line_number, field);
     }
-    return stride;
-  };
-  for (auto it = elements.begin(); it != vertex_it; ++it) {
-    offset += fixed_stride(*it) * static_cast<std::size_t>(it->count);
+    sink.Add(i, line_number);
   }
+}
+
+// The bytes of one element of fixed size; list properties are refused.
+std::size_t FixedStride(const PlyElement& element, const std::string& file) {
+  std::size_t stride = 0;
+  for (const PlyProperty& p : element.properties) {
+    if (p.is_list) {
+      throw InputError(file, element.line, element.name,
+                       "list properties before the vertex element are not supported");
+    }
+    stride += SizeOf(p.type);
+  }
+  return stride;
+}
+
+// A binary little-endian body starting at `offset`: elements before the vertex element are
+// skipped by their stride, then the vertices, which must all be in the file.
+void ReadBinaryVertices(const std::string& data, std::size_t offset, const PlyHeader& header,
+                        const VertexLayout& layout, const std::string& file, VertexSink& sink) {
+  for (std::size_t e = 0; e < layout.element; ++e) {
+    offset +=
+        FixedStride(header.elements[e], file) * static_cast<std::size_t>(header.elements[e].count);
+  }
+  const PlyElement& vertex = header.elements[layout.element];
   for (const PlyProperty& p : vertex.properties) {
     if (p.is_list) {
       throw InputError(file, vertex.line, "vertex." + p.name,
                        "list properties in the vertex element are not supported");
     }
   }
-  const std::size_t stride = fixed_stride(vertex);
+  const std::size_t stride = FixedStride(vertex, file);
   const std::size_t needed = offset + stride * static_cast<std::size_t>(vertex.count);
   if (needed > data.size()) {
     const std::size_t available = data.size() > offset ? (data.size() - offset) / stride : 0;
@@ -341,14 +407,32 @@ PointCloud ReadPlyBody(const std::filesystem::path& path) {
                      "file ends after " + std::to_string(available) + " of " +
                          std::to_string(vertex.count) + " vertices");
   }
+  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(data.data());
   for (long long i = 0; i < vertex.count; ++i) {
     for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-      values[k] = Decode(vertex.properties[k].type, bytes + offset);
+      sink.values()[k] = Decode(vertex.properties[k].type, bytes + offset);
       offset += SizeOf(vertex.properties[k].type);
     }
-    store(i, 0);
+    sink.Add(i, 0);
   }
-  return cloud;
+}
+
+PointCloud ReadPlyBody(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::string data = ReadFileToString(path);
+  PlyLines lines(data);
+  const PlyHeader header = ReadPlyHeader(lines, file);
+  const VertexLayout layout = FindVertexLayout(header, file, lines.line_number());
+  const bool ascii = header.format == "ascii";
+  const std::size_t body_bytes =
+      data.size() > lines.position() ? data.size() - lines.position() : 0;
+  VertexSink sink(file, header.elements[layout.element], layout, ascii, body_bytes);
+  if (ascii) {
+    ReadAsciiVertices(lines, header, layout, file, sink);
+  } else {
+    ReadBinaryVertices(data, lines.position(), header, layout, file, sink);
+  }
+  return sink.Take();
 }
 
 }  // namespace
