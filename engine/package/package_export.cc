@@ -56,31 +56,44 @@ MarkovFilterOptions FilterOptionsFromJson(const nlohmann::json& json, const std:
   return options;
 }
 
-RoutePackageContents BuildRoutePackageContents(const TrainedRoute& t, const Progress& progress) {
-  auto fail = [](const std::string& problem) { throw InputError("route package: " + problem); };
-  if (!t.recognizer || !t.recognizer->IsTrained()) fail("the object recogniser is not trained");
-  if (!t.models || t.models->LocationCount() == 0) fail("the location models are not trained");
+namespace {
+
+[[noreturn]] void FailExport(const std::string& problem) {
+  throw InputError("route package: " + problem);
+}
+
+// The trained parts must belong together: one model per location, views for each, one window
+// grid that fits the pinhole camera.
+void CheckTrainedRoute(const TrainedRoute& t) {
+  if (!t.recognizer || !t.recognizer->IsTrained())
+    FailExport("the object recogniser is not trained");
+  if (!t.models || t.models->LocationCount() == 0)
+    FailExport("the location models are not trained");
   const int n = static_cast<int>(t.locations.size());
   if (t.models->LocationCount() != n) {
-    fail("there are " + std::to_string(t.models->LocationCount()) + " location models for " +
-         std::to_string(n) + " locations");
+    FailExport("there are " + std::to_string(t.models->LocationCount()) + " location models for " +
+               std::to_string(n) + " locations");
   }
   if (static_cast<int>(t.views.size()) != n) {
-    fail("there are views for " + std::to_string(t.views.size()) + " locations, not " +
-         std::to_string(n));
+    FailExport("there are views for " + std::to_string(t.views.size()) + " locations, not " +
+               std::to_string(n));
   }
   const WindowGrid& grid = t.recognizer->grid();
   if (!(t.models->grid() == grid)) {
-    fail("the location models use the window grid " + t.models->grid().ToString() +
-         " but the recogniser uses " + grid.ToString());
+    FailExport("the location models use the window grid " + t.models->grid().ToString() +
+               " but the recogniser uses " + grid.ToString());
   }
   if (!grid.Fits(cv::Size(t.camera.width(), t.camera.height()))) {
-    fail("the window grid " + grid.ToString() + " does not fit the camera " + t.camera.ToString());
+    FailExport("the window grid " + grid.ToString() + " does not fit the camera " +
+               t.camera.ToString());
   }
-  if (t.camera.model() != CameraModel::kPinhole) fail("the views' camera must be pinhole");
+  if (t.camera.model() != CameraModel::kPinhole) FailExport("the views' camera must be pinhole");
+}
 
-  RoutePackageContents contents;
-  RoutePackageManifest& m = contents.manifest;
+// The manifest's fields other than the locations and checksums.
+RoutePackageManifest ManifestOf(const TrainedRoute& t) {
+  RoutePackageManifest m;
+  const WindowGrid& grid = t.recognizer->grid();
   m.generator = t.generator;
   m.route_name = t.route.name;
   m.route_polyline = t.route.vertices;
@@ -102,55 +115,77 @@ RoutePackageContents BuildRoutePackageContents(const TrainedRoute& t, const Prog
                     {"location_models_dir", std::string(kPackageLocationModelsDir)},
                     {"recognizer", t.recognizer->MetadataJson()},
                     {"camera_height_m", t.route.camera_height_m}};
+  return m;
+}
 
-  // Models go through the modules' own Save so that the package holds exactly the files
-  // their Load reads.
-  const package_internal::TemporaryFolder folder("export");
-  t.recognizer->Save(folder.path() / "objects.svm");
-  contents.files[m.object_model_file] = ReadFileToString(folder.path() / "objects.svm");
-  contents.files[m.object_model_file + ".json"] =
-      ReadFileToString(folder.path() / "objects.svm.json");
-  const std::filesystem::path models_dir = folder.path() / "locations";
+// The models, saved through the modules' own Save into `folder` so that the package holds
+// exactly the files their Load reads: the recogniser's two files and locations.json are added
+// to `contents`; returns the location models' folder, whose model files the locations take.
+std::filesystem::path PackModels(const TrainedRoute& t, const std::filesystem::path& folder,
+                                 RoutePackageContents& contents) {
+  const RoutePackageManifest& m = contents.manifest;
+  t.recognizer->Save(folder / "objects.svm");
+  contents.files[m.object_model_file] = ReadFileToString(folder / "objects.svm");
+  contents.files[m.object_model_file + ".json"] = ReadFileToString(folder / "objects.svm.json");
+  const std::filesystem::path models_dir = folder / "locations";
   t.models->Save(models_dir);
-  const std::string models_prefix = std::string(kPackageLocationModelsDir) + "/";
-  contents.files[models_prefix + "locations.json"] =
+  contents.files[std::string(kPackageLocationModelsDir) + "/locations.json"] =
       ReadFileToString(models_dir / "locations.json");
-  const nlohmann::json& model_files = m.localization["location_models"]["models"];
-  if (!model_files.is_array() || static_cast<int>(model_files.size()) != n) {
-    fail("the location models' metadata does not list one model per location");
+  // Non-const access: a missing key reads as null (and fails below).
+  const nlohmann::json& model_files = contents.manifest.localization["location_models"]["models"];
+  if (!model_files.is_array() || model_files.size() != t.locations.size()) {
+    FailExport("the location models' metadata does not list one model per location");
   }
+  return models_dir;
+}
 
+// Location `l` of the manifest with its views (PNG) and model file added to `contents`.
+PackageLocation PackLocation(const TrainedRoute& t, int l, const std::filesystem::path& models_dir,
+                             RoutePackageContents& contents) {
+  const Location& location = t.locations[l];
+  if (!LocationIdIsSafe(location.id))
+    FailExport("location id '" + location.id + "' is not a file name");
+  PackageLocation p;
+  p.id = l;
+  p.name = location.id;
+  p.position_index = location.position_index;
+  p.world_from_cam = location.world_from_cam;
+  p.heading_rad = location.heading_rad;
+  p.distance_along_route_m = location.arc_length_m;
+  p.at_turn = !location.id.empty() && (location.id.back() == 'a' || location.id.back() == 'b');
+  if (t.views[l].empty()) FailExport("location " + location.id + " has no views");
+  for (std::size_t v = 0; v < t.views[l].size(); ++v) {
+    const cv::Mat& view = t.views[l][v];
+    if (view.empty() || view.type() != CV_8UC3 || view.cols != t.camera.width() ||
+        view.rows != t.camera.height()) {
+      FailExport("view " + std::to_string(v) + " of location " + location.id +
+                 " is not a colour image of the camera's size");
+    }
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", view, png)) FailExport("cannot encode a view as PNG");
+    const std::string name = ViewEntryName(location.id, static_cast<int>(v));
+    contents.files[name] = std::string(png.begin(), png.end());
+    p.view_files.push_back(name);
+  }
+  const std::string model_name =
+      contents.manifest.localization["location_models"]["models"][l].get<std::string>();
+  p.model_file = std::string(kPackageLocationModelsDir) + "/" + model_name;
+  contents.files[p.model_file] = ReadFileToString(models_dir / model_name);
+  return p;
+}
+
+}  // namespace
+
+RoutePackageContents BuildRoutePackageContents(const TrainedRoute& t, const Progress& progress) {
+  CheckTrainedRoute(t);
+  RoutePackageContents contents;
+  contents.manifest = ManifestOf(t);
+  const package_internal::TemporaryFolder folder("export");
+  const std::filesystem::path models_dir = PackModels(t, folder.path(), contents);
+  const int n = static_cast<int>(t.locations.size());
   for (int l = 0; l < n; ++l) {
     progress.Update(static_cast<double>(l) / n, "packing views");
-    const Location& location = t.locations[l];
-    if (!LocationIdIsSafe(location.id))
-      fail("location id '" + location.id + "' is not a file name");
-    PackageLocation p;
-    p.id = l;
-    p.name = location.id;
-    p.position_index = location.position_index;
-    p.world_from_cam = location.world_from_cam;
-    p.heading_rad = location.heading_rad;
-    p.distance_along_route_m = location.arc_length_m;
-    p.at_turn = !location.id.empty() && (location.id.back() == 'a' || location.id.back() == 'b');
-    if (t.views[l].empty()) fail("location " + location.id + " has no views");
-    for (std::size_t v = 0; v < t.views[l].size(); ++v) {
-      const cv::Mat& view = t.views[l][v];
-      if (view.empty() || view.type() != CV_8UC3 || view.cols != t.camera.width() ||
-          view.rows != t.camera.height()) {
-        fail("view " + std::to_string(v) + " of location " + location.id +
-             " is not a colour image of the camera's size");
-      }
-      std::vector<unsigned char> png;
-      if (!cv::imencode(".png", view, png)) fail("cannot encode a view as PNG");
-      const std::string name = ViewEntryName(location.id, static_cast<int>(v));
-      contents.files[name] = std::string(png.begin(), png.end());
-      p.view_files.push_back(name);
-    }
-    const std::string model_name = model_files[l].get<std::string>();
-    p.model_file = models_prefix + model_name;
-    contents.files[p.model_file] = ReadFileToString(models_dir / model_name);
-    m.locations.push_back(std::move(p));
+    contents.manifest.locations.push_back(PackLocation(t, l, models_dir, contents));
   }
   progress.Update(1.0, "packing views");
   ValidateRoutePackage(contents, "route package");

@@ -270,10 +270,18 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
   return m;
 }
 
-void ValidateRoutePackage(const RoutePackageContents& contents, const std::string& source) {
-  const RoutePackageManifest& m = contents.manifest;
+namespace {
+
+[[noreturn]] void FailPackage(const std::string& source, const std::string& field,
+                              const std::string& problem) {
+  throw InputError(source, 0, field, problem);
+}
+
+// The manifest on its own: format, version, camera, a window grid that tiles the camera's
+// image, feature scaling, and the location SVMs' input size.
+void CheckManifestShape(const RoutePackageManifest& m, const std::string& source) {
   auto fail = [&](const std::string& field, const std::string& problem) {
-    throw InputError(source, 0, field, problem);
+    FailPackage(source, field, problem);
   };
   if (m.format_name != kRoutePackageFormatName) fail("format", "is not " + m.format_name);
   if (m.version_major != kRoutePackageVersionMajor) fail("version", "unsupported major version");
@@ -314,79 +322,102 @@ void ValidateRoutePackage(const RoutePackageContents& contents, const std::strin
                                      " windows x " + std::to_string(kObjectClassCount) +
                                      " classes make " + std::to_string(expected_dim));
   }
+}
 
+// Safe entry names, and every file the manifest refers to, so that a missing one is named as
+// what it is (the object model, a location's view or model); no two locations share a model.
+void CheckReferencedFiles(const RoutePackageContents& contents, const std::string& source) {
+  const RoutePackageManifest& m = contents.manifest;
   for (const auto& [name, data] : contents.files) {
     CheckArchiveEntryName(source, name);
-    if (name == kRoutePackageManifestName) fail(name, "files must not hold the manifest");
+    if (name == kRoutePackageManifestName) {
+      FailPackage(source, name, "files must not hold the manifest");
+    }
   }
-  auto require = [&](const std::string& name, const std::string& what) -> const std::string& {
-    auto it = contents.files.find(name);
-    if (it == contents.files.end())
-      fail(name, what + " '" + name + "' is missing from the package");
-    return it->second;
+  auto require = [&](const std::string& name, const std::string& what) {
+    if (!contents.files.count(name)) {
+      FailPackage(source, name, what + " '" + name + "' is missing from the package");
+    }
   };
-
-  // Every referenced file first, so that a missing one is named as what it is.
   require(m.object_model_file, "object model");
   std::set<std::string> model_names;
   for (const PackageLocation& l : m.locations) {
     const std::string who = "location " + std::to_string(l.id) + " (" + l.name + ")";
     if (l.view_files.empty()) {
-      fail("locations[" + std::to_string(l.id) + "].views", who + " has no views");
+      FailPackage(source, "locations[" + std::to_string(l.id) + "].views", who + " has no views");
     }
     for (const std::string& view : l.view_files) require(view, who + ": view");
     if (!model_names.insert(l.model_file).second) {
-      fail(l.model_file, who + " shares its model file with another location");
+      FailPackage(source, l.model_file, who + " shares its model file with another location");
     }
     require(l.model_file, who + ": model");
   }
+}
 
-  // Then integrity: nothing changed, nothing added since export.
-  if (!m.checksums.empty()) {
-    for (const auto& [name, sha] : m.checksums) {
-      auto it = contents.files.find(name);
-      if (it == contents.files.end()) {
-        fail(name, "listed in manifest.json files but missing from the package");
-      }
-      if (Sha256Hex(it->second) != sha) {
-        fail(name, "SHA-256 checksum mismatch: the file was modified or corrupted after export");
-      }
+// Integrity: nothing changed, nothing added since export (when the manifest lists checksums).
+void CheckChecksums(const RoutePackageContents& contents, const std::string& source) {
+  const RoutePackageManifest& m = contents.manifest;
+  if (m.checksums.empty()) return;
+  for (const auto& [name, sha] : m.checksums) {
+    auto it = contents.files.find(name);
+    if (it == contents.files.end()) {
+      FailPackage(source, name, "listed in manifest.json files but missing from the package");
     }
-    for (const auto& [name, data] : contents.files) {
-      if (!m.checksums.count(name)) {
-        fail(name, "entry is not listed in manifest.json files (added after export?)");
-      }
+    if (Sha256Hex(it->second) != sha) {
+      FailPackage(source, name,
+                  "SHA-256 checksum mismatch: the file was modified or corrupted after export");
     }
   }
+  for (const auto& [name, data] : contents.files) {
+    if (!m.checksums.count(name)) {
+      FailPackage(source, name, "entry is not listed in manifest.json files (added after export?)");
+    }
+  }
+}
 
-  // Then the models against the manifest: the recogniser's classes must be the manifest's and
-  // its features the scaled ones; location models read location_feature_dim values.
+// The models against the manifest: the recogniser's classes must be the manifest's and its
+// features the scaled ones; location models are binary and read location_feature_dim values.
+void CheckModelsAgainstManifest(const RoutePackageContents& contents, const std::string& source) {
+  const RoutePackageManifest& m = contents.manifest;
   const LibsvmModelInfo objects = InspectLibsvmModel(contents.files.at(m.object_model_file),
                                                      source + ":" + m.object_model_file);
   std::set<int> class_ids;
   for (ObjectClass c : m.object_classes) class_ids.insert(static_cast<int>(c));
   for (int label : objects.labels) {
     if (!class_ids.count(label)) {
-      fail(m.object_model_file, "object model has label " + std::to_string(label) +
-                                    ", which is not among the manifest's object classes");
+      FailPackage(source, m.object_model_file,
+                  "object model has label " + std::to_string(label) +
+                      ", which is not among the manifest's object classes");
     }
   }
-  if (objects.max_feature_index > static_cast<int>(s.lower.size())) {
-    fail(m.object_model_file,
-         "object model uses feature " + std::to_string(objects.max_feature_index) +
-             " but the manifest scales " + std::to_string(s.lower.size()) + " features");
+  const std::size_t scaled = m.feature_scaling.lower.size();
+  if (objects.max_feature_index > static_cast<int>(scaled)) {
+    FailPackage(source, m.object_model_file,
+                "object model uses feature " + std::to_string(objects.max_feature_index) +
+                    " but the manifest scales " + std::to_string(scaled) + " features");
   }
   for (const PackageLocation& l : m.locations) {
     const std::string who = "location " + std::to_string(l.id) + " (" + l.name + ")";
     const LibsvmModelInfo info =
         InspectLibsvmModel(contents.files.at(l.model_file), source + ":" + l.model_file);
     if (info.max_feature_index > m.location_feature_dim) {
-      fail(l.model_file, who + ": model uses feature " + std::to_string(info.max_feature_index) +
-                             " but location_feature_dim is " +
-                             std::to_string(m.location_feature_dim));
+      FailPackage(source, l.model_file,
+                  who + ": model uses feature " + std::to_string(info.max_feature_index) +
+                      " but location_feature_dim is " + std::to_string(m.location_feature_dim));
     }
-    if (info.nr_class > 2) fail(l.model_file, who + ": a location model must be binary");
+    if (info.nr_class > 2) {
+      FailPackage(source, l.model_file, who + ": a location model must be binary");
+    }
   }
+}
+
+}  // namespace
+
+void ValidateRoutePackage(const RoutePackageContents& contents, const std::string& source) {
+  CheckManifestShape(contents.manifest, source);
+  CheckReferencedFiles(contents, source);
+  CheckChecksums(contents, source);
+  CheckModelsAgainstManifest(contents, source);
 }
 
 std::string RoutePackageReadme(const RoutePackageManifest& m) {
