@@ -74,15 +74,11 @@ struct JobRunner::State {
   bool work_running = false;
 };
 
-namespace {
-
-struct Outcome {
+struct JobRunner::Outcome {
   enum class Kind { kOk, kCancelled, kFailed } kind = Kind::kOk;
   std::function<void()> apply;
   QString message;
 };
-
-}  // namespace
 
 JobRunner::JobRunner(QObject* parent) : QObject(parent), state_(std::make_shared<State>()) {}
 
@@ -93,18 +89,10 @@ JobRunner::~JobRunner() {
   }
 }
 
-bool JobRunner::Start(const QString& name, Work work) {
-  if (state_->running) return false;
-  state_->running = true;
-  {
-    std::lock_guard<std::mutex> lock(state_->work_mutex);
-    state_->work_running = true;
-  }
-  state_->name = name;
-  state_->token = CancellationToken();
+Progress JobRunner::ReportingProgress() {
   std::shared_ptr<State> state = state_;
   QPointer<JobRunner> self(this);
-  Progress progress(
+  return Progress(
       [state, self](double fraction, const std::string& stage) {
         {
           std::lock_guard<std::mutex> lock(state->mutex);
@@ -128,42 +116,63 @@ bool JobRunner::Start(const QString& name, Work work) {
             Qt::QueuedConnection);
       },
       state_->token);
+}
 
+JobRunner::Outcome JobRunner::RunWork(const Work& work, const Progress& progress) {
+  Outcome outcome;
+  try {
+    outcome.apply = work(progress);
+    if (progress.IsCancelled()) outcome = {Outcome::Kind::kCancelled, {}, {}};
+  } catch (const CancelledError&) {
+    outcome = {Outcome::Kind::kCancelled, {}, {}};
+  } catch (const std::exception& e) {
+    outcome = {Outcome::Kind::kFailed, {}, QString::fromStdString(e.what())};
+  } catch (...) {
+    outcome = {Outcome::Kind::kFailed, {}, QStringLiteral("unknown error")};
+  }
+  return outcome;
+}
+
+void JobRunner::Finish(const QString& name, Outcome outcome) {
+  state_->running = false;
+  if (outcome.kind == Outcome::Kind::kOk) {
+    try {
+      if (outcome.apply) outcome.apply();
+      LogInfo(name.toStdString() + ": done");
+      emit Succeeded(name);
+    } catch (const std::exception& e) {
+      LogError(name.toStdString() + ": " + e.what());
+      emit Failed(name, QString::fromStdString(e.what()));
+    }
+  } else if (outcome.kind == Outcome::Kind::kCancelled) {
+    LogWarning(name.toStdString() + ": cancelled");
+    emit Cancelled(name);
+  } else {
+    LogError(name.toStdString() + ": " + outcome.message.toStdString());
+    emit Failed(name, outcome.message);
+  }
+  emit Idle();
+}
+
+bool JobRunner::Start(const QString& name, Work work) {
+  if (state_->running) return false;
+  state_->running = true;
+  {
+    std::lock_guard<std::mutex> lock(state_->work_mutex);
+    state_->work_running = true;
+  }
+  state_->name = name;
+  state_->token = CancellationToken();
+  const Progress progress = ReportingProgress();
   auto* watcher = new QFutureWatcher<Outcome>(this);
   connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher, name] {
     Outcome outcome = watcher->result();
     watcher->deleteLater();
-    state_->running = false;
-    if (outcome.kind == Outcome::Kind::kOk) {
-      try {
-        if (outcome.apply) outcome.apply();
-        LogInfo(name.toStdString() + ": done");
-        emit Succeeded(name);
-      } catch (const std::exception& e) {
-        LogError(name.toStdString() + ": " + e.what());
-        emit Failed(name, QString::fromStdString(e.what()));
-      }
-    } else if (outcome.kind == Outcome::Kind::kCancelled) {
-      LogWarning(name.toStdString() + ": cancelled");
-      emit Cancelled(name);
-    } else {
-      LogError(name.toStdString() + ": " + outcome.message.toStdString());
-      emit Failed(name, outcome.message);
-    }
-    emit Idle();
+    Finish(name, std::move(outcome));
   });
+  std::shared_ptr<State> state = state_;
   watcher->setFuture(QtConcurrent::run([work = std::move(work), progress, state]() -> Outcome {
-    Outcome outcome;
-    try {
-      outcome.apply = work(progress);
-      if (progress.IsCancelled()) outcome = {Outcome::Kind::kCancelled, {}, {}};
-    } catch (const CancelledError&) {
-      outcome = {Outcome::Kind::kCancelled, {}, {}};
-    } catch (const std::exception& e) {
-      outcome = {Outcome::Kind::kFailed, {}, QString::fromStdString(e.what())};
-    } catch (...) {
-      outcome = {Outcome::Kind::kFailed, {}, QStringLiteral("unknown error")};
-    }
+    Outcome outcome = RunWork(work, progress);
     {
       std::lock_guard<std::mutex> lock(state->work_mutex);
       state->work_running = false;

@@ -59,6 +59,14 @@ class JobRunner : public QObject {
 
  private:
   struct State;
+  struct Outcome;
+  // The job's Progress: reports coalesced and posted to the GUI thread as ProgressChanged.
+  Progress ReportingProgress();
+  // On the worker: runs `work` and says how it ended.
+  static Outcome RunWork(const Work& work, const Progress& progress);
+  // On the GUI thread: applies a successful job's result and emits how it ended.
+  void Finish(const QString& name, Outcome outcome);
+
   std::shared_ptr<State> state_;
 };
 

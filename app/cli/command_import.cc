@@ -30,19 +30,29 @@ fs::path DefaultColmapImages(const fs::path& model) {
   throw UsageError("import colmap: no images/ folder found near the model; give it with --images");
 }
 
-int RunImport(const Args& args) {
+// What the command reads and writes.
+struct ImportPaths {
+  std::string kind;  // colmap, euroc, tum, images or video
+  fs::path source, out, map_out, odometry, gps;
+  fs::path images;  // colmap only
+};
+
+// The kind, the paths and the options that do not go together. Throws UsageError.
+ImportPaths ImportPathsFromArgs(const Args& args) {
   if (args.positional().size() != 2) {
     throw UsageError("import needs KIND SOURCE (KIND: colmap, euroc, tum, images, video)");
   }
-  const std::string kind = args.positional()[0];
-  const fs::path source = fs::absolute(args.positional()[1]);
+  ImportPaths paths;
+  paths.kind = args.positional()[0];
+  const std::string& kind = paths.kind;
+  paths.source = fs::absolute(args.positional()[1]);
   if (kind != "colmap" && kind != "euroc" && kind != "tum" && kind != "images" && kind != "video") {
     throw UsageError("import: '" + kind + "' is not colmap, euroc, tum, images or video");
   }
-  const fs::path out = fs::absolute(args.Require("out"));
-  const fs::path map_out = OptionalPath(args, "map");
-  const fs::path odometry = OptionalPath(args, "odometry");
-  const fs::path gps = OptionalPath(args, "gps");
+  paths.out = fs::absolute(args.Require("out"));
+  paths.map_out = OptionalPath(args, "map");
+  paths.odometry = OptionalPath(args, "odometry");
+  paths.gps = OptionalPath(args, "gps");
   if (kind == "colmap") {
     for (const char* option :
          {"odometry", "gps", "every", "distance", "camera", "start-time", "rate", "frames"}) {
@@ -50,38 +60,52 @@ int RunImport(const Args& args) {
         throw UsageError(std::string("--") + option + " does not apply to import colmap");
       }
     }
-  } else if (!map_out.empty()) {
+  } else if (!paths.map_out.empty()) {
     throw UsageError("--map applies to import colmap only (build a map with viewseq map)");
   }
-  if (!odometry.empty() && !gps.empty()) throw UsageError("give --odometry or --gps, not both");
+  if (!paths.odometry.empty() && !paths.gps.empty()) {
+    throw UsageError("give --odometry or --gps, not both");
+  }
   if (kind == "tum" && !args.Has("camera")) {
     throw UsageError(
         "import tum needs --camera: the TUM RGB-D folders hold no intrinsics (freiburg3: "
         "pinhole:640x480:fx=535.4,fy=539.2,cx=320.1,cy=247.6)");
   }
-  const fs::path images = kind == "colmap" ? (args.Has("images") ? OptionalPath(args, "images")
-                                                                 : DefaultColmapImages(source))
-                                           : fs::path();
-  const std::vector<NamedPath> inputs = {
-      {source, "SOURCE"}, {odometry, "--odometry"}, {gps, "--gps"}, {images, "--images"}};
-  RefuseOutputOverInputs({out, "--out"}, inputs);
-  RefuseReplacingForeignFolder({out, "--out"}, OutputFolderKind::kDataset, args.Has("force"));
-  if (!map_out.empty()) {
-    RefuseSameOutputs({{out, "--out"}, {map_out, "--map"}});
-    RefuseOutputOverInputs({map_out, "--map"}, inputs);
-    RefuseReplacingForeignFolder({map_out, "--map"}, OutputFolderKind::kMap, args.Has("force"));
-  }
-
-  const Progress progress = MakeTerminalProgress();
   if (kind == "colmap") {
-    const ColmapImportReport report = ImportColmap(source, images, out, map_out, progress);
-    FinishTerminalProgress();
-    std::printf("import colmap: %d images, %d points -> %s\n", report.images, report.points,
-                out.string().c_str());
-    std::printf("  camera: %s\n", report.camera.c_str());
-    if (!map_out.empty()) std::printf("  map: %s\n", map_out.string().c_str());
-    return 0;
+    paths.images =
+        args.Has("images") ? OptionalPath(args, "images") : DefaultColmapImages(paths.source);
   }
+  return paths;
+}
+
+// The outputs may not overwrite an input, each other, or a folder of another kind (unless
+// --force). Throws UsageError.
+void RefuseImportOutputs(const ImportPaths& paths, bool force) {
+  const std::vector<NamedPath> inputs = {{paths.source, "SOURCE"},
+                                         {paths.odometry, "--odometry"},
+                                         {paths.gps, "--gps"},
+                                         {paths.images, "--images"}};
+  RefuseOutputOverInputs({paths.out, "--out"}, inputs);
+  RefuseReplacingForeignFolder({paths.out, "--out"}, OutputFolderKind::kDataset, force);
+  if (!paths.map_out.empty()) {
+    RefuseSameOutputs({{paths.out, "--out"}, {paths.map_out, "--map"}});
+    RefuseOutputOverInputs({paths.map_out, "--map"}, inputs);
+    RefuseReplacingForeignFolder({paths.map_out, "--map"}, OutputFolderKind::kMap, force);
+  }
+}
+
+int ImportColmapModel(const ImportPaths& paths, const Progress& progress) {
+  const ColmapImportReport report =
+      ImportColmap(paths.source, paths.images, paths.out, paths.map_out, progress);
+  FinishTerminalProgress();
+  std::printf("import colmap: %d images, %d points -> %s\n", report.images, report.points,
+              paths.out.string().c_str());
+  std::printf("  camera: %s\n", report.camera.c_str());
+  if (!paths.map_out.empty()) std::printf("  map: %s\n", paths.map_out.string().c_str());
+  return 0;
+}
+
+int ImportSequence(const Args& args, const ImportPaths& paths, const Progress& progress) {
   SequenceImportOptions o;
   o.name = args.GetOr("name", "");
   if (args.Has("camera")) o.camera = ParseOptionValue(args, "camera", "", Camera::Parse);
@@ -90,26 +114,34 @@ int RunImport(const Args& args) {
   o.start_time_s = args.GetDouble("start-time", 0);
   o.rate_hz = args.GetDouble("rate", 1);
   o.max_frames = static_cast<int>(args.GetInt("frames", 0));
-  o.odometry = odometry;
-  o.gps = gps;
+  o.odometry = paths.odometry;
+  o.gps = paths.gps;
   o.Check();
   ImportReport report;
-  if (kind == "images") {
-    report = ImportImageFolder(source, out, o, progress);
-  } else if (kind == "video") {
-    report = ImportVideo(source, out, o, progress);
-  } else if (kind == "euroc") {
-    report = ImportEuroc(source, out, o, progress);
+  if (paths.kind == "images") {
+    report = ImportImageFolder(paths.source, paths.out, o, progress);
+  } else if (paths.kind == "video") {
+    report = ImportVideo(paths.source, paths.out, o, progress);
+  } else if (paths.kind == "euroc") {
+    report = ImportEuroc(paths.source, paths.out, o, progress);
   } else {
-    report = ImportTumRgbd(source, out, o, progress);
+    report = ImportTumRgbd(paths.source, paths.out, o, progress);
   }
   FinishTerminalProgress();
-  std::printf("import %s: %d of %d frames -> %s\n", kind.c_str(), report.frames_written,
-              report.frames_seen, out.string().c_str());
+  std::printf("import %s: %d of %d frames -> %s\n", paths.kind.c_str(), report.frames_written,
+              report.frames_seen, paths.out.string().c_str());
   std::printf("  camera: %s\n", report.camera.c_str());
   std::printf("  odometry: %s, ground truth: %s\n", report.has_odometry ? "yes" : "no",
               report.has_groundtruth ? "yes" : "no");
   return 0;
+}
+
+int RunImport(const Args& args) {
+  const ImportPaths paths = ImportPathsFromArgs(args);
+  RefuseImportOutputs(paths, args.Has("force"));
+  const Progress progress = MakeTerminalProgress();
+  return paths.kind == "colmap" ? ImportColmapModel(paths, progress)
+                                : ImportSequence(args, paths, progress);
 }
 
 const CommandRegistrar kImport({
