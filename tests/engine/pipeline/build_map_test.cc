@@ -26,16 +26,14 @@ fs::path TempFolder(const std::string& name) {
   return folder;
 }
 
-// A short odometry run, small enough for a quick map: 12 frames of 256x128.
-const Dataset& SmallRun() {
-  static const Dataset dataset = [] {
-    testing::SimulatedRunOptions options;
-    options.camera = Camera::Equirectangular(256, 128);
-    options.frames = 12;
-    options.depth = false;
-    return testing::WriteSimulatedRun(TempFolder("run") / "dataset", options);
-  }();
-  return dataset;
+// A short odometry run written into `folder`, small enough for a quick map: 12 frames of
+// 256x128.
+Dataset SmallRun(const fs::path& folder) {
+  testing::SimulatedRunOptions options;
+  options.camera = Camera::Equirectangular(256, 128);
+  options.frames = 12;
+  options.depth = false;
+  return testing::WriteSimulatedRun(folder / "dataset", options);
 }
 
 TEST(BuildMap, ChoosesTheMethodByTheDataset) {
@@ -49,7 +47,6 @@ TEST(BuildMap, ChoosesTheMethodByTheDataset) {
   posed.frames[1].odometry = OdometrySample{1, 0.3, 0, 0};
   posed.frames[2].odometry = OdometrySample{2, 0.6, 0, 0};
   EXPECT_EQ(MapMethodFor(posed), MapMethod::kVisualOdometry);  // odometry wins
-  EXPECT_TRUE(SmallRun().HasOdometry());
 }
 
 // The studio fixed the camera at 1.2 m; the job takes it from the tree's mapping section, and
@@ -62,7 +59,9 @@ TEST(BuildMap, TheCameraHeightComesFromTheSettings) {
   const BuildMapSettings settings = BuildMapSettingsFor(tree, dir / "map");
   EXPECT_EQ(settings.method, MapMethod::kAuto);
   EXPECT_DOUBLE_EQ(settings.mapping.camera_height_m, 1.55);
-  const BuildMapResult result = BuildMap(SmallRun(), settings, Progress());
+  const Dataset run = SmallRun(dir);
+  ASSERT_TRUE(run.HasOdometry());
+  const BuildMapResult result = BuildMap(run, settings, Progress());
   EXPECT_EQ(result.method, MapMethod::kVisualOdometry);
   EXPECT_EQ(result.out, dir / "map");
   ASSERT_EQ(result.map.keyframes.size(), 12u);
@@ -86,7 +85,8 @@ TEST(BuildMap, CancelledOrRefusedBuildLeavesThePreviousMap) {
   tree.mapping.flow_points = false;
   BuildMapSettings settings = BuildMapSettingsFor(tree, dir / "map");
   settings.mapping.max_frames = 4;
-  BuildMap(SmallRun(), settings, Progress());
+  const Dataset run = SmallRun(dir);
+  BuildMap(run, settings, Progress());
   const std::string before = ReadFileToString(dir / "map" / "map.json");
 
   settings.mapping.max_frames = 0;
@@ -97,16 +97,17 @@ TEST(BuildMap, CancelledOrRefusedBuildLeavesThePreviousMap) {
         if (++reports == 3) token.Cancel();
       },
       token);
-  EXPECT_THROW(BuildMap(SmallRun(), settings, cancelling), CancelledError);
+  EXPECT_THROW(BuildMap(run, settings, cancelling), CancelledError);
   EXPECT_GE(reports, 3);
   EXPECT_EQ(ReadFileToString(dir / "map" / "map.json"), before);
   EXPECT_EQ(LoadMap(dir / "map").keyframes.size(), 4u);
-  int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1) << "a staging folder was left";
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_TRUE(e.path().filename() == "map" || e.path().filename() == "dataset")
+        << "left beside the map: " << e.path();
+  }
 
   settings.mapping.camera_height_m = -1;
-  EXPECT_THROW(BuildMap(SmallRun(), settings, Progress()), OptionsError);
+  EXPECT_THROW(BuildMap(run, settings, Progress()), OptionsError);
   EXPECT_EQ(ReadFileToString(dir / "map" / "map.json"), before);
   fs::remove_all(dir);
 }
