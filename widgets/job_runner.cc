@@ -6,8 +6,8 @@
 #include <QPointer>
 #include <QThread>
 #include <QtConcurrent>
-#include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <mutex>
 
 #include "engine/core/error.h"
@@ -68,17 +68,17 @@ struct JobRunner::State {
   double fraction = 0;
   std::string stage;
   std::atomic<bool> update_posted{false};
+  // Whether the work is still running on the worker (CancelAndWait waits on it).
+  std::mutex work_mutex;
+  std::condition_variable work_done;
+  bool work_running = false;
 };
 
-namespace {
-
-struct Outcome {
+struct JobRunner::Outcome {
   enum class Kind { kOk, kCancelled, kFailed } kind = Kind::kOk;
   std::function<void()> apply;
   QString message;
 };
-
-}  // namespace
 
 JobRunner::JobRunner(QObject* parent) : QObject(parent), state_(std::make_shared<State>()) {}
 
@@ -89,14 +89,10 @@ JobRunner::~JobRunner() {
   }
 }
 
-bool JobRunner::Start(const QString& name, Work work) {
-  if (state_->running) return false;
-  state_->running = true;
-  state_->name = name;
-  state_->token = CancellationToken();
+Progress JobRunner::ReportingProgress() {
   std::shared_ptr<State> state = state_;
   QPointer<JobRunner> self(this);
-  Progress progress(
+  return Progress(
       [state, self](double fraction, const std::string& stage) {
         {
           std::lock_guard<std::mutex> lock(state->mutex);
@@ -120,42 +116,68 @@ bool JobRunner::Start(const QString& name, Work work) {
             Qt::QueuedConnection);
       },
       state_->token);
+}
 
+JobRunner::Outcome JobRunner::RunWork(const Work& work, const Progress& progress) {
+  Outcome outcome;
+  try {
+    outcome.apply = work(progress);
+    if (progress.IsCancelled()) outcome = {Outcome::Kind::kCancelled, {}, {}};
+  } catch (const CancelledError&) {
+    outcome = {Outcome::Kind::kCancelled, {}, {}};
+  } catch (const std::exception& e) {
+    outcome = {Outcome::Kind::kFailed, {}, QString::fromStdString(e.what())};
+  } catch (...) {
+    outcome = {Outcome::Kind::kFailed, {}, QStringLiteral("unknown error")};
+  }
+  return outcome;
+}
+
+void JobRunner::Finish(const QString& name, Outcome outcome) {
+  state_->running = false;
+  if (outcome.kind == Outcome::Kind::kOk) {
+    try {
+      if (outcome.apply) outcome.apply();
+      LogInfo(name.toStdString() + ": done");
+      emit Succeeded(name);
+    } catch (const std::exception& e) {
+      LogError(name.toStdString() + ": " + e.what());
+      emit Failed(name, QString::fromStdString(e.what()));
+    }
+  } else if (outcome.kind == Outcome::Kind::kCancelled) {
+    LogWarning(name.toStdString() + ": cancelled");
+    emit Cancelled(name);
+  } else {
+    LogError(name.toStdString() + ": " + outcome.message.toStdString());
+    emit Failed(name, outcome.message);
+  }
+  emit Idle();
+}
+
+bool JobRunner::Start(const QString& name, Work work) {
+  if (state_->running) return false;
+  state_->running = true;
+  {
+    std::lock_guard<std::mutex> lock(state_->work_mutex);
+    state_->work_running = true;
+  }
+  state_->name = name;
+  state_->token = CancellationToken();
+  const Progress progress = ReportingProgress();
   auto* watcher = new QFutureWatcher<Outcome>(this);
   connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher, name] {
     Outcome outcome = watcher->result();
     watcher->deleteLater();
-    state_->running = false;
-    if (outcome.kind == Outcome::Kind::kOk) {
-      try {
-        if (outcome.apply) outcome.apply();
-        LogInfo(name.toStdString() + ": done");
-        emit Succeeded(name);
-      } catch (const std::exception& e) {
-        LogError(name.toStdString() + ": " + e.what());
-        emit Failed(name, QString::fromStdString(e.what()));
-      }
-    } else if (outcome.kind == Outcome::Kind::kCancelled) {
-      LogWarning(name.toStdString() + ": cancelled");
-      emit Cancelled(name);
-    } else {
-      LogError(name.toStdString() + ": " + outcome.message.toStdString());
-      emit Failed(name, outcome.message);
-    }
-    emit Idle();
+    Finish(name, std::move(outcome));
   });
-  watcher->setFuture(QtConcurrent::run([work = std::move(work), progress]() -> Outcome {
-    Outcome outcome;
-    try {
-      outcome.apply = work(progress);
-      if (progress.IsCancelled()) outcome = {Outcome::Kind::kCancelled, {}, {}};
-    } catch (const CancelledError&) {
-      outcome = {Outcome::Kind::kCancelled, {}, {}};
-    } catch (const std::exception& e) {
-      outcome = {Outcome::Kind::kFailed, {}, QString::fromStdString(e.what())};
-    } catch (...) {
-      outcome = {Outcome::Kind::kFailed, {}, QStringLiteral("unknown error")};
+  std::shared_ptr<State> state = state_;
+  watcher->setFuture(QtConcurrent::run([work = std::move(work), progress, state]() -> Outcome {
+    Outcome outcome = RunWork(work, progress);
+    {
+      std::lock_guard<std::mutex> lock(state->work_mutex);
+      state->work_running = false;
     }
+    state->work_done.notify_all();
     return outcome;
   }));
   LogInfo(name.toStdString() + ": started");
@@ -165,6 +187,13 @@ bool JobRunner::Start(const QString& name, Work work) {
 
 void JobRunner::Cancel() {
   if (state_->running) state_->token.Cancel();
+}
+
+void JobRunner::CancelAndWait() {
+  if (!state_->running) return;
+  state_->token.Cancel();
+  std::unique_lock<std::mutex> lock(state_->work_mutex);
+  state_->work_done.wait(lock, [this] { return !state_->work_running; });
 }
 
 bool JobRunner::IsRunning() const { return state_->running; }
@@ -177,22 +206,6 @@ void JobRunner::WaitForIdle() {
     QThread::msleep(5);
   }
   QCoreApplication::processEvents();
-}
-
-Progress ProgressOnBar(QProgressBar* bar, CancellationToken token) {
-  QPointer<QProgressBar> target(bar);
-  return Progress(
-      [target](double fraction, const std::string& stage) {
-        QMetaObject::invokeMethod(
-            target,
-            [target, fraction, stage] {
-              if (!target) return;
-              target->setValue(static_cast<int>(1000 * std::clamp(fraction, 0.0, 1.0)));
-              target->setFormat(StageText(stage) + " %p%");
-            },
-            Qt::QueuedConnection);
-      },
-      std::move(token));
 }
 
 }  // namespace viewseq::widgets

@@ -24,8 +24,11 @@
 #include <mutex>
 #include <optional>
 
+#include "engine/core/log.h"
 #include "engine/mapping/map_io.h"
+#include "engine/pipeline/pipeline_settings.h"
 #include "engine/pipeline/project_export.h"
+#include "engine/pipeline/train_recogniser.h"
 #include "engine/recognition/object_recognizer.h"
 #include "engine/recognition/training_set.h"
 #include "engine/route/placement.h"
@@ -124,24 +127,25 @@ std::shared_ptr<InspectionSession> LoadSession(const StudioProject& project,
                                                const Progress& progress) {
   auto s = std::make_shared<InspectionSession>();
   progress.Update(0.0, "loading the map");
-  s->map_dir = project.map;
-  s->map = LoadMap(project.map);
+  s->map_dir = project.io.map_dir;
+  s->map = LoadMap(project.io.map_dir);
   for (const MapPoint& p : s->map.points) s->points.push_back(p.point_in_world);
   progress.Update(0.3, "indexing map points");
   s->proposed = std::make_shared<ViewSynthesizer>(s->map);
   s->scaling = std::make_shared<ScalingSynthesizer>(s->map, s->proposed->shared_images());
   progress.Update(0.5, "loading keyframe images");
   s->proposed->images().LoadAll();
-  if (!project.world.empty()) {
+  if (!project.io.world.empty()) {
     progress.Update(0.8, "building the world");
-    s->renderer = std::make_shared<Renderer>(ResolveWorld(project.world));
+    s->renderer = std::make_shared<Renderer>(ResolveWorld(project.io.world));
   }
   fs::path model;
-  if (project.settings.contains("object_model") && project.settings["object_model"].is_string()) {
-    model = project.settings["object_model"].get<std::string>();
+  if (project.io.settings.contains("object_model") &&
+      project.io.settings["object_model"].is_string()) {
+    model = project.io.settings["object_model"].get<std::string>();
   } else {
     // The model an evaluation (or `viewseq demo`) left beside a route's views.
-    for (const auto& [name, views] : project.views_dirs) {
+    for (const auto& [name, views] : project.io.views_dirs) {
       if (fs::exists(views.parent_path() / "models" / "objects.svm")) {
         model = views.parent_path() / "models" / "objects.svm";
         break;
@@ -343,7 +347,7 @@ void MainWindow::AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QActi
         if (r.editable && r.vertices.size() >= 2) route = &r;
       }
     }
-    if (project.map.empty() || !route) {
+    if (project.io.map_dir.empty() || !route) {
       compare_note->setText(tr("Needs a map and a drawn route."));
       return;
     }
@@ -351,7 +355,7 @@ void MainWindow::AddCompareViews(InspectionDocks& docks, QMenu* jobs_menu, QActi
     std::shared_ptr<const InspectionSession> existing = session->Get();
     jobs()->Start(tr("Compare views"), [=](const Progress& progress) -> std::function<void()> {
       std::shared_ptr<const InspectionSession> s = existing;
-      if (!s || s->map_dir != project.map) s = LoadSession(project, progress.Sub(0, 0.3));
+      if (!s || s->map_dir != project.io.map_dir) s = LoadSession(project, progress.Sub(0, 0.3));
       std::vector<ComparisonLocation> locations;
       const std::shared_ptr<ComparedRoute> result = CompareRoute(*s, chosen, progress, &locations);
       return [=] {
@@ -483,6 +487,17 @@ void MainWindow::ConnectLabelling(InspectionDocks& docks) {
   });
   connect(labelling, &WindowLabelEditor::TrainingFinished, this,
           [this](bool, const QString& report) { statusBar()->showMessage(report, 10000); });
+  // The recogniser trains with the project's settings; a malformed tree keeps the last ones.
+  auto training_settings = [this, labelling] {
+    try {
+      labelling->SetTrainingOptions(RecogniserTrainingOptionsFor(
+          PipelineSettingsFromProject(project().io.settings, project().io.file.string()), {}));
+    } catch (const std::exception& e) {
+      LogWarning(std::string("window labelling keeps its training settings: ") + e.what());
+    }
+  };
+  connect(this, &MainWindow::ProjectChanged, labelling, training_settings);
+  training_settings();
 }
 
 }  // namespace viewseq::widgets

@@ -47,12 +47,13 @@ void MainWindow::ConnectJobs() {
 
 void MainWindow::Impl::StartSimulate(bool then_map) {
   const Scene scene = world ? *world : BuildCampusScene(1);
-  const fs::path out = project.dataset.empty() ? CampusCacheDir() / "dataset" : project.dataset;
+  const fs::path out =
+      project.io.dataset_dir.empty() ? CampusCacheDir() / "dataset" : project.io.dataset_dir;
   SimulationOptions sim;
   sim.camera = Camera::Equirectangular(options.campus_width, options.campus_width / 2);
   sim.max_frames = options.campus_frames;
   sim.write_depth = false;
-  const std::string world_name = project.world.empty() ? "campus" : project.world;
+  const std::string world_name = project.io.world.empty() ? "campus" : project.io.world;
   jobs->Start(tr("Simulate acquisition"),
               [this, scene, out, sim, then_map, world_name](const Progress& progress) {
                 SimulateAcquisition(scene, viewseq::SceneRoute(scene, "acquisition"),
@@ -60,9 +61,9 @@ void MainWindow::Impl::StartSimulate(bool then_map) {
                 Dataset result = ReadDataset(out);
                 return std::function<void()>([this, result, out, world_name, then_map] {
                   dataset = result;
-                  settings_dirty = settings_dirty || project.dataset != out || !campus_demo;
-                  project.dataset = out;
-                  if (project.world.empty()) project.world = world_name;
+                  settings_dirty = settings_dirty || project.io.dataset_dir != out || !campus_demo;
+                  project.io.dataset_dir = out;
+                  if (project.io.world.empty()) project.io.world = world_name;
                   RebuildScene(false);
                   if (then_map) QTimer::singleShot(0, self, [this] { StartBuildMap(); });
                 });
@@ -76,10 +77,11 @@ void MainWindow::Impl::StartBuildMap() {
   }
   const Dataset data = *dataset;
   const fs::path out =
-      project.map.empty()
-          ? (project.dataset.empty() ? CampusCacheDir() : project.dataset.parent_path()) /
+      project.io.map_dir.empty()
+          ? (project.io.dataset_dir.empty() ? CampusCacheDir()
+                                            : project.io.dataset_dir.parent_path()) /
                 (data.name.empty() ? std::string("map") : data.name + "-map")
-          : project.map;
+          : project.io.map_dir;
   // About twenty views of the growing map per run, drawn on the GUI thread.
   MappingObserver observer;
   observer.every_frames = std::max(1, static_cast<int>(data.frames.size()) / 20);
@@ -88,26 +90,28 @@ void MainWindow::Impl::StartBuildMap() {
     QMetaObject::invokeMethod(
         self, [this, shared] { ShowLiveMap(*shared); }, Qt::QueuedConnection);
   };
-  jobs->Start(tr("Build map"), [this, data, out, observer](const Progress& progress) {
-    MappingReport report;
-    Map result;
-    if (data.HasOdometry() || data.per_frame_cameras.empty()) {
-      MappingOptions mapping;
-      mapping.camera_height_m = 1.2;
-      result = BuildMapFromSequence(data, mapping, progress, &report, observer);
-    } else {
-      result = BuildPosedMap(data, PosedMapOptions(), progress, &report);
-    }
-    progress.ThrowIfCancelled();
-    SaveMap(result, out);
-    return std::function<void()>([this, result, out] {
-      map = result;
-      live_map.reset();
-      settings_dirty = settings_dirty || project.map != out || !campus_demo;
-      project.map = out;
-      RebuildScene(false);
-    });
-  });
+  // The policy (visual odometry or posed maps, the camera height) is the engine's Build map
+  // job with the project's settings.
+  BuildMapSettings settings;
+  try {
+    settings = BuildMapSettingsFor(
+        PipelineSettingsFromProject(project.io.settings, project.io.file.string()), out);
+  } catch (const std::exception& e) {
+    ShowError(tr("Build map"), QString::fromStdString(e.what()));
+    return;
+  }
+  jobs->Run(
+      tr("Build map"),
+      [data, settings, observer](const Progress& progress) {
+        return BuildMap(data, settings, progress, observer);
+      },
+      [this](BuildMapResult result) {
+        map = std::move(result.map);
+        live_map.reset();
+        settings_dirty = settings_dirty || project.io.map_dir != result.out || !campus_demo;
+        project.io.map_dir = result.out;
+        RebuildScene(false);
+      });
 }
 
 void MainWindow::Impl::ShowLiveMap(const Map& partial) {
