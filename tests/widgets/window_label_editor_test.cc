@@ -8,14 +8,13 @@
 #include <QTest>
 #include <QUndoStack>
 #include <filesystem>
-#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
 #include "engine/core/error.h"
-#include "engine/core/rng.h"
 #include "engine/recognition/training_set.h"
+#include "tests/labelled_photographs.h"
 #include "tests/widgets/inspection_test_util.h"
 #include "widgets/view_comparison_canvas.h"
 
@@ -136,32 +135,7 @@ class WindowLabelEditorTest : public QObject {
 
   void TrainingRunsAsAJobAndReports() {
     const auto folder = TempFolder("train");
-    // Two photographs whose windows are clearly separable: sky above, trees, road below.
-    WindowLabelFile file;
-    file.grid = WindowGrid(120, 80, 20);
-    Rng rng = MakeRng(7);
-    std::uniform_int_distribution<int> noise(-12, 12);
-    for (int k = 0; k < 2; ++k) {
-      cv::Mat image(80, 120, CV_8UC3);
-      for (int y = 0; y < 80; ++y) {
-        for (int x = 0; x < 120; ++x) {
-          cv::Vec3b c = y < 20 ? cv::Vec3b(230, 180, 120)
-                               : (y < 60 ? cv::Vec3b(40, 150, 50) : cv::Vec3b(120, 120, 120));
-          for (int ch = 0; ch < 3; ++ch) c[ch] = cv::saturate_cast<uchar>(c[ch] + noise(rng));
-          image.at<cv::Vec3b>(y, x) = c;
-        }
-      }
-      std::vector<ObjectClass> labels;
-      for (int w = 0; w < file.grid.count(); ++w) {
-        const int row = file.grid.RowOf(w);
-        labels.push_back(row == 0 ? ObjectClass::kSky
-                                  : (row < 3 ? ObjectClass::kTree : ObjectClass::kUniform));
-      }
-      const std::string name = "img" + std::to_string(k) + ".png";
-      QVERIFY(cv::imwrite((folder / name).string(), image));
-      file.images[name] = labels;
-    }
-    file.Write(folder / "labels.json");
+    test::WriteLabelledPhotographs(folder);
     // The editor runs the engine's training job (engine/pipeline/train_recogniser.h, tested
     // there) through its JobRunner: the report arrives on the GUI thread, the model is saved.
     WindowLabelEditor editor;

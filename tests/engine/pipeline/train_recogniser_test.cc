@@ -4,53 +4,19 @@
 #include "engine/pipeline/train_recogniser.h"
 
 #include <filesystem>
-#include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
 #include "engine/core/error.h"
-#include "engine/core/rng.h"
 #include "engine/recognition/training_set.h"
+#include "tests/labelled_photographs.h"
 
 namespace viewseq {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Two photographs whose windows are clearly separable (sky above, trees, road below) and
-// their window-label file; returns the file.
-fs::path WriteLabelledPhotographs(const fs::path& folder) {
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  WindowLabelFile file;
-  file.grid = WindowGrid(120, 80, 20);
-  Rng rng = MakeRng(7);
-  std::uniform_int_distribution<int> noise(-12, 12);
-  for (int k = 0; k < 2; ++k) {
-    cv::Mat image(80, 120, CV_8UC3);
-    for (int y = 0; y < 80; ++y) {
-      for (int x = 0; x < 120; ++x) {
-        cv::Vec3b c = y < 20 ? cv::Vec3b(230, 180, 120)
-                             : (y < 60 ? cv::Vec3b(40, 150, 50) : cv::Vec3b(120, 120, 120));
-        for (int ch = 0; ch < 3; ++ch) c[ch] = cv::saturate_cast<uchar>(c[ch] + noise(rng));
-        image.at<cv::Vec3b>(y, x) = c;
-      }
-    }
-    std::vector<ObjectClass> labels;
-    for (int w = 0; w < file.grid.count(); ++w) {
-      const int row = file.grid.RowOf(w);
-      labels.push_back(row == 0 ? ObjectClass::kSky
-                                : (row < 3 ? ObjectClass::kTree : ObjectClass::kUniform));
-    }
-    const std::string name = "img" + std::to_string(k) + ".png";
-    EXPECT_TRUE(cv::imwrite((folder / name).string(), image));
-    file.images[name] = labels;
-  }
-  file.Write(folder / "labels.json");
-  return folder / "labels.json";
-}
 
 fs::path TempFolder(const std::string& name) {
   return fs::temp_directory_path() /
@@ -59,7 +25,7 @@ fs::path TempFolder(const std::string& name) {
 
 TEST(TrainRecogniser, ReportsPerClassAccuracyAndSavesTheModel) {
   const fs::path folder = TempFolder("report");
-  const fs::path labels = WriteLabelledPhotographs(folder);
+  const fs::path labels = test::WriteLabelledPhotographs(folder);
   PipelineSettings tree;
   tree.recognizer.svm.cross_validate = false;
   const RecogniserTrainingOptions options =
@@ -107,7 +73,7 @@ TEST(TrainRecogniser, ReportsPerClassAccuracyAndSavesTheModel) {
 
 TEST(TrainRecogniser, RefusesOneClassNoFileAndBadOptionsAndWritesNothing) {
   const fs::path folder = TempFolder("refuse");
-  const fs::path labels = WriteLabelledPhotographs(folder);
+  const fs::path labels = test::WriteLabelledPhotographs(folder);
   WindowLabelFile one = WindowLabelFile::Read(labels);
   for (auto& [name, classes] : one.images) classes.assign(classes.size(), ObjectClass::kTree);
   one.Write(folder / "one.json");
