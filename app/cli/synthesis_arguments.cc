@@ -22,6 +22,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("no-ground-source-nearest")) o.ground_source_nearest = false;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
+  o.angle_source_reach = args.GetDouble("angle-reach", o.angle_source_reach);
   o.sky_visibility_margin_px =
       static_cast<int>(args.GetInt("sky-margin", o.sky_visibility_margin_px));
   if (args.Has("sky-5deg")) {
@@ -42,7 +43,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
 
 std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
   const std::vector<OptionSpec> rules = {
-      {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "nearest"},
+      {"source", "RULE", "keyframe of a window: nearest (to the patch) or angle", "angle"},
       {"sky-5deg", "",
        "empty windows above the horizon by the 5-degree rule, not the nearest panorama", ""},
       {"sky-fewest-points", "",
@@ -80,6 +81,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "a ground patch no keyframe sees clear: rotation only from the 5-degree keyframe, as "
        "empty windows below the horizon",
        ""},
+      {"angle-reach", "X",
+       "angle rule: keyframes farther from a patch than X times the view's distance to it rank "
+       "after the nearer ones (0: off)",
+       "0"},
       {"no-ground-source-nearest", "",
        "a ground patch takes the keyframe closest in direction, not the one nearest to it", ""},
       {"second-sources", "N",

@@ -147,6 +147,7 @@ void Fields(V& v, SynthesisOptions& o) {
   v("line_of_sight_fewest", o.line_of_sight_fewest);
   v("occluded_ground_nearby", o.occluded_ground_nearby);
   v("ground_source_nearest", o.ground_source_nearest);
+  v("angle_source_reach", o.angle_source_reach);
   v("plane_fit_min_points", o.plane_fit_min_points);
   v("neighbour_depth_min", o.neighbour_depth_min);
   v("neighbour_bracket_reach", o.neighbour_bracket_reach);

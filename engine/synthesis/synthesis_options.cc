@@ -44,6 +44,9 @@ void SynthesisOptions::Check() const {
               "must not be negative (0 = off)");
   CheckOption(sky_visibility_margin_px >= 0 && sky_visibility_margin_px <= 1024,
               "sky_visibility_margin_px", "must be in [0, 1024]");
+  CheckFinite(angle_source_reach, "angle_source_reach");
+  CheckOption(angle_source_reach == 0 || angle_source_reach >= 1, "angle_source_reach",
+              "must be 0 (off) or at least 1");
   CheckFinite(sky_lift_max_deg, "sky_lift_max_deg");
   CheckOption(sky_lift_max_deg >= 0 && sky_lift_max_deg <= 80, "sky_lift_max_deg",
               "must be in [0, 80] (0 = off)");
@@ -73,6 +76,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.line_of_sight_fewest = ours.line_of_sight_fewest;
     o.occluded_ground_nearby = ours.occluded_ground_nearby;
     o.ground_source_nearest = ours.ground_source_nearest;
+    o.angle_source_reach = ours.angle_source_reach;
     o.sky_from_nearest_panorama = ours.sky_from_nearest_panorama;
     o.sky_visibility_candidates = ours.sky_visibility_candidates;
     o.sky_fewest_points = ours.sky_fewest_points;
@@ -93,7 +97,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.line_of_sight_candidates = 0;
   o.line_of_sight_fewest = false;
   o.occluded_ground_nearby = false;
-  o.ground_source_nearest = false;
+  o.ground_source_nearest = false;  // the nearest rule makes it moot
+  o.angle_source_reach = 0;
   o.sky_from_nearest_panorama = false;
   o.sky_visibility_candidates = 0;
   o.sky_fewest_points = false;
@@ -133,6 +138,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"line_of_sight_fewest", o.line_of_sight_fewest},
           {"occluded_ground_nearby", o.occluded_ground_nearby},
           {"ground_source_nearest", o.ground_source_nearest},
+          {"angle_source_reach", o.angle_source_reach},
           {"sky_from_nearest_panorama", o.sky_from_nearest_panorama},
           {"sky_visibility_candidates", o.sky_visibility_candidates},
           {"sky_fewest_points", o.sky_fewest_points},

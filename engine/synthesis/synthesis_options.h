@@ -60,6 +60,12 @@ struct SynthesisOptions {
   // docs/modules/synthesis.md, "The fifth round": +8.7 points of Table I's highest-score rate
   // over seeds 1-5).
   bool ground_source_nearest = true;
+  // With the angle rule: a keyframe farther from the patch than angle_source_reach times the
+  // view's own distance to it ranks after every keyframe within that reach (those beyond by
+  // distance), so that a keyframe far behind the view on nearly the same ray, which sees the
+  // patch small and behind everything between, is not taken while a nearer one sees it.
+  // 0 turns it off.
+  double angle_source_reach = 0;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a
@@ -93,9 +99,7 @@ struct SynthesisOptions {
   int mapping_grid_px = 8;
   // Colour of unfilled pixels (BGR).
   int unfilled_gray = 0;
-  // The paper's rule, the default again since the fifth round (docs/modules/synthesis.md:
-  // +19 points of Table I's highest-score rate over seeds 1-5 against the angle rule).
-  SourceChoice source_choice = SourceChoice::kNearest;
+  SourceChoice source_choice = SourceChoice::kAngle;
   // Windows without points above the horizon (world z up) are copied, rotation only, from
   // the equirectangular keyframe nearest to the viewpoint (a panorama sees every direction)
   // instead of the nearest keyframe whose own axis is within sky_max_angle_deg.

@@ -733,10 +733,14 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
                                               normal.dot(rays[4]) / distance);
     const bool by_distance = options_.source_choice == SourceChoice::kNearest ||
                              (options_.ground_source_nearest && (patch_on_ground || ground));
+    const double reach =
+        options_.angle_source_reach * (patch_in_world[4] - world_from_cam.translation).norm();
     for (std::size_t k = 0; k < keyframe_count; ++k) {
       distance2[k] = (geometry[k].centre - patch_in_world[4]).squaredNorm();
       if (by_distance) {
         score[k] = distance2[k];
+      } else if (reach > 0 && distance2[k] > reach * reach) {
+        score[k] = 2.0 + std::sqrt(distance2[k]);  // after every keyframe within the reach
       } else {
         // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
         score[k] = 1.0 - view_ray.dot((patch_in_world[4] - geometry[k].centre).normalized());

@@ -135,7 +135,7 @@ class WindowLabelEditorTest : public QObject {
 
   void TrainingRunsAsAJobAndReports() {
     const auto folder = TempFolder("train");
-    test::WriteLabelledPhotographs(folder);
+    const auto label_file = test::WriteLabelledPhotographs(folder);
     // The editor runs the engine's training job (engine/pipeline/train_recogniser.h, tested
     // there) through its JobRunner: the report arrives on the GUI thread, the model is saved.
     WindowLabelEditor editor;
@@ -144,7 +144,7 @@ class WindowLabelEditorTest : public QObject {
     editor.SetTrainingOptions(options);
     QSignalSpy finished(&editor, &WindowLabelEditor::TrainingFinished);
     const QString model = QString::fromStdString((folder / "object_model.svm").string());
-    editor.StartTraining({QString::fromStdString((folder / "labels.json").string())}, model);
+    editor.StartTraining({QString::fromStdString(label_file.string())}, model);
     QVERIFY(finished.wait(20000));
     QVERIFY(finished.at(0).at(0).toBool());
     const QString report = finished.at(0).at(1).toString();
@@ -152,7 +152,7 @@ class WindowLabelEditorTest : public QObject {
     QVERIFY2(report.contains("tree: 6, 6, 100.0 %"), qPrintable(report));
     QVERIFY(std::filesystem::exists(folder / "object_model.svm"));
     // A file of one class only fails with the engine's message; nothing is written.
-    WindowLabelFile one = file;
+    WindowLabelFile one = WindowLabelFile::Read(label_file);
     for (auto& [name, labels] : one.images) labels.assign(labels.size(), ObjectClass::kTree);
     one.Write(folder / "one.json");
     editor.StartTraining({QString::fromStdString((folder / "one.json").string())},

@@ -115,7 +115,8 @@ TEST(PipelineSettings, ViewOptionsComeFromTheViewsAndTheMethod) {
   const SynthesisOptions ours = ViewSynthesisOptions(s);
   EXPECT_EQ(ours.camera.width(), 200);
   EXPECT_EQ(ours.window_px, 16);
-  EXPECT_EQ(ours.source_choice, SourceChoice::kNearest);
+  EXPECT_EQ(ours.source_choice, SourceChoice::kAngle);
+  EXPECT_TRUE(ours.ground_source_nearest);
   EXPECT_EQ(ours.window_depth, WindowDepth::kFrontSurface);
   EXPECT_GT(ours.line_of_sight_candidates, 0);
   s.synthesis_method = SynthesisMethod::kPaper;
