@@ -84,7 +84,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"angle-reach", "X",
        "angle rule: keyframes farther from a patch than X times the view's distance to it rank "
        "after the nearer ones (0: off)",
-       "0"},
+       "2"},
       {"no-ground-source-nearest", "",
        "a ground patch takes the keyframe closest in direction, not the one nearest to it", ""},
       {"second-sources", "N",

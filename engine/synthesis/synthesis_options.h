@@ -64,8 +64,9 @@ struct SynthesisOptions {
   // view's own distance to it ranks after every keyframe within that reach (those beyond by
   // distance), so that a keyframe far behind the view on nearly the same ray, which sees the
   // patch small and behind everything between, is not taken while a nearer one sees it.
-  // 0 turns it off.
-  double angle_source_reach = 0;
+  // 0 turns it off (docs/modules/synthesis.md, "The fifth round": 2 gives Table I 78.3
+  // against 62.7 over seeds 1-5).
+  double angle_source_reach = 2;
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a

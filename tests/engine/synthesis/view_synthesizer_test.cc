@@ -316,6 +316,35 @@ TEST(ViewSynthesizer, SourceChoiceNearestOrClosestInDirection) {
   EXPECT_EQ(SourceChoiceFromName("nearest"), SourceChoice::kNearest);
 }
 
+TEST(ViewSynthesizer, AngleRuleSkipsKeyframesBeyondTheReach) {
+  // The plane of SourceChoiceNearestOrClosestInDirection, 10 m ahead, seen by a keyframe
+  // 6 m to the side and 5 m ahead and by one 40 m behind the view on its axis (closest in
+  // direction, four times the view's distance from the patches). The angle rule takes the one
+  // behind; with a reach of 2 it ranks after the one beside, which every window takes.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  const PlaneMap scene =
+      MakePlaneMap({{equirect, Pose(6, 0, 5, 0)}, {equirect, Pose(0, 0, -40, 0)}}, 4000);
+  SynthesisOptions options = SmallOptions();
+  options.source_choice = SourceChoice::kAngle;
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  int windows[2] = {0, 0}, from_side[2] = {0, 0};
+  for (int within = 0; within < 2; ++within) {
+    options.angle_source_reach = within == 1 ? 2.0 : 0.0;
+    const GeneratedView view = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      if (w.rule != FillRule::kHomography) continue;
+      ++windows[within];
+      from_side[within] += w.source_keyframe == 0 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(windows[0], 200);
+  EXPECT_EQ(windows[1], windows[0]);
+  EXPECT_EQ(from_side[0], 0) << "without the reach, from behind";
+  EXPECT_EQ(from_side[1], windows[1]) << "within the reach, from the side";
+  options.angle_source_reach = 0.5;
+  EXPECT_THROW(options.Check(), OptionsError);
+}
+
 TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   // World z up: the textured plane z = kPlaneZ is the ground under cameras at z = 11.5 that
   // look down 60 degrees. The map has no points, so without the ground plane every window
@@ -368,6 +397,11 @@ TEST(ViewSynthesizer, PlanesStandOnTheGround) {
   SynthesisOptions options = SmallOptions();
   options.ground_height_m = kPlaneZ;
   options.ground_under_planes = false;
+  // The sources by direction, as this test was written: the nearest panorama (the default for
+  // ground patches) stands 1.5 m above patches it sees 40-70 degrees off its axis, where the
+  // 8-pixel grid interpolates the sampling position within 0.11 px, not 0.05
+  // (GroundPatchesFromTheNearestKeyframe tests that choice).
+  options.ground_source_nearest = false;
   const Rigid3d target = down(1.5, 0.5);
   const cv::Mat actual = RenderScene(options.camera, target, true);
   const GeneratedView planes = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
