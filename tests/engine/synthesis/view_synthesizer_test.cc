@@ -529,6 +529,7 @@ TEST(ViewSynthesizer, GroundPatchesFromTheNearestKeyframe) {
   SynthesisOptions options = SmallOptions();
   options.ground_height_m = kPlaneZ;
   options.source_choice = SourceChoice::kAngle;
+  options.angle_source_reach = 0;  // which would also pass over the one behind
   const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(1.5, 0.5, h), 0.0, DegToRad(-40));
   const cv::Mat actual = RenderScene(options.camera, target, true);
   int ground_patches[2] = {0, 0}, from_beside[2] = {0, 0};
