@@ -37,6 +37,8 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   o.neighbour_depth_min = static_cast<int>(args.GetInt("neighbour-depth", o.neighbour_depth_min));
   o.line_of_sight_candidates =
       static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
+  o.line_of_sight_nearest =
+      static_cast<int>(args.GetInt("line-of-sight-nearest", o.line_of_sight_nearest));
   o.second_source_candidates =
       static_cast<int>(args.GetInt("second-sources", o.second_source_candidates));
 }
@@ -73,6 +75,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
+      {"line-of-sight-nearest", "N",
+       "no keyframe of the rule with a clear line of sight: the N nearest to the patch are tried "
+       "too (0: off)",
+       "16"},
       {"no-line-of-sight-fewest", "",
        "no keyframe with a clear line of sight: the rule's first, not the one with the fewest map "
        "points in the way",

@@ -42,6 +42,8 @@ void SynthesisOptions::Check() const {
               "neighbour_bracket_reach", "must be in [0, 64] (0 = off)");
   CheckOption(line_of_sight_candidates >= 0, "line_of_sight_candidates",
               "must not be negative (0 = off)");
+  CheckOption(line_of_sight_nearest >= 0, "line_of_sight_nearest",
+              "must not be negative (0 = off)");
   CheckOption(sky_visibility_margin_px >= 0 && sky_visibility_margin_px <= 1024,
               "sky_visibility_margin_px", "must be in [0, 1024]");
   CheckFinite(angle_source_reach, "angle_source_reach");
@@ -74,6 +76,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.window_depth = ours.window_depth;
     o.line_of_sight_candidates = ours.line_of_sight_candidates;
     o.line_of_sight_fewest = ours.line_of_sight_fewest;
+    o.line_of_sight_nearest = ours.line_of_sight_nearest;
     o.occluded_ground_nearby = ours.occluded_ground_nearby;
     o.ground_source_nearest = ours.ground_source_nearest;
     o.angle_source_reach = ours.angle_source_reach;
@@ -96,6 +99,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.window_depth = WindowDepth::kMean;
   o.line_of_sight_candidates = 0;
   o.line_of_sight_fewest = false;
+  o.line_of_sight_nearest = 0;
   o.occluded_ground_nearby = false;
   o.ground_source_nearest = false;  // the nearest rule makes it moot
   o.angle_source_reach = 0;
@@ -136,6 +140,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"source_choice", o.source_choice == SourceChoice::kNearest ? "nearest" : "angle"},
           {"line_of_sight_candidates", o.line_of_sight_candidates},
           {"line_of_sight_fewest", o.line_of_sight_fewest},
+          {"line_of_sight_nearest", o.line_of_sight_nearest},
           {"occluded_ground_nearby", o.occluded_ground_nearby},
           {"ground_source_nearest", o.ground_source_nearest},
           {"angle_source_reach", o.angle_source_reach},

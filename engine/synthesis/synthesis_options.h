@@ -46,6 +46,12 @@ struct SynthesisOptions {
   // least occluded of the keyframes that see the patch (docs/modules/synthesis.md, "The
   // fourth round": +4.6 points of highest-score rate over five seeds of the study).
   bool line_of_sight_fewest = true;
+  // With line_of_sight_candidates: when no candidate of the rule is clear, the
+  // line_of_sight_nearest keyframes nearest to the patch (that see all of it) are tried as
+  // well, the first clear one (or one with fewer points in the way) taken: from far along the
+  // view's ray every keyframe may look through the same tree row, while one beside the patch
+  // sees it free (docs/modules/synthesis.md, "The sixth round"). 0 turns it off.
+  int line_of_sight_nearest = 16;
   // With line_of_sight_candidates: a window whose patch lies on the ground (its front points,
   // or the ground of a plane standing on it at the window's centre) and that no candidate
   // sees clear is filled as the empty windows below the horizon are, rotation only from the

@@ -585,7 +585,7 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
 
   view.windows.resize(rects.size());
   std::vector<double> distance2(keyframe_count), score(keyframe_count);
-  std::vector<int> order;
+  std::vector<int> order, nearest_order;
   for (std::size_t w = 0; w < rects.size(); ++w) {
     WindowRecord& record = view.windows[w];
     record.rect = rects[w];
@@ -763,20 +763,20 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
       int tried = 0;
       // Points in the way of the chosen candidate (without the fewest rule 1 means some).
       int fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
+      // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit.
+      auto points_in_the_way = [&](int k, int limit) {
+        const double reach = (patch_in_world[4] - geometry[k].centre).norm();
+        if (reach * options_.line_of_sight_fraction <= 0.5) return 0;
+        const Frustum line = PyramidTo(geometry[k].centre, patch_in_world, patch_in_world[4], 0.5,
+                                       options_.line_of_sight_fraction * reach);
+        return index_.CountInside(line, limit);
+      };
       for (int k : order) {
         if (tried >= options_.line_of_sight_candidates) break;
         if (!sees(k, true)) continue;
         if (chosen < 0) chosen = k;
         ++tried;
-        const double reach = (patch_in_world[4] - geometry[k].centre).norm();
-        if (reach * options_.line_of_sight_fraction <= 0.5) {
-          chosen = k;
-          fewest = 0;
-          break;
-        }
-        const Frustum line = PyramidTo(geometry[k].centre, patch_in_world, patch_in_world[4], 0.5,
-                                       options_.line_of_sight_fraction * reach);
-        const int in_the_way = index_.CountInside(line, options_.line_of_sight_fewest ? fewest : 1);
+        const int in_the_way = points_in_the_way(k, options_.line_of_sight_fewest ? fewest : 1);
         if (in_the_way == 0) {
           chosen = k;
           fewest = 0;
@@ -785,6 +785,26 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
         if (options_.line_of_sight_fewest && in_the_way < fewest) {
           chosen = k;
           fewest = in_the_way;
+        }
+      }
+      // line_of_sight_nearest: none of the rule's candidates is clear; the keyframes nearest
+      // to the patch may see it from beside whatever stands in front of it along the ray.
+      if (chosen >= 0 && fewest > 0 && options_.line_of_sight_nearest > 0) {
+        nearest_order.resize(keyframe_count);
+        for (std::size_t k = 0; k < keyframe_count; ++k) nearest_order[k] = static_cast<int>(k);
+        std::sort(nearest_order.begin(), nearest_order.end(),
+                  [&](int a, int b) { return distance2[a] < distance2[b]; });
+        int nearest_tried = 0;
+        for (int k : nearest_order) {
+          if (nearest_tried >= options_.line_of_sight_nearest) break;
+          if (!sees(k, true)) continue;
+          ++nearest_tried;
+          const int in_the_way = points_in_the_way(k, fewest);
+          if (in_the_way < fewest) {
+            chosen = k;
+            fewest = in_the_way;
+            if (fewest == 0) break;
+          }
         }
       }
       if (chosen >= 0) record.line_of_sight_points = std::min(fewest, kLineOfSightCountLimit);

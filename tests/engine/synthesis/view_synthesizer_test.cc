@@ -345,6 +345,47 @@ TEST(ViewSynthesizer, AngleRuleSkipsKeyframesBeyondTheReach) {
   EXPECT_THROW(options.Check(), OptionsError);
 }
 
+TEST(ViewSynthesizer, BlockedLinesOfSightTryTheKeyframesNearestThePatch) {
+  // The plane 10 m ahead, seen by a keyframe 3 m behind the view on its axis (the angle
+  // rule's choice) and by one 6 m to the side and 5 m ahead. A wall of map points 1.5 m in
+  // front of the one behind (behind the view, out of its sight) crosses every line from it
+  // to the plane. With the rule's first candidate only, the blocked keyframe stands; with
+  // line_of_sight_nearest the one beside the patches, whose lines are clear, is taken.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  PlaneMap scene =
+      MakePlaneMap({{equirect, Pose(0, 0, -3, 0)}, {equirect, Pose(6, 0, 5, 0)}}, 4000);
+  for (double x = -1.2; x <= 1.2; x += 0.02) {  // the lines cross it within 0.85 m of the axis
+    for (double y = -1.2; y <= 1.2; y += 0.02) {
+      MapPoint p;
+      p.point_in_world = Eigen::Vector3d(x, y, -1.5);
+      scene.map.points.push_back(p);
+    }
+  }
+  SynthesisOptions options = SmallOptions();
+  options.source_choice = SourceChoice::kAngle;
+  options.line_of_sight_candidates = 1;
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  int windows[2] = {0, 0}, from_side[2] = {0, 0}, blocked[2] = {0, 0};
+  for (int nearest = 0; nearest < 2; ++nearest) {
+    options.line_of_sight_nearest = nearest == 1 ? 16 : 0;
+    const GeneratedView view = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      if (w.rule != FillRule::kHomography) continue;
+      ++windows[nearest];
+      from_side[nearest] += w.source_keyframe == 1 ? 1 : 0;
+      blocked[nearest] += w.line_of_sight_points > 0 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(windows[0], 200);
+  EXPECT_EQ(windows[1], windows[0]);
+  EXPECT_EQ(from_side[0], 0) << "the rule's first candidate, behind the wall";
+  EXPECT_EQ(blocked[0], windows[0]);
+  EXPECT_EQ(from_side[1], windows[1]) << "the keyframe beside the patches";
+  EXPECT_EQ(blocked[1], 0);
+  options.line_of_sight_nearest = -1;
+  EXPECT_THROW(options.Check(), OptionsError);
+}
+
 TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   // World z up: the textured plane z = kPlaneZ is the ground under cameras at z = 11.5 that
   // look down 60 degrees. The map has no points, so without the ground plane every window
