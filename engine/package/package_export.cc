@@ -97,6 +97,7 @@ RoutePackageManifest ManifestOf(const TrainedRoute& t) {
   m.generator = t.generator;
   m.route_name = t.route.name;
   m.route_polyline = t.route.vertices;
+  m.placement_spacing_m = t.placement_spacing_m;
   m.camera = t.camera;
   m.window_grid = {grid.image_width, grid.image_height, grid.cols(),
                    grid.rows(),      grid.window_px,    grid.window_px};

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct TrainedRoute {
   // views[l]: the training views of location l (CV_8UC3, camera size), in route order.
   std::vector<std::vector<cv::Mat>> views;
   std::string view_method = "proposed";
+  std::optional<double> placement_spacing_m;  // the spacing the locations were placed at
   std::string source_map_id;
   nlohmann::json evaluation;          // figures of the training run, or null
   std::string generator = "viewseq";  // "viewseq 0.1.0"

@@ -142,6 +142,7 @@ json ManifestToJson(const RoutePackageManifest& m) {
   json polyline = json::array();
   for (const Eigen::Vector2d& p : m.route_polyline) polyline.push_back({p.x(), p.y()});
   j["route"] = {{"name", m.route_name}, {"polyline_xy_m", polyline}};
+  if (m.placement_spacing_m) j["route"]["placement_spacing_m"] = *m.placement_spacing_m;
   json locations = json::array();
   for (const PackageLocation& l : m.locations) {
     const Eigen::Quaterniond& q = l.world_from_cam.rotation;
@@ -228,6 +229,13 @@ RoutePackageManifest ManifestFromJson(const json& j, const std::string& source) 
     const JsonView p = polyline.At(i);
     if (!p.IsArray() || p.size() != 2) p.Fail("must be an [x, y] pair");
     m.route_polyline.emplace_back(p.DoubleAt(0), p.DoubleAt(1));
+  }
+  if (route.Has("placement_spacing_m")) {
+    const double spacing = route.Double("placement_spacing_m");
+    if (!(spacing > 0) || !std::isfinite(spacing)) {
+      route.Fail("placement_spacing_m", "must be a positive number of metres");
+    }
+    m.placement_spacing_m = spacing;
   }
   const JsonView locations = f.Array("locations");
   if (locations.size() == 0) f.Fail("locations", "a package needs at least one location");

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,7 +28,7 @@ inline constexpr std::string_view kRoutePackageFormatName = "viewseq-route";
 // Versioning rule: readers accept every package of their major version (minor versions only
 // add optional fields, which older readers ignore) and refuse any other major version.
 inline constexpr int kRoutePackageVersionMajor = 1;
-inline constexpr int kRoutePackageVersionMinor = 1;
+inline constexpr int kRoutePackageVersionMinor = 2;
 inline constexpr std::string_view kRoutePackageManifestName = "manifest.json";
 inline constexpr std::string_view kRoutePackageReadmeName = "README.txt";
 
@@ -77,6 +78,9 @@ struct RoutePackageManifest {
   std::string generator;    // "viewseq 0.1.0"
   std::string route_name;
   std::vector<Eigen::Vector2d> route_polyline;  // vertices in map x, y (metres)
+  // The spacing the locations were placed at along the route (metres); absent in packages
+  // before 1.2.
+  std::optional<double> placement_spacing_m;
   std::vector<PackageLocation> locations;
   Camera camera;  // the pinhole camera of the views and of navigation-phase inputs
   PackageWindowGrid window_grid;

@@ -133,6 +133,7 @@ TrainedRoute ReuseTrainedModels(const Route& route, const ExperimentOptions& exp
     trained.views.push_back(ReadViews(views_dir / method_name / l.id));
   }
   trained.view_method = method_name;
+  trained.placement_spacing_m = experiment.placement.spacing_m;
   trained.evaluation = EvaluationBeside(root, method_name);
   return trained;
 }

@@ -22,6 +22,7 @@ TrainedRoute TrainedRouteFromExperiment(const ExperimentReport& report, ViewMeth
   t.filter = report.options.filter;
   t.views = result.views;
   t.view_method = name;
+  t.placement_spacing_m = report.options.placement.spacing_m;
   if (source_map_id.empty() && !report.map_dir.empty()) {
     source_map_id = LoadMap(report.map_dir).id;
   }

@@ -78,6 +78,7 @@ inline RoutePackageContents MakeTestPackageContents() {
   m.generator = "viewseq test";
   m.route_name = "test";
   m.route_polyline = {{0, 0}, {20, 0}, {20, 10}};
+  m.placement_spacing_m = 10.0;
   m.camera = Camera::PinholeFromHfov(64, 48, 80);
   m.window_grid = {64, 48, 4, 3, 16, 16};
   m.object_classes.assign(kObjectClasses.begin(), kObjectClasses.end());

@@ -193,6 +193,7 @@ TEST(RoutePackage, WriteThenReadKeepsEverything) {
   EXPECT_EQ(m.route_name, "test");
   ASSERT_EQ(m.route_polyline.size(), 3u);
   EXPECT_EQ(m.route_polyline[2], Eigen::Vector2d(20, 10));
+  EXPECT_EQ(m.placement_spacing_m, std::optional<double>(10.0));
   ASSERT_EQ(m.locations.size(), 3u);
   EXPECT_EQ(m.locations[2].name, "P02");
   EXPECT_LT((m.locations[2].world_from_cam.translation - Eigen::Vector3d(20, 0, 1.2)).norm(),
@@ -325,6 +326,29 @@ TEST_F(DamagedPackage, NewerMinorVersionWithExtraFieldsIsRead) {
     }
   });
   EXPECT_EQ(ReadRoutePackage(path_).manifest.version_minor, 7);
+}
+
+TEST_F(DamagedPackage, AnOlderManifestWithoutThePlacementSpacingIsRead) {
+  // Packages before 1.2 do not record the spacing; a recorded one must be positive.
+  Rezip(path_, [&](std::vector<ZipEntry>& entries) {
+    for (ZipEntry& e : entries) {
+      if (e.name != "manifest.json") continue;
+      nlohmann::json j = nlohmann::json::parse(e.data);
+      j["version"] = "1.1";
+      j["route"].erase("placement_spacing_m");
+      e.data = j.dump(2);
+    }
+  });
+  EXPECT_FALSE(ReadRoutePackage(path_).manifest.placement_spacing_m.has_value());
+  Rezip(path_, [&](std::vector<ZipEntry>& entries) {
+    for (ZipEntry& e : entries) {
+      if (e.name != "manifest.json") continue;
+      nlohmann::json j = nlohmann::json::parse(e.data);
+      j["route"]["placement_spacing_m"] = -3;
+      e.data = j.dump(2);
+    }
+  });
+  ExpectRefused([&] { ReadRoutePackage(path_); }, "placement_spacing_m");
 }
 
 TEST_F(DamagedPackage, AddedEntryAndBrokenManifestAreRefused) {

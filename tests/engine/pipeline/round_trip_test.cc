@@ -122,6 +122,8 @@ TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
   const RoutePackageContents package = ReadRoutePackage(dir / "test.vsroute");
   EXPECT_EQ(package.manifest.locations.size(), 12u);
   EXPECT_EQ(package.manifest.view_method, "actual");
+  EXPECT_EQ(package.manifest.placement_spacing_m,
+            std::optional<double>(report.options.placement.spacing_m));
   EXPECT_EQ(package.manifest.evaluation["highest_score_rate"].get<double>(),
             in_process.metrics.highest_score_rate);
   RouteNavigator navigator(package);
