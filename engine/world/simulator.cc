@@ -1,6 +1,8 @@
 #include "engine/world/simulator.h"
 
 #include <algorithm>
+#include <future>
+#include <utility>
 
 #include "engine/core/options.h"
 #include "engine/core/rng.h"
@@ -67,6 +69,11 @@ SimulationResult SimulateAcquisition(const Scene& scene, const std::vector<Eigen
   progress.Update(0.0, "preparing the scene");
   const Renderer renderer(scene);
   DatasetWriter writer(out_dir, writer_options);
+  // Frame i is written (PNG encoding costs about as much as the rendering) on a second thread
+  // while frame i + 1 is rendered: one frame in flight, frames added in order, one at a time.
+  // Declared after the writer, so that a cancelled or failed run waits for the frame in
+  // flight before the writer removes its staging folder.
+  std::future<void> writing;
   for (int i = 0; i < result.frame_count; ++i) {
     progress.Update(static_cast<double>(i) / result.frame_count, "rendering frames");
     const VehiclePose& pose = result.truth[static_cast<std::size_t>(i)];
@@ -81,8 +88,11 @@ SimulationResult SimulateAcquisition(const Scene& scene, const std::vector<Eigen
     frame.odometry = result.odometry[static_cast<std::size_t>(i)];
     if (options.write_labels) frame.labels = image.labels;
     if (options.write_depth) frame.depth = image.depth;
-    writer.AddFrame(frame);
+    if (writing.valid()) writing.get();  // rethrows the previous frame's error
+    writing = std::async(std::launch::async,
+                         [&writer, frame = std::move(frame)] { writer.AddFrame(frame); });
   }
+  if (writing.valid()) writing.get();
   progress.Update(1.0, "writing the dataset");
   writer.Finish();
   return result;
