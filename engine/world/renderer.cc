@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 #include "engine/core/options.h"
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
+#include "engine/world/shadow_reach.h"
 #include "engine/world/texture.h"
 
 namespace viewseq {
@@ -141,6 +145,9 @@ struct Lighting {
   Rgb zenith = Rgb::Ones();
   bool shadows = true;
   double max_distance = 2000;
+  // Per ground-grid cell, the highest top a shadow ray from there can meet (ShadowReachTops);
+  // null when the render casts no shadow rays or the sun is too low for it.
+  const std::vector<double>* shadow_reach = nullptr;
 };
 
 Lighting MakeLighting(const Condition& c, const RenderOptions& options) {
@@ -176,6 +183,11 @@ struct Renderer::Impl {
   int grid_nx = 0, grid_ny = 0;
   std::vector<int> cell_start;  // grid_nx * grid_ny + 1 offsets into cell_prims
   std::vector<int> cell_prims;
+  std::vector<double> cell_tops;  // per cell, the highest top of the prims it lists
+  // ShadowReachTops per sun direction, made on first use (Render is called from many threads).
+  mutable std::mutex shadow_reach_mutex;
+  mutable std::vector<std::pair<Eigen::Vector3d, std::shared_ptr<const std::vector<double>>>>
+      shadow_reach_cache;
   // Ground material raster over the scene extent (0 = lawn, else index + 1 into surfaces).
   std::vector<Surface> surfaces;
   std::vector<std::uint8_t> ground;
@@ -186,10 +198,14 @@ struct Renderer::Impl {
   void BuildGrid();
   void BuildGround();
 
-  // Nearest prim hit before t_max; returns the prim index or -1.
-  int Trace(const Ray& ray, double t_max, double* t_hit, int* detail) const;
-  // True when anything blocks the ray before t_max (shadow rays).
-  bool Occluded(const Ray& ray, double t_max) const;
+  // Nearest prim hit before t_max; returns the prim index or -1. With `any_hit` it returns
+  // the first prim found to be hit before t_max instead (all an occlusion query needs).
+  int Trace(const Ray& ray, double t_max, double* t_hit, int* detail, bool any_hit = false) const;
+  // True when anything blocks the ray before t_max (shadow rays). `reach` (optional, for rays
+  // along the sun direction it was made for) stops the walk where the ray is above
+  // everything it can still meet; the answer is the same.
+  bool Occluded(const Ray& ray, double t_max, const std::vector<double>* reach = nullptr) const;
+  std::shared_ptr<const std::vector<double>> ShadowReach(const Eigen::Vector3d& sun) const;
   RayHit Cast(const Ray& ray, double max_distance, int* prim_index, int* detail) const;
 
   int GroundSurfaceAt(double x, double y) const;
@@ -291,9 +307,13 @@ void Renderer::Impl::BuildGrid() {
     }
   }
   cell_start.assign(cells.size() + 1, 0);
+  cell_tops.assign(cells.size(), 0.0);
   for (std::size_t c = 0; c < cells.size(); ++c) {
     cell_start[c + 1] = cell_start[c] + static_cast<int>(cells[c].size());
     cell_prims.insert(cell_prims.end(), cells[c].begin(), cells[c].end());
+    for (int k : cells[c]) {
+      cell_tops[c] = std::max(cell_tops[c], prims[static_cast<std::size_t>(k)].hi.z());
+    }
   }
 }
 
@@ -359,7 +379,8 @@ void Renderer::Impl::BuildGround() {
   }
 }
 
-int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* detail) const {
+int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* detail,
+                          bool any_hit) const {
   // Limit the walk to the slab of heights that contains prims.
   double t_begin = 0, t_end = t_max;
   const double oz = ray.origin.z(), dz = ray.dir.z();
@@ -426,6 +447,11 @@ int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* deta
           break;
       }
       if (hit && t < best) {
+        if (any_hit) {
+          *t_hit = t;
+          *detail = d;
+          return cell_prims[k];
+        }
         best = t;
         best_prim = cell_prims[k];
         best_detail = d;
@@ -451,10 +477,41 @@ int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* deta
   return best_prim;
 }
 
-bool Renderer::Impl::Occluded(const Ray& ray, double t_max) const {
+bool Renderer::Impl::Occluded(const Ray& ray, double t_max,
+                              const std::vector<double>* reach) const {
+  if (reach && ray.dir.z() > 0) {
+    const int i = static_cast<int>(std::floor((ray.origin.x() - grid_origin.x()) / kGridCell));
+    const int j = static_cast<int>(std::floor((ray.origin.y() - grid_origin.y()) / kGridCell));
+    if (i >= 0 && j >= 0 && i < grid_nx && j < grid_ny) {
+      // A millimetre above the highest top the ray can meet: rounding in the intersection
+      // tests is far smaller.
+      const double top = (*reach)[static_cast<std::size_t>(j) * grid_nx + i] + 1e-3;
+      if (top < max_height) {
+        if (ray.origin.z() >= top) return false;
+        t_max = std::min(t_max, (top - ray.origin.z()) / ray.dir.z());
+      }
+    }
+  }
   double t = 0;
   int detail = 0;
-  return Trace(ray, t_max, &t, &detail) >= 0;
+  return Trace(ray, t_max, &t, &detail, true) >= 0;
+}
+
+std::shared_ptr<const std::vector<double>> Renderer::Impl::ShadowReach(
+    const Eigen::Vector3d& sun) const {
+  std::lock_guard lock(shadow_reach_mutex);
+  for (const auto& [direction, reach] : shadow_reach_cache) {
+    if (direction == sun) return reach;
+  }
+  ShadowGrid grid;
+  grid.origin = grid_origin;
+  grid.nx = grid_nx;
+  grid.ny = grid_ny;
+  grid.cell_m = kGridCell;
+  grid.cell_tops = cell_tops;
+  auto reach = std::make_shared<const std::vector<double>>(ShadowReachTops(grid, sun, max_height));
+  shadow_reach_cache.emplace_back(sun, reach);
+  return reach;
 }
 
 RayHit Renderer::Impl::Cast(const Ray& ray, double max_distance, int* prim_index,
@@ -625,7 +682,7 @@ Rgb Renderer::Impl::Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
     direct = 0.8 * c.sun_strength * ndl;
     if (l.shadows && c.overcast < 0.95) {
       const Ray shadow = MakeRay(p + n * 1e-4, l.sun);
-      if (Occluded(shadow, kInf)) direct *= c.overcast;
+      if (Occluded(shadow, kInf, l.shadow_reach)) direct *= c.overcast;
     }
   }
   return l.sky_light * ambient + l.sun_color * direct;
@@ -681,7 +738,15 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
   const bool simple_pinhole = !equirect && !camera.HasDistortion();
   const Eigen::Vector3d gain = condition.white_balance * condition.exposure * 255.0;
   const int ss = options.supersample;
-  const Lighting lighting = MakeLighting(condition, options);
+  Lighting lighting = MakeLighting(condition, options);
+  // Shadow rays are cast when the sun shines and the sky is not overcast (Light); a sun
+  // within about 6 degrees of the horizon gains nothing from the reach table.
+  std::shared_ptr<const std::vector<double>> shadow_reach;
+  if (options.shadows && condition.overcast < 0.95 && condition.sun_strength > 0 &&
+      lighting.sun.z() > 0.1) {
+    shadow_reach = impl_->ShadowReach(lighting.sun);
+    lighting.shadow_reach = shadow_reach.get();
+  }
   // Equirectangular bearings separate into a longitude per column and a latitude per row
   // (at every sub-pixel offset), so the trigonometry is done once per column and row.
   std::vector<double> sin_lon, cos_lon, sin_lat, cos_lat;
