@@ -9,6 +9,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/log.h"
+#include "engine/core/parallel.h"
 #include "engine/core/statistics.h"
 #include "engine/geometry/alignment.h"
 
@@ -97,32 +98,45 @@ void EvaluateMapPointsAgainstDepth(const Map& map, const Dataset& dataset, Mappi
   std::vector<std::vector<std::size_t>> points_of_keyframe(map.keyframes.size());
   std::vector<Rigid3d> cam_from_world(estimated.size());
   for (std::size_t k = 0; k < estimated.size(); ++k) cam_from_world[k] = estimated[k].Inverse();
-  for (std::size_t p = 0; p < map.points.size(); ++p) {
-    const Eigen::Vector3d& point = map.points[p].point_in_world;
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t best_k = 0;
-    for (std::size_t k = 0; k < estimated.size(); ++k) {
-      const double d = (estimated[k].translation - point).squaredNorm();
-      if (d >= best) continue;
-      const std::optional<Eigen::Vector2d> pixel =
-          map.keyframes[k].camera.Project(cam_from_world[k] * point);
-      if (!pixel || !map.keyframes[k].camera.IsInside(*pixel)) continue;
-      best = d;
-      best_k = k;
+  // The nearest keyframe that sees each point (-1: none), points in parallel.
+  constexpr std::size_t kPointsPerJob = 1024;
+  std::vector<long> keyframe_of_point(map.points.size(), -1);
+  ParallelFor((map.points.size() + kPointsPerJob - 1) / kPointsPerJob, [&](std::size_t job) {
+    const std::size_t end = std::min(map.points.size(), (job + 1) * kPointsPerJob);
+    for (std::size_t p = job * kPointsPerJob; p < end; ++p) {
+      const Eigen::Vector3d& point = map.points[p].point_in_world;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < estimated.size(); ++k) {
+        const double d = (estimated[k].translation - point).squaredNorm();
+        if (d >= best) continue;
+        const std::optional<Eigen::Vector2d> pixel =
+            map.keyframes[k].camera.Project(cam_from_world[k] * point);
+        if (!pixel || !map.keyframes[k].camera.IsInside(*pixel)) continue;
+        best = d;
+        keyframe_of_point[p] = static_cast<long>(k);
+      }
     }
-    if (std::isfinite(best)) points_of_keyframe[best_k].push_back(p);
+  });
+  for (std::size_t p = 0; p < map.points.size(); ++p) {
+    if (keyframe_of_point[p] >= 0) {
+      points_of_keyframe[static_cast<std::size_t>(keyframe_of_point[p])].push_back(p);
+    }
   }
-  std::vector<double> percent, metres;
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    if (points_of_keyframe[k].empty()) continue;
+  // Keyframes in parallel (decoding a depth image costs more than its points), the errors
+  // joined in keyframe order afterwards, so the medians are those of one thread.
+  std::vector<std::vector<double>> percent_of(truth.size()), metres_of(truth.size());
+  std::vector<char> unreadable(truth.size(), 0);
+  ParallelFor(truth.size(), [&](std::size_t k) {
+    if (points_of_keyframe[k].empty()) return;
     const cv::Mat depth =
         cv::imread(keyframe_frames[k]->depth_path->string(), cv::IMREAD_UNCHANGED);
     if (depth.empty() || depth.type() != CV_32FC1) {
-      LogWarning("map evaluation: depth image " + keyframe_frames[k]->depth_path->string() +
-                 " unreadable or not 32-bit float; point errors not evaluated");
+      unreadable[k] = 1;
       return;
     }
     const Camera& camera = map.keyframes[k].camera;
+    std::vector<double>& percent = percent_of[k];
+    std::vector<double>& metres = metres_of[k];
     for (std::size_t p : points_of_keyframe[k]) {
       const Eigen::Vector3d in_cam = scale * (cam_from_world[k] * map.points[p].point_in_world);
       const Eigen::Vector2d pixel = *camera.Project(in_cam);
@@ -153,6 +167,16 @@ void EvaluateMapPointsAgainstDepth(const Map& map, const Dataset& dataset, Mappi
       percent.push_back(100.0 * best_error / best_depth);
       metres.push_back(best_error);
     }
+  });
+  std::vector<double> percent, metres;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (unreadable[k]) {
+      LogWarning("map evaluation: depth image " + keyframe_frames[k]->depth_path->string() +
+                 " unreadable or not 32-bit float; point errors not evaluated");
+      return;
+    }
+    percent.insert(percent.end(), percent_of[k].begin(), percent_of[k].end());
+    metres.insert(metres.end(), metres_of[k].begin(), metres_of[k].end());
   }
   if (percent.empty()) return;
   report->point_error_median_percent = Median(percent);

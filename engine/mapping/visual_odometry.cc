@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <sstream>
 #include <unordered_map>
 
@@ -250,11 +251,18 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
   std::vector<int> few_feature_frames;
   std::vector<int> no_translation_frames;  // without odometry: no parallax after rotation
 
+  // The next frame's image is decoded on a second thread while this one is tracked (PNG
+  // decoding is about a fifth of the time of a frame).
+  auto read_image = [&dataset](int k) {
+    return cv::imread(dataset.frames[k].image_path.string(), cv::IMREAD_COLOR);
+  };
+  std::future<cv::Mat> next_image = std::async(std::launch::async, read_image, options.first_frame);
   for (int k = options.first_frame; k < end; ++k) {
     const int f = k - options.first_frame;
     progress.Update(0.85 * f / count, "tracking");
     const DatasetFrame& frame = dataset.frames[k];
-    const cv::Mat image = cv::imread(frame.image_path.string(), cv::IMREAD_COLOR);
+    const cv::Mat image = next_image.get();
+    if (k + 1 < end) next_image = std::async(std::launch::async, read_image, k + 1);
     if (image.empty()) {
       throw InputError(frame.image_path.string(), 0, "image",
                        "cannot be read (missing or not an image)");
