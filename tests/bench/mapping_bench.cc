@@ -5,15 +5,21 @@
 //   build/<dir>/tests/bench/mapping_bench                        # everything
 //   VIEWSEQ_BENCH_DATASET=/path/to/dataset mapping_bench         # reuse a simulated dataset
 //   VIEWSEQ_BENCH_FRAMES=120 mapping_bench   # simulate only the first 120 frames of the route
+//   mapping_bench --benchmark_filter=OneCore   # tracking + relative pose on one core
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/parallel.h"
 #include "engine/io/dataset_io.h"
 #include "engine/io/strecha_io.h"
+#include "engine/mapping/feature_tracker.h"
 #include "engine/mapping/posed_map.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/world/simulator.h"
@@ -76,6 +82,61 @@ void BM_CampusVisualOdometry(benchmark::State& state) {
   state.counters["fps"] = report.tracking_fps;
 }
 BENCHMARK(BM_CampusVisualOdometry)->Arg(5)->Arg(3)->Arg(8)->Iterations(1)->Unit(benchmark::kSecond);
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Tracking and relative pose on one core, the "60 frames/s at 1024x512": the first
+// 200 frames of the campus run decoded beforehand, OpenCV on one thread, and per frame the
+// tracker plus the relative pose against the previous frame with the visual odometry's
+// options. Thread CPU time, so the figure does not depend on what else runs.
+void BM_CampusTrackingOneCore(benchmark::State& state) {
+  const Dataset& dataset = CampusDataset();
+  const int frames = std::min<int>(200, static_cast<int>(dataset.frames.size()));
+  std::vector<cv::Mat> images;
+  for (int f = 0; f < frames; ++f) {
+    images.push_back(cv::imread(dataset.frames[f].image_path.string(), cv::IMREAD_COLOR));
+  }
+  const Camera& camera = dataset.camera;
+  const MappingOptions mapping;
+  RelativePoseOptions relative_pose = mapping.relative_pose;
+  relative_pose.ransac_threshold_deg = mapping.ransac_threshold_px * 360.0 / camera.width();
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  double cpu_seconds = 0;
+  int poses = 0;
+  for (auto _ : state) {
+    FeatureTracker tracker(camera, mapping.tracker);
+    std::vector<TrackedFeature> previous;
+    const double start = ThreadCpuSeconds();
+    for (int f = 0; f < frames; ++f) {
+      std::vector<int> continued;
+      const std::vector<TrackedFeature>& features = tracker.Track(images[f], &continued);
+      std::vector<Eigen::Vector3d> b1, b2;
+      for (std::size_t i = 0; i < features.size(); ++i) {
+        if (continued[i] < 0) continue;
+        b1.push_back(camera.Unproject(previous[static_cast<std::size_t>(continued[i])].pixel));
+        b2.push_back(camera.Unproject(features[i].pixel));
+      }
+      if (f > 0) poses += EstimateRelativePose(b1, b2, relative_pose).has_value();
+      previous = features;
+    }
+    cpu_seconds += ThreadCpuSeconds() - start;
+  }
+  cv::setNumThreads(opencv_threads);
+  const double per_frame = cpu_seconds / (static_cast<double>(state.iterations()) * frames);
+  std::printf(
+      "\ntracking + relative pose, %dx%d, %d frames, one core: %.1f ms per frame, %.1f "
+      "frames/s (%d of %d poses found)\n",
+      camera.width(), camera.height(), frames, 1e3 * per_frame, 1.0 / per_frame,
+      poses / static_cast<int>(state.iterations()), frames - 1);
+  state.counters["cpu_ms_per_frame"] = 1e3 * per_frame;
+  state.counters["fps_one_core"] = 1.0 / per_frame;
+}
+BENCHMARK(BM_CampusTrackingOneCore)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_StrechaPairs(benchmark::State& state) {
   const char* scenes[] = {"fountain-P11", "Herz-Jesus-P8", "entry-P10", "castle-P19"};
