@@ -6,7 +6,8 @@
 namespace viewseq {
 namespace {
 
-std::uint32_t Hash32(std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint32_t seed) {
+[[gnu::always_inline]] inline std::uint32_t Hash32(std::uint32_t x, std::uint32_t y,
+                                                   std::uint32_t z, std::uint32_t seed) {
   std::uint32_t h = seed * 0x27d4eb2du + x * 0x9e3779b1u;
   h ^= y * 0x85ebca6bu + (h << 6) + (h >> 2);
   h ^= z * 0xc2b2ae35u + (h << 6) + (h >> 2);
@@ -18,20 +19,28 @@ std::uint32_t Hash32(std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uin
   return h;
 }
 
-double Smooth(double t) { return t * t * (3 - 2 * t); }
-double Lerp(double a, double b, double t) { return a + (b - a) * t; }
-
-}  // namespace
-
-double HashUnit(int x, int y, int z, std::uint32_t seed) {
+// HashUnit, inlined into the noise functions (it was a call per lattice corner and most of
+// their time); the same integer arithmetic, so the same values.
+[[gnu::always_inline]] inline double Unit(int x, int y, int z, std::uint32_t seed) {
   return Hash32(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
                 static_cast<std::uint32_t>(z), seed) *
          (1.0 / 4294967296.0);
 }
 
+double Smooth(double t) { return t * t * (3 - 2 * t); }
+double Lerp(double a, double b, double t) { return a + (b - a) * t; }
+
+}  // namespace
+
+double HashUnit(int x, int y, int z, std::uint32_t seed) { return Unit(x, y, z, seed); }
+
 double GaussianFromHash(std::uint64_t hash) {
-  double sum = 0;
-  for (int i = 0; i < 4; ++i) sum += static_cast<double>((hash >> (16 * i)) & 0xffff) / 65536.0;
+  // The four 16-bit uniforms are added as integers and scaled once: each of them over 65536,
+  // and every partial sum, is exact in a double, so this is the same number as adding the
+  // four scaled uniforms one by one.
+  const std::uint64_t sum16 =
+      (hash & 0xffff) + ((hash >> 16) & 0xffff) + ((hash >> 32) & 0xffff) + ((hash >> 48) & 0xffff);
+  const double sum = static_cast<double>(sum16) / 65536.0;
   // The sum of four uniforms has mean 2 and variance 4 / 12.
   return (sum - 2.0) * 1.7320508075688772;
 }
@@ -40,8 +49,8 @@ double ValueNoise2(double x, double y, std::uint32_t seed) {
   const double fx = std::floor(x), fy = std::floor(y);
   const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   const double tx = Smooth(x - fx), ty = Smooth(y - fy);
-  const double a = HashUnit(ix, iy, 0, seed), b = HashUnit(ix + 1, iy, 0, seed);
-  const double c = HashUnit(ix, iy + 1, 0, seed), d = HashUnit(ix + 1, iy + 1, 0, seed);
+  const double a = Unit(ix, iy, 0, seed), b = Unit(ix + 1, iy, 0, seed);
+  const double c = Unit(ix, iy + 1, 0, seed), d = Unit(ix + 1, iy + 1, 0, seed);
   return Lerp(Lerp(a, b, tx), Lerp(c, d, tx), ty);
 }
 
@@ -51,9 +60,9 @@ double ValueNoise3(double x, double y, double z, std::uint32_t seed) {
   const double tx = Smooth(x - fx), ty = Smooth(y - fy), tz = Smooth(z - fz);
   double layer[2];
   for (int k = 0; k < 2; ++k) {
-    const double a = HashUnit(ix, iy, iz + k, seed), b = HashUnit(ix + 1, iy, iz + k, seed);
-    const double c = HashUnit(ix, iy + 1, iz + k, seed);
-    const double d = HashUnit(ix + 1, iy + 1, iz + k, seed);
+    const double a = Unit(ix, iy, iz + k, seed), b = Unit(ix + 1, iy, iz + k, seed);
+    const double c = Unit(ix, iy + 1, iz + k, seed);
+    const double d = Unit(ix + 1, iy + 1, iz + k, seed);
     layer[k] = Lerp(Lerp(a, b, tx), Lerp(c, d, tx), ty);
   }
   return Lerp(layer[0], layer[1], tz);
