@@ -32,6 +32,14 @@ struct Track {
   std::uint8_t r = 200, g = 200, b = 200;
 };
 
+// One frame as the tracker left it: its image (empty when unreadable), its features and, per
+// feature, its index in the previous frame's features (-1: detected here).
+struct TrackedFrame {
+  cv::Mat image;
+  std::vector<TrackedFeature> features;
+  std::vector<int> continued;
+};
+
 // The rotation R minimising sum |b2 - R b1|^2 (Kabsch), for frames without parallax.
 Eigen::Matrix3d RotationFromBearings(const std::vector<Eigen::Vector3d>& b1,
                                      const std::vector<Eigen::Vector3d>& b2) {
@@ -251,18 +259,27 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
   std::vector<int> few_feature_frames;
   std::vector<int> no_translation_frames;  // without odometry: no parallax after rotation
 
-  // The next frame's image is decoded on a second thread while this one is tracked (PNG
-  // decoding is about a fifth of the time of a frame).
-  auto read_image = [&dataset](int k) {
-    return cv::imread(dataset.frames[k].image_path.string(), cv::IMREAD_COLOR);
+  // Frame k + 1 is read and tracked on a second thread while the pose of frame k is
+  // estimated: the tracker does not depend on the poses, so its calls come in the same order
+  // and return the same features as on one thread.
+  auto read_and_track = [&dataset, &camera, &tracker](int k) {
+    TrackedFrame tracked;
+    tracked.image = cv::imread(dataset.frames[k].image_path.string(), cv::IMREAD_COLOR);
+    if (tracked.image.cols != camera.width() || tracked.image.rows != camera.height()) {
+      return tracked;  // refused by the loop, with the file's name
+    }
+    tracked.features = tracker.Track(tracked.image, &tracked.continued);
+    return tracked;
   };
-  std::future<cv::Mat> next_image = std::async(std::launch::async, read_image, options.first_frame);
+  std::future<TrackedFrame> next_frame =
+      std::async(std::launch::async, read_and_track, options.first_frame);
   for (int k = options.first_frame; k < end; ++k) {
     const int f = k - options.first_frame;
     progress.Update(0.85 * f / count, "tracking");
     const DatasetFrame& frame = dataset.frames[k];
-    const cv::Mat image = next_image.get();
-    if (k + 1 < end) next_image = std::async(std::launch::async, read_image, k + 1);
+    const Clock::time_point t0 = Clock::now();
+    const TrackedFrame tracked = next_frame.get();
+    const cv::Mat& image = tracked.image;
     if (image.empty()) {
       throw InputError(frame.image_path.string(), 0, "image",
                        "cannot be read (missing or not an image)");
@@ -273,9 +290,9 @@ Map BuildMapFromSequence(const Dataset& dataset, const MappingOptions& options,
                            " differs from the camera's " + std::to_string(camera.width()) + "x" +
                            std::to_string(camera.height()));
     }
-    const Clock::time_point t0 = Clock::now();
-    std::vector<int> continued;
-    const std::vector<TrackedFeature>& features = tracker.Track(image, &continued);
+    if (k + 1 < end) next_frame = std::async(std::launch::async, read_and_track, k + 1);
+    const std::vector<int>& continued = tracked.continued;
+    const std::vector<TrackedFeature>& features = tracked.features;
 
     FramePoseRecord record;
     record.frame_index = k;
