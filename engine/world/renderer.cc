@@ -12,6 +12,7 @@
 #include "engine/core/parallel.h"
 #include "engine/core/rng.h"
 #include "engine/world/shadow_reach.h"
+#include "engine/world/skyline.h"
 #include "engine/world/texture.h"
 
 namespace viewseq {
@@ -135,6 +136,17 @@ bool IntersectEllipsoid(const Ray& ray, const Prim& p, double t_max, double* t_h
 
 double Clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
+// std::lround without the library call (3 % of a frame): the same result for every value,
+// since below 2^52 the truncation and the fraction left by it are exact.
+long RoundHalfAwayFromZero(double v) {
+  if (!(std::abs(v) < 4503599627370496.0)) return std::lround(v);
+  const long t = static_cast<long>(v);
+  const double fraction = v - static_cast<double>(t);
+  if (fraction >= 0.5) return t + 1;
+  if (fraction <= -0.5) return t - 1;
+  return t;
+}
+
 // What one render needs of its condition, computed once instead of per ray.
 struct Lighting {
   const Condition* condition = nullptr;
@@ -206,7 +218,10 @@ struct Renderer::Impl {
   // everything it can still meet; the answer is the same.
   bool Occluded(const Ray& ray, double t_max, const std::vector<double>* reach = nullptr) const;
   std::shared_ptr<const std::vector<double>> ShadowReach(const Eigen::Vector3d& sun) const;
-  RayHit Cast(const Ray& ray, double max_distance, int* prim_index, int* detail) const;
+  // `skyline` (optional, made at the ray's origin) answers rising rays that pass above
+  // everything without walking the grid; the answer is the same.
+  RayHit Cast(const Ray& ray, double max_distance, int* prim_index, int* detail,
+              const Skyline* skyline = nullptr) const;
 
   int GroundSurfaceAt(double x, double y) const;
   Rgb ShadeGround(const Eigen::Vector3d& p, const Condition& c) const;
@@ -215,7 +230,10 @@ struct Renderer::Impl {
   Rgb Sky(const Eigen::Vector3d& dir, const Lighting& l) const;
   Rgb Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Lighting& l) const;
   // Radiance along one ray and what it hit.
-  Rgb Radiance(const Ray& ray, const Lighting& l, ObjectClass* label, float* depth) const;
+  Rgb Radiance(const Ray& ray, const Lighting& l, const Skyline* skyline, ObjectClass* label,
+               float* depth) const;
+  // The skyline of the prims seen from `origin` (for the primary rays of one render).
+  Skyline SkylineAt(const Eigen::Vector3d& origin) const;
 };
 
 Renderer::Impl::Impl(const Scene& s) : scene(s) {
@@ -514,11 +532,11 @@ std::shared_ptr<const std::vector<double>> Renderer::Impl::ShadowReach(
   return reach;
 }
 
-RayHit Renderer::Impl::Cast(const Ray& ray, double max_distance, int* prim_index,
-                            int* detail) const {
+RayHit Renderer::Impl::Cast(const Ray& ray, double max_distance, int* prim_index, int* detail,
+                            const Skyline* skyline) const {
   RayHit hit;
   double t = 0;
-  *prim_index = Trace(ray, max_distance, &t, detail);
+  *prim_index = skyline && skyline->Clears(ray.dir) ? -1 : Trace(ray, max_distance, &t, detail);
   if (*prim_index >= 0) {
     const Prim& p = prims[static_cast<std::size_t>(*prim_index)];
     hit.hit = true;
@@ -688,10 +706,17 @@ Rgb Renderer::Impl::Light(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
   return l.sky_light * ambient + l.sun_color * direct;
 }
 
-Rgb Renderer::Impl::Radiance(const Ray& ray, const Lighting& l, ObjectClass* label,
-                             float* depth) const {
+Skyline Renderer::Impl::SkylineAt(const Eigen::Vector3d& origin) const {
+  std::vector<Skyline::Box> boxes;
+  boxes.reserve(prims.size());
+  for (const Prim& p : prims) boxes.push_back({p.lo, p.hi});
+  return Skyline(origin, boxes);
+}
+
+Rgb Renderer::Impl::Radiance(const Ray& ray, const Lighting& l, const Skyline* skyline,
+                             ObjectClass* label, float* depth) const {
   int prim_index = -1, detail = 0;
-  const RayHit hit = Cast(ray, l.max_distance, &prim_index, &detail);
+  const RayHit hit = Cast(ray, l.max_distance, &prim_index, &detail, skyline);
   if (!hit.hit) {
     *label = ObjectClass::kSky;
     *depth = std::numeric_limits<float>::infinity();
@@ -764,6 +789,9 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
       cos_lat.push_back(std::cos(lat));
     }
   }
+  // Every primary ray starts at the camera centre: rays above the skyline seen from there
+  // (about the upper third of a panorama) see the sky without a walk through the grid.
+  const Skyline skyline = impl_->SkylineAt(origin);
   const double sigma = options.sensor_noise ? condition.noise_sigma : 0.0;
   auto bearing = [&](double u, double v) -> Eigen::Vector3d {
     if (simple_pinhole) {
@@ -796,7 +824,7 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
               dir = bearing(x + du, y + dv);
             }
             const Ray ray = MakeRay(origin, rotation * dir);
-            sum += impl_->Radiance(ray, lighting, &labels[s], &depths[s]);
+            sum += impl_->Radiance(ray, lighting, &skyline, &labels[s], &depths[s]);
           }
           sum /= ss * ss;
           ObjectClass label = labels[0];
@@ -825,7 +853,8 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
             if (sigma > 0)
               value += sigma * GaussianFromHash(HashMix(pixel * 3 + ch, options.noise_seed));
             // BGR order.
-            out[2 - ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+            out[2 - ch] =
+                static_cast<std::uint8_t>(std::clamp(RoundHalfAwayFromZero(value), 0L, 255L));
           }
         }
       },
