@@ -136,17 +136,6 @@ bool IntersectEllipsoid(const Ray& ray, const Prim& p, double t_max, double* t_h
 
 double Clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
-// std::lround without the library call (3 % of a frame): the same result for every value,
-// since below 2^52 the truncation and the fraction left by it are exact.
-long RoundHalfAwayFromZero(double v) {
-  if (!(std::abs(v) < 4503599627370496.0)) return std::lround(v);
-  const long t = static_cast<long>(v);
-  const double fraction = v - static_cast<double>(t);
-  if (fraction >= 0.5) return t + 1;
-  if (fraction <= -0.5) return t - 1;
-  return t;
-}
-
 // What one render needs of its condition, computed once instead of per ray.
 struct Lighting {
   const Condition* condition = nullptr;
@@ -853,8 +842,7 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
             if (sigma > 0)
               value += sigma * GaussianFromHash(HashMix(pixel * 3 + ch, options.noise_seed));
             // BGR order.
-            out[2 - ch] =
-                static_cast<std::uint8_t>(std::clamp(RoundHalfAwayFromZero(value), 0L, 255L));
+            out[2 - ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
           }
         }
       },
