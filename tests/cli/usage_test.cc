@@ -29,6 +29,15 @@ TEST_F(CliUsage, OptionValuesOutOfRangeAreUsageErrorsNamedAsTyped) {
   // Was "option 'seeds' must be in [1, 50]".
   ExpectExit(2, {"study", "--out", (root_ / "st").string(), "--seeds", "0"}, root_,
              "viewseq study: --seeds 0: must be in [1, 50]");
+  // Were "option 'synthesis.line_of_sight_candidates' ..." and "'angle_source_reach'".
+  ExpectExit(2,
+             {"synth", "--map", map_dir().string(), "--pose", "0 0 1.2 0 0 0 1", "--out",
+              (root_ / "v.png").string(), "--line-of-sight", "-1"},
+             root_, "viewseq synth: --line-of-sight -1: must not be negative");
+  ExpectExit(2,
+             {"synth", "--map", map_dir().string(), "--pose", "0 0 1.2 0 0 0 1", "--out",
+              (root_ / "v.png").string(), "--angle-reach", "0.5"},
+             root_, "viewseq synth: --angle-reach 0.5: must be 0 (off) or at least 1");
   // An unknown option, a missing value.
   ExpectExit(2, {"map", dataset().string(), "--out", (root_ / "m").string(), "--no-such"}, root_,
              "unknown option --no-such");
