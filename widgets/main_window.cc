@@ -379,17 +379,15 @@ bool MainWindow::OpenPath(const QString& path, bool throw_errors) {
       route.name = QString::fromStdString(package.manifest.route_name);
       route.vertices = package.manifest.route_polyline;
       route.editable = false;
-      // The map shows the package's own locations at the spacing the manifest records;
-      // packages before 1.2 do not record it, so it is recovered from the locations (and the
-      // route shows none otherwise).
-      std::optional<double> spacing = package.manifest.placement_spacing_m;
-      if (!spacing) {
-        std::vector<Eigen::Vector2d> positions;
-        for (const PackageLocation& l : package.manifest.locations) {
-          positions.push_back(l.world_from_cam.translation.head<2>());
-        }
-        spacing = SpacingThatPlaces(route.vertices, positions);
+      // The map shows the package's own locations: at the spacing the manifest records when
+      // it places them (packages before 1.2 record none), else at one recovered from them; the
+      // route shows none when no spacing reproduces them.
+      std::vector<Eigen::Vector2d> positions;
+      for (const PackageLocation& l : package.manifest.locations) {
+        positions.push_back(l.world_from_cam.translation.head<2>());
       }
+      const std::optional<double> spacing =
+          SpacingThatPlaces(route.vertices, positions, package.manifest.placement_spacing_m);
       route.spacing_m = spacing.value_or(0.0);
       d.project.routes.push_back(route);
       d.LoadProjectData();

@@ -74,19 +74,23 @@ std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d
 }
 
 std::optional<double> SpacingThatPlaces(const std::vector<Eigen::Vector2d>& vertices,
-                                        const std::vector<Eigen::Vector2d>& positions) {
+                                        const std::vector<Eigen::Vector2d>& positions,
+                                        std::optional<double> recorded) {
+  auto places = [&](double spacing) {
+    const std::vector<SceneLocation> placed = PlaceRouteLocations(vertices, spacing);
+    if (placed.size() != positions.size()) return false;
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      if ((placed[k].position.head<2>() - positions[k]).norm() >= 0.01) return false;
+    }
+    return true;
+  };
+  if (recorded && *recorded > 0 && !positions.empty() && places(*recorded)) return recorded;
   if (positions.size() < 2) return std::nullopt;
   std::set<long> tried;  // gaps in millimetres
   for (std::size_t i = 1; i < positions.size(); ++i) {
     const double gap = (positions[i] - positions[i - 1]).norm();
     if (gap < 1e-3 || !tried.insert(std::lround(gap * 1000)).second) continue;
-    const std::vector<SceneLocation> placed = PlaceRouteLocations(vertices, gap);
-    if (placed.size() != positions.size()) continue;
-    bool same = true;
-    for (std::size_t k = 0; k < placed.size() && same; ++k) {
-      same = (placed[k].position.head<2>() - positions[k]).norm() < 0.01;
-    }
-    if (same) return gap;
+    if (places(gap)) return gap;
   }
   return std::nullopt;
 }

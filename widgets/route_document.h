@@ -36,11 +36,12 @@ std::vector<SceneLocation> PlaceRouteLocations(const std::vector<Eigen::Vector2d
                                                double spacing_m, double height_m = 1.2);
 
 // The spacing with which PlaceRouteLocations puts locations at `positions` (ground-plane
-// positions of a route's locations in order, e.g. a route package's), tried among the gaps
-// between consecutive positions along the route; nullopt when no spacing reproduces them
-// within 1 cm.
+// positions of a route's locations in order, e.g. a route package's): `recorded` first (a
+// package's manifest records its spacing from format 1.2), then the gaps between consecutive
+// positions along the route; nullopt when no spacing reproduces them within 1 cm.
 std::optional<double> SpacingThatPlaces(const std::vector<Eigen::Vector2d>& vertices,
-                                        const std::vector<Eigen::Vector2d>& positions);
+                                        const std::vector<Eigen::Vector2d>& positions,
+                                        std::optional<double> recorded = std::nullopt);
 
 // The colour a route is drawn in (one of a few distinct hues, by id).
 Rgb RouteColor(int route_id);

@@ -97,8 +97,9 @@ class RouteEditorTest : public QObject {
     QCOMPARE(static_cast<int>(pick.kind), static_cast<int>(MapPick::Kind::kLocation));
   }
 
-  // A route package does not record its placement spacing; it is recovered from the
-  // locations, and nothing is claimed when no spacing reproduces them.
+  // A route package before format 1.2 does not record its placement spacing; it is
+  // recovered from the locations, and nothing is claimed when no spacing reproduces them. A
+  // recorded spacing is taken when it places them.
   void SpacingIsRecoveredFromPlacedLocations() {
     const std::vector<Eigen::Vector2d> route = {{0, 0}, {23, 0}, {23, 17}};
     std::vector<Eigen::Vector2d> positions;
@@ -109,7 +110,11 @@ class RouteEditorTest : public QObject {
     const std::optional<double> spacing = SpacingThatPlaces(route, positions);
     QVERIFY(spacing.has_value());
     QVERIFY(std::abs(*spacing - 4.0) < 1e-6);
+    QCOMPARE(SpacingThatPlaces(route, positions, 4.0), std::optional<double>(4.0));
+    const std::optional<double> despite = SpacingThatPlaces(route, positions, 5.0);
+    QVERIFY(despite.has_value() && std::abs(*despite - 4.0) < 1e-6);  // 5 m places others
     positions[2].x() += 0.5;  // not a placement any more
+    QVERIFY(!SpacingThatPlaces(route, positions, 4.0).has_value());
     QVERIFY(!SpacingThatPlaces(route, positions).has_value());
     QVERIFY(!SpacingThatPlaces(route, {{0, 0}}).has_value());
   }
