@@ -113,7 +113,7 @@ class RouteEditorTest : public QObject {
     QCOMPARE(SpacingThatPlaces(route, positions, 4.0), std::optional<double>(4.0));
     const std::optional<double> despite = SpacingThatPlaces(route, positions, 5.0);
     QVERIFY(despite.has_value() && std::abs(*despite - 4.0) < 1e-6);  // 5 m places others
-    positions[2].x() += 0.5;  // not a placement any more
+    positions[2].x() += 0.5;                                          // not a placement any more
     QVERIFY(!SpacingThatPlaces(route, positions, 4.0).has_value());
     QVERIFY(!SpacingThatPlaces(route, positions).has_value());
     QVERIFY(!SpacingThatPlaces(route, {{0, 0}}).has_value());
