@@ -9,23 +9,13 @@
 #include "engine/core/rng.h"
 #include "engine/world/renderer.h"
 #include "engine/world/vehicle.h"
+#include "tests/engine/world/campus_renderer_fixture.h"
 
 namespace viewseq {
 namespace {
 
-const Renderer& CampusRenderer() {
-  static const Renderer renderer(BuildCampusScene(1));
-  return renderer;
-}
-
-std::uint64_t HashImage(const cv::Mat& image) {
-  std::uint64_t hash = 0;
-  for (int y = 0; y < image.rows; ++y) {
-    const auto* row = image.ptr<std::uint8_t>(y);
-    for (std::size_t i = 0; i < image.cols * image.elemSize(); ++i) hash = HashMix(hash, row[i]);
-  }
-  return hash;
-}
+using test::CampusRenderer;
+using test::HashImage;
 
 struct Hashes {
   std::uint64_t color = 0, labels = 0, depth = 0;
