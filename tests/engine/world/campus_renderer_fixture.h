@@ -8,8 +8,8 @@
 #include <opencv2/core.hpp>
 
 #include "engine/core/rng.h"
-#include "engine/world/scene.h"
 #include "engine/world/renderer.h"
+#include "engine/world/scene.h"
 
 namespace viewseq::test {
 
