@@ -1,0 +1,108 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "engine/geometry/camera.h"
+#include "engine/geometry/rigid3d.h"
+#include "engine/mapping/map.h"
+#include "engine/synthesis/bucket_index.h"
+#include "engine/synthesis/synthesis_options.h"
+
+namespace viewseq::synthesis_detail {
+
+// Map points in a source's line of sight are counted up to this (line_of_sight_fewest).
+constexpr int kLineOfSightCountLimit = 64;
+
+struct KeyframeGeometry {
+  Rigid3d cam_from_world;
+  Eigen::Vector3d centre;
+  Eigen::Vector3d forward;
+};
+
+// The keyframes as one new view sees them: the second step of ViewSynthesizer::Generate.
+struct KeyframesAroundView {
+  std::vector<KeyframeGeometry> geometry;  // one per keyframe
+  Eigen::Vector3d forward;                 // the new view's forward axis (world)
+  // The 5-degree rule's keyframe for windows without points: the nearest of those looking
+  // within sky_max_angle_deg of the view, or, with none (sky_within_limit false), the one
+  // closest in direction.
+  int sky_keyframe = -1;
+  bool sky_within_limit = false;
+  // sky_from_nearest_panorama: the panorama nearest to the viewpoint (-1: off or none), and
+  // the sky_visibility_candidates nearest panoramas, nearest first.
+  int nearest_panorama = -1;
+  std::vector<int> panoramas_by_distance;
+};
+
+KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
+                                            const SynthesisOptions& options,
+                                            const Rigid3d& world_from_cam);
+
+// The source of an empty window above the horizon (sky_from_nearest_panorama): the nearest
+// candidate panorama that sees the window's directions (its column with
+// sky_visibility_column) free of map points; with none, the nearest panorama's directions
+// turned upwards by `lift` (sky_lift_max_deg, lift_deg > 0), or the fewest points'
+// (sky_fewest_points), or the nearest panorama.
+struct SkySource {
+  int keyframe = -1;
+  double lift_deg = 0;
+  Eigen::Quaterniond lift = Eigen::Quaterniond::Identity();  // world frame
+};
+SkySource ChooseSkyPanorama(const BucketIndex& index, const SynthesisOptions& options,
+                            const KeyframesAroundView& around, const Camera& camera,
+                            const Rigid3d& world_from_cam, const cv::Rect& window,
+                            const Eigen::Vector3d& centre_ray);
+
+// A window's patch on its plane n . X = d (new camera frame): the four corner rays and the
+// centre ray cut by it, in the world frame.
+struct WindowPatch {
+  Eigen::Vector3d in_world[5];
+  Eigen::Vector3d normal;
+  double distance = 0;
+};
+
+struct ChosenSource {
+  int keyframe = -1;  // -1: no keyframe sees the patch
+  bool whole = true;  // the keyframe sees all of the patch, not only its centre
+  // Map points in the keyframe's line of sight to the patch (line_of_sight_candidates), at
+  // most kLineOfSightCountLimit; -1 when not checked.
+  int line_of_sight_points = -1;
+  double distance_squared = 0;  // from the keyframe's centre to the patch centre, m^2
+};
+
+// The third step: the source keyframe of each window's patch, by the options' source rule
+// (angle at the patch within angle_source_reach, or distance) with the line-of-sight search.
+// Keeps its rankings between calls; one per thread.
+class SourceChooser {
+ public:
+  SourceChooser(const BucketIndex& index, const SynthesisOptions& options,
+                const std::vector<Keyframe>& keyframes, const KeyframesAroundView& around,
+                const Rigid3d& world_from_cam);
+
+  // `by_distance`: rank by distance to the patch whatever the source rule.
+  ChosenSource Choose(const WindowPatch& patch, bool by_distance);
+
+ private:
+  // Keyframe k is on this camera's side of the plane and sees the patch (all of it).
+  bool Sees(const WindowPatch& patch, int k, bool whole) const;
+  // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit.
+  int PointsInTheWay(const WindowPatch& patch, int k, int limit) const;
+  void SortByScore();
+  // line_of_sight_candidates: the first keyframe by the rule that sees the whole patch with
+  // nothing in front of it (or the fewest points in the way), then the nearest ones.
+  void ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen);
+
+  const BucketIndex& index_;
+  const SynthesisOptions& options_;
+  const std::vector<Keyframe>& keyframes_;
+  const KeyframesAroundView& around_;
+  Rigid3d world_from_cam_, cam_from_world_;
+  std::vector<double> distance2_, score_;
+  std::vector<int> order_, nearest_order_;
+};
+
+}  // namespace viewseq::synthesis_detail
