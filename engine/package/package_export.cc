@@ -111,6 +111,7 @@ RoutePackageManifest ManifestOf(const TrainedRoute& t) {
   m.view_method = t.view_method;
   m.source_map_id = t.source_map_id;
   m.evaluation = t.evaluation;
+  m.settings = t.settings;
   m.localization = {{"filter", t.filter.ToJson()},
                     {"location_models", t.models->MetadataJson()},
                     {"location_models_dir", std::string(kPackageLocationModelsDir)},

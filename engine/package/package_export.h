@@ -34,6 +34,7 @@ struct TrainedRoute {
   std::optional<double> placement_spacing_m;  // the spacing the locations were placed at
   std::string source_map_id;
   nlohmann::json evaluation;          // figures of the training run, or null
+  nlohmann::json settings;            // the pipeline settings tree that made it, or null
   std::string generator = "viewseq";  // "viewseq 0.1.0"
 };
 

@@ -28,7 +28,7 @@ inline constexpr std::string_view kRoutePackageFormatName = "viewseq-route";
 // Versioning rule: readers accept every package of their major version (minor versions only
 // add optional fields, which older readers ignore) and refuse any other major version.
 inline constexpr int kRoutePackageVersionMajor = 1;
-inline constexpr int kRoutePackageVersionMinor = 2;
+inline constexpr int kRoutePackageVersionMinor = 3;
 inline constexpr std::string_view kRoutePackageManifestName = "manifest.json";
 inline constexpr std::string_view kRoutePackageReadmeName = "README.txt";
 
@@ -95,6 +95,10 @@ struct RoutePackageManifest {
   nlohmann::json localization = nlohmann::json::object();
   // Evaluation figures of the training run (rates, frame counts), or null.
   nlohmann::json evaluation;
+  // The pipeline settings tree that made the package (docs/formats.md "Pipeline settings"),
+  // opaque to this module apart from being an object; null when not recorded (packages before
+  // 1.3, or written without them).
+  nlohmann::json settings;
   std::map<std::string, std::string> checksums;  // entry name -> SHA-256 hex
 };
 

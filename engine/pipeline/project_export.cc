@@ -196,6 +196,11 @@ ProjectExportResult ExportProjectRoute(const ProjectExportOptions& options,
     trained_now = true;
     trained = TrainedRouteFromExperiment(report, options.method, "");
   }
+  // The project's tree with the spacing the locations were placed at.
+  PipelineSettings settings =
+      PipelineSettingsFromProject(project.settings, options.project_file.string());
+  settings.placement.spacing_m = experiment.placement.spacing_m;
+  trained.settings = PipelineSettingsToJson(settings);
   if (trained.source_map_id.empty() && !project.map_dir.empty()) {
     trained.source_map_id = LoadMap(project.map_dir).id;
   }

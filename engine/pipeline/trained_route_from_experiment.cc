@@ -2,6 +2,7 @@
 
 #include "engine/core/error.h"
 #include "engine/mapping/map_io.h"
+#include "engine/pipeline/pipeline_settings.h"
 
 namespace viewseq {
 
@@ -23,6 +24,7 @@ TrainedRoute TrainedRouteFromExperiment(const ExperimentReport& report, ViewMeth
   t.views = result.views;
   t.view_method = name;
   t.placement_spacing_m = report.options.placement.spacing_m;
+  t.settings = PipelineSettingsToJson(SettingsOfExperiment(report.options));
   if (source_map_id.empty() && !report.map_dir.empty()) {
     source_map_id = LoadMap(report.map_dir).id;
   }

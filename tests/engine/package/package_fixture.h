@@ -90,6 +90,7 @@ inline RoutePackageContents MakeTestPackageContents() {
   m.source_map_id = "map-1234";
   m.localization = {{"filter", {{"p_stay", 0.6}}}};
   m.evaluation = {{"recognition_rate", 100.0}};
+  m.settings = {{"synthesis", {{"line_of_sight_nearest", 16}}}};
   contents.files[m.object_model_file] = TrainLibsvmText(4, 60, 1, [](const auto& x) {
     return 1.0 + (x[0] > 0 ? 1 : 0) + (x[1] > 0 ? 2 : 0);  // labels 1..4
   });

@@ -208,6 +208,7 @@ TEST(RoutePackage, WriteThenReadKeepsEverything) {
   EXPECT_EQ(m.location_feature_dim, 60);
   EXPECT_EQ(m.localization["filter"]["p_stay"], 0.6);
   EXPECT_EQ(m.evaluation["recognition_rate"], 100.0);
+  EXPECT_EQ(m.settings["synthesis"]["line_of_sight_nearest"], 16);
   // Every file but the manifest has a checksum, README included.
   EXPECT_EQ(m.checksums.size(), contents.files.size() + 1);
   EXPECT_TRUE(read.files.count("README.txt"));
@@ -349,6 +350,30 @@ TEST_F(DamagedPackage, AnOlderManifestWithoutThePlacementSpacingIsRead) {
     }
   });
   ExpectRefused([&] { ReadRoutePackage(path_); }, "placement_spacing_m");
+}
+
+TEST_F(DamagedPackage, SettingsAreOptionalButMustBeAnObject) {
+  // Packages before 1.3 do not record the settings that made them.
+  auto set_settings = [&](const nlohmann::json* settings) {
+    Rezip(path_, [&](std::vector<ZipEntry>& entries) {
+      for (ZipEntry& e : entries) {
+        if (e.name != "manifest.json") continue;
+        nlohmann::json j = nlohmann::json::parse(e.data);
+        if (settings) {
+          j["settings"] = *settings;
+        } else {
+          j["version"] = "1.2";
+          j.erase("settings");
+        }
+        e.data = j.dump(2);
+      }
+    });
+  };
+  set_settings(nullptr);
+  EXPECT_TRUE(ReadRoutePackage(path_).manifest.settings.is_null());
+  const nlohmann::json wrong = "fast";
+  set_settings(&wrong);
+  ExpectRefused([&] { ReadRoutePackage(path_); }, "settings");
 }
 
 TEST_F(DamagedPackage, AddedEntryAndBrokenManifestAreRefused) {

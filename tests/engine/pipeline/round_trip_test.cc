@@ -19,6 +19,7 @@
 #include "engine/package/route_package.h"
 #include "engine/pipeline/experiment.h"
 #include "engine/pipeline/experiment_data.h"
+#include "engine/pipeline/pipeline_settings.h"
 #include "engine/pipeline/project_export.h"
 #include "engine/pipeline/trained_route_from_experiment.h"
 #include "engine/route/placement.h"
@@ -124,6 +125,10 @@ TEST(RoundTrip, LocalizingThroughThePackageGivesTheInProcessRates) {
   EXPECT_EQ(package.manifest.view_method, "actual");
   EXPECT_EQ(package.manifest.placement_spacing_m,
             std::optional<double>(report.options.placement.spacing_m));
+  // The settings tree that made the package, read back as the experiment's.
+  EXPECT_EQ(
+      PipelineSettingsToJson(PipelineSettingsFromJson(package.manifest.settings, "manifest.json")),
+      PipelineSettingsToJson(SettingsOfExperiment(report.options)));
   EXPECT_EQ(package.manifest.evaluation["highest_score_rate"].get<double>(),
             in_process.metrics.highest_score_rate);
   RouteNavigator navigator(package);
