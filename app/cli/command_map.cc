@@ -91,6 +91,7 @@ int RunMap(const Args& args) {
   if (posed) {
     settings.method = MapMethod::kPosed;
     PosedMapOptions& o = settings.posed;
+    o = SettingsFromArgs(args).posed_mapping;
     o.max_features = static_cast<int>(args.GetInt("max-features", o.max_features));
     o.pair_window = static_cast<int>(args.GetInt("pair-window", o.pair_window));
     o.max_reprojection_px = args.GetDouble("max-reprojection-px", o.max_reprojection_px);

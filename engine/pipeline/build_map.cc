@@ -13,6 +13,7 @@ BuildMapSettings BuildMapSettingsFor(const PipelineSettings& settings,
                                      const std::filesystem::path& out) {
   BuildMapSettings build;
   build.mapping = settings.mapping;
+  build.posed = settings.posed_mapping;
   build.out = out;
   return build;
 }

@@ -33,7 +33,7 @@ struct BuildMapSettings {
 };
 
 // The Build map settings of the pipeline's tree: its `mapping` section (the camera height
-// among it), the posed maps' library defaults, kAuto, `out` as given.
+// among it) and its `posed_mapping` section, kAuto, `out` as given.
 BuildMapSettings BuildMapSettingsFor(const PipelineSettings& settings,
                                      const std::filesystem::path& out);
 

@@ -249,6 +249,34 @@ void Fields(V& v, MappingOptions& o) {
 }
 
 template <typename V>
+void Fields(V& v, PairFrontEndOptions& o) {
+  v("ratio_test", o.ratio_test);
+  v("mutual", o.mutual);
+  v("ransac_threshold_px", o.ransac_threshold_px);
+  v("ransac_iterations", o.ransac_iterations);
+  v("min_inliers", o.min_inliers);
+  v("refine_scale_px", o.refine_scale_px);
+  v("refine_iterations", o.refine_iterations);
+  v("seed", o.seed);
+}
+
+template <typename V>
+void Fields(V& v, PosedMapOptions& o) {
+  v("max_features", o.max_features);
+  v("ratio_test", o.ratio_test);
+  v("pair_window", o.pair_window);
+  v("max_epipolar_px", o.max_epipolar_px);
+  v("max_reprojection_px", o.max_reprojection_px);
+  v("min_parallax_deg", o.min_parallax_deg);
+  v("min_observations", o.min_observations);
+  v("bucket_size_m", o.bucket_size_m);
+  v.Object("front_end", [&](auto& sub) { Fields(sub, o.front_end); });
+  v("flow_points", o.flow_points);
+  v.Object("flow", [&](auto& sub) { Fields(sub, o.flow); });
+  v("flow_baseline_of_spacing", o.flow_baseline_of_spacing);
+}
+
+template <typename V>
 void Fields(V& v, PlacementOptions& o) {
   v("spacing_m", o.spacing_m);
   v("min_gap_fraction", o.min_gap_fraction);
@@ -350,6 +378,7 @@ void Fields(V& v, PipelineSettings& o) {
   v.Object("synthesis", [&](auto& sub) { Fields(sub, o.synthesis); });
   v.Object("scaling", [&](auto& sub) { Fields(sub, o.scaling); });
   v.Object("mapping", [&](auto& sub) { Fields(sub, o.mapping); });
+  v.Object("posed_mapping", [&](auto& sub) { Fields(sub, o.posed_mapping); });
   v.Object("placement", [&](auto& sub) { Fields(sub, o.placement); });
   v.Object("features", [&](auto& sub) { Fields(sub, o.features); });
   v.Object("recognizer", [&](auto& sub) { Fields(sub, o.recognizer); });
@@ -404,6 +433,7 @@ void PipelineSettings::Check() const {
   CheckSection("synthesis", [&] { ViewSynthesisOptions(*this).Check(); });
   CheckSection("scaling", [&] { ViewScalingOptions(*this).Check(); });
   CheckSection("mapping", [&] { mapping.Check(); });
+  CheckSection("posed_mapping", [&] { posed_mapping.Check(); });
   CheckSection("placement", [&] { placement.Check(); });
   CheckSection("features", [&] { features.Check(); });
   CheckSection("recognizer", [&] { recognizer.Check(); });

@@ -8,6 +8,7 @@
 #include "engine/geometry/camera.h"
 #include "engine/localization/location_models.h"
 #include "engine/localization/markov_filter.h"
+#include "engine/mapping/posed_map.h"
 #include "engine/mapping/visual_odometry.h"
 #include "engine/pipeline/experiment.h"
 #include "engine/recognition/object_recognizer.h"
@@ -70,6 +71,9 @@ struct PipelineSettings {
   SynthesisOptions synthesis;
   ScalingOptions scaling;
   MappingOptions mapping;
+  // Maps from posed images (`viewseq map --posed`, Strecha scenes; the Build map job for a
+  // dataset with known poses).
+  PosedMapOptions posed_mapping;
   PlacementOptions placement;
   FeatureOptions features;
   ObjectRecognizerOptions recognizer;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "engine/pipeline/build_map.h"
 
 namespace viewseq {
 namespace {
@@ -42,6 +43,8 @@ TEST(PipelineSettings, JsonReadsBackToTheSameTree) {
   s.mapping.tracker.lk_window_px = 11;
   s.mapping.relative_pose.solver = RelativePoseSolver::kFivePoint;
   s.mapping.flow.long_baseline_m = 3;
+  s.posed_mapping.pair_window = 5;
+  s.posed_mapping.front_end.seed = 7;
   s.placement.spacing_m = 7.5;
   s.recognizer.svm.log2_c = {1, 2};
   s.location.likelihood = LikelihoodSource::kDecision;
@@ -55,6 +58,10 @@ TEST(PipelineSettings, JsonReadsBackToTheSameTree) {
   EXPECT_EQ(PipelineSettingsToJson(back), json);
   EXPECT_EQ(back.experiment.seed, 1ull << 40);
   EXPECT_EQ(back.mapping.relative_pose.solver, RelativePoseSolver::kFivePoint);
+  EXPECT_EQ(back.posed_mapping.pair_window, 5);
+  // The Build map job takes both mapping sections.
+  EXPECT_EQ(BuildMapSettingsFor(back, "m").posed.pair_window, 5);
+  EXPECT_EQ(BuildMapSettingsFor(back, "m").mapping.tracker.lk_window_px, 11);
 }
 
 TEST(PipelineSettings, APartialTreeChangesOnlyItsFields) {
@@ -96,6 +103,9 @@ TEST(PipelineSettings, RefusesUnknownFieldsWrongTypesAndValuesOutOfRange) {
        "synthesis.source_choice",
        "unknown value 'random' (nearest, angle)"},
       {{{"views", {{"hfov_deg", 200}}}}, "views.hfov_deg", "must be in (10, 170)"},
+      {{{"posed_mapping", {{"pair_window", 0}}}},
+       "posed_mapping.pair_window",
+       "must be at least 1"},
       {{{"filter", {{"nonzero_epsilon", 2}}}}, "filter.nonzero_epsilon", "must be in (0, 1)"},
       {{{"experiment", {{"test_condition", "mars"}}}},
        "experiment.test_condition",
