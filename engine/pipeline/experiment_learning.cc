@@ -328,6 +328,72 @@ void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOption
   }
 }
 
+namespace {
+
+nlohmann::json FiniteOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+nlohmann::json FiniteOrNull(const std::vector<double>& values) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : values) a.push_back(FiniteOrNull(x));
+  return a;
+}
+
+// One method's row of Table I with its per-location figures, agreements, beliefs and the
+// selected parameters of its location SVMs.
+nlohmann::json MethodResultToJson(const MethodResult& r, int method,
+                                  const std::vector<Location>& locations) {
+  nlohmann::json mj = r.metrics.ToJson();
+  for (std::size_t k = 0; k < mj["per_location"].size() && k < locations.size(); ++k) {
+    mj["per_location"][k]["id"] = locations[k].id;
+  }
+  mj["single_view_accuracy"] = r.single_view_accuracy;
+  mj["recognizer_accuracy_on_views"] = FiniteOrNull(r.recognizer_accuracy_on_views);
+  mj["recognised_agreement_with_actual"] = FiniteOrNull(r.recognised_agreement);
+  mj["label_agreement_with_actual"] = FiniteOrNull(r.label_agreement);
+  mj["paper_recognition_rate"] = PaperTable::kRecognitionRate[method];
+  mj["paper_highest_score_rate"] = PaperTable::kHighestScoreRate[method];
+  mj["beliefs"] = r.beliefs;
+  mj["true_location"] = r.true_location;
+  if (r.models) {
+    mj["location_models"] = r.models->MetadataJson();
+    nlohmann::json sel = nlohmann::json::array();
+    for (int l = 0; l < r.models->LocationCount(); ++l) {
+      sel.push_back(
+          {{"c", r.models->svm(l).selection().c}, {"gamma", r.models->svm(l).selection().gamma}});
+    }
+    mj["location_svms"] = sel;
+  }
+  return mj;
+}
+
+// The recogniser's window classes of every view and test input, one string per image with
+// one ObjectClass id digit per window in window order (for comparing views by hand).
+nlohmann::json WindowClassesToJson(const ExperimentReport& report) {
+  auto class_string = [](const std::vector<WindowRecognition>& windows) {
+    std::string s;
+    for (const WindowRecognition& w : windows) s.push_back(static_cast<char>('0' + int(w.label)));
+    return s;
+  };
+  nlohmann::json windows = nlohmann::json::object();
+  nlohmann::json tests = nlohmann::json::array();
+  for (const auto& t : report.test_windows) tests.push_back(class_string(t));
+  windows["test"] = tests;
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    nlohmann::json per_location = nlohmann::json::array();
+    for (const auto& location : report.methods[m].view_windows) {
+      nlohmann::json views = nlohmann::json::array();
+      for (const auto& v : location) views.push_back(class_string(v));
+      per_location.push_back(views);
+    }
+    windows[ViewMethodName(static_cast<ViewMethod>(m))] = per_location;
+  }
+  return windows;
+}
+
+}  // namespace
+
 nlohmann::json ExperimentReport::ToJson() const {
   nlohmann::json j;
   j["format"] = "viewseq-experiment-report";
@@ -351,59 +417,11 @@ nlohmann::json ExperimentReport::ToJson() const {
   j["recognition_on_test_inputs"] = recognition_on_test_inputs.ToJson();
   nlohmann::json table = nlohmann::json::object();
   for (int m = 0; m < kViewMethodCount; ++m) {
-    const MethodResult& r = methods[m];
-    nlohmann::json mj = r.metrics.ToJson();
-    for (std::size_t k = 0; k < mj["per_location"].size() && k < locations.size(); ++k) {
-      mj["per_location"][k]["id"] = locations[k].id;
-    }
-    mj["single_view_accuracy"] = r.single_view_accuracy;
-    auto finite_or_null = [](const std::vector<double>& v) {
-      nlohmann::json a = nlohmann::json::array();
-      for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
-      return a;
-    };
-    mj["recognizer_accuracy_on_views"] = std::isfinite(r.recognizer_accuracy_on_views)
-                                             ? nlohmann::json(r.recognizer_accuracy_on_views)
-                                             : nlohmann::json();
-    mj["recognised_agreement_with_actual"] = finite_or_null(r.recognised_agreement);
-    mj["label_agreement_with_actual"] = finite_or_null(r.label_agreement);
-    mj["paper_recognition_rate"] = PaperTable::kRecognitionRate[m];
-    mj["paper_highest_score_rate"] = PaperTable::kHighestScoreRate[m];
-    mj["beliefs"] = r.beliefs;
-    mj["true_location"] = r.true_location;
-    if (r.models) {
-      mj["location_models"] = r.models->MetadataJson();
-      nlohmann::json sel = nlohmann::json::array();
-      for (int l = 0; l < r.models->LocationCount(); ++l) {
-        sel.push_back(
-            {{"c", r.models->svm(l).selection().c}, {"gamma", r.models->svm(l).selection().gamma}});
-      }
-      mj["location_svms"] = sel;
-    }
-    table[ViewMethodName(static_cast<ViewMethod>(m))] = mj;
+    table[ViewMethodName(static_cast<ViewMethod>(m))] =
+        MethodResultToJson(methods[m], m, locations);
   }
   j["methods"] = table;
-  // The recogniser's window classes of every view and test input, one string per image with
-  // one ObjectClass id digit per window in window order (for comparing views by hand).
-  auto class_string = [](const std::vector<WindowRecognition>& windows) {
-    std::string s;
-    for (const WindowRecognition& w : windows) s.push_back(static_cast<char>('0' + int(w.label)));
-    return s;
-  };
-  nlohmann::json windows = nlohmann::json::object();
-  nlohmann::json tests = nlohmann::json::array();
-  for (const auto& t : test_windows) tests.push_back(class_string(t));
-  windows["test"] = tests;
-  for (int m = 0; m < kViewMethodCount; ++m) {
-    nlohmann::json per_location = nlohmann::json::array();
-    for (const auto& location : methods[m].view_windows) {
-      nlohmann::json views = nlohmann::json::array();
-      for (const auto& v : location) views.push_back(class_string(v));
-      per_location.push_back(views);
-    }
-    windows[ViewMethodName(static_cast<ViewMethod>(m))] = per_location;
-  }
-  j["window_classes"] = windows;
+  j["window_classes"] = WindowClassesToJson(*this);
   if (recognizer) j["object_model"] = recognizer->MetadataJson();
   j["picture_locations"] = picture_locations;
   nlohmann::json sens = nlohmann::json::array();
@@ -450,6 +468,68 @@ std::string ExperimentReport::TableText() const {
   return out.str();
 }
 
+namespace {
+
+void AppendConfusion(std::ostringstream& md, const RecognitionEvaluation& evaluation) {
+  for (int t = 0; t < kObjectClassCount; ++t) {
+    md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
+    for (int p = 0; p < kObjectClassCount; ++p) md << " " << evaluation.confusion[t][p];
+    md << "\n";
+  }
+}
+
+// Recognized / highest per location and method, then the agreements with the actual views.
+void AppendPerLocationTable(std::ostringstream& md, const ExperimentReport& r) {
+  md << "## Per location\n\nRecognized / highest of " << r.options.inputs_per_location
+     << " inputs per method; then the agreement of the proposed and scaled views with the "
+        "actual views at the same viewpoints (% of windows): recogniser classes, and label "
+        "images (generated labels warped from the keyframes vs the renderer's).\n\n"
+        "| location | actual | proposed | scaling | proposed rec. agr. | scaling rec. agr. | "
+        "proposed label agr. | scaling label agr. |\n|---|---|---|---|---|---|---|---|\n";
+  auto agreement = [](const std::vector<double>& v, std::size_t l) {
+    return l < v.size() ? Fixed(100 * v[l]) : std::string("-");
+  };
+  for (std::size_t l = 0; l < r.locations.size(); ++l) {
+    md << "| " << r.locations[l].id;
+    for (int m = 0; m < 3; ++m) {
+      const auto& per = r.methods[m].metrics.per_location;
+      if (l < per.size())
+        md << " | " << per[l].recognized << " / " << per[l].highest;
+      else
+        md << " | -";
+    }
+    for (int m = 1; m < 3; ++m) md << " | " << agreement(r.methods[m].recognised_agreement, l);
+    for (int m = 1; m < 3; ++m) md << " | " << agreement(r.methods[m].label_agreement, l);
+    md << " |\n";
+  }
+}
+
+// The object recogniser on the held-out condition and on the evaluation inputs.
+void AppendRecognitionSection(std::ostringstream& md, const ExperimentReport& r) {
+  const RecognitionEvaluation& held_out = r.recognition;
+  const RecognitionEvaluation& ti = r.recognition_on_test_inputs;
+  md << "\n## Object recognition on the held-out condition (" << r.options.recognizer_test_condition
+     << ", images taken like the training images)\n\nAccuracy " << Fixed(100 * held_out.accuracy)
+     << " % over " << held_out.total << " windows; on the evaluation inputs themselves (test "
+     << "route, their renderer labels) " << Fixed(100 * ti.accuracy) << " % over " << ti.total
+     << " windows.\n\n| class | precision | recall | windows | inputs: precision | inputs: "
+        "recall | inputs: windows |\n|---|---|---|---|---|---|---|\n";
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    md << "| " << ObjectClassName(kObjectClasses[c]) << " | " << Fixed(100 * held_out.precision[c])
+       << " | " << Fixed(100 * held_out.recall[c]) << " | " << held_out.support[c] << " | "
+       << Fixed(100 * ti.precision[c]) << " | " << Fixed(100 * ti.recall[c]) << " | "
+       << ti.support[c] << " |\n";
+  }
+  md << "\nConfusion matrix (rows true, columns predicted: sky tree building uniform other)\n\n";
+  AppendConfusion(md, held_out);
+  if (ti.total > 0) {
+    md << "\nOn the evaluation inputs:\n\n";
+    AppendConfusion(md, ti);
+  }
+}
+
+}  // namespace
+
 std::string ExperimentReport::ToMarkdown() const {
   std::ostringstream md;
   md << "# View-sequence localization experiment\n\n";
@@ -472,56 +552,9 @@ std::string ExperimentReport::ToMarkdown() const {
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
   md << " | | | |\n| Recogniser accuracy on the views (vs their label images)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(100 * methods[m].recognizer_accuracy_on_views);
-  md << " | | | |\n\n## Per location\n\nRecognized / highest of " << options.inputs_per_location
-     << " inputs per method; then the agreement of the proposed and scaled views with the "
-        "actual views at the same viewpoints (% of windows): recogniser classes, and label "
-        "images (generated labels warped from the keyframes vs the renderer's).\n\n"
-        "| location | actual | proposed | scaling | proposed rec. agr. | scaling rec. agr. | "
-        "proposed label agr. | scaling label agr. |\n|---|---|---|---|---|---|---|---|\n";
-  auto agreement = [](const std::vector<double>& v, std::size_t l) {
-    return l < v.size() ? Fixed(100 * v[l]) : std::string("-");
-  };
-  for (std::size_t l = 0; l < locations.size(); ++l) {
-    md << "| " << locations[l].id;
-    for (int m = 0; m < 3; ++m) {
-      const auto& per = methods[m].metrics.per_location;
-      if (l < per.size())
-        md << " | " << per[l].recognized << " / " << per[l].highest;
-      else
-        md << " | -";
-    }
-    for (int m = 1; m < 3; ++m) md << " | " << agreement(methods[m].recognised_agreement, l);
-    for (int m = 1; m < 3; ++m) md << " | " << agreement(methods[m].label_agreement, l);
-    md << " |\n";
-  }
-  md << "\n## Object recognition on the held-out condition (" << options.recognizer_test_condition
-     << ", images taken like the training images)\n\nAccuracy " << Fixed(100 * recognition.accuracy)
-     << " % over " << recognition.total << " windows; on the evaluation inputs themselves (test "
-     << "route, their renderer labels) " << Fixed(100 * recognition_on_test_inputs.accuracy)
-     << " % over " << recognition_on_test_inputs.total
-     << " windows.\n\n| class | precision | recall | windows | inputs: precision | inputs: "
-        "recall | inputs: windows |\n|---|---|---|---|---|---|---|\n";
-  const RecognitionEvaluation& ti = recognition_on_test_inputs;
-  for (int c = 0; c < kObjectClassCount; ++c) {
-    md << "| " << ObjectClassName(kObjectClasses[c]) << " | "
-       << Fixed(100 * recognition.precision[c]) << " | " << Fixed(100 * recognition.recall[c])
-       << " | " << recognition.support[c] << " | " << Fixed(100 * ti.precision[c]) << " | "
-       << Fixed(100 * ti.recall[c]) << " | " << ti.support[c] << " |\n";
-  }
-  md << "\nConfusion matrix (rows true, columns predicted: sky tree building uniform other)\n\n";
-  for (int t = 0; t < kObjectClassCount; ++t) {
-    md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
-    for (int p = 0; p < kObjectClassCount; ++p) md << " " << recognition.confusion[t][p];
-    md << "\n";
-  }
-  if (ti.total > 0) {
-    md << "\nOn the evaluation inputs:\n\n";
-    for (int t = 0; t < kObjectClassCount; ++t) {
-      md << "    " << ObjectClassName(kObjectClasses[t]) << ":";
-      for (int p = 0; p < kObjectClassCount; ++p) md << " " << ti.confusion[t][p];
-      md << "\n";
-    }
-  }
+  md << " | | | |\n\n";
+  AppendPerLocationTable(md, *this);
+  AppendRecognitionSection(md, *this);
   if (!sensitivity.empty()) {
     md << "\n## Sensitivity (recognition / highest-score rate, %)\n\n| variable | value | "
           "object acc. | actual | proposed | scaling |\n|---|---|---|---|---|---|\n";
