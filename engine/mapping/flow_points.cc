@@ -80,13 +80,14 @@ bool FlowAt(const cv::Mat& flow, double u, double v, bool wrap, cv::Point2f* f) 
   return true;
 }
 
-}  // namespace
+// Counts of one pair's grid pixels: candidates, then those dropped by the round trip, the
+// parallax, the distance and the ray error.
+using FlowCounts = std::array<int, 5>;
 
-FlowPointReport AddFlowPoints(const FlowPointOptions& options, Map* map, const Progress& progress) {
-  options.Check();
-  const auto start = std::chrono::steady_clock::now();
-  FlowPointReport report;
-  const std::vector<Keyframe>& keyframes = map->keyframes;
+// Every pair_every-th keyframe with the first later one at least baseline_m away (and one
+// at long_baseline_m), skipped when that one is 3 x the baseline away or more.
+std::vector<std::pair<int, int>> FlowPairs(const std::vector<Keyframe>& keyframes,
+                                           const FlowPointOptions& options) {
   std::vector<std::pair<int, int>> pairs;
   auto add_pair = [&](std::size_t k, double baseline_m) {
     for (std::size_t j = k + 1; j < keyframes.size(); ++j) {
@@ -103,83 +104,100 @@ FlowPointReport AddFlowPoints(const FlowPointOptions& options, Map* map, const P
     add_pair(k, options.baseline_m);
     if (options.long_baseline_m > 0) add_pair(k, options.long_baseline_m);
   }
-  report.pairs = static_cast<int>(pairs.size());
-  std::vector<std::vector<MapPoint>> found(pairs.size());
-  std::vector<std::array<int, 5>> counts(pairs.size(), std::array<int, 5>{});
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
+  return pairs;
+}
+
+// The points of one pair: dense flow from the first image into the second and back, the grid
+// pixels whose round trip closes triangulated at the keyframes' poses.
+std::vector<MapPoint> PointsOfPair(const Keyframe& first, const Keyframe& second,
+                                   const FlowPointOptions& options, FlowCounts* count) {
+  std::vector<MapPoint> found;
+  const cv::Mat a = ReadGrey(first.image_path), b = ReadGrey(second.image_path);
+  if (a.size() != b.size()) return found;
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+  cv::Mat forward, backward;
+  dis->calc(a, b, forward);
+  dis->calc(b, a, backward);
   TriangulationOptions triangulation;
   triangulation.min_parallax_deg = options.min_parallax_deg;
+  const Camera& camera = first.camera;
+  const bool wrap = camera.model() == CameraModel::kEquirectangular;
+  const Eigen::Vector3d c1 = first.world_from_cam.translation;
+  const Eigen::Vector3d c2 = second.world_from_cam.translation;
+  int rows_begin = 0, rows_end = a.rows;
+  if (wrap) {
+    const double rows_per_deg = a.rows / 180.0;
+    rows_begin =
+        static_cast<int>(std::ceil(a.rows / 2.0 - options.max_latitude_deg * rows_per_deg));
+    rows_end = static_cast<int>(std::floor(a.rows / 2.0 + options.max_latitude_deg * rows_per_deg));
+  }
+  // Degrees per pixel: a panorama spans 360 degrees over its width; a pinhole camera about
+  // 1 / fx radians per pixel at its centre.
+  const double deg_per_px = wrap ? 360.0 / camera.width() : RadToDeg(1.0 / camera.fx());
+  const int step = std::max(1, static_cast<int>(std::lround(options.grid_step_deg / deg_per_px)));
+  const double max_ray_error_deg = options.max_ray_error_px * deg_per_px;
+  for (int v = rows_begin + step / 2; v < rows_end; v += step) {
+    for (int u = step / 2; u < a.cols; u += step) {
+      ++(*count)[0];
+      const cv::Point2f f = forward.at<cv::Point2f>(v, u);
+      const double u2 = u + f.x, v2 = v + f.y;
+      cv::Point2f back;
+      if (!FlowAt(backward, u2, v2, wrap, &back) ||
+          std::hypot(u2 + back.x - u, v2 + back.y - v) > options.max_round_trip_px) {
+        ++(*count)[1];
+        continue;
+      }
+      double u2_wrapped = u2;
+      if (wrap) u2_wrapped = std::fmod(std::fmod(u2, a.cols) + a.cols, a.cols);
+      if (!wrap && (u2 < 0 || u2 > a.cols - 1 || v2 < 0 || v2 > a.rows - 1)) {
+        ++(*count)[1];
+        continue;
+      }
+      const Eigen::Vector3d d1 =
+          first.world_from_cam.rotation * camera.Unproject(Eigen::Vector2d(u, v));
+      const Eigen::Vector3d d2 =
+          second.world_from_cam.rotation * second.camera.Unproject(Eigen::Vector2d(u2_wrapped, v2));
+      const std::optional<TriangulatedPoint> point =
+          TriangulateMidpoint({c1, d1}, {c2, d2}, triangulation);
+      if (!point || point->parallax_deg < options.min_parallax_deg) {
+        ++(*count)[2];
+        continue;
+      }
+      if (point->depth1 > options.max_distance_m) {
+        ++(*count)[3];
+        continue;
+      }
+      if (AngularErrorDeg({c1, d1}, point->point) > max_ray_error_deg ||
+          AngularErrorDeg({c2, d2}, point->point) > max_ray_error_deg) {
+        ++(*count)[4];
+        continue;
+      }
+      MapPoint mp;
+      mp.point_in_world = point->point;
+      mp.observations = 2;
+      found.push_back(mp);
+    }
+  }
+  return found;
+}
+
+}  // namespace
+
+FlowPointReport AddFlowPoints(const FlowPointOptions& options, Map* map, const Progress& progress) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  FlowPointReport report;
+  const std::vector<Keyframe>& keyframes = map->keyframes;
+  const std::vector<std::pair<int, int>> pairs = FlowPairs(keyframes, options);
+  report.pairs = static_cast<int>(pairs.size());
+  std::vector<std::vector<MapPoint>> found(pairs.size());
+  std::vector<FlowCounts> counts(pairs.size(), FlowCounts{});
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
   ParallelFor(pairs.size(), [&](std::size_t p) {
     progress.ThrowIfCancelled();
-    const Keyframe& first = keyframes[pairs[p].first];
-    const Keyframe& second = keyframes[pairs[p].second];
-    const cv::Mat a = ReadGrey(first.image_path), b = ReadGrey(second.image_path);
-    if (a.size() != b.size()) return;
-    cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
-    cv::Mat forward, backward;
-    dis->calc(a, b, forward);
-    dis->calc(b, a, backward);
-    const Camera& camera = first.camera;
-    const bool wrap = camera.model() == CameraModel::kEquirectangular;
-    const Eigen::Vector3d c1 = first.world_from_cam.translation;
-    const Eigen::Vector3d c2 = second.world_from_cam.translation;
-    int rows_begin = 0, rows_end = a.rows;
-    if (wrap) {
-      const double rows_per_deg = a.rows / 180.0;
-      rows_begin =
-          static_cast<int>(std::ceil(a.rows / 2.0 - options.max_latitude_deg * rows_per_deg));
-      rows_end =
-          static_cast<int>(std::floor(a.rows / 2.0 + options.max_latitude_deg * rows_per_deg));
-    }
-    // Degrees per pixel: a panorama spans 360 degrees over its width; a pinhole camera about
-    // 1 / fx radians per pixel at its centre.
-    const double deg_per_px = wrap ? 360.0 / camera.width() : RadToDeg(1.0 / camera.fx());
-    const int step = std::max(1, static_cast<int>(std::lround(options.grid_step_deg / deg_per_px)));
-    const double max_ray_error_deg = options.max_ray_error_px * deg_per_px;
-    for (int v = rows_begin + step / 2; v < rows_end; v += step) {
-      for (int u = step / 2; u < a.cols; u += step) {
-        std::array<int, 5>& count = counts[p];
-        ++count[0];
-        const cv::Point2f f = forward.at<cv::Point2f>(v, u);
-        const double u2 = u + f.x, v2 = v + f.y;
-        cv::Point2f back;
-        if (!FlowAt(backward, u2, v2, wrap, &back) ||
-            std::hypot(u2 + back.x - u, v2 + back.y - v) > options.max_round_trip_px) {
-          ++count[1];
-          continue;
-        }
-        double u2_wrapped = u2;
-        if (wrap) u2_wrapped = std::fmod(std::fmod(u2, a.cols) + a.cols, a.cols);
-        if (!wrap && (u2 < 0 || u2 > a.cols - 1 || v2 < 0 || v2 > a.rows - 1)) {
-          ++count[1];
-          continue;
-        }
-        const Eigen::Vector3d d1 =
-            first.world_from_cam.rotation * camera.Unproject(Eigen::Vector2d(u, v));
-        const Eigen::Vector3d d2 = second.world_from_cam.rotation *
-                                   second.camera.Unproject(Eigen::Vector2d(u2_wrapped, v2));
-        const std::optional<TriangulatedPoint> point =
-            TriangulateMidpoint({c1, d1}, {c2, d2}, triangulation);
-        if (!point || point->parallax_deg < options.min_parallax_deg) {
-          ++count[2];
-          continue;
-        }
-        if (point->depth1 > options.max_distance_m) {
-          ++count[3];
-          continue;
-        }
-        if (AngularErrorDeg({c1, d1}, point->point) > max_ray_error_deg ||
-            AngularErrorDeg({c2, d2}, point->point) > max_ray_error_deg) {
-          ++count[4];
-          continue;
-        }
-        MapPoint mp;
-        mp.point_in_world = point->point;
-        mp.observations = 2;
-        found[p].push_back(mp);
-      }
-    }
+    found[p] =
+        PointsOfPair(keyframes[pairs[p].first], keyframes[pairs[p].second], options, &counts[p]);
     const int n = ++done;
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.Update(static_cast<double>(n) / pairs.size(), "flow points");
