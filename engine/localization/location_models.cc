@@ -6,6 +6,7 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/json_util.h"
 #include "engine/recognition/file_util.h"
 
 namespace viewseq {
@@ -153,19 +154,17 @@ LocationModels LocationModels::Load(const std::filesystem::path& dir) {
   const std::filesystem::path meta_path = dir / "locations.json";
   const nlohmann::json meta = recognition_internal::ReadJson(meta_path);
   const std::string file = meta_path.string();
-  if (!meta.is_object() || meta.value("format", "") != "viewseq-location-models") {
+  // Every member through JsonView, so that one of the wrong type is an InputError naming it
+  // (nlohmann's value() threw its own type_error past the reader).
+  const JsonView view(meta, file);
+  if (!meta.is_object() || !meta.contains("format") ||
+      meta["format"] != "viewseq-location-models") {
     throw InputError(file, 0, "format", "must be \"viewseq-location-models\"");
   }
-  auto integer = [&](const char* key) {
-    if (!meta.contains(key) || !meta[key].is_number_integer()) {
-      throw InputError(file, 0, key, "missing or not an integer");
-    }
-    return meta[key].get<int>();
-  };
   LocationModels m;
-  const int count = integer("locations");
+  const int count = view.Int("locations");
   if (count < 2) throw InputError(file, 0, "locations", "must be at least 2");
-  m.dimension_ = integer("dimension");
+  m.dimension_ = view.Int("dimension");
   if (!meta.contains("grid")) throw InputError(file, 0, "grid", "missing");
   m.grid_ = WindowGrid::FromJson(meta["grid"], file);
   if (m.dimension_ != m.grid_.count() * kObjectClassCount) {
@@ -174,12 +173,17 @@ LocationModels LocationModels::Load(const std::filesystem::path& dir) {
                          m.grid_.ToString() + " x " + std::to_string(kObjectClassCount) +
                          " classes");
   }
-  const nlohmann::json opts = meta.value("options", nlohmann::json::object());
-  m.options_.encoding = LocationEncodingFromName(opts.value("encoding", "onehot"));
-  m.options_.likelihood = opts.value("likelihood", "probability") == "decision"
+  const nlohmann::json no_options = nlohmann::json::object();
+  const JsonView opts = view.Has("options") ? view.Object("options") : JsonView(no_options, file);
+  const std::string encoding = opts.StringOr("encoding", "onehot");
+  if (encoding != "onehot" && encoding != "probabilities") {
+    opts.Fail("encoding", "unknown location encoding '" + encoding + "' (onehot, probabilities)");
+  }
+  m.options_.encoding = LocationEncodingFromName(encoding);
+  m.options_.likelihood = opts.StringOr("likelihood", "probability") == "decision"
                               ? LikelihoodSource::kDecision
                               : LikelihoodSource::kProbability;
-  m.options_.decision_scale = opts.value("decision_scale", 2.0);
+  m.options_.decision_scale = opts.DoubleOr("decision_scale", 2.0);
   for (int l = 0; l < count; ++l) {
     SvmClassifier svm = SvmClassifier::Load(dir / ModelFileName(l), m.dimension_);
     if (svm.labels().size() != 2) {

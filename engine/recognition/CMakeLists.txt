@@ -1,1 +1,1 @@
-viewseq_add_engine_module(NAME recognition DEPS core io LIBS viewseq_libsvm)
+viewseq_add_engine_module(NAME recognition DEPS core geometry io LIBS viewseq_libsvm)

@@ -151,7 +151,9 @@ ObjectRecognizer ObjectRecognizer::Load(const std::filesystem::path& model_path)
   meta_path += ".json";
   const nlohmann::json meta = recognition_internal::ReadJson(meta_path);
   const std::string file = meta_path.string();
-  if (!meta.is_object() || meta.value("format", "") != "viewseq-object-model") {
+  // Compared as JSON: value("format", "") threw nlohmann's type_error for a format that is
+  // not a string.
+  if (!meta.is_object() || !meta.contains("format") || meta["format"] != "viewseq-object-model") {
     throw InputError(file, 0, "format", "must be \"viewseq-object-model\"");
   }
   ObjectRecognizer r;

@@ -1,7 +1,11 @@
 #include "engine/recognition/window_grid.h"
 
+#include <cstdint>
+#include <limits>
+
 #include "engine/core/error.h"
 #include "engine/core/options.h"
+#include "engine/geometry/camera.h"
 
 namespace viewseq {
 
@@ -30,14 +34,32 @@ nlohmann::json WindowGrid::ToJson() const {
 }
 
 WindowGrid WindowGrid::FromJson(const nlohmann::json& json, const std::string& file) {
+  // Each a positive int: a negative width and height made a grid of positive count, and
+  // count() of a large grid overflowed int.
   auto get = [&](const char* key) {
     if (!json.is_object() || !json.contains(key) || !json[key].is_number_integer()) {
       throw InputError(file, 0, std::string("grid.") + key, "missing or not an integer");
     }
-    return json[key].get<int>();
+    const nlohmann::json& value = json[key];
+    constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+    const bool positive_int =
+        value.is_number_unsigned()
+            ? value.get<std::uint64_t>() >= 1 &&
+                  value.get<std::uint64_t>() <= std::uint64_t(kIntMax)
+            : value.get<std::int64_t>() >= 1 && value.get<std::int64_t>() <= kIntMax;
+    if (!positive_int) {
+      throw InputError(file, 0, std::string("grid.") + key, "must be a positive integer");
+    }
+    return value.get<int>();
   };
   WindowGrid grid(get("image_width"), get("image_height"), get("window_px"));
-  if (grid.window_px <= 0 || grid.count() <= 0) {
+  if (static_cast<std::int64_t>(grid.image_width) * grid.image_height > kMaxImagePixels) {
+    throw InputError(file, 0, "grid",
+                     "image " + std::to_string(grid.image_width) + "x" +
+                         std::to_string(grid.image_height) + " has more than " +
+                         std::to_string(kMaxImagePixels) + " pixels");
+  }
+  if (grid.count() <= 0) {
     throw InputError(file, 0, "grid", "holds no window (" + grid.ToString() + ")");
   }
   return grid;

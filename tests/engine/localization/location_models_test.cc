@@ -87,5 +87,39 @@ TEST(LocationModels, RefusesBadTrainingInput) {
       ComputationError);
 }
 
+// The fuzzer's findings in tests/fuzz/findings/location_models: members of the wrong type in
+// locations.json let nlohmann's type_error escape the reader; each is an InputError now.
+TEST(LocationModels, LoadRefusesMembersOfTheWrongType) {
+  const auto dir = std::filesystem::temp_directory_path() / "viewseq_location_types_test";
+  std::filesystem::create_directories(dir);
+  const std::string grid =
+      R"("grid": {"image_width": 20, "image_height": 10, "window_px": 10}, "dimension": 10)";
+  const struct {
+    std::string json;
+    std::string field;
+  } cases[] = {
+      {R"({"format": 1})", "format"},
+      {R"({"format": "viewseq-location-models", "locations": "2", )" + grid + "}", "locations"},
+      {R"({"format": "viewseq-location-models", "locations": 2, )" + grid +
+           R"(, "options": {"decision_scale": "x"}})",
+       "options.decision_scale"},
+      {R"({"format": "viewseq-location-models", "locations": 2, )" + grid +
+           R"(, "options": {"encoding": "none"}})",
+       "options.encoding"},
+      {R"({"format": "viewseq-location-models", "locations": 2, )" + grid + R"(, "options": 3})",
+       "options"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir / "locations.json") << c.json;
+    try {
+      LocationModels::Load(dir);
+      ADD_FAILURE() << "accepted " << c.json;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace viewseq

@@ -212,5 +212,48 @@ TEST(WindowLabelFile, RoundTripAndErrors) {
   std::filesystem::remove_all(dir);
 }
 
+// The fuzzer's findings in tests/fuzz/findings/window_labels and object_model: a grid of
+// 100000 x 100000 pixels in windows of 1 overflowed int in count() (undefined behaviour), a
+// negative width and height made a grid of positive count, and a "format" that is not a string
+// let nlohmann's type_error escape ObjectRecognizer::Load. Each is an InputError naming the field.
+TEST(WindowGrid, FromJsonRefusesGridsThatAreNotImages) {
+  const struct {
+    const char* json;
+    const char* field;
+  } cases[] = {
+      {R"({"image_width": 100000, "image_height": 100000, "window_px": 1})", "grid"},
+      {R"({"image_width": -20, "image_height": -20, "window_px": 10})", "grid.image_width"},
+      {R"({"image_width": 20, "image_height": 20, "window_px": -10})", "grid.window_px"},
+      {R"({"image_width": 4294967316, "image_height": 20, "window_px": 10})", "grid.image_width"},
+      {R"({"image_width": 5, "image_height": 20, "window_px": 10})", "grid"},
+  };
+  for (const auto& c : cases) {
+    try {
+      WindowGrid::FromJson(nlohmann::json::parse(c.json), "g.json");
+      ADD_FAILURE() << "accepted " << c.json;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+    }
+  }
+  const WindowGrid grid = WindowGrid::FromJson(
+      nlohmann::json::parse(R"({"image_width": 160, "image_height": 120, "window_px": 10})"),
+      "g.json");
+  EXPECT_EQ(grid.count(), 192);
+}
+
+TEST(ObjectRecognizer, LoadRefusesAFormatThatIsNotAString) {
+  const auto dir = std::filesystem::temp_directory_path() / "viewseq_object_format_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "objects.svm") << "svm_type c_svc\n";
+  std::ofstream(dir / "objects.svm.json") << R"({"format": 1})";
+  try {
+    ObjectRecognizer::Load(dir / "objects.svm");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "format") << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace viewseq

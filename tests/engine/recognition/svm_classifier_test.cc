@@ -171,5 +171,62 @@ TEST(SvmClassifier, RejectsOneClassAndBadFiles) {
   std::filesystem::remove(path);
 }
 
+// Model text that the earlier check let through and libsvm's reader misreads: a blank line
+// among the vectors of a three-class model crashed it (strtod on a null pointer), a count it
+// reads with %d but that is not an integer made it leak the probA and probB it had read.
+// Each is refused before libsvm sees it, with the field named.
+TEST(SvmClassifier, ModelTextLibsvmWouldMisreadIsRefusedFirst) {
+  const std::string three_classes =
+      "svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 3\ntotal_sv 3\nrho 0 0 0\n"
+      "label 1 2 3\nnr_sv 1 1 1\nSV\n";
+  const std::string two_classes =
+      "svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\ntotal_sv 2\nrho 0.5\n"
+      "label 1 -1\nprobA -3\nprobB 0.9\n";
+  const struct {
+    std::string text;
+    std::string field;
+  } cases[] = {
+      {three_classes + "1 1 1:1\n\n1 1 2:1\n1 1 3:1\n", "SV"},
+      {two_classes + "nr_sv 1 1.5\nSV\n1 1:1\n-1 2:1\n", "nr_sv"},
+      {two_classes + "nr_sv 1 1 1\nSV\n1 1:1\n-1 2:1\n", "nr_sv"},
+      {two_classes + "nr_sv 1 2\nSV\n1 1:1\n-1 2:1\n", "nr_sv"},
+      {two_classes + "rho 0.5\nnr_sv 1 1\nSV\n1 1:1\n-1 2:1\n", "rho"},
+      {"svm_type c_svc\nkernel_type rbf\ngamma 0.5\nrho 0.5\nnr_class 2\ntotal_sv 2\n"
+       "label 1 -1\nnr_sv 1 1\nSV\n1 1:1\n-1 2:1\n",
+       "rho"},
+      {"svm_type c_svc\nkernel_type rbf\nnr_class 2\ntotal_sv 2\nrho 0.5\nlabel 1 -1\n"
+       "nr_sv 1 1\nSV\n1 1:1\n-1 2:1\n",
+       "gamma"},
+      {two_classes + "nr_sv 1 1\nSV\n1 1:1\n-1 2:\n", "SV"},
+      {two_classes + "nr_sv 1 1\nSV\n1 1:1\n-1\v1 2:1\n", ""},
+  };
+  const auto path = TempPath("misread.svm");
+  for (const auto& c : cases) {
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << c.text;
+    }
+    try {
+      SvmClassifier::Load(path, 4);
+      ADD_FAILURE() << "accepted:\n" << c.text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("misread.svm"), std::string::npos) << e.what();
+    }
+  }
+  // The same models as libsvm writes them still load.
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << two_classes << "nr_sv 1 1\nSV\n1 1:1\n-1 2:1\n";
+  }
+  EXPECT_EQ(SvmClassifier::Load(path, 4).labels().size(), 2u);
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << three_classes << "1 1 1:1\n1 1 2:1\n1 1 3:1\n";
+  }
+  EXPECT_EQ(SvmClassifier::Load(path, 4).labels().size(), 3u);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace viewseq
