@@ -39,6 +39,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
       static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
   o.line_of_sight_nearest =
       static_cast<int>(args.GetInt("line-of-sight-nearest", o.line_of_sight_nearest));
+  if (args.Has("line-of-sight-view-points")) o.line_of_sight_view_points = true;
   o.second_source_candidates =
       static_cast<int>(args.GetInt("second-sources", o.second_source_candidates));
 }
@@ -79,6 +80,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "no keyframe of the rule with a clear line of sight: the N nearest to the patch are tried "
        "too (0: off)",
        "16"},
+      {"line-of-sight-view-points", "",
+       "map points the new view itself sees in front of a window's patch count as in a "
+       "source's line of sight too",
+       ""},
       {"no-line-of-sight-fewest", "",
        "no keyframe with a clear line of sight: the rule's first, not the one with the fewest map "
        "points in the way",

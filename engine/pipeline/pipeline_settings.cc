@@ -146,6 +146,7 @@ void Fields(V& v, SynthesisOptions& o) {
   v("line_of_sight_fraction", o.line_of_sight_fraction);
   v("line_of_sight_fewest", o.line_of_sight_fewest);
   v("line_of_sight_nearest", o.line_of_sight_nearest);
+  v("line_of_sight_view_points", o.line_of_sight_view_points);
   v("occluded_ground_nearby", o.occluded_ground_nearby);
   v("ground_source_nearest", o.ground_source_nearest);
   v("angle_source_reach", o.angle_source_reach);

@@ -77,6 +77,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.line_of_sight_candidates = ours.line_of_sight_candidates;
     o.line_of_sight_fewest = ours.line_of_sight_fewest;
     o.line_of_sight_nearest = ours.line_of_sight_nearest;
+    o.line_of_sight_view_points = ours.line_of_sight_view_points;
     o.occluded_ground_nearby = ours.occluded_ground_nearby;
     o.ground_source_nearest = ours.ground_source_nearest;
     o.angle_source_reach = ours.angle_source_reach;
@@ -141,6 +142,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"line_of_sight_candidates", o.line_of_sight_candidates},
           {"line_of_sight_fewest", o.line_of_sight_fewest},
           {"line_of_sight_nearest", o.line_of_sight_nearest},
+          {"line_of_sight_view_points", o.line_of_sight_view_points},
           {"occluded_ground_nearby", o.occluded_ground_nearby},
           {"ground_source_nearest", o.ground_source_nearest},
           {"angle_source_reach", o.angle_source_reach},

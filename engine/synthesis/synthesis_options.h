@@ -52,6 +52,12 @@ struct SynthesisOptions {
   // view's ray every keyframe may look through the same tree row, while one beside the patch
   // sees it free (docs/modules/synthesis.md, "The sixth round"). 0 turns it off.
   int line_of_sight_nearest = 16;
+  // With line_of_sight_candidates: map points inside the new view's own pyramid to the patch
+  // count as in a source's way too. Off: those are what the view itself sees in front of the
+  // patch (the nearer points of its window), so a keyframe beside the viewpoint is not
+  // blocked by them (docs/modules/synthesis.md, "The eighth round": +7.0 points of the
+  // study's highest-score rate on the acquisition road, +1.4 on the mean).
+  bool line_of_sight_view_points = false;
   // With line_of_sight_candidates: a window whose patch lies on the ground (its front points,
   // or the ground of a plane standing on it at the window's centre) and that no candidate
   // sees clear is filled as the empty windows below the horizon are, rotation only from the

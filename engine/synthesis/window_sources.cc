@@ -187,7 +187,21 @@ int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) co
   if (reach * options_.line_of_sight_fraction <= 0.5) return 0;
   const Frustum line = PyramidTo(centre, patch.in_world, patch.in_world[4], 0.5,
                                  options_.line_of_sight_fraction * reach);
-  return index_.CountInside(line, limit);
+  const Eigen::Vector3d& view_centre = world_from_cam_.translation;
+  const double view_reach = (patch.in_world[4] - view_centre).norm();
+  if (options_.line_of_sight_view_points || view_reach * options_.line_of_sight_fraction <= 0.5) {
+    return index_.CountInside(line, limit);
+  }
+  // Points inside the new view's own pyramid to the patch are what the view itself sees in
+  // front of it (the window's nearer points): not in the source's way. Counted as the points
+  // of the source's pyramid less those inside both.
+  const Frustum own = PyramidTo(view_centre, patch.in_world, patch.in_world[4], 0.5,
+                                options_.line_of_sight_fraction * view_reach);
+  Frustum both = line;
+  both.planes.insert(both.planes.end(), own.planes.begin(), own.planes.end());
+  const int shared = index_.CountInside(both, std::numeric_limits<int>::max() - limit);
+  const int all = index_.CountInside(line, limit + shared);
+  return std::min(limit, all - shared);
 }
 
 void SourceChooser::SortByScore() {

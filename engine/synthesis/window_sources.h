@@ -89,7 +89,8 @@ class SourceChooser {
  private:
   // Keyframe k is on this camera's side of the plane and sees the patch (all of it).
   bool Sees(const WindowPatch& patch, int k, bool whole) const;
-  // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit.
+  // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit, less
+  // those inside the new view's own pyramid to the patch (unless line_of_sight_view_points).
   int PointsInTheWay(const WindowPatch& patch, int k, int limit) const;
   void SortByScore();
   // line_of_sight_candidates: the first keyframe by the rule that sees the whole patch with

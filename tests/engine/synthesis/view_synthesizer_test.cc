@@ -386,6 +386,47 @@ TEST(ViewSynthesizer, BlockedLinesOfSightTryTheKeyframesNearestThePatch) {
   EXPECT_THROW(options.Check(), OptionsError);
 }
 
+TEST(ViewSynthesizer, PointsTheViewSeesInFrontOfAPatchDoNotBlockASource) {
+  // The plane 10 m ahead, seen by a keyframe 0.1 m beside the view (the angle rule's choice)
+  // and by one 6 m to the side and 5 m ahead. One map point per window 4 m out on the
+  // window's centre ray: fewer than a quarter of the window's points, so the window's plane
+  // stays at 10 m and the point stands in front of it, inside the view's own pyramid to the
+  // patch and the beside keyframe's. Counted as in the way, it sends every window to the
+  // keyframe to the side; not counted, the keyframe beside the viewpoint sees what the view
+  // sees and keeps them.
+  const Camera equirect = Camera::Equirectangular(1024, 512);
+  PlaneMap scene =
+      MakePlaneMap({{equirect, Pose(0.1, 0, 0, 0)}, {equirect, Pose(6, 0, 5, 0)}}, 40000);
+  SynthesisOptions options = SmallOptions();
+  options.source_choice = SourceChoice::kAngle;
+  options.line_of_sight_candidates = 1;
+  const Camera& camera = options.camera;
+  for (int y = options.window_px / 2; y < camera.height(); y += options.window_px) {
+    for (int x = options.window_px / 2; x < camera.width(); x += options.window_px) {
+      MapPoint p;
+      p.point_in_world = 4.0 * Eigen::Vector3d((x - 0.5 - camera.cx()) / camera.fx(),
+                                               (y - 0.5 - camera.cy()) / camera.fy(), 1.0);
+      scene.map.points.push_back(p);
+    }
+  }
+  const Rigid3d target = Pose(0, 0, 0, 0);
+  int windows[2] = {0, 0}, from_beside[2] = {0, 0};
+  for (int counted = 0; counted < 2; ++counted) {
+    options.line_of_sight_view_points = counted == 1;
+    const GeneratedView view = ViewSynthesizer(scene.map, scene.images, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      if (w.rule != FillRule::kHomography) continue;
+      EXPECT_GT(w.plane_depth_m, 9.0);
+      ++windows[counted];
+      from_beside[counted] += w.source_keyframe == 0 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(windows[0], 200);
+  EXPECT_EQ(windows[1], windows[0]);
+  EXPECT_EQ(from_beside[0], windows[0]) << "the view's own points are not in the way";
+  EXPECT_EQ(from_beside[1], 0) << "counted, they block the keyframe beside the view";
+}
+
 TEST(ViewSynthesizer, GroundPlaneFillsWindowsWithoutPoints) {
   // World z up: the textured plane z = kPlaneZ is the ground under cameras at z = 11.5 that
   // look down 60 degrees. The map has no points, so without the ground plane every window
