@@ -16,13 +16,16 @@
 namespace viewseq {
 namespace fs = std::filesystem;
 
-StrechaCamera ParseStrechaCamera(const std::string& text, const std::string& file_name) {
-  // Non-blank lines in order: K (3), distortion (1), R (3), t (1), size (1).
-  struct Line {
-    int number;
-    std::vector<std::string_view> values;
-  };
-  std::vector<Line> lines;
+namespace {
+
+struct StrechaLine {
+  int number;
+  std::vector<std::string_view> values;
+};
+
+// The nine non-blank lines in order: K (3), distortion (1), R (3), t (1), size (1).
+std::vector<StrechaLine> StrechaLines(const std::string& text, const std::string& file_name) {
+  std::vector<StrechaLine> lines;
   const auto raw = SplitLines(text);
   for (std::size_t i = 0; i < raw.size(); ++i) {
     if (IsBlank(raw[i])) continue;
@@ -37,8 +40,15 @@ StrechaCamera ParseStrechaCamera(const std::string& text, const std::string& fil
   if (lines.size() > 9) {
     throw InputError(file_name, lines[9].number, "size", "unexpected line after the image size");
   }
+  return lines;
+}
+
+}  // namespace
+
+StrechaCamera ParseStrechaCamera(const std::string& text, const std::string& file_name) {
+  const std::vector<StrechaLine> lines = StrechaLines(text, file_name);
   auto numbers = [&](int index, std::size_t count, const std::string& field) {
-    const Line& line = lines[index];
+    const StrechaLine& line = lines[index];
     if (line.values.size() != count) {
       throw InputError(file_name, line.number, field,
                        "expected " + std::to_string(count) + " values, found " +
@@ -61,7 +71,7 @@ StrechaCamera ParseStrechaCamera(const std::string& text, const std::string& fil
   }
   const auto distortion = numbers(3, 3, "distortion");
   const auto t = numbers(7, 3, "t");
-  const Line& size_line = lines[8];
+  const StrechaLine& size_line = lines[8];
   if (size_line.values.size() != 2) {
     throw InputError(file_name, size_line.number, "size", "expected 'WIDTH HEIGHT'");
   }

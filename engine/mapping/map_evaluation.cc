@@ -24,6 +24,67 @@ double PathLength(const std::vector<Rigid3d>& poses) {
   return length;
 }
 
+// For each keyframe, the map points it is the nearest keyframe to see (points in parallel).
+std::vector<std::vector<std::size_t>> PointsOfNearestSeeingKeyframe(
+    const Map& map, const std::vector<Rigid3d>& world_from_cam,
+    const std::vector<Rigid3d>& cam_from_world) {
+  constexpr std::size_t kPointsPerJob = 1024;
+  std::vector<long> keyframe_of_point(map.points.size(), -1);  // -1: seen by none
+  ParallelFor((map.points.size() + kPointsPerJob - 1) / kPointsPerJob, [&](std::size_t job) {
+    const std::size_t end = std::min(map.points.size(), (job + 1) * kPointsPerJob);
+    for (std::size_t p = job * kPointsPerJob; p < end; ++p) {
+      const Eigen::Vector3d& point = map.points[p].point_in_world;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < world_from_cam.size(); ++k) {
+        const double d = (world_from_cam[k].translation - point).squaredNorm();
+        if (d >= best) continue;
+        const std::optional<Eigen::Vector2d> pixel =
+            map.keyframes[k].camera.Project(cam_from_world[k] * point);
+        if (!pixel || !map.keyframes[k].camera.IsInside(*pixel)) continue;
+        best = d;
+        keyframe_of_point[p] = static_cast<long>(k);
+      }
+    }
+  });
+  std::vector<std::vector<std::size_t>> points_of_keyframe(map.keyframes.size());
+  for (std::size_t p = 0; p < map.points.size(); ++p) {
+    if (keyframe_of_point[p] >= 0) {
+      points_of_keyframe[static_cast<std::size_t>(keyframe_of_point[p])].push_back(p);
+    }
+  }
+  return points_of_keyframe;
+}
+
+struct PointDepthError {
+  double percent = 0;
+  double metres = 0;
+};
+
+// A point at `distance` along the ray of `pixel` against the rendered depth image.
+PointDepthError ErrorAgainstDepth(const cv::Mat& depth, const Eigen::Vector2d& pixel,
+                                  double distance) {
+  const int u = std::clamp(static_cast<int>(std::lround(pixel.x())), 0, depth.cols - 1);
+  const int v = std::clamp(static_cast<int>(std::lround(pixel.y())), 0, depth.rows - 1);
+  // The nearest surface among the neighbouring pixels: at depth edges the point may sit
+  // on either side, and the rounding to a pixel should not decide.
+  double best_error = std::numeric_limits<double>::infinity();
+  double best_depth = std::numeric_limits<double>::infinity();
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      const int uu = (u + du + depth.cols) % depth.cols;
+      const int vv = std::clamp(v + dv, 0, depth.rows - 1);
+      const double d = depth.at<float>(vv, uu);
+      if (!std::isfinite(d) || d <= 0) continue;
+      if (std::abs(distance - d) < best_error) {
+        best_error = std::abs(distance - d);
+        best_depth = d;
+      }
+    }
+  }
+  if (!std::isfinite(best_error)) return {100.0, distance};  // the ray hits sky
+  return {100.0 * best_error / best_depth, best_error};
+}
+
 }  // namespace
 
 TrajectoryFigures EvaluateTrajectory(const std::vector<Rigid3d>& estimated_world_from_cam,
@@ -95,33 +156,10 @@ void EvaluateMapPointsAgainstDepth(const Map& map, const Dataset& dataset, Mappi
   if (!report->metric_scale) {
     scale = AlignTrajectories(estimated, truth, AlignmentKind::kSim3).truth_from_estimate.scale;
   }
-  std::vector<std::vector<std::size_t>> points_of_keyframe(map.keyframes.size());
   std::vector<Rigid3d> cam_from_world(estimated.size());
   for (std::size_t k = 0; k < estimated.size(); ++k) cam_from_world[k] = estimated[k].Inverse();
-  // The nearest keyframe that sees each point (-1: none), points in parallel.
-  constexpr std::size_t kPointsPerJob = 1024;
-  std::vector<long> keyframe_of_point(map.points.size(), -1);
-  ParallelFor((map.points.size() + kPointsPerJob - 1) / kPointsPerJob, [&](std::size_t job) {
-    const std::size_t end = std::min(map.points.size(), (job + 1) * kPointsPerJob);
-    for (std::size_t p = job * kPointsPerJob; p < end; ++p) {
-      const Eigen::Vector3d& point = map.points[p].point_in_world;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < estimated.size(); ++k) {
-        const double d = (estimated[k].translation - point).squaredNorm();
-        if (d >= best) continue;
-        const std::optional<Eigen::Vector2d> pixel =
-            map.keyframes[k].camera.Project(cam_from_world[k] * point);
-        if (!pixel || !map.keyframes[k].camera.IsInside(*pixel)) continue;
-        best = d;
-        keyframe_of_point[p] = static_cast<long>(k);
-      }
-    }
-  });
-  for (std::size_t p = 0; p < map.points.size(); ++p) {
-    if (keyframe_of_point[p] >= 0) {
-      points_of_keyframe[static_cast<std::size_t>(keyframe_of_point[p])].push_back(p);
-    }
-  }
+  const std::vector<std::vector<std::size_t>> points_of_keyframe =
+      PointsOfNearestSeeingKeyframe(map, estimated, cam_from_world);
   // Keyframes in parallel (decoding a depth image costs more than its points), the errors
   // joined in keyframe order afterwards, so the medians are those of one thread.
   std::vector<std::vector<double>> percent_of(truth.size()), metres_of(truth.size());
@@ -140,32 +178,9 @@ void EvaluateMapPointsAgainstDepth(const Map& map, const Dataset& dataset, Mappi
     for (std::size_t p : points_of_keyframe[k]) {
       const Eigen::Vector3d in_cam = scale * (cam_from_world[k] * map.points[p].point_in_world);
       const Eigen::Vector2d pixel = *camera.Project(in_cam);
-      const int u = std::clamp(static_cast<int>(std::lround(pixel.x())), 0, depth.cols - 1);
-      const int v = std::clamp(static_cast<int>(std::lround(pixel.y())), 0, depth.rows - 1);
-      // The nearest surface among the neighbouring pixels: at depth edges the point may sit
-      // on either side, and the rounding to a pixel should not decide.
-      const double distance = in_cam.norm();
-      double best_error = std::numeric_limits<double>::infinity();
-      double best_depth = std::numeric_limits<double>::infinity();
-      for (int dv = -1; dv <= 1; ++dv) {
-        for (int du = -1; du <= 1; ++du) {
-          const int uu = (u + du + depth.cols) % depth.cols;
-          const int vv = std::clamp(v + dv, 0, depth.rows - 1);
-          const double d = depth.at<float>(vv, uu);
-          if (!std::isfinite(d) || d <= 0) continue;
-          if (std::abs(distance - d) < best_error) {
-            best_error = std::abs(distance - d);
-            best_depth = d;
-          }
-        }
-      }
-      if (!std::isfinite(best_error)) {
-        percent.push_back(100.0);  // the ray hits sky
-        metres.push_back(distance);
-        continue;
-      }
-      percent.push_back(100.0 * best_error / best_depth);
-      metres.push_back(best_error);
+      const PointDepthError error = ErrorAgainstDepth(depth, pixel, in_cam.norm());
+      percent.push_back(error.percent);
+      metres.push_back(error.metres);
     }
   });
   std::vector<double> percent, metres;

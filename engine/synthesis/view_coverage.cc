@@ -63,6 +63,62 @@ Frustum SegmentPrism(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double 
   return f;
 }
 
+// The candidate sources: the `source_candidates` thinned keyframe centres nearest to the
+// viewpoint, without those whose segment to it holds `line_of_sight_block_points` map points.
+std::vector<Eigen::Vector3d> SourcesInSight(const std::vector<Eigen::Vector3d>& centres,
+                                            const BucketIndex& index,
+                                            const Eigen::Vector3d& viewpoint,
+                                            const ViewCoverageOptions& options) {
+  std::vector<std::pair<double, int>> by_distance;
+  by_distance.reserve(centres.size());
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    by_distance.emplace_back((centres[i] - viewpoint).squaredNorm(), static_cast<int>(i));
+  }
+  const std::size_t n = std::min<std::size_t>(by_distance.size(), options.source_candidates);
+  std::partial_sort(by_distance.begin(), by_distance.begin() + n, by_distance.end());
+  std::vector<Eigen::Vector3d> candidates;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& k = centres[by_distance[i].second];
+    const int block = options.line_of_sight_block_points;
+    if (block > 0 && (k - viewpoint).norm() > 1.0 &&
+        index.CountInside(SegmentPrism(viewpoint, k, options.line_of_sight_half_width_m, 0.5),
+                          block) >= block) {
+      continue;
+    }
+    candidates.push_back(k);
+  }
+  return candidates;
+}
+
+struct SourceFit {
+  double score = 0;
+  double angle_deg = 0;
+  double distance_ratio = 0;
+};
+
+// The candidate that sees `patch` best from in front of its plane (the synthesizer's
+// condition: the plane faces the view along `axis`); none when no candidate is in front.
+std::optional<SourceFit> BestSource(const std::vector<Eigen::Vector3d>& candidates,
+                                    const Eigen::Vector3d& patch, const Eigen::Vector3d& viewpoint,
+                                    const Eigen::Vector3d& axis,
+                                    const ViewCoverageOptions& options) {
+  const double view_distance = std::max(1e-6, (patch - viewpoint).norm());
+  const Eigen::Vector3d view_ray = (patch - viewpoint) / view_distance;
+  std::optional<SourceFit> best;
+  for (const Eigen::Vector3d& k : candidates) {
+    if ((patch - k).dot(axis) <= 0) continue;
+    const double distance = (patch - k).norm();
+    SourceFit fit;
+    fit.angle_deg =
+        std::acos(std::clamp(view_ray.dot((patch - k) / distance), -1.0, 1.0)) * kRadToDeg;
+    fit.distance_ratio = distance / view_distance;
+    fit.score = Ramp(fit.angle_deg, options.good_angle_deg, options.max_angle_deg) *
+                Ramp(fit.distance_ratio, options.good_distance_ratio, options.max_distance_ratio);
+    if (!best || fit.score > best->score) best = fit;
+  }
+  return best;
+}
+
 }  // namespace
 
 void ViewCoverageOptions::Check() const {
@@ -113,25 +169,8 @@ ViewCoverageSample ViewCoveragePredictor::At(const Eigen::Vector2d& point_on_gro
   const int rows = (camera.height() + window_px - 1) / window_px;
   const Eigen::Vector3d viewpoint(point_on_ground.x(), point_on_ground.y(), height_m_);
 
-  // The candidate sources: the thinned keyframes nearest to the place.
-  std::vector<std::pair<double, int>> by_distance;
-  by_distance.reserve(centres_.size());
-  for (std::size_t i = 0; i < centres_.size(); ++i) {
-    by_distance.emplace_back((centres_[i] - viewpoint).squaredNorm(), static_cast<int>(i));
-  }
-  const std::size_t n = std::min<std::size_t>(by_distance.size(), options_.source_candidates);
-  std::partial_sort(by_distance.begin(), by_distance.begin() + n, by_distance.end());
-  std::vector<Eigen::Vector3d> candidates;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& k = centres_[by_distance[i].second];
-    const int block = options_.line_of_sight_block_points;
-    if (block > 0 && (k - viewpoint).norm() > 1.0 &&
-        synthesizer_.index().CountInside(
-            SegmentPrism(viewpoint, k, options_.line_of_sight_half_width_m, 0.5), block) >= block) {
-      continue;
-    }
-    candidates.push_back(k);
-  }
+  const std::vector<Eigen::Vector3d> candidates =
+      SourcesInSight(centres_, synthesizer_.index(), viewpoint, options_);
 
   const Eigen::Matrix3d K_inv = camera.K().inverse();
   std::vector<std::vector<float>> depths(static_cast<std::size_t>(cols * rows));
@@ -167,32 +206,14 @@ ViewCoverageSample ViewCoveragePredictor::At(const Eigen::Vector2d& point_on_gro
         const double v = 0.5 * (r * window_px + std::min(camera.height(), (r + 1) * window_px));
         const Eigen::Vector3d ray_in_cam = K_inv * Eigen::Vector3d(u - 0.5, v - 0.5, 1);
         const Eigen::Vector3d patch = world_from_cam * (ray_in_cam * depth);
-        const double view_distance = std::max(1e-6, (patch - viewpoint).norm());
-        const Eigen::Vector3d view_ray = (patch - viewpoint) / view_distance;
-        // The source must be in front of the patch's plane (the synthesizer's condition).
-        double best = 0, best_angle = 0, best_ratio = 0;
-        bool found = false;
-        for (const Eigen::Vector3d& k : candidates) {
-          if ((patch - k).dot(axis) <= 0) continue;
-          const double distance = (patch - k).norm();
-          const double angle =
-              std::acos(std::clamp(view_ray.dot((patch - k) / distance), -1.0, 1.0)) * kRadToDeg;
-          const double ratio = distance / view_distance;
-          const double s = Ramp(angle, options_.good_angle_deg, options_.max_angle_deg) *
-                           Ramp(ratio, options_.good_distance_ratio, options_.max_distance_ratio);
-          if (!found || s > best) {
-            best = s;
-            best_angle = angle;
-            best_ratio = ratio;
-            found = true;
-          }
-        }
+        const std::optional<SourceFit> best =
+            BestSource(candidates, patch, viewpoint, axis, options_);
         with_points += 1;
-        if (!found) continue;
-        score_sum += best;
+        if (!best) continue;
+        score_sum += best->score;
         with_source += 1;
-        angle_sum += best_angle;
-        ratio_sum += best_ratio;
+        angle_sum += best->angle_deg;
+        ratio_sum += best->distance_ratio;
       }
     }
   }

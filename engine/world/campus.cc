@@ -52,21 +52,8 @@ bool InsideFootprint(const Eigen::Vector2d& p, const Eigen::Vector2d& lo, const 
          p.y() < hi.y() + margin;
 }
 
-}  // namespace
-
-Scene BuildCampusScene(std::uint64_t seed) {
-  Scene scene;
-  scene.name = "campus";
-  scene.seed = seed;
-  scene.min_xy = {-75, -75};
-  scene.max_xy = {75, 75};
-  Rng rng = MakeRng(seed, 0xca3905);
-  scene.lawn_color = Rgb(0.28 + Uniform(rng, -0.02, 0.02), 0.42, 0.16);
-  scene.sky.cloud_seed = HashMix(seed, 77);
-
-  scene.routes["acquisition"] = {{-50, 40}, {30, 40}, {30, -30}};
-  scene.routes["test"] = {{-40, 25}, {-10, 25}, {-10, -5}, {20, -5}};
-
+// The buildings of kBuildings, their colours and facade measures drawn from rng.
+void AddBuildings(std::uint64_t seed, Rng& rng, Scene* scene) {
   for (std::size_t i = 0; i < kBuildings.size(); ++i) {
     const Footprint& f = kBuildings[i];
     SceneBuilding b;
@@ -88,20 +75,24 @@ Scene BuildCampusScene(std::uint64_t seed) {
     b.window_height_m = b.floor_height_m * Uniform(rng, 0.4, 0.55);
     b.brick_scale_m = Uniform(rng, 0.2, 0.4);
     b.texture_seed = HashMix(seed, 1000 + i);
-    scene.buildings.push_back(b);
+    scene->buildings.push_back(b);
   }
+}
 
+void AddGround(Scene* scene) {
   // Ground: the L-shaped road with a centre line, a road from the corner to the east, the
   // paved square, gravel footpaths from the road into the square.
-  scene.ground_strips.push_back({GroundKind::kAsphalt, {{-75, 40}, {30, 40}, {30, -75}}, 7, true});
-  scene.ground_strips.push_back({GroundKind::kAsphalt, {{30, 40}, {30, 75}}, 7, true});
-  scene.ground_strips.push_back({GroundKind::kGravel, {{-25, 37}, {-25, 31}}, 3, false});
-  scene.ground_strips.push_back({GroundKind::kGravel, {{27, 10}, {22, 10}}, 3, false});
-  scene.ground_strips.push_back({GroundKind::kGravel, {{-14, -14}, {-14, -38}}, 2.5, false});
-  scene.ground_strips.push_back({GroundKind::kGravel, {{-46, 0}, {-56, 0}}, 2.5, false});
-  scene.ground_areas.push_back({GroundKind::kPaving, {-46, -14}, {22, 31}, 1.2});
-  scene.ground_areas.push_back({GroundKind::kAsphalt, {-60, 42}, {26, 45}, 1});
+  scene->ground_strips.push_back({GroundKind::kAsphalt, {{-75, 40}, {30, 40}, {30, -75}}, 7, true});
+  scene->ground_strips.push_back({GroundKind::kAsphalt, {{30, 40}, {30, 75}}, 7, true});
+  scene->ground_strips.push_back({GroundKind::kGravel, {{-25, 37}, {-25, 31}}, 3, false});
+  scene->ground_strips.push_back({GroundKind::kGravel, {{27, 10}, {22, 10}}, 3, false});
+  scene->ground_strips.push_back({GroundKind::kGravel, {{-14, -14}, {-14, -38}}, 2.5, false});
+  scene->ground_strips.push_back({GroundKind::kGravel, {{-46, 0}, {-56, 0}}, 2.5, false});
+  scene->ground_areas.push_back({GroundKind::kPaving, {-46, -14}, {22, 31}, 1.2});
+  scene->ground_areas.push_back({GroundKind::kAsphalt, {-60, 42}, {26, 45}, 1});
+}
 
+void AddTrees(std::uint64_t seed, Rng& rng, Scene* scene) {
   // Trees: rows along the road, groups in front of the southern and western buildings, a few
   // at the edges of the square and east of the road. Jittered by the seed, kept off the
   // routes (the camera passes under no crown) and out of buildings.
@@ -123,8 +114,9 @@ Scene BuildCampusScene(std::uint64_t seed) {
     const double crown_r = Uniform(rng, 1.8, 3.2);
     // Keep the crown off the routes and roads' centre and the trunk out of buildings.
     bool ok = true;
-    for (const auto& [name, line] : scene.routes) ok &= DistanceToPolyline(p, line) > crown_r + 1.0;
-    for (const auto& b : scene.buildings) ok &= !InsideFootprint(p, b.min_xy, b.max_xy, crown_r);
+    for (const auto& [name, line] : scene->routes)
+      ok &= DistanceToPolyline(p, line) > crown_r + 1.0;
+    for (const auto& b : scene->buildings) ok &= !InsideFootprint(p, b.min_xy, b.max_xy, crown_r);
     if (!ok) continue;
     t.trunk_xy = p;
     t.trunk_radius_m = Uniform(rng, 0.15, 0.3);
@@ -135,44 +127,67 @@ Scene BuildCampusScene(std::uint64_t seed) {
     t.trunk_height_m = crown_base + 0.5 * crown_h;
     t.foliage_tint = Uniform(rng, -1, 1);
     t.texture_seed = HashMix(seed, 5000 + i);
-    scene.trees.push_back(t);
+    scene->trees.push_back(t);
   }
+}
 
+void AddProps(Scene* scene) {
   // Props: lamp poles along the road, benches at the square, hedges before the buildings.
   for (int k = 0; k < 6; ++k) {
-    scene.props.push_back({PropKind::kPole,
-                           {-44 + 15.0 * k, 36.6},
-                           {-44 + 15.0 * k, 36.6},
-                           0.09,
-                           5.5,
-                           Rgb(0.35, 0.36, 0.38)});
+    scene->props.push_back({PropKind::kPole,
+                            {-44 + 15.0 * k, 36.6},
+                            {-44 + 15.0 * k, 36.6},
+                            0.09,
+                            5.5,
+                            Rgb(0.35, 0.36, 0.38)});
   }
   for (int k = 0; k < 5; ++k) {
-    scene.props.push_back({PropKind::kPole,
-                           {26.6, 30 - 14.0 * k},
-                           {26.6, 30 - 14.0 * k},
-                           0.09,
-                           5.5,
-                           Rgb(0.35, 0.36, 0.38)});
+    scene->props.push_back({PropKind::kPole,
+                            {26.6, 30 - 14.0 * k},
+                            {26.6, 30 - 14.0 * k},
+                            0.09,
+                            5.5,
+                            Rgb(0.35, 0.36, 0.38)});
   }
   for (int k = 0; k < 6; ++k) {
     const double x = -38 + 11.0 * k;
-    scene.props.push_back(
+    scene->props.push_back(
         {PropKind::kBench, {x, 29.6}, {x + 1.8, 30.2}, 0.0, 0.48, Rgb(0.42, 0.28, 0.16)});
-    scene.props.push_back(
+    scene->props.push_back(
         {PropKind::kBench, {x, -12.6}, {x + 1.8, -12.0}, 0.0, 0.48, Rgb(0.42, 0.28, 0.16)});
   }
   for (int k = 0; k < 5; ++k) {
     const double x = -48 + 14.5 * k;
-    scene.props.push_back(
+    scene->props.push_back(
         {PropKind::kHedge, {x, 44.0}, {x + 9, 45.0}, 0.0, 1.1, Rgb(0.14, 0.26, 0.10)});
   }
-  scene.props.push_back(
+  scene->props.push_back(
       {PropKind::kHedge, {33.6, -28}, {34.4, 30}, 0.0, 0.9, Rgb(0.14, 0.26, 0.10)});
-  scene.props.push_back(
+  scene->props.push_back(
       {PropKind::kHedge, {-30, -38.6}, {2, -37.8}, 0.0, 1.0, Rgb(0.15, 0.27, 0.11)});
-  scene.props.push_back(
+  scene->props.push_back(
       {PropKind::kHedge, {-55.4, -18}, {-54.6, 16}, 0.0, 1.0, Rgb(0.15, 0.27, 0.11)});
+}
+
+}  // namespace
+
+Scene BuildCampusScene(std::uint64_t seed) {
+  Scene scene;
+  scene.name = "campus";
+  scene.seed = seed;
+  scene.min_xy = {-75, -75};
+  scene.max_xy = {75, 75};
+  Rng rng = MakeRng(seed, 0xca3905);
+  scene.lawn_color = Rgb(0.28 + Uniform(rng, -0.02, 0.02), 0.42, 0.16);
+  scene.sky.cloud_seed = HashMix(seed, 77);
+
+  scene.routes["acquisition"] = {{-50, 40}, {30, 40}, {30, -30}};
+  scene.routes["test"] = {{-40, 25}, {-10, 25}, {-10, -5}, {20, -5}};
+
+  AddBuildings(seed, rng, &scene);
+  AddGround(&scene);
+  AddTrees(seed, rng, &scene);
+  AddProps(&scene);
   return scene;
 }
 

@@ -201,6 +201,85 @@ nlohmann::json SceneToJson(const Scene& scene) {
   return json;
 }
 
+namespace {
+
+SceneBuilding BuildingFromJson(const JsonView& b, std::size_t i) {
+  SceneBuilding building;
+  building.name = b.StringOr("name", "building-" + std::to_string(i));
+  building.min_xy = Vec2Of(b, "min_xy");
+  building.max_xy = Vec2Of(b, "max_xy");
+  CheckFootprint(b, building.min_xy, building.max_xy);
+  building.height_m = PositiveOf(b, "height_m", building.height_m);
+  building.wall_color = ColorOf(b, "wall_color", building.wall_color);
+  building.window_color = ColorOf(b, "window_color", building.window_color);
+  building.roof_color = ColorOf(b, "roof_color", building.roof_color);
+  building.floor_height_m = PositiveOf(b, "floor_height_m", building.floor_height_m);
+  building.window_spacing_m = PositiveOf(b, "window_spacing_m", building.window_spacing_m);
+  building.window_width_m = PositiveOf(b, "window_width_m", building.window_width_m);
+  building.window_height_m = PositiveOf(b, "window_height_m", building.window_height_m);
+  building.brick_scale_m = PositiveOf(b, "brick_scale_m", building.brick_scale_m);
+  building.texture_seed = SeedOf(b, "texture_seed", i);
+  if (building.window_width_m >= building.window_spacing_m) {
+    b.Fail("window_width_m", "must be smaller than window_spacing_m");
+  }
+  if (building.window_height_m >= building.floor_height_m) {
+    b.Fail("window_height_m", "must be smaller than floor_height_m");
+  }
+  return building;
+}
+
+SceneTree TreeFromJson(const JsonView& t, std::size_t i) {
+  SceneTree tree;
+  tree.trunk_xy = Vec2Of(t, "trunk_xy");
+  tree.trunk_radius_m = PositiveOf(t, "trunk_radius_m", tree.trunk_radius_m);
+  tree.trunk_height_m = PositiveOf(t, "trunk_height_m", tree.trunk_height_m);
+  tree.crown_center = Vec3Of(t, "crown_center");
+  tree.crown_radii = Vec3Of(t, "crown_radii");
+  if (!(tree.crown_radii.minCoeff() > 0)) t.Fail("crown_radii", "must be positive");
+  tree.foliage_tint = t.DoubleOr("foliage_tint", 0);
+  tree.texture_seed = SeedOf(t, "texture_seed", i);
+  return tree;
+}
+
+SceneProp PropFromJson(const JsonView& p) {
+  SceneProp prop;
+  prop.kind = PropKindOf(p);
+  prop.height_m = PositiveOf(p, "height_m", prop.height_m);
+  prop.color = ColorOf(p, "color", prop.color);
+  if (prop.kind == PropKind::kPole) {
+    prop.min_xy = Vec2Of(p, "center_xy");
+    prop.max_xy = prop.min_xy;
+    prop.radius_m = PositiveOf(p, "radius_m", prop.radius_m);
+  } else {
+    prop.min_xy = Vec2Of(p, "min_xy");
+    prop.max_xy = Vec2Of(p, "max_xy");
+    CheckFootprint(p, prop.min_xy, prop.max_xy);
+  }
+  return prop;
+}
+
+GroundArea GroundAreaFromJson(const JsonView& a) {
+  GroundArea area;
+  area.kind = GroundKindOf(a);
+  area.min_xy = Vec2Of(a, "min_xy");
+  area.max_xy = Vec2Of(a, "max_xy");
+  CheckFootprint(a, area.min_xy, area.max_xy);
+  area.tile_m = PositiveOf(a, "tile_m", area.tile_m);
+  return area;
+}
+
+GroundStrip GroundStripFromJson(const JsonView& s) {
+  GroundStrip strip;
+  strip.kind = GroundKindOf(s);
+  strip.polyline = PolylineOf(s.Member("polyline"));
+  if (strip.polyline.empty()) s.Fail("polyline", "must have at least one point");
+  strip.width_m = PositiveOf(s, "width_m", strip.width_m);
+  strip.center_line = s.BoolOr("center_line", false);
+  return strip;
+}
+
+}  // namespace
+
 Scene SceneFromJson(const nlohmann::json& json, const std::string& file_name) {
   const JsonView root(json, file_name);
   if (!root.IsObject()) root.Fail("a scene file must be a JSON object");
@@ -227,86 +306,26 @@ Scene SceneFromJson(const nlohmann::json& json, const std::string& file_name) {
   }
   const JsonView buildings = root.Array("buildings");
   for (std::size_t i = 0; i < buildings.size(); ++i) {
-    const JsonView b = buildings.At(i);
-    SceneBuilding building;
-    building.name = b.StringOr("name", "building-" + std::to_string(i));
-    building.min_xy = Vec2Of(b, "min_xy");
-    building.max_xy = Vec2Of(b, "max_xy");
-    CheckFootprint(b, building.min_xy, building.max_xy);
-    building.height_m = PositiveOf(b, "height_m", building.height_m);
-    building.wall_color = ColorOf(b, "wall_color", building.wall_color);
-    building.window_color = ColorOf(b, "window_color", building.window_color);
-    building.roof_color = ColorOf(b, "roof_color", building.roof_color);
-    building.floor_height_m = PositiveOf(b, "floor_height_m", building.floor_height_m);
-    building.window_spacing_m = PositiveOf(b, "window_spacing_m", building.window_spacing_m);
-    building.window_width_m = PositiveOf(b, "window_width_m", building.window_width_m);
-    building.window_height_m = PositiveOf(b, "window_height_m", building.window_height_m);
-    building.brick_scale_m = PositiveOf(b, "brick_scale_m", building.brick_scale_m);
-    building.texture_seed = SeedOf(b, "texture_seed", i);
-    if (building.window_width_m >= building.window_spacing_m) {
-      b.Fail("window_width_m", "must be smaller than window_spacing_m");
-    }
-    if (building.window_height_m >= building.floor_height_m) {
-      b.Fail("window_height_m", "must be smaller than floor_height_m");
-    }
-    scene.buildings.push_back(building);
+    scene.buildings.push_back(BuildingFromJson(buildings.At(i), i));
   }
   const JsonView trees = root.Array("trees");
   for (std::size_t i = 0; i < trees.size(); ++i) {
-    const JsonView t = trees.At(i);
-    SceneTree tree;
-    tree.trunk_xy = Vec2Of(t, "trunk_xy");
-    tree.trunk_radius_m = PositiveOf(t, "trunk_radius_m", tree.trunk_radius_m);
-    tree.trunk_height_m = PositiveOf(t, "trunk_height_m", tree.trunk_height_m);
-    tree.crown_center = Vec3Of(t, "crown_center");
-    tree.crown_radii = Vec3Of(t, "crown_radii");
-    if (!(tree.crown_radii.minCoeff() > 0)) t.Fail("crown_radii", "must be positive");
-    tree.foliage_tint = t.DoubleOr("foliage_tint", 0);
-    tree.texture_seed = SeedOf(t, "texture_seed", i);
-    scene.trees.push_back(tree);
+    scene.trees.push_back(TreeFromJson(trees.At(i), i));
   }
   const JsonView props = root.Array("props");
   for (std::size_t i = 0; i < props.size(); ++i) {
-    const JsonView p = props.At(i);
-    SceneProp prop;
-    prop.kind = PropKindOf(p);
-    prop.height_m = PositiveOf(p, "height_m", prop.height_m);
-    prop.color = ColorOf(p, "color", prop.color);
-    if (prop.kind == PropKind::kPole) {
-      prop.min_xy = Vec2Of(p, "center_xy");
-      prop.max_xy = prop.min_xy;
-      prop.radius_m = PositiveOf(p, "radius_m", prop.radius_m);
-    } else {
-      prop.min_xy = Vec2Of(p, "min_xy");
-      prop.max_xy = Vec2Of(p, "max_xy");
-      CheckFootprint(p, prop.min_xy, prop.max_xy);
-    }
-    scene.props.push_back(prop);
+    scene.props.push_back(PropFromJson(props.At(i)));
   }
   if (root.Has("ground_areas")) {
     const JsonView areas = root.Array("ground_areas");
     for (std::size_t i = 0; i < areas.size(); ++i) {
-      const JsonView a = areas.At(i);
-      GroundArea area;
-      area.kind = GroundKindOf(a);
-      area.min_xy = Vec2Of(a, "min_xy");
-      area.max_xy = Vec2Of(a, "max_xy");
-      CheckFootprint(a, area.min_xy, area.max_xy);
-      area.tile_m = PositiveOf(a, "tile_m", area.tile_m);
-      scene.ground_areas.push_back(area);
+      scene.ground_areas.push_back(GroundAreaFromJson(areas.At(i)));
     }
   }
   if (root.Has("ground_strips")) {
     const JsonView strips = root.Array("ground_strips");
     for (std::size_t i = 0; i < strips.size(); ++i) {
-      const JsonView s = strips.At(i);
-      GroundStrip strip;
-      strip.kind = GroundKindOf(s);
-      strip.polyline = PolylineOf(s.Member("polyline"));
-      if (strip.polyline.empty()) s.Fail("polyline", "must have at least one point");
-      strip.width_m = PositiveOf(s, "width_m", strip.width_m);
-      strip.center_line = s.BoolOr("center_line", false);
-      scene.ground_strips.push_back(strip);
+      scene.ground_strips.push_back(GroundStripFromJson(strips.At(i)));
     }
   }
   if (root.Has("routes")) {
