@@ -52,7 +52,11 @@ WindowGrid WindowGrid::FromJson(const nlohmann::json& json, const std::string& f
     }
     return value.get<int>();
   };
-  WindowGrid grid(get("image_width"), get("image_height"), get("window_px"));
+  // One at a time, so that the first bad field in the file's order is the one named.
+  const int width = get("image_width");
+  const int height = get("image_height");
+  const int window_px = get("window_px");
+  WindowGrid grid(width, height, window_px);
   if (static_cast<std::int64_t>(grid.image_width) * grid.image_height > kMaxImagePixels) {
     throw InputError(file, 0, "grid",
                      "image " + std::to_string(grid.image_width) + "x" +
