@@ -276,123 +276,269 @@ bool IsColmapModel(const fs::path& folder) {
          has("cameras.bin", "images.bin", "points3D.bin");
 }
 
+namespace {
+
+// Blank lines and comments, which COLMAP's text files may hold anywhere.
+bool IsSkippedLine(std::string_view line) {
+  return IsBlank(line) || SplitWhitespace(line)[0][0] == '#';
+}
+
+// One line of cameras.txt: 'CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]'.
+ColmapCamera ParseCameraLine(std::string_view text, const std::string& cameras_file, int line) {
+  const auto fields = SplitWhitespace(text);
+  static const char* kFields[] = {"CAMERA_ID", "MODEL", "WIDTH", "HEIGHT", "PARAMS"};
+  if (fields.size() < 5) {
+    throw InputError(cameras_file, line, kFields[fields.size()],
+                     "expected 'CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]'");
+  }
+  ColmapCamera camera;
+  camera.id = static_cast<std::uint32_t>(
+      ParseInteger(fields[0], cameras_file, line, "CAMERA_ID", 0, 0xffffffffLL));
+  camera.model = std::string(fields[1]);
+  camera.width = static_cast<int>(ParseInteger(fields[2], cameras_file, line, "WIDTH", 1, 65536));
+  camera.height = static_cast<int>(ParseInteger(fields[3], cameras_file, line, "HEIGHT", 1, 65536));
+  for (std::size_t k = 4; k < fields.size(); ++k) {
+    camera.params.push_back(ParseFiniteDouble(fields[k], cameras_file, line, "PARAMS"));
+  }
+  return camera;
+}
+
+void ParseCamerasText(const std::string& cameras_text, const std::string& cameras_file,
+                      ColmapModel* model) {
+  const auto camera_lines = SplitLines(cameras_text);
+  for (std::size_t i = 0; i < camera_lines.size(); ++i) {
+    if (IsSkippedLine(camera_lines[i])) continue;
+    const int line = static_cast<int>(i) + 1;
+    const ColmapCamera camera = ParseCameraLine(camera_lines[i], cameras_file, line);
+    CheckCamera(camera, cameras_file, line);
+    if (model->FindCamera(camera.id)) {
+      throw InputError(cameras_file, line, "CAMERA_ID",
+                       "camera " + std::to_string(camera.id) + " appears twice");
+    }
+    model->cameras.push_back(camera);
+  }
+}
+
+// The first line of an image in images.txt: 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME'.
+ColmapImage ParseImageLine(std::string_view text, const std::string& images_file, int line) {
+  const auto fields = SplitWhitespace(text);
+  static const char* kFields[] = {"IMAGE_ID", "QW", "QX", "QY",        "QZ",
+                                  "TX",       "TY", "TZ", "CAMERA_ID", "NAME"};
+  if (fields.size() != 10) {
+    throw InputError(images_file, line, fields.size() < 10 ? kFields[fields.size()] : "NAME",
+                     "expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME' (10 values, a "
+                     "name without blanks), found " +
+                         std::to_string(fields.size()) + " values");
+  }
+  ColmapImage image;
+  image.id = static_cast<std::uint32_t>(
+      ParseInteger(fields[0], images_file, line, "IMAGE_ID", 0, 0xffffffffLL));
+  double v[7];
+  for (int k = 0; k < 7; ++k)
+    v[k] = ParseFiniteDouble(fields[1 + k], images_file, line, kFields[1 + k]);
+  image.cam_from_world =
+      PoseFromValues(v[0], v[1], v[2], v[3], v[4], v[5], v[6], images_file, line);
+  image.camera_id = static_cast<std::uint32_t>(
+      ParseInteger(fields[8], images_file, line, "CAMERA_ID", 0, 0xffffffffLL));
+  image.name = std::string(fields[9]);
+  return image;
+}
+
+// The second line of an image in images.txt: triples 'X Y POINT3D_ID'.
+void ParsePoints2DLine(std::string_view text, const std::string& images_file, int points_line,
+                       ColmapImage* image) {
+  const auto values = SplitWhitespace(text);
+  if (values.size() % 3 != 0) {
+    throw InputError(
+        images_file, points_line, "POINTS2D",
+        "expected triples 'X Y POINT3D_ID', found " + std::to_string(values.size()) + " values");
+  }
+  image->points2d.reserve(values.size() / 3);
+  for (std::size_t k = 0; k < values.size(); k += 3) {
+    ColmapPoint2D p;
+    p.xy = Eigen::Vector2d(ParseFiniteDouble(values[k], images_file, points_line, "POINTS2D"),
+                           ParseFiniteDouble(values[k + 1], images_file, points_line, "POINTS2D"));
+    p.point3d_id =
+        ParseInteger(values[k + 2], images_file, points_line, "POINTS2D", -1, 0x7fffffffffffffffLL);
+    image->points2d.push_back(p);
+  }
+}
+
+void ParseImagesText(const std::string& images_text, const std::string& images_file,
+                     ColmapModel* model) {
+  const auto image_lines = SplitLines(images_text);
+  for (std::size_t i = 0; i < image_lines.size(); ++i) {
+    if (IsSkippedLine(image_lines[i])) continue;
+    const int line = static_cast<int>(i) + 1;
+    ColmapImage image = ParseImageLine(image_lines[i], images_file, line);
+    // The next line holds the 2D points (it may be empty), as COLMAP reads it.
+    if (i + 1 < image_lines.size()) {
+      ++i;
+      const int points_line = static_cast<int>(i) + 1;
+      ParsePoints2DLine(image_lines[i], images_file, points_line, &image);
+    }
+    model->images.push_back(std::move(image));
+  }
+}
+
+// One line of points3D.txt: 'POINT3D_ID X Y Z R G B ERROR' and pairs 'IMAGE_ID POINT2D_IDX'.
+ColmapPoint3D ParsePointLine(std::string_view text, const std::string& points_file, int line) {
+  const auto fields = SplitWhitespace(text);
+  static const char* kFields[] = {"POINT3D_ID", "X", "Y", "Z", "R", "G", "B", "ERROR"};
+  if (fields.size() < 8 || (fields.size() - 8) % 2 != 0) {
+    throw InputError(points_file, line, fields.size() < 8 ? kFields[fields.size()] : "TRACK",
+                     "expected 'POINT3D_ID X Y Z R G B ERROR' and pairs 'IMAGE_ID "
+                     "POINT2D_IDX', found " +
+                         std::to_string(fields.size()) + " values");
+  }
+  ColmapPoint3D p;
+  p.id = ParseInteger(fields[0], points_file, line, "POINT3D_ID", 0, 0x7fffffffffffffffLL);
+  p.xyz = Eigen::Vector3d(ParseFiniteDouble(fields[1], points_file, line, "X"),
+                          ParseFiniteDouble(fields[2], points_file, line, "Y"),
+                          ParseFiniteDouble(fields[3], points_file, line, "Z"));
+  p.r = static_cast<std::uint8_t>(ParseInteger(fields[4], points_file, line, "R", 0, 255));
+  p.g = static_cast<std::uint8_t>(ParseInteger(fields[5], points_file, line, "G", 0, 255));
+  p.b = static_cast<std::uint8_t>(ParseInteger(fields[6], points_file, line, "B", 0, 255));
+  p.error = ParseFiniteDouble(fields[7], points_file, line, "ERROR");
+  for (std::size_t k = 8; k < fields.size(); k += 2) {
+    ColmapTrackElement t;
+    t.image_id = static_cast<std::uint32_t>(
+        ParseInteger(fields[k], points_file, line, "TRACK", 0, 0xffffffffLL));
+    t.point2d_index = static_cast<std::uint32_t>(
+        ParseInteger(fields[k + 1], points_file, line, "TRACK", 0, 0xffffffffLL));
+    p.track.push_back(t);
+  }
+  return p;
+}
+
+void ParsePointsText(const std::string& points_text, const std::string& points_file,
+                     ColmapModel* model) {
+  const auto point_lines = SplitLines(points_text);
+  for (std::size_t i = 0; i < point_lines.size(); ++i) {
+    if (IsSkippedLine(point_lines[i])) continue;
+    const int line = static_cast<int>(i) + 1;
+    model->points.push_back(ParsePointLine(point_lines[i], points_file, line));
+  }
+}
+
+// One camera record of cameras.bin.
+ColmapCamera ReadCameraBinary(BinaryReader& in) {
+  ColmapCamera camera;
+  camera.id = in.Read<std::uint32_t>("camera_id");
+  const std::int32_t model_id = in.Read<std::int32_t>("model_id");
+  camera.model = ColmapModelName(model_id);
+  if (camera.model.empty()) {
+    throw InputError(in.file(), 0, "MODEL",
+                     "camera " + std::to_string(camera.id) + ": model number " +
+                         std::to_string(model_id) + " is not a COLMAP camera model");
+  }
+  const std::uint64_t width = in.Read<std::uint64_t>("width");
+  const std::uint64_t height = in.Read<std::uint64_t>("height");
+  if (width < 1 || width > 65536 || height < 1 || height > 65536) {
+    throw InputError(in.file(), 0, "WIDTH",
+                     "camera " + std::to_string(camera.id) + ": size " + std::to_string(width) +
+                         "x" + std::to_string(height) + " is outside 1..65536");
+  }
+  camera.width = static_cast<int>(width);
+  camera.height = static_cast<int>(height);
+  const int params = ColmapModelParamCount(camera.model);
+  for (int k = 0; k < params; ++k) camera.params.push_back(in.ReadFinite("PARAMS"));
+  return camera;
+}
+
+void ReadCamerasBinary(const std::string& cameras_bytes, const fs::path& folder,
+                       ColmapModel* model) {
+  BinaryReader in(cameras_bytes, (folder / "cameras.bin").string());
+  const std::size_t count = in.ReadCount("num_cameras", 24);
+  model->cameras.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const ColmapCamera camera = ReadCameraBinary(in);
+    if (model->FindCamera(camera.id)) {
+      throw InputError(in.file(), 0, "CAMERA_ID",
+                       "camera " + std::to_string(camera.id) + " appears twice");
+    }
+    model->cameras.push_back(camera);
+  }
+  if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last camera");
+}
+
+// One image record of images.bin, with its 2D points.
+ColmapImage ReadImageBinary(BinaryReader& in) {
+  ColmapImage image;
+  image.id = in.Read<std::uint32_t>("IMAGE_ID");
+  double v[7];
+  for (double& x : v) x = in.ReadFinite("QW");
+  image.cam_from_world = PoseFromValues(v[0], v[1], v[2], v[3], v[4], v[5], v[6], in.file(), 0);
+  image.camera_id = in.Read<std::uint32_t>("CAMERA_ID");
+  image.name = in.ReadString("NAME");
+  const std::size_t points = in.ReadCount("POINTS2D", 24);
+  image.points2d.reserve(points);
+  for (std::size_t k = 0; k < points; ++k) {
+    ColmapPoint2D p;
+    const double x = in.ReadFinite("POINTS2D");
+    const double y = in.ReadFinite("POINTS2D");
+    p.xy = Eigen::Vector2d(x, y);
+    p.point3d_id = in.Read<std::int64_t>("POINTS2D");
+    if (p.point3d_id < -1) p.point3d_id = -1;
+    image.points2d.push_back(p);
+  }
+  return image;
+}
+
+void ReadImagesBinary(const std::string& images_bytes, const fs::path& folder, ColmapModel* model) {
+  BinaryReader in(images_bytes, (folder / "images.bin").string());
+  const std::size_t count = in.ReadCount("num_reg_images", 73);
+  model->images.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) model->images.push_back(ReadImageBinary(in));
+  if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last image");
+}
+
+// One point record of points3D.bin, with its track.
+ColmapPoint3D ReadPointBinary(BinaryReader& in) {
+  ColmapPoint3D p;
+  const std::uint64_t id = in.Read<std::uint64_t>("POINT3D_ID");
+  if (id > 0x7fffffffffffffffULL) {
+    throw InputError(in.file(), 0, "POINT3D_ID", "point id " + std::to_string(id) + " too large");
+  }
+  p.id = static_cast<std::int64_t>(id);
+  const double x = in.ReadFinite("X");
+  const double y = in.ReadFinite("Y");
+  const double z = in.ReadFinite("Z");
+  p.xyz = Eigen::Vector3d(x, y, z);
+  p.r = in.Read<std::uint8_t>("R");
+  p.g = in.Read<std::uint8_t>("G");
+  p.b = in.Read<std::uint8_t>("B");
+  p.error = in.Read<double>("ERROR");
+  const std::size_t track = in.ReadCount("TRACK", 8);
+  p.track.reserve(track);
+  for (std::size_t k = 0; k < track; ++k) {
+    ColmapTrackElement t;
+    t.image_id = in.Read<std::uint32_t>("TRACK");
+    t.point2d_index = in.Read<std::uint32_t>("TRACK");
+    p.track.push_back(t);
+  }
+  return p;
+}
+
+void ReadPointsBinary(const std::string& points_bytes, const fs::path& folder, ColmapModel* model) {
+  BinaryReader in(points_bytes, (folder / "points3D.bin").string());
+  const std::size_t count = in.ReadCount("num_points3D", 51);
+  model->points.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) model->points.push_back(ReadPointBinary(in));
+  if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last point");
+}
+
+}  // namespace
+
 ColmapModel ParseColmapText(const std::string& cameras_text, const std::string& images_text,
                             const std::string& points_text, const fs::path& folder) {
   ColmapModel model;
   const std::string cameras_file = (folder / "cameras.txt").string();
   const std::string images_file = (folder / "images.txt").string();
   const std::string points_file = (folder / "points3D.txt").string();
-  auto skip = [](std::string_view line) {
-    return IsBlank(line) || SplitWhitespace(line)[0][0] == '#';
-  };
-
-  const auto camera_lines = SplitLines(cameras_text);
-  for (std::size_t i = 0; i < camera_lines.size(); ++i) {
-    if (skip(camera_lines[i])) continue;
-    const int line = static_cast<int>(i) + 1;
-    const auto fields = SplitWhitespace(camera_lines[i]);
-    static const char* kFields[] = {"CAMERA_ID", "MODEL", "WIDTH", "HEIGHT", "PARAMS"};
-    if (fields.size() < 5) {
-      throw InputError(cameras_file, line, kFields[fields.size()],
-                       "expected 'CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]'");
-    }
-    ColmapCamera camera;
-    camera.id = static_cast<std::uint32_t>(
-        ParseInteger(fields[0], cameras_file, line, "CAMERA_ID", 0, 0xffffffffLL));
-    camera.model = std::string(fields[1]);
-    camera.width = static_cast<int>(ParseInteger(fields[2], cameras_file, line, "WIDTH", 1, 65536));
-    camera.height =
-        static_cast<int>(ParseInteger(fields[3], cameras_file, line, "HEIGHT", 1, 65536));
-    for (std::size_t k = 4; k < fields.size(); ++k) {
-      camera.params.push_back(ParseFiniteDouble(fields[k], cameras_file, line, "PARAMS"));
-    }
-    CheckCamera(camera, cameras_file, line);
-    if (model.FindCamera(camera.id)) {
-      throw InputError(cameras_file, line, "CAMERA_ID",
-                       "camera " + std::to_string(camera.id) + " appears twice");
-    }
-    model.cameras.push_back(camera);
-  }
-
-  const auto image_lines = SplitLines(images_text);
-  for (std::size_t i = 0; i < image_lines.size(); ++i) {
-    if (skip(image_lines[i])) continue;
-    const int line = static_cast<int>(i) + 1;
-    const auto fields = SplitWhitespace(image_lines[i]);
-    static const char* kFields[] = {"IMAGE_ID", "QW", "QX", "QY",        "QZ",
-                                    "TX",       "TY", "TZ", "CAMERA_ID", "NAME"};
-    if (fields.size() != 10) {
-      throw InputError(images_file, line, fields.size() < 10 ? kFields[fields.size()] : "NAME",
-                       "expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME' (10 values, a "
-                       "name without blanks), found " +
-                           std::to_string(fields.size()) + " values");
-    }
-    ColmapImage image;
-    image.id = static_cast<std::uint32_t>(
-        ParseInteger(fields[0], images_file, line, "IMAGE_ID", 0, 0xffffffffLL));
-    double v[7];
-    for (int k = 0; k < 7; ++k)
-      v[k] = ParseFiniteDouble(fields[1 + k], images_file, line, kFields[1 + k]);
-    image.cam_from_world =
-        PoseFromValues(v[0], v[1], v[2], v[3], v[4], v[5], v[6], images_file, line);
-    image.camera_id = static_cast<std::uint32_t>(
-        ParseInteger(fields[8], images_file, line, "CAMERA_ID", 0, 0xffffffffLL));
-    image.name = std::string(fields[9]);
-    // The next line holds the 2D points (it may be empty), as COLMAP reads it.
-    if (i + 1 < image_lines.size()) {
-      ++i;
-      const int points_line = static_cast<int>(i) + 1;
-      const auto values = SplitWhitespace(image_lines[i]);
-      if (values.size() % 3 != 0) {
-        throw InputError(images_file, points_line, "POINTS2D",
-                         "expected triples 'X Y POINT3D_ID', found " +
-                             std::to_string(values.size()) + " values");
-      }
-      image.points2d.reserve(values.size() / 3);
-      for (std::size_t k = 0; k < values.size(); k += 3) {
-        ColmapPoint2D p;
-        p.xy =
-            Eigen::Vector2d(ParseFiniteDouble(values[k], images_file, points_line, "POINTS2D"),
-                            ParseFiniteDouble(values[k + 1], images_file, points_line, "POINTS2D"));
-        p.point3d_id = ParseInteger(values[k + 2], images_file, points_line, "POINTS2D", -1,
-                                    0x7fffffffffffffffLL);
-        image.points2d.push_back(p);
-      }
-    }
-    model.images.push_back(std::move(image));
-  }
-
-  const auto point_lines = SplitLines(points_text);
-  for (std::size_t i = 0; i < point_lines.size(); ++i) {
-    if (skip(point_lines[i])) continue;
-    const int line = static_cast<int>(i) + 1;
-    const auto fields = SplitWhitespace(point_lines[i]);
-    static const char* kFields[] = {"POINT3D_ID", "X", "Y", "Z", "R", "G", "B", "ERROR"};
-    if (fields.size() < 8 || (fields.size() - 8) % 2 != 0) {
-      throw InputError(points_file, line, fields.size() < 8 ? kFields[fields.size()] : "TRACK",
-                       "expected 'POINT3D_ID X Y Z R G B ERROR' and pairs 'IMAGE_ID "
-                       "POINT2D_IDX', found " +
-                           std::to_string(fields.size()) + " values");
-    }
-    ColmapPoint3D p;
-    p.id = ParseInteger(fields[0], points_file, line, "POINT3D_ID", 0, 0x7fffffffffffffffLL);
-    p.xyz = Eigen::Vector3d(ParseFiniteDouble(fields[1], points_file, line, "X"),
-                            ParseFiniteDouble(fields[2], points_file, line, "Y"),
-                            ParseFiniteDouble(fields[3], points_file, line, "Z"));
-    p.r = static_cast<std::uint8_t>(ParseInteger(fields[4], points_file, line, "R", 0, 255));
-    p.g = static_cast<std::uint8_t>(ParseInteger(fields[5], points_file, line, "G", 0, 255));
-    p.b = static_cast<std::uint8_t>(ParseInteger(fields[6], points_file, line, "B", 0, 255));
-    p.error = ParseFiniteDouble(fields[7], points_file, line, "ERROR");
-    for (std::size_t k = 8; k < fields.size(); k += 2) {
-      ColmapTrackElement t;
-      t.image_id = static_cast<std::uint32_t>(
-          ParseInteger(fields[k], points_file, line, "TRACK", 0, 0xffffffffLL));
-      t.point2d_index = static_cast<std::uint32_t>(
-          ParseInteger(fields[k + 1], points_file, line, "TRACK", 0, 0xffffffffLL));
-      p.track.push_back(t);
-    }
-    model.points.push_back(std::move(p));
-  }
+  ParseCamerasText(cameras_text, cameras_file, &model);
+  ParseImagesText(images_text, images_file, &model);
+  ParsePointsText(points_text, points_file, &model);
   CheckReferences(&model, images_file, points_file);
   return model;
 }
@@ -400,98 +546,9 @@ ColmapModel ParseColmapText(const std::string& cameras_text, const std::string& 
 ColmapModel ParseColmapBinary(const std::string& cameras_bytes, const std::string& images_bytes,
                               const std::string& points_bytes, const fs::path& folder) {
   ColmapModel model;
-  {
-    BinaryReader in(cameras_bytes, (folder / "cameras.bin").string());
-    const std::size_t count = in.ReadCount("num_cameras", 24);
-    model.cameras.reserve(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      ColmapCamera camera;
-      camera.id = in.Read<std::uint32_t>("camera_id");
-      const std::int32_t model_id = in.Read<std::int32_t>("model_id");
-      camera.model = ColmapModelName(model_id);
-      if (camera.model.empty()) {
-        throw InputError(in.file(), 0, "MODEL",
-                         "camera " + std::to_string(camera.id) + ": model number " +
-                             std::to_string(model_id) + " is not a COLMAP camera model");
-      }
-      const std::uint64_t width = in.Read<std::uint64_t>("width");
-      const std::uint64_t height = in.Read<std::uint64_t>("height");
-      if (width < 1 || width > 65536 || height < 1 || height > 65536) {
-        throw InputError(in.file(), 0, "WIDTH",
-                         "camera " + std::to_string(camera.id) + ": size " + std::to_string(width) +
-                             "x" + std::to_string(height) + " is outside 1..65536");
-      }
-      camera.width = static_cast<int>(width);
-      camera.height = static_cast<int>(height);
-      const int params = ColmapModelParamCount(camera.model);
-      for (int k = 0; k < params; ++k) camera.params.push_back(in.ReadFinite("PARAMS"));
-      if (model.FindCamera(camera.id)) {
-        throw InputError(in.file(), 0, "CAMERA_ID",
-                         "camera " + std::to_string(camera.id) + " appears twice");
-      }
-      model.cameras.push_back(camera);
-    }
-    if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last camera");
-  }
-  {
-    BinaryReader in(images_bytes, (folder / "images.bin").string());
-    const std::size_t count = in.ReadCount("num_reg_images", 73);
-    model.images.reserve(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      ColmapImage image;
-      image.id = in.Read<std::uint32_t>("IMAGE_ID");
-      double v[7];
-      for (double& x : v) x = in.ReadFinite("QW");
-      image.cam_from_world = PoseFromValues(v[0], v[1], v[2], v[3], v[4], v[5], v[6], in.file(), 0);
-      image.camera_id = in.Read<std::uint32_t>("CAMERA_ID");
-      image.name = in.ReadString("NAME");
-      const std::size_t points = in.ReadCount("POINTS2D", 24);
-      image.points2d.reserve(points);
-      for (std::size_t k = 0; k < points; ++k) {
-        ColmapPoint2D p;
-        const double x = in.ReadFinite("POINTS2D");
-        const double y = in.ReadFinite("POINTS2D");
-        p.xy = Eigen::Vector2d(x, y);
-        p.point3d_id = in.Read<std::int64_t>("POINTS2D");
-        if (p.point3d_id < -1) p.point3d_id = -1;
-        image.points2d.push_back(p);
-      }
-      model.images.push_back(std::move(image));
-    }
-    if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last image");
-  }
-  {
-    BinaryReader in(points_bytes, (folder / "points3D.bin").string());
-    const std::size_t count = in.ReadCount("num_points3D", 51);
-    model.points.reserve(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      ColmapPoint3D p;
-      const std::uint64_t id = in.Read<std::uint64_t>("POINT3D_ID");
-      if (id > 0x7fffffffffffffffULL) {
-        throw InputError(in.file(), 0, "POINT3D_ID",
-                         "point id " + std::to_string(id) + " too large");
-      }
-      p.id = static_cast<std::int64_t>(id);
-      const double x = in.ReadFinite("X");
-      const double y = in.ReadFinite("Y");
-      const double z = in.ReadFinite("Z");
-      p.xyz = Eigen::Vector3d(x, y, z);
-      p.r = in.Read<std::uint8_t>("R");
-      p.g = in.Read<std::uint8_t>("G");
-      p.b = in.Read<std::uint8_t>("B");
-      p.error = in.Read<double>("ERROR");
-      const std::size_t track = in.ReadCount("TRACK", 8);
-      p.track.reserve(track);
-      for (std::size_t k = 0; k < track; ++k) {
-        ColmapTrackElement t;
-        t.image_id = in.Read<std::uint32_t>("TRACK");
-        t.point2d_index = in.Read<std::uint32_t>("TRACK");
-        p.track.push_back(t);
-      }
-      model.points.push_back(std::move(p));
-    }
-    if (!in.AtEnd()) throw InputError(in.file(), 0, "", "bytes after the last point");
-  }
+  ReadCamerasBinary(cameras_bytes, folder, &model);
+  ReadImagesBinary(images_bytes, folder, &model);
+  ReadPointsBinary(points_bytes, folder, &model);
   CheckReferences(&model, (folder / "images.bin").string(), (folder / "points3D.bin").string());
   return model;
 }

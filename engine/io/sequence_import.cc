@@ -99,17 +99,8 @@ std::vector<OdometrySample> LoadPoseLog(const SequenceImportOptions& options, st
   return {};
 }
 
-// Chooses, decodes and writes the frames: those inside the pose logs' time ranges, at most
-// one every `every_s` seconds or every `every_m` metres.
-ImportReport WriteFrames(FrameList& list, const Camera& camera, const fs::path& out,
-                         const SequenceImportOptions& options, const Progress& progress,
-                         nlohmann::json provenance) {
-  options.Check();
-  ImportReport report;
-  report.kind = list.kind;
-  report.camera = camera.ToString();
-  report.frames_seen = static_cast<int>(list.timestamps.size());
-  if (list.timestamps.empty()) throw InputError(list.kind + " source has no frames");
+// Refuses frame times that decrease.
+void CheckFrameTimes(const FrameList& list) {
   for (std::size_t i = 1; i < list.timestamps.size(); ++i) {
     if (list.timestamps[i] < list.timestamps[i - 1]) {
       throw InputError(list.names[i], 0, "timestamp",
@@ -117,8 +108,11 @@ ImportReport WriteFrames(FrameList& list, const Camera& camera, const fs::path& 
                            " s after " + Seconds(list.timestamps[i - 1]) + " s)");
     }
   }
-  std::string log_file;
-  const std::vector<OdometrySample> log = LoadPoseLog(options, &log_file);
+}
+
+// Refuses pose sources that do not overlap the frames' times, and 'every_m' without poses.
+void CheckPoseSources(const FrameList& list, const std::vector<OdometrySample>& log,
+                      const std::string& log_file, const SequenceImportOptions& options) {
   const double first = list.timestamps.front(), last = list.timestamps.back();
   if (!log.empty()) {
     RefuseDisjointTimeRanges(first, last, log.front().timestamp, log.back().timestamp, log_file,
@@ -140,9 +134,11 @@ ImportReport WriteFrames(FrameList& list, const Camera& camera, const fs::path& 
     throw OptionsError(
         "option 'every_m' needs poses: an odometry or GPS log or the source's ground truth");
   }
-  report.has_odometry = !log.empty();
-  report.has_groundtruth = has_truth;
+}
 
+DatasetWriterOptions MakeWriterOptions(const FrameList& list, const Camera& camera,
+                                       const SequenceImportOptions& options,
+                                       const std::string& log_file, nlohmann::json provenance) {
   DatasetWriterOptions writer_options;
   writer_options.name = options.name;
   writer_options.camera = camera;
@@ -151,56 +147,106 @@ ImportReport WriteFrames(FrameList& list, const Camera& camera, const fs::path& 
   if (options.every_s > 0) provenance["every_s"] = options.every_s;
   if (options.every_m > 0) provenance["every_m"] = options.every_m;
   writer_options.provenance_json = provenance.dump();
-  DatasetWriter writer(out, writer_options);
+  return writer_options;
+}
 
-  std::optional<double> last_time;
-  bool has_last_position = false;
-  Eigen::Vector2d last_position = Eigen::Vector2d::Zero();
+// Gives frame `i` its odometry and ground truth; false when it lies outside the range of either.
+bool AttachPoses(const FrameList& list, std::size_t i, const std::vector<OdometrySample>& log,
+                 DatasetWriterFrame* frame) {
+  if (!log.empty()) {
+    frame->odometry = InterpolateOdometry(log, frame->timestamp);
+    if (!frame->odometry) return false;
+  }
+  if (!list.truth.empty()) {
+    frame->world_from_cam_truth = list.truth[i];
+    if (!frame->world_from_cam_truth) return false;
+  }
+  return true;
+}
+
+// The frame's position on the ground, from its odometry or else its ground truth; false when
+// it has neither (and `position` is left as it was).
+bool FramePosition(const DatasetWriterFrame& frame, Eigen::Vector2d* position) {
+  if (frame.odometry) {
+    *position = Eigen::Vector2d(frame.odometry->x, frame.odometry->y);
+  } else if (frame.world_from_cam_truth) {
+    *position = frame.world_from_cam_truth->translation.head<2>();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The last frame written, which the next one must be far enough from.
+struct LastWritten {
+  bool written = false;  // none yet
+  double time = 0;
+  bool has_position = false;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+};
+
+// True when a frame at time `t` comes too soon after the last one written (every_s), or too
+// near it or without a position to tell (every_m).
+bool TooCloseToLast(const LastWritten& last, double t, bool has_position,
+                    const Eigen::Vector2d& position, const SequenceImportOptions& options) {
+  if (!last.written) return false;
+  if (options.every_m > 0) {
+    return !has_position || !last.has_position ||
+           (position - last.position).norm() < options.every_m;
+  }
+  return options.every_s > 0 && t - last.time < options.every_s - 1e-9;
+}
+
+// Decodes and writes the frames that have poses where poses are given and keep the spacing
+// asked for, counting those left out for lying outside the poses' time range.
+void WriteChosenFrames(const FrameList& list, const Camera& camera,
+                       const SequenceImportOptions& options, const std::vector<OdometrySample>& log,
+                       const Progress& progress, DatasetWriter* writer, ImportReport* report) {
+  LastWritten last;
   for (std::size_t i = 0; i < list.timestamps.size(); ++i) {
     progress.Update(static_cast<double>(i) / list.timestamps.size(), "importing");
-    if (options.max_frames > 0 && writer.frame_count() >= options.max_frames) break;
+    if (options.max_frames > 0 && writer->frame_count() >= options.max_frames) break;
     const double t = list.timestamps[i];
     DatasetWriterFrame frame;
     frame.timestamp = t;
-    if (!log.empty()) {
-      frame.odometry = InterpolateOdometry(log, t);
-      if (!frame.odometry) {
-        ++report.frames_outside_log;
-        continue;
-      }
+    if (!AttachPoses(list, i, log, &frame)) {
+      ++report->frames_outside_log;
+      continue;
     }
-    if (has_truth) {
-      frame.world_from_cam_truth = list.truth[i];
-      if (!frame.world_from_cam_truth) {
-        ++report.frames_outside_log;
-        continue;
-      }
-    }
-    bool has_position = true;
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
-    if (frame.odometry) {
-      position = Eigen::Vector2d(frame.odometry->x, frame.odometry->y);
-    } else if (frame.world_from_cam_truth) {
-      position = frame.world_from_cam_truth->translation.head<2>();
-    } else {
-      has_position = false;
-    }
-    if (last_time) {
-      if (options.every_m > 0) {
-        if (!has_position || !has_last_position ||
-            (position - last_position).norm() < options.every_m) {
-          continue;
-        }
-      } else if (options.every_s > 0 && t - *last_time < options.every_s - 1e-9) {
-        continue;
-      }
-    }
+    const bool has_position = FramePosition(frame, &position);
+    if (TooCloseToLast(last, t, has_position, position, options)) continue;
     frame.image = ToBgr(list.load(i), camera, list.names[i]);
-    writer.AddFrame(frame);
-    last_time = t;
-    last_position = position;
-    has_last_position = has_position;
+    writer->AddFrame(frame);
+    last.written = true;
+    last.time = t;
+    last.position = position;
+    last.has_position = has_position;
   }
+}
+
+// Chooses, decodes and writes the frames: those inside the pose logs' time ranges, at most
+// one every `every_s` seconds or every `every_m` metres.
+ImportReport WriteFrames(FrameList& list, const Camera& camera, const fs::path& out,
+                         const SequenceImportOptions& options, const Progress& progress,
+                         nlohmann::json provenance) {
+  options.Check();
+  ImportReport report;
+  report.kind = list.kind;
+  report.camera = camera.ToString();
+  report.frames_seen = static_cast<int>(list.timestamps.size());
+  if (list.timestamps.empty()) throw InputError(list.kind + " source has no frames");
+  CheckFrameTimes(list);
+  std::string log_file;
+  const std::vector<OdometrySample> log = LoadPoseLog(options, &log_file);
+  CheckPoseSources(list, log, log_file, options);
+  report.has_odometry = !log.empty();
+  report.has_groundtruth = !list.truth.empty();
+
+  const DatasetWriterOptions writer_options =
+      MakeWriterOptions(list, camera, options, log_file, std::move(provenance));
+  DatasetWriter writer(out, writer_options);
+  WriteChosenFrames(list, camera, options, log, progress, &writer, &report);
   if (report.frames_outside_log > 0) {
     report.warnings.push_back(
         std::to_string(report.frames_outside_log) + " of " + std::to_string(report.frames_seen) +
@@ -570,20 +616,13 @@ ImportReport ImportVideo(const fs::path& file, const fs::path& out,
                      {{"source", fs::absolute(file).string()}, {"fps", fps}});
 }
 
-ImportReport ImportEuroc(const fs::path& source, const fs::path& out,
-                         const SequenceImportOptions& options, const Progress& progress) {
-  options.Check();
-  std::error_code error;
-  const fs::path mav = fs::is_directory(source / "mav0", error) ? source / "mav0" : source;
-  const fs::path cam = mav / "cam0";
-  const fs::path csv = cam / "data.csv";
-  const fs::path yaml_path = cam / "sensor.yaml";
-  if (!fs::is_regular_file(csv, error)) {
-    throw InputError(csv.string(), 0, "",
-                     "is missing: not a EuRoC/ASL folder (mav0/cam0/data.csv)");
-  }
-  const std::string yaml_file = yaml_path.string();
-  const auto yaml = ParseSimpleYaml(ReadFileToString(yaml_path));
+namespace {
+
+using YamlMap = std::map<std::string, YamlValue>;
+
+// The pinhole camera of EuRoC's cam0/sensor.yaml, with its radial-tangential distortion when
+// it gives one.
+Camera EurocCamera(const YamlMap& yaml, const std::string& yaml_file) {
   const std::string model = YamlString(yaml, "camera_model", yaml_file);
   if (model != "pinhole") {
     throw InputError(yaml_file, yaml.at("camera_model").line, "camera_model",
@@ -612,7 +651,11 @@ ImportReport ImportEuroc(const fs::path& source, const fs::path& out,
     const auto d = YamlNumbers(yaml, "distortion_coefficients", 4, yaml_file);
     camera = camera.WithDistortion(d[0], d[1], d[2], d[3]);
   }
-  if (options.camera) camera = *options.camera;
+  return camera;
+}
+
+// The camera's pose on the body (T_BS of sensor.yaml), or the identity without one.
+Rigid3d EurocBodyFromCam(const YamlMap& yaml, const std::string& yaml_file) {
   Rigid3d body_from_cam;
   if (yaml.count("T_BS.data")) {
     const auto t = YamlNumbers(yaml, "T_BS.data", 16, yaml_file);
@@ -625,6 +668,109 @@ ImportReport ImportEuroc(const fs::path& source, const fs::path& out,
     }
     body_from_cam = Rigid3d(r, Eigen::Vector3d(t[3], t[7], t[11]));
   }
+  return body_from_cam;
+}
+
+// The images listed in cam0/data.csv: their times (in `list` as seconds, in `image_ns` as
+// the integer nanoseconds of the file), names and paths.
+void ReadEurocImageList(const fs::path& csv, const fs::path& cam, FrameList* list,
+                        std::vector<fs::path>* images, std::vector<long long>* image_ns) {
+  std::error_code error;
+  const std::string file = csv.string();
+  const std::string text = ReadFileToString(csv);
+  const auto lines = SplitLines(text);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int line = static_cast<int>(i) + 1;
+    const auto row = CsvRow(lines[i]);
+    if (!row) continue;
+    if (row->size() != 2) {
+      throw InputError(
+          file, line, row->size() < 2 ? "filename" : "filename",
+          "expected 'timestamp [ns],filename', found " + std::to_string(row->size()) + " values");
+    }
+    image_ns->push_back(ParseNanoseconds((*row)[0], file, line, "timestamp"));
+    list->timestamps.push_back(NanosecondsToSeconds(image_ns->back()));
+    const fs::path image = cam / "data" / std::string((*row)[1]);
+    if (!fs::is_regular_file(image, error)) {
+      throw InputError(file, line, "filename", "image '" + image.string() + "' is missing");
+    }
+    images->push_back(image);
+    list->names.push_back(image.string());
+  }
+  if (images->empty()) throw InputError(file, 0, "", "lists no image");
+}
+
+// The body poses of state_groundtruth_estimate0/data.csv, timed in seconds since the first
+// image.
+Trajectory ReadEurocBodyTrajectory(const std::string& file, const std::string& text,
+                                   long long first_image_ns) {
+  Trajectory body;
+  const auto lines = SplitLines(text);
+  static const char* kFields[] = {"timestamp", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z",
+                                  "q_RS_w",    "q_RS_x",   "q_RS_y",   "q_RS_z"};
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int line = static_cast<int>(i) + 1;
+    const auto row = CsvRow(lines[i]);
+    if (!row) continue;
+    if (row->size() < 8) {
+      throw InputError(file, line, kFields[row->size()],
+                       "expected at least 8 values (timestamp, position, quaternion w x y z), "
+                       "found " +
+                           std::to_string(row->size()));
+    }
+    double v[8];
+    v[0] =
+        NanosecondsToSeconds(ParseNanoseconds((*row)[0], file, line, "timestamp") - first_image_ns);
+    for (int k = 1; k < 8; ++k) v[k] = ParseFiniteDouble((*row)[k], file, line, kFields[k]);
+    const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);
+    if (q.norm() < 1e-9) throw InputError(file, line, "q_RS_w", "quaternion has zero norm");
+    if (!body.empty() && v[0] < body.back().timestamp) {
+      throw InputError(file, line, "timestamp", "timestamps must not decrease");
+    }
+    body.push_back({v[0], Rigid3d(q, Eigen::Vector3d(v[1], v[2], v[3]))});
+  }
+  if (body.empty()) throw InputError(file, 0, "", "has no pose");
+  return body;
+}
+
+// The ground truth of every image: the body poses interpolated at its time, moved to the camera.
+void AddEurocTruth(const fs::path& truth_path, const std::vector<long long>& image_ns,
+                   const Rigid3d& body_from_cam, FrameList* list) {
+  const std::string file = truth_path.string();
+  list->truth_file = file;
+  const std::string text = ReadFileToString(truth_path);
+  const Trajectory body = ReadEurocBodyTrajectory(file, text, image_ns.front());
+  const double origin = list->timestamps.front();
+  RefuseDisjointTimeRanges(list->timestamps.front(), list->timestamps.back(),
+                           origin + body.front().timestamp, origin + body.back().timestamp, file,
+                           "");
+  for (long long ns : image_ns) {
+    const auto world_from_body =
+        InterpolateTrajectory(body, NanosecondsToSeconds(ns - image_ns.front()));
+    list->truth.push_back(world_from_body ? std::optional<Rigid3d>(*world_from_body * body_from_cam)
+                                          : std::nullopt);
+  }
+}
+
+}  // namespace
+
+ImportReport ImportEuroc(const fs::path& source, const fs::path& out,
+                         const SequenceImportOptions& options, const Progress& progress) {
+  options.Check();
+  std::error_code error;
+  const fs::path mav = fs::is_directory(source / "mav0", error) ? source / "mav0" : source;
+  const fs::path cam = mav / "cam0";
+  const fs::path csv = cam / "data.csv";
+  const fs::path yaml_path = cam / "sensor.yaml";
+  if (!fs::is_regular_file(csv, error)) {
+    throw InputError(csv.string(), 0, "",
+                     "is missing: not a EuRoC/ASL folder (mav0/cam0/data.csv)");
+  }
+  const std::string yaml_file = yaml_path.string();
+  const auto yaml = ParseSimpleYaml(ReadFileToString(yaml_path));
+  Camera camera = EurocCamera(yaml, yaml_file);
+  if (options.camera) camera = *options.camera;
+  const Rigid3d body_from_cam = EurocBodyFromCam(yaml, yaml_file);
 
   FrameList list;
   list.kind = "euroc";
@@ -632,72 +778,10 @@ ImportReport ImportEuroc(const fs::path& source, const fs::path& out,
   // Interpolation in seconds since the first image, computed from the integer nanoseconds:
   // absolute times of 1.4e9 s as doubles resolve only 0.24 microseconds.
   std::vector<long long> image_ns;
-  {
-    const std::string file = csv.string();
-    const std::string text = ReadFileToString(csv);
-    const auto lines = SplitLines(text);
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      const int line = static_cast<int>(i) + 1;
-      const auto row = CsvRow(lines[i]);
-      if (!row) continue;
-      if (row->size() != 2) {
-        throw InputError(
-            file, line, row->size() < 2 ? "filename" : "filename",
-            "expected 'timestamp [ns],filename', found " + std::to_string(row->size()) + " values");
-      }
-      image_ns.push_back(ParseNanoseconds((*row)[0], file, line, "timestamp"));
-      list.timestamps.push_back(NanosecondsToSeconds(image_ns.back()));
-      const fs::path image = cam / "data" / std::string((*row)[1]);
-      if (!fs::is_regular_file(image, error)) {
-        throw InputError(file, line, "filename", "image '" + image.string() + "' is missing");
-      }
-      images.push_back(image);
-      list.names.push_back(image.string());
-    }
-    if (images.empty()) throw InputError(file, 0, "", "lists no image");
-  }
+  ReadEurocImageList(csv, cam, &list, &images, &image_ns);
   const fs::path truth_path = mav / "state_groundtruth_estimate0" / "data.csv";
   if (fs::is_regular_file(truth_path, error)) {
-    const std::string file = truth_path.string();
-    list.truth_file = file;
-    Trajectory body;
-    const std::string text = ReadFileToString(truth_path);
-    const auto lines = SplitLines(text);
-    static const char* kFields[] = {"timestamp", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z",
-                                    "q_RS_w",    "q_RS_x",   "q_RS_y",   "q_RS_z"};
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      const int line = static_cast<int>(i) + 1;
-      const auto row = CsvRow(lines[i]);
-      if (!row) continue;
-      if (row->size() < 8) {
-        throw InputError(file, line, kFields[row->size()],
-                         "expected at least 8 values (timestamp, position, quaternion w x y z), "
-                         "found " +
-                             std::to_string(row->size()));
-      }
-      double v[8];
-      v[0] = NanosecondsToSeconds(ParseNanoseconds((*row)[0], file, line, "timestamp") -
-                                  image_ns.front());
-      for (int k = 1; k < 8; ++k) v[k] = ParseFiniteDouble((*row)[k], file, line, kFields[k]);
-      const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);
-      if (q.norm() < 1e-9) throw InputError(file, line, "q_RS_w", "quaternion has zero norm");
-      if (!body.empty() && v[0] < body.back().timestamp) {
-        throw InputError(file, line, "timestamp", "timestamps must not decrease");
-      }
-      body.push_back({v[0], Rigid3d(q, Eigen::Vector3d(v[1], v[2], v[3]))});
-    }
-    if (body.empty()) throw InputError(file, 0, "", "has no pose");
-    const double origin = list.timestamps.front();
-    RefuseDisjointTimeRanges(list.timestamps.front(), list.timestamps.back(),
-                             origin + body.front().timestamp, origin + body.back().timestamp, file,
-                             "");
-    for (long long ns : image_ns) {
-      const auto world_from_body =
-          InterpolateTrajectory(body, NanosecondsToSeconds(ns - image_ns.front()));
-      list.truth.push_back(world_from_body
-                               ? std::optional<Rigid3d>(*world_from_body * body_from_cam)
-                               : std::nullopt);
-    }
+    AddEurocTruth(truth_path, image_ns, body_from_cam, &list);
   }
   list.load = [&](std::size_t i) { return ReadImage(images[i]); };
   return WriteFrames(list, camera, out, options, progress,

@@ -56,12 +56,15 @@ cv::Mat FeatureTracker::PadForTracking(const cv::Mat& gray) const {
   return padded;
 }
 
-const std::vector<TrackedFeature>& FeatureTracker::Track(const cv::Mat& image,
-                                                         std::vector<int>* continued) {
-  if (image.empty() || image.cols != camera_.width() || image.rows != camera_.height()) {
+namespace {
+
+// Checks that the frame fits the camera and returns it as 8-bit grey (the image itself when it
+// already has one channel).
+cv::Mat ToGray(const cv::Mat& image, const Camera& camera) {
+  if (image.empty() || image.cols != camera.width() || image.rows != camera.height()) {
     throw InputError("feature tracker: image of " + std::to_string(image.cols) + "x" +
                      std::to_string(image.rows) + " for a camera of " +
-                     std::to_string(camera_.width()) + "x" + std::to_string(camera_.height()));
+                     std::to_string(camera.width()) + "x" + std::to_string(camera.height()));
   }
   cv::Mat gray;
   if (image.channels() == 3) {
@@ -72,6 +75,90 @@ const std::vector<TrackedFeature>& FeatureTracker::Track(const cv::Mat& image,
     throw InputError("feature tracker: image must have 1 or 3 channels");
   }
   if (gray.depth() != CV_8U) throw InputError("feature tracker: image must be 8-bit");
+  return gray;
+}
+
+// The previous features tracked into this frame and, from where they landed, back again.
+struct ForthAndBack {
+  std::vector<cv::Point2f> previous_points, tracked, back;
+  std::vector<unsigned char> status, back_status;
+};
+
+ForthAndBack TrackForthAndBack(const std::vector<TrackedFeature>& features,
+                               const std::vector<cv::Mat>& previous_pyramid,
+                               const std::vector<cv::Mat>& pyramid, int pad, const cv::Size& window,
+                               int levels) {
+  ForthAndBack flow;
+  flow.previous_points.reserve(features.size());
+  for (const TrackedFeature& f : features) {
+    flow.previous_points.emplace_back(static_cast<float>(f.pixel.x() + pad),
+                                      static_cast<float>(f.pixel.y()));
+  }
+  std::vector<float> error;
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  cv::calcOpticalFlowPyrLK(previous_pyramid, pyramid, flow.previous_points, flow.tracked,
+                           flow.status, error, window, levels, criteria);
+  flow.back = flow.previous_points;
+  cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid, flow.tracked, flow.back, flow.back_status,
+                           error, window, levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  return flow;
+}
+
+// Where a tracked point lands in the image: the seam padding taken off and, on a panorama,
+// wrapped back across the left/right seam. False when it left the image or fell on the mask.
+bool LandInImage(const cv::Point2f& tracked, int pad, bool equirect, const Camera& camera,
+                 const cv::Mat& mask, Eigen::Vector2d* pixel) {
+  double u = tracked.x - pad;
+  const double v = tracked.y;
+  if (equirect) {
+    const double w = camera.width();
+    u = std::fmod(u + 0.5, w);
+    if (u < 0) u += w;
+    u -= 0.5;
+  }
+  if (!std::isfinite(u) || !std::isfinite(v)) return false;
+  if (u < 0 || v < 0 || u > camera.width() - 1 || v > camera.height() - 1) return false;
+  const int iu = std::clamp(static_cast<int>(std::lround(u)), 0, camera.width() - 1);
+  const int iv = std::clamp(static_cast<int>(std::lround(v)), 0, camera.height() - 1);
+  if (!mask.at<unsigned char>(iv, iu)) return false;
+  *pixel = Eigen::Vector2d(u, v);
+  return true;
+}
+
+// Keeps the tracks that pass the forward-backward check and land in the image, appending them
+// to `next` with their previous index in `next_continued`; counts the forward-backward losses.
+void KeepGoodTracks(const std::vector<TrackedFeature>& features, const ForthAndBack& flow,
+                    const TrackerOptions& options, int pad, bool equirect, const Camera& camera,
+                    const cv::Mat& mask, std::vector<TrackedFeature>* next,
+                    std::vector<int>* next_continued, int* rejected_fb) {
+  const double fb2 = options.forward_backward_px * options.forward_backward_px;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (!flow.status[i]) continue;
+    if (!flow.back_status[i]) {
+      ++*rejected_fb;
+      continue;
+    }
+    const double dx = flow.back[i].x - flow.previous_points[i].x;
+    const double dy = flow.back[i].y - flow.previous_points[i].y;
+    if (dx * dx + dy * dy > fb2) {
+      ++*rejected_fb;
+      continue;
+    }
+    Eigen::Vector2d pixel;
+    if (!LandInImage(flow.tracked[i], pad, equirect, camera, mask, &pixel)) continue;
+    TrackedFeature f = features[i];
+    f.pixel = pixel;
+    ++f.length;
+    next->push_back(f);
+    next_continued->push_back(static_cast<int>(i));
+  }
+}
+
+}  // namespace
+
+const std::vector<TrackedFeature>& FeatureTracker::Track(const cv::Mat& image,
+                                                         std::vector<int>* continued) {
+  const cv::Mat gray = ToGray(image, camera_);
 
   const bool equirect = camera_.model() == CameraModel::kEquirectangular;
   const int pad = equirect ? std::min(options_.seam_pad_px, gray.cols) : 0;
@@ -84,53 +171,10 @@ const std::vector<TrackedFeature>& FeatureTracker::Track(const cv::Mat& image,
   std::vector<int> next_continued;
   last_rejected_fb_ = 0;
   if (!features_.empty() && !previous_pyramid_.empty()) {
-    std::vector<cv::Point2f> previous_points, tracked, back;
-    previous_points.reserve(features_.size());
-    for (const TrackedFeature& f : features_) {
-      previous_points.emplace_back(static_cast<float>(f.pixel.x() + pad),
-                                   static_cast<float>(f.pixel.y()));
-    }
-    std::vector<unsigned char> status, back_status;
-    std::vector<float> error;
-    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-    cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, previous_points, tracked, status, error,
-                             window, options_.lk_levels, criteria);
-    back = previous_points;
-    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, tracked, back, back_status, error, window,
-                             options_.lk_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
-    const double fb2 = options_.forward_backward_px * options_.forward_backward_px;
-    for (std::size_t i = 0; i < features_.size(); ++i) {
-      if (!status[i]) continue;
-      if (!back_status[i]) {
-        ++last_rejected_fb_;
-        continue;
-      }
-      const double dx = back[i].x - previous_points[i].x;
-      const double dy = back[i].y - previous_points[i].y;
-      if (dx * dx + dy * dy > fb2) {
-        ++last_rejected_fb_;
-        continue;
-      }
-      double u = tracked[i].x - pad;
-      const double v = tracked[i].y;
-      if (equirect) {
-        const double w = camera_.width();
-        u = std::fmod(u + 0.5, w);
-        if (u < 0) u += w;
-        u -= 0.5;
-      }
-      const Eigen::Vector2d pixel(u, v);
-      if (!std::isfinite(u) || !std::isfinite(v)) continue;
-      if (u < 0 || v < 0 || u > camera_.width() - 1 || v > camera_.height() - 1) continue;
-      const int iu = std::clamp(static_cast<int>(std::lround(u)), 0, camera_.width() - 1);
-      const int iv = std::clamp(static_cast<int>(std::lround(v)), 0, camera_.height() - 1);
-      if (!mask_.at<unsigned char>(iv, iu)) continue;
-      TrackedFeature f = features_[i];
-      f.pixel = pixel;
-      ++f.length;
-      next.push_back(f);
-      next_continued.push_back(static_cast<int>(i));
-    }
+    const ForthAndBack flow =
+        TrackForthAndBack(features_, previous_pyramid_, pyramid, pad, window, options_.lk_levels);
+    KeepGoodTracks(features_, flow, options_, pad, equirect, camera_, mask_, &next, &next_continued,
+                   &last_rejected_fb_);
   }
   features_ = std::move(next);
   const std::size_t kept = features_.size();

@@ -55,6 +55,124 @@ class StageClock {
   Clock::time_point start_;
 };
 
+// The acquisition run: an equirectangular camera driven along the acquisition road.
+SimulationOptions AcquisitionSimulationOptions(const ExperimentOptions& options) {
+  SimulationOptions sim;
+  sim.camera = Camera::Equirectangular(options.acquisition_width, options.acquisition_height);
+  sim.drive.spacing_m = options.acquisition_spacing_m;
+  sim.max_frames = options.acquisition_frames;
+  sim.write_depth = false;
+  sim.seed = options.seed;
+  sim.odometry.seed = options.seed;
+  return sim;
+}
+
+// The map of the acquisition run by visual odometry, saved to report.map_dir; its mapping
+// report (without the per-frame records) goes into the report.
+Map BuildExperimentMap(const Dataset& dataset, const ExperimentOptions& options,
+                       const Progress& progress, ExperimentReport& report) {
+  MappingReport mapping_report;
+  Map map = BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.3, 0.5), &mapping_report);
+  report.extra["mapping"] = mapping_report.ToJson();
+  report.extra["mapping"].erase("frame_records");
+  SaveMap(map, report.map_dir);
+  return map;
+}
+
+// The test route and its locations, in map coordinates (the odometry starts at the true
+// start pose, so the map frame is the world frame up to drift); the route is written to the
+// work folder.
+void PlaceTestRoute(const Scene& scene, double camera_height_m,
+                    const std::filesystem::path& work_dir, const ExperimentOptions& options,
+                    ExperimentReport& report) {
+  report.route.name = "test";
+  report.route.vertices = SceneRoute(scene, "test");
+  report.route.camera_height_m = camera_height_m;
+  report.route_file = work_dir / "test_route.json";
+  WriteRoute(report.route_file, report.route);
+  report.locations = PlaceLocations(report.route, options.placement);
+  if (report.locations.size() < 2) {
+    throw InputError(report.route_file.string(), 0, "vertices",
+                     "the route gives fewer than two locations");
+  }
+}
+
+// Each location's distance from the nearest keyframe of the map.
+void AddDistancesToAcquisition(const Map& map, const std::vector<Location>& locations,
+                               ExperimentData& data) {
+  for (const Location& l : locations) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Keyframe& k : map.keyframes) {
+      best = std::min(best, (k.world_from_cam.translation.head<2>() - l.position).norm());
+    }
+    data.distance_to_acquisition_m.push_back(best);
+  }
+}
+
+// The training viewpoints of every location and the (location, viewpoint) pairs to render.
+struct ViewJobs {
+  std::vector<std::vector<Rigid3d>> viewpoints;
+  std::vector<std::pair<int, int>> jobs;
+};
+
+// Plans the views and sizes data.views to hold them.
+ViewJobs PlanViewJobs(const ExperimentReport& report, const ExperimentOptions& options,
+                      ExperimentData& data) {
+  const int n = static_cast<int>(report.locations.size());
+  for (auto& m : data.views) m.assign(n, {});
+  ViewJobs plan;
+  std::vector<std::vector<Rigid3d>>& viewpoints = plan.viewpoints;
+  viewpoints.resize(n);
+  for (int l = 0; l < n; ++l) {
+    viewpoints[l] = TrainingViewpoints(report.route, report.locations[l], options.placement);
+    for (auto& m : data.views) m[l].resize(viewpoints[l].size());
+  }
+  std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  for (int l = 0; l < n; ++l) {
+    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
+  }
+  return plan;
+}
+
+// What makes the three kinds of view: the actual world, the proposed method and scaling.
+struct ViewGenerators {
+  const Renderer& renderer;
+  const Condition& condition;
+  const ViewSynthesizer& proposed;
+  const ScalingSynthesizer& scaling;
+};
+
+// Renders the actual, proposed and scaling view of every job into data.views; returns the
+// window records of the proposed views.
+std::vector<std::vector<WindowRecord>> GenerateViews(const ViewGenerators& generators,
+                                                     const ViewJobs& plan,
+                                                     const ExperimentOptions& options,
+                                                     const Camera& camera, const Progress& progress,
+                                                     ExperimentData& data) {
+  const std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  RenderOptions render;
+  render.threads = 1;
+  // Per proposed view and window: the fill rule and whether the window is below the horizon
+  // (views are level, so the horizon is the principal row), for the synthesis diagnosis.
+  std::vector<std::vector<WindowRecord>> proposed_records(jobs.size());
+  std::atomic<int> done{0};
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    const auto [l, v] = jobs[j];
+    const Rigid3d& pose = plan.viewpoints[l][v];
+    RenderOptions r = render;
+    r.noise_seed = HashMix(options.seed, j);
+    RenderResult actual = generators.renderer.Render(camera, pose, generators.condition, r);
+    data.views[0][l][v] = {actual.color, actual.labels};
+    GeneratedView p = generators.proposed.Generate(pose, camera);
+    data.views[1][l][v] = {p.image, p.labels};
+    proposed_records[j] = std::move(p.windows);
+    GeneratedView s = generators.scaling.Generate(pose, camera);
+    data.views[2][l][v] = {s.image, s.labels};
+    progress.Update(0.5 + 0.2 * (++done) / jobs.size(), "views");
+  });
+  return proposed_records;
+}
+
 }  // namespace
 
 const char* ViewMethodName(ViewMethod method) {
@@ -205,13 +323,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
 
   // Acquisition run along the acquisition road (omnidirectional camera, wheel odometry).
   report.dataset_dir = work_dir / "dataset";
-  SimulationOptions sim;
-  sim.camera = Camera::Equirectangular(options.acquisition_width, options.acquisition_height);
-  sim.drive.spacing_m = options.acquisition_spacing_m;
-  sim.max_frames = options.acquisition_frames;
-  sim.write_depth = false;
-  sim.seed = options.seed;
-  sim.odometry.seed = options.seed;
+  const SimulationOptions sim = AcquisitionSimulationOptions(options);
   SimulationResult simulation =
       SimulateAcquisition(scene, SceneRoute(scene, "acquisition"), acquisition_condition, sim,
                           report.dataset_dir, progress.Sub(0.0, 0.3));
@@ -220,25 +332,10 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   // Map by visual odometry (not the ground-truth poses).
   report.map_dir = work_dir / "map";
   const Dataset dataset = ReadDataset(report.dataset_dir);
-  MappingReport mapping_report;
-  Map map = BuildMapFromSequence(dataset, options.mapping, progress.Sub(0.3, 0.5), &mapping_report);
-  report.extra["mapping"] = mapping_report.ToJson();
-  report.extra["mapping"].erase("frame_records");
-  SaveMap(map, report.map_dir);
+  const Map map = BuildExperimentMap(dataset, options, progress, report);
   clock.Done("map");
 
-  // The test route and its locations, in map coordinates (the odometry starts at the true
-  // start pose, so the map frame is the world frame up to drift).
-  report.route.name = "test";
-  report.route.vertices = SceneRoute(scene, "test");
-  report.route.camera_height_m = sim.drive.camera_height_m;
-  report.route_file = work_dir / "test_route.json";
-  WriteRoute(report.route_file, report.route);
-  report.locations = PlaceLocations(report.route, options.placement);
-  if (report.locations.size() < 2) {
-    throw InputError(report.route_file.string(), 0, "vertices",
-                     "the route gives fewer than two locations");
-  }
+  PlaceTestRoute(scene, sim.drive.camera_height_m, work_dir, options, report);
   clock.Done("route");
 
   // Views of every location: five consecutive viewpoints each, three ways.
@@ -252,46 +349,13 @@ ExperimentReport RunExperiment(const ExperimentOptions& options,
   images->LoadAll();
   ExperimentData data;
   data.camera = report.camera;
-  const int n = static_cast<int>(report.locations.size());
-  for (const Location& l : report.locations) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Keyframe& k : map.keyframes) {
-      best = std::min(best, (k.world_from_cam.translation.head<2>() - l.position).norm());
-    }
-    data.distance_to_acquisition_m.push_back(best);
-  }
-  for (auto& m : data.views) m.assign(n, {});
-  std::vector<std::vector<Rigid3d>> viewpoints(n);
-  for (int l = 0; l < n; ++l) {
-    viewpoints[l] = TrainingViewpoints(report.route, report.locations[l], options.placement);
-    for (auto& m : data.views) m[l].resize(viewpoints[l].size());
-  }
-  std::vector<std::pair<int, int>> jobs;
-  for (int l = 0; l < n; ++l) {
-    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
-  }
-  RenderOptions render;
-  render.threads = 1;
-  // Per proposed view and window: the fill rule and whether the window is below the horizon
-  // (views are level, so the horizon is the principal row), for the synthesis diagnosis.
-  std::vector<std::vector<WindowRecord>> proposed_records(jobs.size());
-  std::atomic<int> done{0};
-  ParallelFor(jobs.size(), [&](std::size_t j) {
-    const auto [l, v] = jobs[j];
-    const Rigid3d& pose = viewpoints[l][v];
-    RenderOptions r = render;
-    r.noise_seed = HashMix(options.seed, j);
-    RenderResult actual = renderer.Render(report.camera, pose, acquisition_condition, r);
-    data.views[0][l][v] = {actual.color, actual.labels};
-    GeneratedView p = proposed.Generate(pose, report.camera);
-    data.views[1][l][v] = {p.image, p.labels};
-    proposed_records[j] = std::move(p.windows);
-    GeneratedView s = scaling.Generate(pose, report.camera);
-    data.views[2][l][v] = {s.image, s.labels};
-    progress.Update(0.5 + 0.2 * (++done) / jobs.size(), "views");
-  });
+  AddDistancesToAcquisition(map, report.locations, data);
+  const ViewJobs jobs = PlanViewJobs(report, options, data);
+  const ViewGenerators generators{renderer, acquisition_condition, proposed, scaling};
+  const std::vector<std::vector<WindowRecord>> proposed_records =
+      GenerateViews(generators, jobs, options, report.camera, progress, data);
   report.extra["synthesis_diagnosis"] = DiagnoseGeneratedViews(
-      jobs, proposed_records, data, 1, report.camera, report.locations, options.window_px);
+      jobs.jobs, proposed_records, data, 1, report.camera, report.locations, options.window_px);
   clock.Done("views");
 
   // Evaluation traversal: another day, offset sideways, small heading jitter.

@@ -98,18 +98,11 @@ Recognitions RecognizeAll(const ExperimentData& data, const ObjectRecognizer& re
   return r;
 }
 
-MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const Recognitions& rec,
-                            const WindowGrid& grid, LocationEncoding encoding,
-                            const ExperimentOptions& options,
-                            const std::vector<Location>& locations, const Progress& progress) {
+// The encoded recognitions of every location's training views under the method.
+std::vector<std::vector<std::vector<double>>> EncodeTrainingViews(
+    ViewMethod method, const Recognitions& rec, LocationEncoding encoding,
+    const std::vector<Location>& locations, int n) {
   const int m = static_cast<int>(method);
-  const int n = static_cast<int>(rec.views[m].size());
-  if (n < 2) {
-    throw InputError("the route has " + std::to_string(n) +
-                     " locations; localization needs at least two");
-  }
-  MethodResult result;
-  result.method = method;
   std::vector<std::vector<std::vector<double>>> encoded(n);
   for (int l = 0; l < n; ++l) {
     if (rec.views[m][l].empty()) {
@@ -120,11 +113,13 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
     }
     for (const auto& windows : rec.views[m][l]) encoded[l].push_back(EncodeView(windows, encoding));
   }
-  LocationModelsOptions lo = options.location;
-  lo.encoding = encoding;
-  lo.svm.seed = options.seed + 17 * m;
-  result.models =
-      std::make_shared<LocationModels>(LocationModels::Train(encoded, grid, lo, progress));
+  return encoded;
+}
+
+// Runs the Markov filter over the test inputs, keeping each step's belief and likelihoods;
+// returns how many inputs the single most likely location got right.
+int FilterTestInputs(const ExperimentData& data, const Recognitions& rec, LocationEncoding encoding,
+                     const ExperimentOptions& options, int n, MethodResult& result) {
   MarkovFilter filter(n, options.filter);
   int single_correct = 0;
   for (std::size_t i = 0; i < rec.tests.size(); ++i) {
@@ -137,16 +132,13 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
                                       likelihood.begin());
     single_correct += best == data.test_true_location[i];
   }
-  result.true_location = data.test_true_location;
-  result.metrics = ComputeLocalizationMetrics(result.beliefs, result.true_location, n,
-                                              options.filter.nonzero_epsilon);
-  result.single_view_accuracy =
-      rec.tests.empty() ? 0 : 100.0 * single_correct / static_cast<double>(rec.tests.size());
-  result.views.resize(n);
-  for (int l = 0; l < n; ++l) {
-    for (const LabelledImage& li : data.views[m][l]) result.views[l].push_back(li.image);
-  }
-  result.view_windows = rec.views[m];
+  return single_correct;
+}
+
+// The recogniser's accuracy on the method's own views, against their majority window labels
+// (NaN without labelled views).
+double RecognizerAccuracyOnViews(const ExperimentData& data, const Recognitions& rec,
+                                 const WindowGrid& grid, int m, int n) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int own_total = 0, own_correct = 0;
   for (int l = 0; l < n; ++l) {
@@ -161,8 +153,14 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
       }
     }
   }
-  result.recognizer_accuracy_on_views =
-      own_total > 0 ? static_cast<double>(own_correct) / own_total : nan;
+  return own_total > 0 ? static_cast<double>(own_correct) / own_total : nan;
+}
+
+// Per location, how far the method's views agree with the actual ones: in recognised window
+// labels and in true (majority) window labels.
+void AddAgreementWithActual(const ExperimentData& data, const Recognitions& rec,
+                            const WindowGrid& grid, int m, int n, MethodResult& result) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int l = 0; l < n; ++l) {
     double recognised = 0, labelled = 0;
     int views = 0, labelled_views = 0;
@@ -192,6 +190,40 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
     result.recognised_agreement.push_back(views > 0 ? recognised / views : nan);
     result.label_agreement.push_back(labelled_views > 0 ? labelled / labelled_views : nan);
   }
+}
+
+MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const Recognitions& rec,
+                            const WindowGrid& grid, LocationEncoding encoding,
+                            const ExperimentOptions& options,
+                            const std::vector<Location>& locations, const Progress& progress) {
+  const int m = static_cast<int>(method);
+  const int n = static_cast<int>(rec.views[m].size());
+  if (n < 2) {
+    throw InputError("the route has " + std::to_string(n) +
+                     " locations; localization needs at least two");
+  }
+  MethodResult result;
+  result.method = method;
+  std::vector<std::vector<std::vector<double>>> encoded =
+      EncodeTrainingViews(method, rec, encoding, locations, n);
+  LocationModelsOptions lo = options.location;
+  lo.encoding = encoding;
+  lo.svm.seed = options.seed + 17 * m;
+  result.models =
+      std::make_shared<LocationModels>(LocationModels::Train(encoded, grid, lo, progress));
+  const int single_correct = FilterTestInputs(data, rec, encoding, options, n, result);
+  result.true_location = data.test_true_location;
+  result.metrics = ComputeLocalizationMetrics(result.beliefs, result.true_location, n,
+                                              options.filter.nonzero_epsilon);
+  result.single_view_accuracy =
+      rec.tests.empty() ? 0 : 100.0 * single_correct / static_cast<double>(rec.tests.size());
+  result.views.resize(n);
+  for (int l = 0; l < n; ++l) {
+    for (const LabelledImage& li : data.views[m][l]) result.views[l].push_back(li.image);
+  }
+  result.view_windows = rec.views[m];
+  result.recognizer_accuracy_on_views = RecognizerAccuracyOnViews(data, rec, grid, m, n);
+  AddAgreementWithActual(data, rec, grid, m, n, result);
   return result;
 }
 
@@ -216,15 +248,10 @@ void CheckGrids(const ExperimentData& data, const WindowGrid& grid) {
   }
 }
 
-}  // namespace
-
-void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOptions& options,
-                              ExperimentReport& report, const Progress& progress,
-                              const std::function<void(const std::string&)>& stage_done) {
-  if (data.test_inputs.size() != data.test_true_location.size() || data.test_inputs.empty()) {
-    throw InputError("the evaluation needs test inputs with their true locations");
-  }
-  report.camera = data.camera;
+// The given recogniser, or one trained on the recogniser images (with report.grid, set here).
+TrainedRecognizer GivenOrTrainedRecognizer(const ExperimentData& data,
+                                           const ExperimentOptions& options,
+                                           const Progress& progress, ExperimentReport& report) {
   TrainedRecognizer trained;
   if (data.given_recognizer) {
     trained.recognizer = data.given_recognizer;
@@ -233,38 +260,26 @@ void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOption
     report.grid = WindowGrid(data.camera.width(), data.camera.height(), options.window_px);
     trained = TrainRecognizer(data, report.grid, options.features, options, progress.Sub(0, 0.4));
   }
-  CheckGrids(data, report.grid);
-  report.recognizer = trained.recognizer;
-  if (trained.evaluated) report.recognition = trained.evaluation;
-  report.extra["recognition_evaluated"] = trained.evaluated;
-  stage_done("object recogniser");
+  return trained;
+}
 
-  const Recognitions rec = RecognizeAll(data, *report.recognizer, progress.Sub(0.4, 0.6));
-  if (data.test_labels.size() == data.test_inputs.size()) {
-    WindowTrainingSet inputs;
-    inputs.grid = report.grid;
-    inputs.features = report.recognizer->features();
-    for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
-      if (data.test_labels[i].empty()) continue;
-      AddLabelledImage(inputs, data.test_inputs[i], data.test_labels[i],
-                       "test input " + std::to_string(i));
-    }
-    if (!inputs.samples.empty()) {
-      report.recognition_on_test_inputs = EvaluateRecognizer(*report.recognizer, inputs);
-    }
+// The recogniser's figures on the labelled test inputs (when there are any).
+void EvaluateOnTestInputs(const ExperimentData& data, ExperimentReport& report) {
+  WindowTrainingSet inputs;
+  inputs.grid = report.grid;
+  inputs.features = report.recognizer->features();
+  for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
+    if (data.test_labels[i].empty()) continue;
+    AddLabelledImage(inputs, data.test_inputs[i], data.test_labels[i],
+                     "test input " + std::to_string(i));
   }
-  report.test_inputs = data.test_inputs;
-  report.test_windows = rec.tests;
-  stage_done("object recognition");
-
-  for (int m = 0; m < kViewMethodCount; ++m) {
-    if (!data.has_method[m]) continue;
-    report.methods[m] = EvaluateMethod(static_cast<ViewMethod>(m), data, rec, report.grid,
-                                       options.location.encoding, options, report.locations,
-                                       progress.Sub(0.6 + 0.1 * m, 0.7 + 0.1 * m));
+  if (!inputs.samples.empty()) {
+    report.recognition_on_test_inputs = EvaluateRecognizer(*report.recognizer, inputs);
   }
-  stage_done("location SVMs and Markov filter");
+}
 
+void ChoosePictureLocations(const ExperimentData& data, const ExperimentOptions& options,
+                            ExperimentReport& report) {
   // Pictures: locations like the paper's A (near the acquisition road), B and C (far).
   const int n = static_cast<int>(data.views[0].size());
   if (data.distance_to_acquisition_m.size() == static_cast<std::size_t>(n) && n >= 3) {
@@ -283,47 +298,97 @@ void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOption
     }
   }
   report.scaling_source_location = report.picture_locations[0];
+}
+
+// One row of the sensitivity table: the whole evaluation again with one setting changed
+// (reusing the main recogniser and its recognitions when the window and features are the same).
+void AddSensitivityRow(const ExperimentData& data, const ExperimentOptions& options,
+                       const Recognitions& rec, const Progress& progress,
+                       const std::string& variable, const std::string& value, int window_px,
+                       const FeatureOptions& features, LocationEncoding encoding,
+                       ExperimentReport& report) {
+  SensitivityRow row;
+  row.variable = variable;
+  row.value = value;
+  const WindowGrid grid(data.camera.width(), data.camera.height(), window_px);
+  TrainedRecognizer t;
+  const bool same = window_px == options.window_px && features == options.features;
+  if (same) {
+    t.recognizer = report.recognizer;
+    t.evaluation = report.recognition;
+  } else {
+    t = TrainRecognizer(data, grid, features, options, Progress(nullptr, progress.token()));
+  }
+  const Recognitions r =
+      same ? rec : RecognizeAll(data, *t.recognizer, Progress(nullptr, progress.token()));
+  row.object_accuracy = 100.0 * t.evaluation.accuracy;
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    if (!data.has_method[m]) continue;
+    const MethodResult mr =
+        EvaluateMethod(static_cast<ViewMethod>(m), data, r, grid, encoding, options,
+                       report.locations, Progress(nullptr, progress.token()));
+    row.recognition_rate[m] = mr.metrics.recognition_rate;
+    row.highest_score_rate[m] = mr.metrics.highest_score_rate;
+  }
+  report.sensitivity.push_back(row);
+  LogInfo("sensitivity: " + variable + " = " + value + " done");
+}
+
+// The sensitivity table: window sizes, feature sets and location encodings.
+void RunSensitivity(const ExperimentData& data, const ExperimentOptions& options,
+                    const Recognitions& rec, const Progress& progress, ExperimentReport& report) {
+  auto run_row = [&](const std::string& variable, const std::string& value, int window_px,
+                     const FeatureOptions& features, LocationEncoding encoding) {
+    AddSensitivityRow(data, options, rec, progress, variable, value, window_px, features, encoding,
+                      report);
+  };
+  const int w = options.window_px;
+  for (int px : {w / 2, w, 2 * w}) {
+    if (px < 4 || px > std::min(data.camera.width(), data.camera.height())) continue;
+    run_row("window_px", std::to_string(px), px, options.features, options.location.encoding);
+  }
+  run_row("features", "paper (r, g, b, edge)", w, FeatureOptions::PaperOnly(),
+          options.location.encoding);
+  run_row("features", "all", w, FeatureOptions(), options.location.encoding);
+  for (LocationEncoding e : {LocationEncoding::kOneHot, LocationEncoding::kProbabilities}) {
+    run_row("encoding", LocationEncodingName(e), w, options.features, e);
+  }
+}
+
+}  // namespace
+
+void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOptions& options,
+                              ExperimentReport& report, const Progress& progress,
+                              const std::function<void(const std::string&)>& stage_done) {
+  if (data.test_inputs.size() != data.test_true_location.size() || data.test_inputs.empty()) {
+    throw InputError("the evaluation needs test inputs with their true locations");
+  }
+  report.camera = data.camera;
+  const TrainedRecognizer trained = GivenOrTrainedRecognizer(data, options, progress, report);
+  CheckGrids(data, report.grid);
+  report.recognizer = trained.recognizer;
+  if (trained.evaluated) report.recognition = trained.evaluation;
+  report.extra["recognition_evaluated"] = trained.evaluated;
+  stage_done("object recogniser");
+
+  const Recognitions rec = RecognizeAll(data, *report.recognizer, progress.Sub(0.4, 0.6));
+  if (data.test_labels.size() == data.test_inputs.size()) EvaluateOnTestInputs(data, report);
+  report.test_inputs = data.test_inputs;
+  report.test_windows = rec.tests;
+  stage_done("object recognition");
+
+  for (int m = 0; m < kViewMethodCount; ++m) {
+    if (!data.has_method[m]) continue;
+    report.methods[m] = EvaluateMethod(static_cast<ViewMethod>(m), data, rec, report.grid,
+                                       options.location.encoding, options, report.locations,
+                                       progress.Sub(0.6 + 0.1 * m, 0.7 + 0.1 * m));
+  }
+  stage_done("location SVMs and Markov filter");
+
+  ChoosePictureLocations(data, options, report);
 
   if (options.sensitivity && !data.given_recognizer) {
-    auto run_row = [&](const std::string& variable, const std::string& value, int window_px,
-                       const FeatureOptions& features, LocationEncoding encoding) {
-      SensitivityRow row;
-      row.variable = variable;
-      row.value = value;
-      const WindowGrid grid(data.camera.width(), data.camera.height(), window_px);
-      TrainedRecognizer t;
-      const bool same = window_px == options.window_px && features == options.features;
-      if (same) {
-        t.recognizer = report.recognizer;
-        t.evaluation = report.recognition;
-      } else {
-        t = TrainRecognizer(data, grid, features, options, Progress(nullptr, progress.token()));
-      }
-      const Recognitions r =
-          same ? rec : RecognizeAll(data, *t.recognizer, Progress(nullptr, progress.token()));
-      row.object_accuracy = 100.0 * t.evaluation.accuracy;
-      for (int m = 0; m < kViewMethodCount; ++m) {
-        if (!data.has_method[m]) continue;
-        const MethodResult mr =
-            EvaluateMethod(static_cast<ViewMethod>(m), data, r, grid, encoding, options,
-                           report.locations, Progress(nullptr, progress.token()));
-        row.recognition_rate[m] = mr.metrics.recognition_rate;
-        row.highest_score_rate[m] = mr.metrics.highest_score_rate;
-      }
-      report.sensitivity.push_back(row);
-      LogInfo("sensitivity: " + variable + " = " + value + " done");
-    };
-    const int w = options.window_px;
-    for (int px : {w / 2, w, 2 * w}) {
-      if (px < 4 || px > std::min(data.camera.width(), data.camera.height())) continue;
-      run_row("window_px", std::to_string(px), px, options.features, options.location.encoding);
-    }
-    run_row("features", "paper (r, g, b, edge)", w, FeatureOptions::PaperOnly(),
-            options.location.encoding);
-    run_row("features", "all", w, FeatureOptions(), options.location.encoding);
-    for (LocationEncoding e : {LocationEncoding::kOneHot, LocationEncoding::kProbabilities}) {
-      run_row("encoding", LocationEncodingName(e), w, options.features, e);
-    }
+    RunSensitivity(data, options, rec, progress, report);
     stage_done("sensitivity");
   }
 }

@@ -60,6 +60,81 @@ std::vector<Location> PlaceAtLeastTwoLocations(const RouteFoldersOptions& option
   return locations;
 }
 
+// The training viewpoints of every location and the (location, viewpoint) pairs to write.
+struct RouteViewJobs {
+  std::vector<std::pair<int, int>> jobs;  // (location, viewpoint)
+  std::vector<std::vector<Rigid3d>> viewpoints;
+};
+
+RouteViewJobs PlanRouteViews(const RouteFoldersOptions& options,
+                             const std::vector<Location>& locations) {
+  RouteViewJobs plan;
+  std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  std::vector<std::vector<Rigid3d>>& viewpoints = plan.viewpoints;
+  viewpoints.resize(locations.size());
+  for (std::size_t l = 0; l < locations.size(); ++l) {
+    viewpoints[l] = TrainingViewpoints(options.route, locations[l], options.experiment.placement);
+    for (std::size_t v = 0; v < viewpoints[l].size(); ++v) {
+      jobs.push_back({static_cast<int>(l), static_cast<int>(v)});
+    }
+  }
+  return plan;
+}
+
+// What the view images are made with and where they go; `renderer` is null without a world.
+struct RouteViewWriter {
+  const ViewSynthesizer& proposed;
+  const ScalingSynthesizer& scaling;
+  const Renderer* renderer;
+  const Camera& camera;
+  const std::vector<Location>& locations;
+  const fs::path views;
+  std::uint64_t seed;
+};
+
+// Writes the proposed, scaling and (with a world) actual view of every job under views/.
+void WriteRouteViews(const RouteViewWriter& writer, const RouteViewJobs& plan,
+                     const Progress& view_progress) {
+  const std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  const fs::path& views = writer.views;
+  const Camera& camera = writer.camera;
+  const Condition acquisition = ConditionPreset("acquisition");
+  std::atomic<int> done{0};
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    const auto [l, v] = jobs[j];
+    const Rigid3d& pose = plan.viewpoints[l][v];
+    const std::string name = TwoDigits(v) + ".png";
+    const std::string& id = writer.locations[l].id;
+    WritePng(views / "proposed" / id / name, writer.proposed.Generate(pose, camera).image);
+    WritePng(views / "scaling" / id / name, writer.scaling.Generate(pose, camera).image);
+    if (writer.renderer) {
+      RenderOptions render;
+      render.threads = 1;
+      render.noise_seed = HashMix(writer.seed, j);
+      const RenderResult actual = writer.renderer->Render(camera, pose, acquisition, render);
+      WritePng(views / "actual" / id / name, actual.color);
+      WritePng(views / "actual" / id / (TwoDigits(v) + "_labels.png"), actual.labels);
+    }
+    view_progress.Update(static_cast<double>(++done) / jobs.size(), "generating views");
+  });
+}
+
+// Renders the evaluation traversal and writes its inputs under test/, per true location.
+void WriteTestInputs(const Renderer& renderer, const RouteFoldersOptions& options,
+                     const Camera& camera, const std::vector<Location>& locations,
+                     const fs::path& staging) {
+  ExperimentData data;
+  data.camera = camera;
+  RenderTestTraversal(renderer, locations, options.route.camera_height_m, options.experiment,
+                      options.test_stream, data);
+  std::vector<int> per_location(locations.size(), 0);
+  for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
+    const int l = data.test_true_location[i];
+    WritePng(staging / "test" / locations[l].id / (TwoDigits(per_location[l]++) + ".png"),
+             data.test_inputs[i]);
+  }
+}
+
 }  // namespace
 
 void RouteFoldersOptions::Check() const {
@@ -96,50 +171,15 @@ RouteFoldersResult GenerateRouteFolders(const RouteFoldersOptions& options, cons
   result.has_actual = renderer != nullptr;
 
   AtomicDirectory staged(out);
-  const fs::path views = staged.staging() / "views";
-  std::vector<std::pair<int, int>> jobs;  // (location, viewpoint)
-  std::vector<std::vector<Rigid3d>> viewpoints(locations.size());
-  for (std::size_t l = 0; l < locations.size(); ++l) {
-    viewpoints[l] = TrainingViewpoints(options.route, locations[l], xo.placement);
-    for (std::size_t v = 0; v < viewpoints[l].size(); ++v) {
-      jobs.push_back({static_cast<int>(l), static_cast<int>(v)});
-    }
-  }
-  const Progress view_progress = progress.Sub(0.1, renderer ? 0.8 : 1.0);
-  const Condition acquisition = ConditionPreset("acquisition");
-  std::atomic<int> done{0};
-  ParallelFor(jobs.size(), [&](std::size_t j) {
-    const auto [l, v] = jobs[j];
-    const Rigid3d& pose = viewpoints[l][v];
-    const std::string name = TwoDigits(v) + ".png";
-    const std::string& id = locations[l].id;
-    WritePng(views / "proposed" / id / name, proposed.Generate(pose, camera).image);
-    WritePng(views / "scaling" / id / name, scaling.Generate(pose, camera).image);
-    if (renderer) {
-      RenderOptions render;
-      render.threads = 1;
-      render.noise_seed = HashMix(xo.seed, j);
-      const RenderResult actual = renderer->Render(camera, pose, acquisition, render);
-      WritePng(views / "actual" / id / name, actual.color);
-      WritePng(views / "actual" / id / (TwoDigits(v) + "_labels.png"), actual.labels);
-    }
-    view_progress.Update(static_cast<double>(++done) / jobs.size(), "generating views");
-  });
-  result.views = jobs.size() * (renderer ? 3 : 2);
+  const RouteViewJobs plan = PlanRouteViews(options, locations);
+  const RouteViewWriter writer{
+      proposed, scaling, renderer.get(), camera, locations, staged.staging() / "views", xo.seed};
+  WriteRouteViews(writer, plan, progress.Sub(0.1, renderer ? 0.8 : 1.0));
+  result.views = plan.jobs.size() * (renderer ? 3 : 2);
 
   if (renderer) {
     progress.Update(0.8, "rendering the test inputs");
-    ExperimentData data;
-    data.camera = camera;
-    RenderTestTraversal(*renderer, locations, options.route.camera_height_m, xo,
-                        options.test_stream, data);
-    std::vector<int> per_location(locations.size(), 0);
-    for (std::size_t i = 0; i < data.test_inputs.size(); ++i) {
-      const int l = data.test_true_location[i];
-      WritePng(
-          staged.staging() / "test" / locations[l].id / (TwoDigits(per_location[l]++) + ".png"),
-          data.test_inputs[i]);
-    }
+    WriteTestInputs(*renderer, options, camera, locations, staged.staging());
   }
   // What the views were made for, so that a later edit of the route shows they are stale.
   nlohmann::json made_for = RouteToJson(options.route);

@@ -226,6 +226,135 @@ cv::Mat TitledView(const cv::Mat& image, const WindowGrid& grid,
   return out;
 }
 
+// The training viewpoints of every location and the (location, viewpoint) pairs to render.
+struct StudyViewJobs {
+  std::vector<std::vector<Rigid3d>> viewpoints;
+  std::vector<std::pair<int, int>> jobs;
+};
+
+// Plans the views of the route, sizes the views of a and b to hold them and sets the route's
+// mean distance from the acquisition run.
+StudyViewJobs PlanStudyViews(const SeedContext& seed, const ExperimentOptions& options,
+                             const Route& route, const std::vector<Location>& locations,
+                             StudyRoute& out, ExperimentData& a, ExperimentData& b) {
+  const int n = static_cast<int>(locations.size());
+  StudyViewJobs plan;
+  std::vector<std::vector<Rigid3d>>& viewpoints = plan.viewpoints;
+  viewpoints.resize(n);
+  std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  for (int l = 0; l < n; ++l) {
+    viewpoints[l] = TrainingViewpoints(route, locations[l], options.placement);
+    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
+    double best = std::numeric_limits<double>::infinity();
+    for (const Rigid3d& t : seed.truth) {
+      best = std::min(best, (t.translation.head<2>() - locations[l].position).norm());
+    }
+    out.mean_distance_m += best / n;
+  }
+  for (ExperimentData* d : {&a, &b}) {
+    for (auto& m : d->views) {
+      m.assign(n, {});
+      for (int l = 0; l < n; ++l) m[l].resize(viewpoints[l].size());
+    }
+  }
+  return plan;
+}
+
+// What rendering the views of a route gives besides the views: the window records of the
+// product and perfect-geometry views and the fraction of each view the acquisition saw.
+struct StudyViewRecords {
+  std::vector<std::vector<WindowRecord>> product, perfect;
+  std::vector<double> seen_fraction;
+};
+
+// Renders every rung's view of every job into a (actual, product, scaling) and b (actual,
+// perfect geometry, information bound).
+StudyViewRecords RenderStudyViews(const SeedContext& seed, const ExperimentOptions& options,
+                                  const StudyOptions& study, const Camera& camera,
+                                  const StudyViewJobs& plan, std::uint64_t stream,
+                                  ExperimentData& a, ExperimentData& b) {
+  const std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  StudyViewRecords records;
+  std::vector<std::vector<WindowRecord>>& product_records = records.product;
+  std::vector<std::vector<WindowRecord>>& perfect_records = records.perfect;
+  product_records.resize(jobs.size());
+  perfect_records.resize(jobs.size());
+  std::vector<double>& seen_fraction = records.seen_fraction;
+  seen_fraction.assign(jobs.size(), 0);
+  const Condition condition = ConditionPreset("acquisition");
+  ParallelFor(jobs.size(), [&](std::size_t j) {
+    const auto [l, v] = jobs[j];
+    const Rigid3d& pose = plan.viewpoints[l][v];
+    RenderOptions r;
+    r.threads = 1;
+    r.noise_seed = HashMix(options.seed, HashMix(stream, j));
+    const RenderResult actual = seed.renderer->Render(camera, pose, condition, r);
+    a.views[0][l][v] = b.views[0][l][v] = {actual.color, actual.labels};
+    const cv::Mat seen = SeenMask(*seed.panoramas, camera, pose, actual.depth);
+    seen_fraction[j] = cv::countNonZero(seen) / static_cast<double>(seen.total());
+    LabelledImage bound{actual.color.clone(), actual.labels.clone()};
+    ApplySeenMask(seen, study.unseen_gray, &bound.image, &bound.labels);
+    b.views[2][l][v] = bound;
+    GeneratedView p = seed.product->Generate(pose, camera);
+    a.views[1][l][v] = {p.image, p.labels};
+    product_records[j] = std::move(p.windows);
+    GeneratedView g = seed.perfect->Generate(pose, camera);
+    b.views[1][l][v] = {g.image, g.labels};
+    perfect_records[j] = std::move(g.windows);
+    GeneratedView s = seed.scaling->Generate(pose, camera);
+    a.views[2][l][v] = {s.image, s.labels};
+  });
+  return records;
+}
+
+// Trains (on the seed's first route) or reuses the recogniser, evaluates a and b and stores
+// every rung's figures.
+void EvaluateRungs(SeedContext& seed, const ExperimentOptions& options,
+                   const std::vector<Location>& locations, const Progress& progress,
+                   ExperimentData& a, ExperimentData& b, ExperimentReport& ra, ExperimentReport& rb,
+                   StudyRoute& out) {
+  if (seed.recognizer) {
+    a.given_recognizer = seed.recognizer;
+  } else {
+    a.recognizer_train = seed.recognizer_images.recognizer_train;
+    a.recognizer_test = seed.recognizer_images.recognizer_test;
+  }
+  ra.locations = rb.locations = locations;
+  auto no_stage = [](const std::string&) {};
+  RunLearningAndEvaluation(a, options, ra, progress.Sub(0.5, 0.75), no_stage);
+  seed.recognizer = ra.recognizer;
+  b.given_recognizer = seed.recognizer;
+  RunLearningAndEvaluation(b, options, rb, progress.Sub(0.75, 1.0), no_stage);
+  out.rungs[static_cast<int>(StudyRung::kActual)] = FiguresOf(ra.methods[0]);
+  out.rungs[static_cast<int>(StudyRung::kProduct)] = FiguresOf(ra.methods[1]);
+  out.rungs[static_cast<int>(StudyRung::kScaling)] = FiguresOf(ra.methods[2]);
+  out.rungs[static_cast<int>(StudyRung::kPerfectGeometry)] = FiguresOf(rb.methods[1]);
+  out.rungs[static_cast<int>(StudyRung::kInformationBound)] = FiguresOf(rb.methods[2]);
+}
+
+// The middle view of the middle location, every rung with its recognised labels.
+void DrawRouteStrip(const std::string& band, const std::vector<Location>& locations,
+                    const StudyViewJobs& plan, const ExperimentData& a, const ExperimentData& b,
+                    const ExperimentReport& ra, const ExperimentReport& rb, cv::Mat* strip) {
+  const int n = static_cast<int>(locations.size());
+  const int l = n / 2;
+  const int v = static_cast<int>(plan.viewpoints[l].size()) / 2;
+  const WindowGrid& grid = ra.grid;
+  std::vector<cv::Mat> columns = {
+      TitledView(a.views[0][l][v].image, grid, ra.methods[0].view_windows[l][v], "actual"),
+      TitledView(b.views[2][l][v].image, grid, rb.methods[2].view_windows[l][v],
+                 "information bound"),
+      TitledView(b.views[1][l][v].image, grid, rb.methods[1].view_windows[l][v],
+                 "perfect geometry"),
+      TitledView(a.views[1][l][v].image, grid, ra.methods[1].view_windows[l][v], "product"),
+      TitledView(a.views[2][l][v].image, grid, ra.methods[2].view_windows[l][v], "scaling")};
+  cv::hconcat(columns, *strip);
+  cv::Mat bar(20, strip->cols, CV_8UC3, cv::Scalar::all(235));
+  cv::putText(bar, "band " + band + " m, location " + locations[l].id, cv::Point(4, 14),
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::vconcat(bar, *strip, *strip);
+}
+
 StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& options,
                               const std::string& band, double lateral_m,
                               const std::vector<Eigen::Vector2d>& vertices, std::uint64_t stream,
@@ -249,49 +378,11 @@ StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& option
   // a: actual, product, scaling; b: actual, perfect geometry, information bound.
   ExperimentData a, b;
   a.camera = b.camera = camera;
-  const int n = static_cast<int>(locations.size());
-  std::vector<std::vector<Rigid3d>> viewpoints(n);
-  std::vector<std::pair<int, int>> jobs;
-  for (int l = 0; l < n; ++l) {
-    viewpoints[l] = TrainingViewpoints(route, locations[l], options.placement);
-    for (int v = 0; v < static_cast<int>(viewpoints[l].size()); ++v) jobs.push_back({l, v});
-    double best = std::numeric_limits<double>::infinity();
-    for (const Rigid3d& t : seed.truth) {
-      best = std::min(best, (t.translation.head<2>() - locations[l].position).norm());
-    }
-    out.mean_distance_m += best / n;
-  }
-  for (ExperimentData* d : {&a, &b}) {
-    for (auto& m : d->views) {
-      m.assign(n, {});
-      for (int l = 0; l < n; ++l) m[l].resize(viewpoints[l].size());
-    }
-  }
-  std::vector<std::vector<WindowRecord>> product_records(jobs.size()), perfect_records(jobs.size());
-  std::vector<double> seen_fraction(jobs.size(), 0);
-  const Condition condition = ConditionPreset("acquisition");
-  ParallelFor(jobs.size(), [&](std::size_t j) {
-    const auto [l, v] = jobs[j];
-    const Rigid3d& pose = viewpoints[l][v];
-    RenderOptions r;
-    r.threads = 1;
-    r.noise_seed = HashMix(options.seed, HashMix(stream, j));
-    const RenderResult actual = seed.renderer->Render(camera, pose, condition, r);
-    a.views[0][l][v] = b.views[0][l][v] = {actual.color, actual.labels};
-    const cv::Mat seen = SeenMask(*seed.panoramas, camera, pose, actual.depth);
-    seen_fraction[j] = cv::countNonZero(seen) / static_cast<double>(seen.total());
-    LabelledImage bound{actual.color.clone(), actual.labels.clone()};
-    ApplySeenMask(seen, study.unseen_gray, &bound.image, &bound.labels);
-    b.views[2][l][v] = bound;
-    GeneratedView p = seed.product->Generate(pose, camera);
-    a.views[1][l][v] = {p.image, p.labels};
-    product_records[j] = std::move(p.windows);
-    GeneratedView g = seed.perfect->Generate(pose, camera);
-    b.views[1][l][v] = {g.image, g.labels};
-    perfect_records[j] = std::move(g.windows);
-    GeneratedView s = seed.scaling->Generate(pose, camera);
-    a.views[2][l][v] = {s.image, s.labels};
-  });
+  const StudyViewJobs plan = PlanStudyViews(seed, options, route, locations, out, a, b);
+  const std::vector<std::pair<int, int>>& jobs = plan.jobs;
+  const StudyViewRecords records =
+      RenderStudyViews(seed, options, study, camera, plan, stream, a, b);
+  const std::vector<double>& seen_fraction = records.seen_fraction;
   out.seen_fraction = std::accumulate(seen_fraction.begin(), seen_fraction.end(), 0.0) /
                       static_cast<double>(seen_fraction.size());
   progress.Update(0.4, "route " + band + ": views");
@@ -299,50 +390,41 @@ StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& option
   b.test_inputs = a.test_inputs;
   b.test_labels = a.test_labels;
   b.test_true_location = a.test_true_location;
-  if (seed.recognizer) {
-    a.given_recognizer = seed.recognizer;
-  } else {
-    a.recognizer_train = seed.recognizer_images.recognizer_train;
-    a.recognizer_test = seed.recognizer_images.recognizer_test;
-  }
   ExperimentReport ra, rb;
-  ra.locations = rb.locations = locations;
-  auto no_stage = [](const std::string&) {};
-  RunLearningAndEvaluation(a, options, ra, progress.Sub(0.5, 0.75), no_stage);
-  seed.recognizer = ra.recognizer;
-  b.given_recognizer = seed.recognizer;
-  RunLearningAndEvaluation(b, options, rb, progress.Sub(0.75, 1.0), no_stage);
-  out.rungs[static_cast<int>(StudyRung::kActual)] = FiguresOf(ra.methods[0]);
-  out.rungs[static_cast<int>(StudyRung::kProduct)] = FiguresOf(ra.methods[1]);
-  out.rungs[static_cast<int>(StudyRung::kScaling)] = FiguresOf(ra.methods[2]);
-  out.rungs[static_cast<int>(StudyRung::kPerfectGeometry)] = FiguresOf(rb.methods[1]);
-  out.rungs[static_cast<int>(StudyRung::kInformationBound)] = FiguresOf(rb.methods[2]);
+  EvaluateRungs(seed, options, locations, progress, a, b, ra, rb, out);
   out.product_windows =
-      DiagnoseGeneratedViews(jobs, product_records, a, 1, camera, locations, options.window_px);
+      DiagnoseGeneratedViews(jobs, records.product, a, 1, camera, locations, options.window_px);
   out.perfect_windows =
-      DiagnoseGeneratedViews(jobs, perfect_records, b, 1, camera, locations, options.window_px);
+      DiagnoseGeneratedViews(jobs, records.perfect, b, 1, camera, locations, options.window_px);
   out.product_windows.erase("per_location");
   out.perfect_windows.erase("per_location");
-  if (strip) {
-    // The middle view of the middle location, every rung with its recognised labels.
-    const int l = n / 2;
-    const int v = static_cast<int>(viewpoints[l].size()) / 2;
-    const WindowGrid& grid = ra.grid;
-    std::vector<cv::Mat> columns = {
-        TitledView(a.views[0][l][v].image, grid, ra.methods[0].view_windows[l][v], "actual"),
-        TitledView(b.views[2][l][v].image, grid, rb.methods[2].view_windows[l][v],
-                   "information bound"),
-        TitledView(b.views[1][l][v].image, grid, rb.methods[1].view_windows[l][v],
-                   "perfect geometry"),
-        TitledView(a.views[1][l][v].image, grid, ra.methods[1].view_windows[l][v], "product"),
-        TitledView(a.views[2][l][v].image, grid, ra.methods[2].view_windows[l][v], "scaling")};
-    cv::hconcat(columns, *strip);
-    cv::Mat bar(20, strip->cols, CV_8UC3, cv::Scalar::all(235));
-    cv::putText(bar, "band " + band + " m, location " + locations[l].id, cv::Point(4, 14),
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::vconcat(bar, *strip, *strip);
-  }
+  if (strip) DrawRouteStrip(band, locations, plan, a, b, ra, rb, strip);
   return out;
+}
+
+// The routes a seed evaluates (named by their band, or "test") and their lateral offsets from
+// the acquisition road (NaN for the test route).
+struct StudyRouteList {
+  std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>> routes;
+  std::vector<double> laterals;
+};
+
+StudyRouteList StudyRoutes(const StudyOptions& study, const Scene& scene,
+                           const std::vector<Eigen::Vector2d>& road) {
+  StudyRouteList list;
+  std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>>& routes = list.routes;
+  std::vector<double>& laterals = list.laterals;
+  for (double b : study.bands_m) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%g", b);
+    routes.push_back({name, BandRoute(road, b)});
+    laterals.push_back(b);
+  }
+  if (study.include_test_route) {
+    routes.push_back({"test", SceneRoute(scene, "test")});
+    laterals.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+  return list;
 }
 
 StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
@@ -401,18 +483,9 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
                          sim.drive.camera_height_m, options, context.recognizer_images);
   simulation = {};
 
-  std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>> routes;
-  std::vector<double> laterals;
-  for (double b : study.bands_m) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "%g", b);
-    routes.push_back({name, BandRoute(road, b)});
-    laterals.push_back(b);
-  }
-  if (study.include_test_route) {
-    routes.push_back({"test", SceneRoute(scene, "test")});
-    laterals.push_back(std::numeric_limits<double>::quiet_NaN());
-  }
+  const StudyRouteList list = StudyRoutes(study, scene, road);
+  const std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>>& routes = list.routes;
+  const std::vector<double>& laterals = list.laterals;
   for (std::size_t r = 0; r < routes.size(); ++r) {
     const double begin = 0.4 + 0.6 * r / routes.size();
     const double end = 0.4 + 0.6 * (r + 1) / routes.size();

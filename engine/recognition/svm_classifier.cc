@@ -142,6 +142,106 @@ double CrossValidate(const std::vector<std::vector<double>>& rows, const std::ve
   return sum / total_per_label.size();
 }
 
+// Throws unless the rows, their labels and the optional group ids fit together.
+void CheckTrainingData(const std::vector<std::vector<double>>& rows, const std::vector<int>& labels,
+                       const std::vector<int>& groups) {
+  if (rows.size() != labels.size() || rows.empty()) {
+    throw ComputationError("SVM training needs as many labels as rows, and at least one row");
+  }
+  const std::size_t dim = rows.front().size();
+  for (const auto& r : rows) {
+    if (r.size() != dim) throw ComputationError("SVM training rows differ in size");
+  }
+  std::map<int, int> counts;
+  for (int l : labels) ++counts[l];
+  if (counts.size() < 2) throw ComputationError("SVM training needs at least two classes");
+  if (!groups.empty() && groups.size() != rows.size()) {
+    throw ComputationError("SVM training got " + std::to_string(groups.size()) + " group ids for " +
+                           std::to_string(rows.size()) + " rows");
+  }
+}
+
+// Group id -> fold index, the groups numbered in increasing order of their ids.
+std::map<int, int> FoldOfGroup(const std::vector<int>& groups) {
+  std::map<int, int> group_fold;  // group id -> fold index
+  for (int g : groups) group_fold.emplace(g, 0);
+  int next_fold = 0;
+  for (auto& [g, fold] : group_fold) fold = next_fold++;
+  return group_fold;
+}
+
+// The rows cross-validation uses (a random subset of at most max_cv_samples) and their folds.
+struct CrossValidationSplit {
+  std::vector<std::size_t> order;
+  std::vector<int> fold_of;
+  int folds = 0;
+};
+
+CrossValidationSplit SplitForCrossValidation(const std::vector<int>& labels,
+                                             const SvmTrainOptions& options,
+                                             const std::vector<int>& groups,
+                                             std::map<int, int>& group_fold, bool by_group) {
+  CrossValidationSplit split;
+  Rng rng = MakeRng(options.seed, 0x5f3);
+  std::vector<std::size_t>& order = split.order;
+  order.resize(labels.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  if (static_cast<int>(order.size()) > options.max_cv_samples) {
+    order.resize(options.max_cv_samples);
+  }
+  // Stratified folds: deal each class's samples round-robin; or one fold per group.
+  std::map<int, int> dealt;
+  std::vector<int>& fold_of = split.fold_of;
+  fold_of.resize(order.size());
+  const int folds = by_group ? static_cast<int>(group_fold.size()) : options.folds;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    fold_of[i] = by_group ? group_fold[groups[order[i]]] : dealt[labels[order[i]]]++ % folds;
+  }
+  split.folds = folds;
+  return split;
+}
+
+// One (C, gamma) of the search grid and its cross-validated accuracy.
+struct GridPoint {
+  double c, gamma, acc = 0;
+};
+
+// The grid point of the highest cross-validated accuracy over log2_c x log2_gamma.
+GridPoint BestByCrossValidation(const std::vector<std::vector<double>>& rows,
+                                const std::vector<int>& labels, const SvmTrainOptions& options,
+                                const Progress& progress, const std::vector<int>& groups,
+                                std::map<int, int>& group_fold, bool by_group) {
+  const CrossValidationSplit split =
+      SplitForCrossValidation(labels, options, groups, group_fold, by_group);
+  const std::vector<std::size_t>& order = split.order;
+  const std::vector<int>& fold_of = split.fold_of;
+  const int folds = split.folds;
+  std::vector<GridPoint> grid;
+  for (double lc : options.log2_c) {
+    for (double lg : options.log2_gamma) grid.push_back({std::exp2(lc), std::exp2(lg)});
+  }
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  ParallelFor(grid.size(), [&](std::size_t i) {
+    progress.ThrowIfCancelled();
+    grid[i].acc =
+        CrossValidate(rows, labels, order, fold_of, folds, options, grid[i].c, grid[i].gamma);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.Update(0.8 * (++done) / grid.size(), "svm cross-validation");
+  });
+  // Highest accuracy; ties go to the smaller C (smoother boundary), then smaller gamma.
+  const GridPoint* best = &grid.front();
+  for (const GridPoint& p : grid) {
+    if (p.acc > best->acc + 1e-12 ||
+        (std::abs(p.acc - best->acc) <= 1e-12 &&
+         (p.c < best->c || (p.c == best->c && p.gamma < best->gamma)))) {
+      best = &p;
+    }
+  }
+  return *best;
+}
+
 }  // namespace
 
 void SvmTrainOptions::Check() const {
@@ -188,25 +288,10 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
                                    const Progress& progress, const std::vector<int>& groups) {
   options.Check();
   SilenceLibsvm();
-  if (rows.size() != labels.size() || rows.empty()) {
-    throw ComputationError("SVM training needs as many labels as rows, and at least one row");
-  }
+  CheckTrainingData(rows, labels, groups);
   const std::size_t dim = rows.front().size();
-  for (const auto& r : rows) {
-    if (r.size() != dim) throw ComputationError("SVM training rows differ in size");
-  }
-  std::map<int, int> counts;
-  for (int l : labels) ++counts[l];
-  if (counts.size() < 2) throw ComputationError("SVM training needs at least two classes");
-  if (!groups.empty() && groups.size() != rows.size()) {
-    throw ComputationError("SVM training got " + std::to_string(groups.size()) + " group ids for " +
-                           std::to_string(rows.size()) + " rows");
-  }
-  std::map<int, int> group_fold;  // group id -> fold index
-  for (int g : groups) group_fold.emplace(g, 0);
+  std::map<int, int> group_fold = FoldOfGroup(groups);
   const bool by_group = group_fold.size() >= 2;
-  int next_fold = 0;
-  for (auto& [g, fold] : group_fold) fold = next_fold++;
 
   SvmClassifier result;
   result.dimension_ = static_cast<int>(dim);
@@ -215,48 +300,11 @@ SvmClassifier SvmClassifier::Train(const std::vector<std::vector<double>>& rows,
   double best_gamma = options.gamma > 0 ? options.gamma : default_gamma;
   double best_acc = 0;
   if (options.cross_validate) {
-    Rng rng = MakeRng(options.seed, 0x5f3);
-    std::vector<std::size_t> order(rows.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), rng);
-    if (static_cast<int>(order.size()) > options.max_cv_samples) {
-      order.resize(options.max_cv_samples);
-    }
-    // Stratified folds: deal each class's samples round-robin; or one fold per group.
-    std::map<int, int> dealt;
-    std::vector<int> fold_of(order.size());
-    const int folds = by_group ? static_cast<int>(group_fold.size()) : options.folds;
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      fold_of[i] = by_group ? group_fold[groups[order[i]]] : dealt[labels[order[i]]]++ % folds;
-    }
-    struct Point {
-      double c, gamma, acc = 0;
-    };
-    std::vector<Point> grid;
-    for (double lc : options.log2_c) {
-      for (double lg : options.log2_gamma) grid.push_back({std::exp2(lc), std::exp2(lg)});
-    }
-    std::atomic<int> done{0};
-    std::mutex progress_mutex;
-    ParallelFor(grid.size(), [&](std::size_t i) {
-      progress.ThrowIfCancelled();
-      grid[i].acc =
-          CrossValidate(rows, labels, order, fold_of, folds, options, grid[i].c, grid[i].gamma);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress.Update(0.8 * (++done) / grid.size(), "svm cross-validation");
-    });
-    // Highest accuracy; ties go to the smaller C (smoother boundary), then smaller gamma.
-    const Point* best = &grid.front();
-    for (const Point& p : grid) {
-      if (p.acc > best->acc + 1e-12 ||
-          (std::abs(p.acc - best->acc) <= 1e-12 &&
-           (p.c < best->c || (p.c == best->c && p.gamma < best->gamma)))) {
-        best = &p;
-      }
-    }
-    best_c = best->c;
-    best_gamma = best->gamma;
-    best_acc = best->acc;
+    const GridPoint best =
+        BestByCrossValidation(rows, labels, options, progress, groups, group_fold, by_group);
+    best_c = best.c;
+    best_gamma = best.gamma;
+    best_acc = best.acc;
   }
   progress.Update(0.85, "svm training");
   std::vector<std::size_t> all(rows.size());

@@ -89,6 +89,99 @@ FeatureOptions FeatureOptions::PaperOnly() {
   return o;
 }
 
+namespace {
+
+// The whole-image filters the enabled features read (empty when not needed).
+struct FeatureImages {
+  cv::Mat gray, edges, hsv, gx, gy, magnitude, angle;
+};
+
+FeatureImages FilterImage(const cv::Mat& image_bgr, const FeatureOptions& options) {
+  FeatureImages images;
+  cv::Mat& gray = images.gray;
+  if (options.edge_density || options.gradient_histogram) {
+    cv::cvtColor(image_bgr, gray, cv::COLOR_BGR2GRAY);
+  }
+  if (options.edge_density) cv::Canny(gray, images.edges, options.canny_low, options.canny_high);
+  if (options.hue_saturation) cv::cvtColor(image_bgr, images.hsv, cv::COLOR_BGR2HSV_FULL);
+  if (options.gradient_histogram) {
+    cv::Sobel(gray, images.gx, CV_32F, 1, 0, 3);
+    cv::Sobel(gray, images.gy, CV_32F, 0, 1, 3);
+    // angle in radians [0, 2 pi)
+    cv::cartToPolar(images.gx, images.gy, images.magnitude, images.angle);
+  }
+  return images;
+}
+
+void AppendHueSaturation(const cv::Mat& hsv, const cv::Rect& rect, std::vector<double>& f) {
+  // Hue is circular: average it as a saturation-weighted unit vector, so that grey
+  // pixels (undefined hue) do not pull it.
+  double sat_sum = 0, hc = 0, hs = 0;
+  const cv::Mat h = hsv(rect);
+  for (int y = 0; y < h.rows; ++y) {
+    const cv::Vec3b* row = h.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < h.cols; ++x) {
+      const double s = row[x][1] / 255.0;
+      const double a = row[x][0] * (2.0 * CV_PI / 256.0);
+      sat_sum += s;
+      hc += s * std::cos(a);
+      hs += s * std::sin(a);
+    }
+  }
+  const double n = rect.area();
+  f.push_back(sat_sum / n);
+  f.push_back(hc / n);
+  f.push_back(hs / n);
+}
+
+void AppendGradientHistogram(const FeatureImages& images, const cv::Rect& rect, int bins,
+                             std::vector<double>& f) {
+  // Orientation modulo pi, weighted by magnitude, normalised by the window's area so that
+  // flat windows (sky, road) give small values rather than a noisy uniform histogram.
+  std::vector<double> hist(bins, 0.0);
+  const cv::Mat m = images.magnitude(rect), a = images.angle(rect);
+  for (int y = 0; y < m.rows; ++y) {
+    const float* mr = m.ptr<float>(y);
+    const float* ar = a.ptr<float>(y);
+    for (int x = 0; x < m.cols; ++x) {
+      double t = std::fmod(static_cast<double>(ar[x]), CV_PI);
+      int bin = static_cast<int>(t / CV_PI * bins);
+      bin = std::clamp(bin, 0, bins - 1);
+      hist[bin] += mr[x];
+    }
+  }
+  for (double v : hist) f.push_back(v / (rect.area() * 255.0));
+}
+
+// The feature vector of one window, in the order of FeatureOptions::Names.
+void AppendWindowFeatures(const cv::Mat& image_bgr, const FeatureImages& images,
+                          const cv::Rect& rect, const WindowGrid& grid,
+                          const FeatureOptions& options, std::vector<double>& f) {
+  const cv::Mat window = image_bgr(rect);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(window, mean, stddev);
+  if (options.rgb_mean) {
+    f.push_back(mean[2] / 255.0);
+    f.push_back(mean[1] / 255.0);
+    f.push_back(mean[0] / 255.0);
+  }
+  if (options.edge_density) {
+    f.push_back(static_cast<double>(cv::countNonZero(images.edges(rect))) / rect.area());
+  }
+  if (options.color_spread) {
+    f.push_back(stddev[2] / 255.0);
+    f.push_back(stddev[1] / 255.0);
+    f.push_back(stddev[0] / 255.0);
+  }
+  if (options.hue_saturation) AppendHueSaturation(images.hsv, rect, f);
+  if (options.gradient_histogram) AppendGradientHistogram(images, rect, options.gradient_bins, f);
+  if (options.vertical_position) {
+    f.push_back((rect.y + 0.5 * rect.height) / grid.image_height);
+  }
+}
+
+}  // namespace
+
 std::vector<std::vector<double>> ComputeWindowFeatures(const cv::Mat& image_bgr,
                                                        const WindowGrid& grid,
                                                        const FeatureOptions& options) {
@@ -100,79 +193,14 @@ std::vector<std::vector<double>> ComputeWindowFeatures(const cv::Mat& image_bgr,
                      std::to_string(image_bgr.rows) + " does not match the window grid " +
                      grid.ToString());
   }
-  cv::Mat gray, edges, hsv, gx, gy, magnitude, angle;
-  if (options.edge_density || options.gradient_histogram) {
-    cv::cvtColor(image_bgr, gray, cv::COLOR_BGR2GRAY);
-  }
-  if (options.edge_density) cv::Canny(gray, edges, options.canny_low, options.canny_high);
-  if (options.hue_saturation) cv::cvtColor(image_bgr, hsv, cv::COLOR_BGR2HSV_FULL);
-  if (options.gradient_histogram) {
-    cv::Sobel(gray, gx, CV_32F, 1, 0, 3);
-    cv::Sobel(gray, gy, CV_32F, 0, 1, 3);
-    cv::cartToPolar(gx, gy, magnitude, angle);  // angle in radians [0, 2 pi)
-  }
+  const FeatureImages images = FilterImage(image_bgr, options);
   const int dim = options.Dimension();
   std::vector<std::vector<double>> rows(grid.count());
   for (int w = 0; w < grid.count(); ++w) {
     const cv::Rect rect = grid.WindowRect(w);
     std::vector<double>& f = rows[w];
     f.reserve(dim);
-    const cv::Mat window = image_bgr(rect);
-    cv::Scalar mean, stddev;
-    cv::meanStdDev(window, mean, stddev);
-    if (options.rgb_mean) {
-      f.push_back(mean[2] / 255.0);
-      f.push_back(mean[1] / 255.0);
-      f.push_back(mean[0] / 255.0);
-    }
-    if (options.edge_density) {
-      f.push_back(static_cast<double>(cv::countNonZero(edges(rect))) / rect.area());
-    }
-    if (options.color_spread) {
-      f.push_back(stddev[2] / 255.0);
-      f.push_back(stddev[1] / 255.0);
-      f.push_back(stddev[0] / 255.0);
-    }
-    if (options.hue_saturation) {
-      // Hue is circular: average it as a saturation-weighted unit vector, so that grey
-      // pixels (undefined hue) do not pull it.
-      double sat_sum = 0, hc = 0, hs = 0;
-      const cv::Mat h = hsv(rect);
-      for (int y = 0; y < h.rows; ++y) {
-        const cv::Vec3b* row = h.ptr<cv::Vec3b>(y);
-        for (int x = 0; x < h.cols; ++x) {
-          const double s = row[x][1] / 255.0;
-          const double a = row[x][0] * (2.0 * CV_PI / 256.0);
-          sat_sum += s;
-          hc += s * std::cos(a);
-          hs += s * std::sin(a);
-        }
-      }
-      const double n = rect.area();
-      f.push_back(sat_sum / n);
-      f.push_back(hc / n);
-      f.push_back(hs / n);
-    }
-    if (options.gradient_histogram) {
-      // Orientation modulo pi, weighted by magnitude, normalised by the window's area so that
-      // flat windows (sky, road) give small values rather than a noisy uniform histogram.
-      std::vector<double> hist(options.gradient_bins, 0.0);
-      const cv::Mat m = magnitude(rect), a = angle(rect);
-      for (int y = 0; y < m.rows; ++y) {
-        const float* mr = m.ptr<float>(y);
-        const float* ar = a.ptr<float>(y);
-        for (int x = 0; x < m.cols; ++x) {
-          double t = std::fmod(static_cast<double>(ar[x]), CV_PI);
-          int bin = static_cast<int>(t / CV_PI * options.gradient_bins);
-          bin = std::clamp(bin, 0, options.gradient_bins - 1);
-          hist[bin] += mr[x];
-        }
-      }
-      for (double v : hist) f.push_back(v / (rect.area() * 255.0));
-    }
-    if (options.vertical_position) {
-      f.push_back((rect.y + 0.5 * rect.height) / grid.image_height);
-    }
+    AppendWindowFeatures(image_bgr, images, rect, grid, options, f);
   }
   return rows;
 }

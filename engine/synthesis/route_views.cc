@@ -39,6 +39,181 @@ std::string Number(double value, int precision = 4) {
   return out.str();
 }
 
+// What every location's views are generated with (shared, read-only, by all threads).
+struct LocationRenderer {
+  const ViewSynthesizer& proposed;
+  const ScalingSynthesizer* scaling;
+  const Route& route;
+  const RouteViewsOptions& options;
+  const ActualViewFunction& actual;
+  const Camera& camera;
+  int window_px;
+};
+
+// The location's own pose first, then (if asked for) its training viewpoints.
+std::vector<Rigid3d> PosesToRender(const LocationRenderer& renderer, const Location& location) {
+  std::vector<Rigid3d> poses = {location.world_from_cam};
+  if (renderer.options.training_views) {
+    for (const Rigid3d& p :
+         TrainingViewpoints(renderer.route, location, renderer.options.placement)) {
+      poses.push_back(p);
+    }
+  }
+  return poses;
+}
+
+// The proposed method's view of pose `v`; only the location's own pose (v == 0) gives the
+// records, the figures of the row and the comparison with the actual view.
+void RenderProposedView(const LocationRenderer& renderer, const Location& location,
+                        const Rigid3d& pose, std::size_t v, const std::filesystem::path& dir,
+                        const std::string& prefix, const ActualView& truth, LocationViewResult& row,
+                        std::vector<std::string>& warnings) {
+  const GeneratedView view = renderer.proposed.Generate(pose);
+  WritePng(dir / (prefix + "proposed.png"), view.image);
+  if (!view.labels.empty()) WritePng(dir / (prefix + "proposed_labels.png"), view.labels);
+  if (v == 0) {
+    WriteJsonFileAtomically(dir / "records.json", GeneratedViewRecordsToJson(view));
+    row.proposed_unfilled_pixels = view.unfilled_pixels;
+    row.proposed_empty_windows = view.empty_windows;
+    row.proposed_ms = view.timings.total_ms;
+    for (const std::string& w : view.warnings) warnings.push_back(location.id + ": " + w);
+    if (renderer.actual) {
+      row.proposed = CompareViews(view.image, truth.image, view.labels, truth.labels,
+                                  renderer.window_px, view.unfilled_pixels);
+    }
+  }
+}
+
+// The scaling method's view of pose `v`, compared with the actual view at the location's own
+// pose.
+void RenderScalingView(const LocationRenderer& renderer, const Rigid3d& pose, std::size_t v,
+                       const std::filesystem::path& dir, const std::string& prefix,
+                       const ActualView& truth, LocationViewResult& row) {
+  const GeneratedView view = renderer.scaling->Generate(pose, renderer.camera);
+  WritePng(dir / (prefix + "scaling.png"), view.image);
+  if (!view.labels.empty()) WritePng(dir / (prefix + "scaling_labels.png"), view.labels);
+  if (v == 0 && renderer.actual) {
+    row.scaling = CompareViews(view.image, truth.image, view.labels, truth.labels,
+                               renderer.window_px, view.unfilled_pixels);
+  }
+}
+
+// Writes every view of one location into its folder under `root` and fills in its row;
+// returns the location's warnings (added to the result under the caller's lock).
+std::vector<std::string> RenderLocation(const LocationRenderer& renderer, const Location& location,
+                                        const std::filesystem::path& root,
+                                        LocationViewResult& row) {
+  row.location = location;
+  row.distance_to_acquisition_m =
+      DistanceToKeyframes(renderer.proposed.keyframes(), location.world_from_cam.translation);
+  const std::filesystem::path dir = root / location.id;
+  std::filesystem::create_directories(dir);
+  const std::vector<Rigid3d> poses = PosesToRender(renderer, location);
+  ActualView truth;
+  if (renderer.actual) {
+    truth = renderer.actual(location.world_from_cam, renderer.camera);
+    WritePng(dir / "actual.png", truth.image);
+    if (!truth.labels.empty()) WritePng(dir / "actual_labels.png", truth.labels);
+  }
+  std::vector<std::string> warnings;
+  for (std::size_t v = 0; v < poses.size(); ++v) {
+    const std::string prefix = v == 0 ? "" : "train_" + std::to_string(v - 1) + "_";
+    if (renderer.options.proposed) {
+      RenderProposedView(renderer, location, poses[v], v, dir, prefix, truth, row, warnings);
+    }
+    if (renderer.options.scaling) RenderScalingView(renderer, poses[v], v, dir, prefix, truth, row);
+  }
+  return warnings;
+}
+
+// Running sums of the quality table: sums of the proposed method's PSNR, SSIM and label
+// agreement, then the scaling method's, and the far locations where the proposed wins.
+struct QualityTotals {
+  double sums[6] = {0, 0, 0, 0, 0, 0};
+  int n_proposed = 0, n_scaling = 0, proposed_wins_far = 0, far = 0;
+};
+
+// One location's line of quality.csv (appended to `csv`) and its entry of quality.json.
+nlohmann::json QualityRow(const LocationViewResult& r, std::ostringstream& csv,
+                          QualityTotals& totals) {
+  double* sums = totals.sums;
+  const Location& l = r.location;
+  csv << l.id << "," << Number(l.position.x(), 3) << "," << Number(l.position.y(), 3) << ","
+      << Number(RadToDeg(l.heading_rad), 2) << "," << Number(r.distance_to_acquisition_m, 3);
+  nlohmann::json row = {{"location", l.id},
+                        {"position", {l.position.x(), l.position.y()}},
+                        {"heading_deg", RadToDeg(l.heading_rad)},
+                        {"distance_to_acquisition_m", r.distance_to_acquisition_m}};
+  if (r.proposed) {
+    csv << "," << Number(r.proposed->psnr_db, 3) << "," << Number(r.proposed->ssim) << ","
+        << Number(r.proposed->label_agreement) << "," << Number(r.proposed->filled_fraction);
+    row["proposed"] = ViewQualityToJson(*r.proposed);
+    sums[0] += r.proposed->psnr_db;
+    sums[1] += r.proposed->ssim;
+    sums[2] += std::max(0.0, r.proposed->label_agreement);
+    ++totals.n_proposed;
+  } else {
+    csv << ",,,,";
+  }
+  if (r.scaling) {
+    csv << "," << Number(r.scaling->psnr_db, 3) << "," << Number(r.scaling->ssim) << ","
+        << Number(r.scaling->label_agreement);
+    row["scaling"] = ViewQualityToJson(*r.scaling);
+    sums[3] += r.scaling->psnr_db;
+    sums[4] += r.scaling->ssim;
+    sums[5] += std::max(0.0, r.scaling->label_agreement);
+    ++totals.n_scaling;
+  } else {
+    csv << ",,,";
+  }
+  if (r.proposed && r.scaling && r.distance_to_acquisition_m >= 5.0) {
+    ++totals.far;
+    totals.proposed_wins_far += r.proposed->ssim > r.scaling->ssim;
+  }
+  csv << "\n";
+  return row;
+}
+
+// The means over the locations each method has figures for.
+nlohmann::json QualitySummary(const QualityTotals& totals, std::size_t locations) {
+  const double* sums = totals.sums;
+  const int n_proposed = totals.n_proposed, n_scaling = totals.n_scaling;
+  nlohmann::json summary = {{"locations", locations},
+                            {"far_locations", totals.far},
+                            {"proposed_ssim_wins_far", totals.proposed_wins_far}};
+  if (n_proposed) {
+    summary["proposed"] = {{"mean_psnr_db", sums[0] / n_proposed},
+                           {"mean_ssim", sums[1] / n_proposed},
+                           {"mean_label_agreement", sums[2] / n_proposed}};
+  }
+  if (n_scaling) {
+    summary["scaling"] = {{"mean_psnr_db", sums[3] / n_scaling},
+                          {"mean_ssim", sums[4] / n_scaling},
+                          {"mean_label_agreement", sums[5] / n_scaling}};
+  }
+  return summary;
+}
+
+// quality.csv and quality.json: the comparison of every location with the actual view.
+void WriteQualityTables(const Route& route, const std::vector<LocationViewResult>& results,
+                        int window_px, const std::filesystem::path& root) {
+  std::ostringstream csv;
+  csv << "location,x,y,heading_deg,distance_to_acquisition_m,proposed_psnr_db,proposed_ssim,"
+         "proposed_label_agreement,proposed_filled_fraction,scaling_psnr_db,scaling_ssim,"
+         "scaling_label_agreement\n";
+  nlohmann::json rows = nlohmann::json::array();
+  QualityTotals totals;
+  for (const LocationViewResult& r : results) rows.push_back(QualityRow(r, csv, totals));
+  const nlohmann::json summary = QualitySummary(totals, results.size());
+  WriteFileAtomically(root / "quality.csv", csv.str());
+  WriteJsonFileAtomically(root / "quality.json", {{"format", "viewseq-view-quality"},
+                                                  {"version", 1},
+                                                  {"route", route.name},
+                                                  {"window_px", window_px},
+                                                  {"rows", rows},
+                                                  {"summary", summary}});
+}
+
 }  // namespace
 
 void RouteViewsOptions::Check() const {
@@ -89,60 +264,15 @@ RouteViewsResult GenerateRouteViews(const ViewSynthesizer& proposed,
   const std::filesystem::path root = staging.staging();
   const int window_px = proposed.options().window_px;
   const Camera camera = proposed.options().camera;
+  const LocationRenderer renderer{proposed, scaling, route, options, actual, camera, window_px};
   std::mutex mutex;
   std::size_t done = 0;
   ParallelFor(
       locations.size(),
       [&](std::size_t i) {
         progress.ThrowIfCancelled();
-        const Location& location = locations[i];
-        LocationViewResult& row = result.locations[i];
-        row.location = location;
-        row.distance_to_acquisition_m =
-            DistanceToKeyframes(proposed.keyframes(), location.world_from_cam.translation);
-        const std::filesystem::path dir = root / location.id;
-        std::filesystem::create_directories(dir);
-        std::vector<Rigid3d> poses = {location.world_from_cam};
-        if (options.training_views) {
-          for (const Rigid3d& p : TrainingViewpoints(route, location, options.placement)) {
-            poses.push_back(p);
-          }
-        }
-        ActualView truth;
-        if (actual) {
-          truth = actual(location.world_from_cam, camera);
-          WritePng(dir / "actual.png", truth.image);
-          if (!truth.labels.empty()) WritePng(dir / "actual_labels.png", truth.labels);
-        }
-        std::vector<std::string> warnings;
-        for (std::size_t v = 0; v < poses.size(); ++v) {
-          const std::string prefix = v == 0 ? "" : "train_" + std::to_string(v - 1) + "_";
-          if (options.proposed) {
-            const GeneratedView view = proposed.Generate(poses[v]);
-            WritePng(dir / (prefix + "proposed.png"), view.image);
-            if (!view.labels.empty()) WritePng(dir / (prefix + "proposed_labels.png"), view.labels);
-            if (v == 0) {
-              WriteJsonFileAtomically(dir / "records.json", GeneratedViewRecordsToJson(view));
-              row.proposed_unfilled_pixels = view.unfilled_pixels;
-              row.proposed_empty_windows = view.empty_windows;
-              row.proposed_ms = view.timings.total_ms;
-              for (const std::string& w : view.warnings) warnings.push_back(location.id + ": " + w);
-              if (actual) {
-                row.proposed = CompareViews(view.image, truth.image, view.labels, truth.labels,
-                                            window_px, view.unfilled_pixels);
-              }
-            }
-          }
-          if (options.scaling) {
-            const GeneratedView view = scaling->Generate(poses[v], camera);
-            WritePng(dir / (prefix + "scaling.png"), view.image);
-            if (!view.labels.empty()) WritePng(dir / (prefix + "scaling_labels.png"), view.labels);
-            if (v == 0 && actual) {
-              row.scaling = CompareViews(view.image, truth.image, view.labels, truth.labels,
-                                         window_px, view.unfilled_pixels);
-            }
-          }
-        }
+        const std::vector<std::string> warnings =
+            RenderLocation(renderer, locations[i], root, result.locations[i]);
         std::lock_guard<std::mutex> lock(mutex);
         for (const std::string& w : warnings) result.warnings.push_back(w);
         ++done;
@@ -153,72 +283,7 @@ RouteViewsResult GenerateRouteViews(const ViewSynthesizer& proposed,
   // Location list and, with an actual world, the quality table.
   nlohmann::json index = LocationsToJson(route, options.placement, locations);
   WriteJsonFileAtomically(root / "locations.json", index);
-  if (actual) {
-    std::ostringstream csv;
-    csv << "location,x,y,heading_deg,distance_to_acquisition_m,proposed_psnr_db,proposed_ssim,"
-           "proposed_label_agreement,proposed_filled_fraction,scaling_psnr_db,scaling_ssim,"
-           "scaling_label_agreement\n";
-    nlohmann::json rows = nlohmann::json::array();
-    double sums[6] = {0, 0, 0, 0, 0, 0};
-    int n_proposed = 0, n_scaling = 0, proposed_wins_far = 0, far = 0;
-    for (const LocationViewResult& r : result.locations) {
-      const Location& l = r.location;
-      csv << l.id << "," << Number(l.position.x(), 3) << "," << Number(l.position.y(), 3) << ","
-          << Number(RadToDeg(l.heading_rad), 2) << "," << Number(r.distance_to_acquisition_m, 3);
-      nlohmann::json row = {{"location", l.id},
-                            {"position", {l.position.x(), l.position.y()}},
-                            {"heading_deg", RadToDeg(l.heading_rad)},
-                            {"distance_to_acquisition_m", r.distance_to_acquisition_m}};
-      if (r.proposed) {
-        csv << "," << Number(r.proposed->psnr_db, 3) << "," << Number(r.proposed->ssim) << ","
-            << Number(r.proposed->label_agreement) << "," << Number(r.proposed->filled_fraction);
-        row["proposed"] = ViewQualityToJson(*r.proposed);
-        sums[0] += r.proposed->psnr_db;
-        sums[1] += r.proposed->ssim;
-        sums[2] += std::max(0.0, r.proposed->label_agreement);
-        ++n_proposed;
-      } else {
-        csv << ",,,,";
-      }
-      if (r.scaling) {
-        csv << "," << Number(r.scaling->psnr_db, 3) << "," << Number(r.scaling->ssim) << ","
-            << Number(r.scaling->label_agreement);
-        row["scaling"] = ViewQualityToJson(*r.scaling);
-        sums[3] += r.scaling->psnr_db;
-        sums[4] += r.scaling->ssim;
-        sums[5] += std::max(0.0, r.scaling->label_agreement);
-        ++n_scaling;
-      } else {
-        csv << ",,,";
-      }
-      if (r.proposed && r.scaling && r.distance_to_acquisition_m >= 5.0) {
-        ++far;
-        proposed_wins_far += r.proposed->ssim > r.scaling->ssim;
-      }
-      csv << "\n";
-      rows.push_back(row);
-    }
-    nlohmann::json summary = {{"locations", result.locations.size()},
-                              {"far_locations", far},
-                              {"proposed_ssim_wins_far", proposed_wins_far}};
-    if (n_proposed) {
-      summary["proposed"] = {{"mean_psnr_db", sums[0] / n_proposed},
-                             {"mean_ssim", sums[1] / n_proposed},
-                             {"mean_label_agreement", sums[2] / n_proposed}};
-    }
-    if (n_scaling) {
-      summary["scaling"] = {{"mean_psnr_db", sums[3] / n_scaling},
-                            {"mean_ssim", sums[4] / n_scaling},
-                            {"mean_label_agreement", sums[5] / n_scaling}};
-    }
-    WriteFileAtomically(root / "quality.csv", csv.str());
-    WriteJsonFileAtomically(root / "quality.json", {{"format", "viewseq-view-quality"},
-                                                    {"version", 1},
-                                                    {"route", route.name},
-                                                    {"window_px", window_px},
-                                                    {"rows", rows},
-                                                    {"summary", summary}});
-  }
+  if (actual) WriteQualityTables(route, result.locations, window_px, root);
   progress.ThrowIfCancelled();
   staging.Commit();
   for (const std::string& w : result.warnings) LogWarning(w);

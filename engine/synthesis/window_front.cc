@@ -106,6 +106,90 @@ struct Bins {
   std::vector<float> depths;
 };
 
+// Counts the depths of the window per bin (of `bin_count` bins from the bin `base`) and
+// keeps each bin's smallest and largest depth.
+void FillBins(const Eigen::Vector3f* points, int n, int shift, std::uint32_t base, int bin_count,
+              Bins* bins) {
+  bins->count.assign(bin_count, 0);
+  bins->min.assign(bin_count, std::numeric_limits<float>::infinity());
+  bins->max.assign(bin_count, -std::numeric_limits<float>::infinity());
+  for (int i = 0; i < n; ++i) {
+    const float z = points[i].z();
+    const int b = static_cast<int>((BitsOf(z) >> shift) - base);
+    ++bins->count[b];
+    bins->min[b] = std::min(bins->min[b], z);
+    bins->max[b] = std::max(bins->max[b], z);
+  }
+}
+
+// The front group of a window's bins: its first and last bin and its number of points.
+struct BinGroup {
+  int first = -1, last = -1;
+  std::size_t size = 0;
+};
+
+BinGroup FrontGroupOfBins(int n, const FrontSurfaceSettings& s, int bin_count, const Bins& bins) {
+  // The groups: a boundary lies between two consecutive non-empty bins whose depths (the
+  // maximum of the one, the minimum of the next: consecutive in sorted order) are more than
+  // `gap` apart. As FrontGroupOfSorted: the first group of at least a quarter, else all.
+  const std::size_t enough = std::max<std::size_t>(1, (static_cast<std::size_t>(n) + 3) / 4);
+  int group_first = -1, group_last = -1, first_bin = -1;
+  std::size_t group_size = 0;
+  bool found = false;
+  float previous_max = 0;
+  for (int b = 0; b < bin_count; ++b) {
+    if (bins.count[b] == 0) continue;
+    if (first_bin < 0) first_bin = b;
+    if (group_first >= 0 && bins.min[b] > s.gap * previous_max) {
+      if (group_size >= enough) {
+        found = true;
+        break;
+      }
+      group_first = -1;
+      group_size = 0;
+    }
+    if (group_first < 0) group_first = b;
+    group_last = b;
+    group_size += static_cast<std::size_t>(bins.count[b]);
+    previous_max = bins.max[b];
+  }
+  if (!found && group_size < enough) {
+    // No group holds a quarter: all points.
+    group_first = first_bin;
+    group_size = static_cast<std::size_t>(n);
+    for (int b = bin_count - 1; b >= 0; --b) {
+      if (bins.count[b] > 0) {
+        group_last = b;
+        break;
+      }
+    }
+  }
+  BinGroup group;
+  group.first = group_first;
+  group.last = group_last;
+  group.size = group_size;
+  return group;
+}
+
+// The median depth of the group: the element group.size / 2 of it, in the bin that holds it.
+float MedianOfGroup(const Eigen::Vector3f* points, int n, const BinGroup& group, Bins* bins) {
+  std::size_t rank = group.size / 2;
+  int median_bin = group.first;
+  while (rank >= static_cast<std::size_t>(bins->count[median_bin])) {
+    rank -= static_cast<std::size_t>(bins->count[median_bin]);
+    ++median_bin;
+  }
+  bins->selected.clear();
+  const float lo = bins->min[median_bin], hi = bins->max[median_bin];
+  for (int i = 0; i < n; ++i) {
+    const float z = points[i].z();
+    if (z >= lo && z <= hi) bins->selected.push_back(z);
+  }
+  std::nth_element(bins->selected.begin(), bins->selected.begin() + static_cast<long>(rank),
+                   bins->selected.end());
+  return bins->selected[rank];
+}
+
 // One window from depth bins; the same result as FrontBySorting.
 void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSettings& s, int bits,
                  Bins* bins, double* plane_depth, char* on_ground) {
@@ -124,70 +208,12 @@ void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSetting
   }
   const std::uint32_t base = BitsOf(zmin) >> shift;
   const int bin_count = static_cast<int>((BitsOf(zmax) >> shift) - base) + 1;
-  bins->count.assign(bin_count, 0);
-  bins->min.assign(bin_count, std::numeric_limits<float>::infinity());
-  bins->max.assign(bin_count, -std::numeric_limits<float>::infinity());
-  for (int i = 0; i < n; ++i) {
-    const float z = points[i].z();
-    const int b = static_cast<int>((BitsOf(z) >> shift) - base);
-    ++bins->count[b];
-    bins->min[b] = std::min(bins->min[b], z);
-    bins->max[b] = std::max(bins->max[b], z);
-  }
-  // The groups: a boundary lies between two consecutive non-empty bins whose depths (the
-  // maximum of the one, the minimum of the next: consecutive in sorted order) are more than
-  // `gap` apart. As FrontGroupOfSorted: the first group of at least a quarter, else all.
-  const std::size_t enough = std::max<std::size_t>(1, (static_cast<std::size_t>(n) + 3) / 4);
-  int group_first = -1, group_last = -1, first_bin = -1;
-  std::size_t group_size = 0;
-  bool found = false;
-  float previous_max = 0;
-  for (int b = 0; b < bin_count; ++b) {
-    if (bins->count[b] == 0) continue;
-    if (first_bin < 0) first_bin = b;
-    if (group_first >= 0 && bins->min[b] > s.gap * previous_max) {
-      if (group_size >= enough) {
-        found = true;
-        break;
-      }
-      group_first = -1;
-      group_size = 0;
-    }
-    if (group_first < 0) group_first = b;
-    group_last = b;
-    group_size += static_cast<std::size_t>(bins->count[b]);
-    previous_max = bins->max[b];
-  }
-  if (!found && group_size < enough) {
-    // No group holds a quarter: all points.
-    group_first = first_bin;
-    group_size = static_cast<std::size_t>(n);
-    for (int b = bin_count - 1; b >= 0; --b) {
-      if (bins->count[b] > 0) {
-        group_last = b;
-        break;
-      }
-    }
-  }
-  // The median of the group: the element group_size / 2 of it, in the bin that holds it.
-  std::size_t rank = group_size / 2;
-  int median_bin = group_first;
-  while (rank >= static_cast<std::size_t>(bins->count[median_bin])) {
-    rank -= static_cast<std::size_t>(bins->count[median_bin]);
-    ++median_bin;
-  }
-  bins->selected.clear();
-  const float lo = bins->min[median_bin], hi = bins->max[median_bin];
-  for (int i = 0; i < n; ++i) {
-    const float z = points[i].z();
-    if (z >= lo && z <= hi) bins->selected.push_back(z);
-  }
-  std::nth_element(bins->selected.begin(), bins->selected.begin() + static_cast<long>(rank),
-                   bins->selected.end());
-  *plane_depth = bins->selected[rank];
+  FillBins(points, n, shift, base, bin_count, bins);
+  const BinGroup group = FrontGroupOfBins(n, s, bin_count, *bins);
+  *plane_depth = MedianOfGroup(points, n, group, bins);
   if (s.check_ground) {
     *on_ground =
-        FrontOnGround(points, n, bins->min[group_first], bins->max[group_last], group_size, s) ? 1
+        FrontOnGround(points, n, bins->min[group.first], bins->max[group.last], group.size, s) ? 1
                                                                                                : 0;
   }
 }

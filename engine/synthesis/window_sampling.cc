@@ -144,48 +144,35 @@ void CellSpans(const GridCell& cell, Sink* sink) {
   }
 }
 
-// The positions of a window go to a sink (x, y inside the window): Unfilled(y, x, n) for the
-// pixels x..x+n-1 of row y that may stay without a position, Exact(y, x, p) for one exact
-// position (after Unfilled for that pixel), Cell(cell) for the pixels of a grid cell with
-// valid nodes (at least as exact as CellSpans). Each pixel is written once (besides Exact
-// after Unfilled).
+// The positions of a window of a pinhole source without distortion.
 template <class Sink>
-void WindowPositions(const WindowRecord& record, const Camera& source, int grid_px,
-                     WindowScratch* scratch, Sink* sink) {
+void PinholePositions(const WindowRecord& record, Sink* sink) {
   const cv::Rect& r = record.rect;
-  if (r.area() == 0) return;
-  if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) {
-    for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
-    return;
-  }
-  if (IsPlainPinhole(source)) {
-    // The homography per pixel.
-    for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
-    const bool per_pixel = record.rule == FillRule::kPlaneOnGround;
-    for (int y = 0; y < r.height; ++y) {
-      const double py = r.y + y;
-      for (int x = 0; x < r.width; ++x) {
-        const double px = r.x + x;
-        const Eigen::Matrix3d& H = per_pixel ? HomographyAt(record, px, py) : record.homography;
-        const Eigen::Vector3d q = H * Eigen::Vector3d(px, py, 1.0);
-        if (q.z() <= 1e-12) continue;
-        sink->Exact(y, x, Eigen::Vector2d(q.x() / q.z(), q.y() / q.z()));
-      }
+  for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
+  const bool per_pixel = record.rule == FillRule::kPlaneOnGround;
+  for (int y = 0; y < r.height; ++y) {
+    const double py = r.y + y;
+    for (int x = 0; x < r.width; ++x) {
+      const double px = r.x + x;
+      const Eigen::Matrix3d& H = per_pixel ? HomographyAt(record, px, py) : record.homography;
+      const Eigen::Vector3d q = H * Eigen::Vector3d(px, py, 1.0);
+      if (q.z() <= 1e-12) continue;
+      sink->Exact(y, x, Eigen::Vector2d(q.x() / q.z(), q.y() / q.z()));
     }
-    return;
   }
-  const Eigen::Matrix3d ray_from_virtual_pixel =
-      record.source_from_virtual * record.virtual_K.inverse();
-  const int step = std::max(1, grid_px);
-  std::vector<int>& nx = scratch->nx;
-  std::vector<int>& ny = scratch->ny;
-  GridNodes(r.width, step, &nx);
-  GridNodes(r.height, step, &ny);
+}
+
+// The source positions of the grid nodes (scratch->grid) and which homography mapped each
+// (scratch->valid: 0 where the source cannot see the node).
+void ProjectGridNodes(const WindowRecord& record, const Eigen::Matrix3d& ray_from_virtual_pixel,
+                      WindowProjector* projector, WindowScratch* scratch) {
+  const cv::Rect& r = record.rect;
+  const std::vector<int>& nx = scratch->nx;
+  const std::vector<int>& ny = scratch->ny;
   std::vector<Eigen::Vector2d>& grid = scratch->grid;
   std::vector<char>& valid = scratch->valid;
   grid.assign(nx.size() * ny.size(), Eigen::Vector2d::Zero());
   valid.assign(grid.size(), 0);
-  WindowProjector projector(source);
   // Ray of a pixel through the window's homography or (kPlaneOnGround) the ground's.
   const Eigen::Matrix3d ray_from_pixel = ray_from_virtual_pixel * record.homography;
   const Eigen::Matrix3d ray_from_pixel_ground = ray_from_virtual_pixel * record.ground_homography;
@@ -199,11 +186,51 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
       const Eigen::Vector3d ray =
           (ground ? ray_from_pixel_ground : ray_from_pixel) * Eigen::Vector3d(x, y, 1);
       Eigen::Vector2d p;
-      if (!projector.Position(ray, &p)) continue;
+      if (!projector->Position(ray, &p)) continue;
       grid[j * nx.size() + i] = p;
       valid[j * nx.size() + i] = ground ? 2 : 1;
     }
   }
+}
+
+// The pixels x_begin..x_last of the rows y_begin..y_last projected one by one (a cell whose
+// nodes are not all valid through the same homography).
+template <class Sink>
+void ExactCellPositions(const WindowRecord& record, const Eigen::Matrix3d& ray_from_virtual_pixel,
+                        int x_begin, int x_last, int y_begin, int y_last,
+                        WindowProjector* projector, Sink* sink) {
+  const cv::Rect& r = record.rect;
+  const int n = x_last - x_begin + 1;
+  for (int y = y_begin; y <= y_last; ++y) {
+    sink->Unfilled(y, x_begin, n);
+    for (int x = x_begin; x <= x_last; ++x) {
+      Eigen::Vector2d p;
+      const double px = r.x + x, py = r.y + y;
+      const Eigen::Vector3d q = HomographyAt(record, px, py) * Eigen::Vector3d(px, py, 1.0);
+      if (projector->Position(ray_from_virtual_pixel * q, &p)) {
+        sink->Exact(y, x, p);
+      }
+    }
+  }
+}
+
+// The positions of a source other than a plain pinhole: rays projected at the grid nodes,
+// bilinear in between.
+template <class Sink>
+void GridPositions(const WindowRecord& record, const Camera& source, int grid_px,
+                   WindowScratch* scratch, Sink* sink) {
+  const cv::Rect& r = record.rect;
+  const Eigen::Matrix3d ray_from_virtual_pixel =
+      record.source_from_virtual * record.virtual_K.inverse();
+  const int step = std::max(1, grid_px);
+  std::vector<int>& nx = scratch->nx;
+  std::vector<int>& ny = scratch->ny;
+  GridNodes(r.width, step, &nx);
+  GridNodes(r.height, step, &ny);
+  WindowProjector projector(source);
+  ProjectGridNodes(record, ray_from_virtual_pixel, &projector, scratch);
+  const std::vector<Eigen::Vector2d>& grid = scratch->grid;
+  const std::vector<char>& valid = scratch->valid;
   // Each pixel belongs to one cell: cells cover [begin, end) of their nodes, the last cell of
   // a row or column also its end node (a window of one pixel: a single degenerate cell).
   const std::size_t cells_y = std::max<std::size_t>(ny.size(), 2) - 1;
@@ -222,17 +249,8 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
       const bool all_valid =
           valid[a] && valid[a] == valid[b] && valid[a] == valid[c] && valid[a] == valid[d];
       if (!all_valid) {
-        for (int y = y_begin; y <= y_last; ++y) {
-          sink->Unfilled(y, x_begin, n);
-          for (int x = x_begin; x <= x_last; ++x) {
-            Eigen::Vector2d p;
-            const double px = r.x + x, py = r.y + y;
-            const Eigen::Vector3d q = HomographyAt(record, px, py) * Eigen::Vector3d(px, py, 1.0);
-            if (projector.Position(ray_from_virtual_pixel * q, &p)) {
-              sink->Exact(y, x, p);
-            }
-          }
-        }
+        ExactCellPositions(record, ray_from_virtual_pixel, x_begin, x_last, y_begin, y_last,
+                           &projector, sink);
         continue;
       }
       GridCell cell;
@@ -249,6 +267,28 @@ void WindowPositions(const WindowRecord& record, const Camera& source, int grid_
       sink->Cell(cell);
     }
   }
+}
+
+// The positions of a window go to a sink (x, y inside the window): Unfilled(y, x, n) for the
+// pixels x..x+n-1 of row y that may stay without a position, Exact(y, x, p) for one exact
+// position (after Unfilled for that pixel), Cell(cell) for the pixels of a grid cell with
+// valid nodes (at least as exact as CellSpans). Each pixel is written once (besides Exact
+// after Unfilled).
+template <class Sink>
+void WindowPositions(const WindowRecord& record, const Camera& source, int grid_px,
+                     WindowScratch* scratch, Sink* sink) {
+  const cv::Rect& r = record.rect;
+  if (r.area() == 0) return;
+  if (record.source_keyframe < 0 || record.rule == FillRule::kUnfilled) {
+    for (int y = 0; y < r.height; ++y) sink->Unfilled(y, 0, r.width);
+    return;
+  }
+  if (IsPlainPinhole(source)) {
+    // The homography per pixel.
+    PinholePositions(record, sink);
+    return;
+  }
+  GridPositions(record, source, grid_px, scratch, sink);
 }
 
 // Float positions (NaN where there is none), row-major over the window.

@@ -386,73 +386,125 @@ void Renderer::Impl::BuildGround() {
   }
 }
 
-int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* detail,
-                          bool any_hit) const {
-  // Limit the walk to the slab of heights that contains prims.
-  double t_begin = 0, t_end = t_max;
+namespace {
+
+// Limits [t_begin, t_end] to the slab of heights that contains prims; false when the ray
+// misses the slab.
+inline bool ClipToPrimHeights(const Ray& ray, double max_height, double* t_begin, double* t_end) {
   const double oz = ray.origin.z(), dz = ray.dir.z();
   if (dz > 0) {
-    if (oz >= max_height) return -1;
-    t_end = std::min(t_end, (max_height - oz) / dz);
+    if (oz >= max_height) return false;
+    *t_end = std::min(*t_end, (max_height - oz) / dz);
   } else if (dz < 0) {
-    if (oz > max_height) t_begin = (max_height - oz) / dz;
-    t_end = std::min(t_end, -oz / dz);  // nothing below the ground
+    if (oz > max_height) *t_begin = (max_height - oz) / dz;
+    *t_end = std::min(*t_end, -oz / dz);  // nothing below the ground
   } else if (oz > max_height || oz < 0) {
-    return -1;
+    return false;
   }
-  // Clip to the grid's rectangle.
+  return true;
+}
+
+// Limits [t_begin, t_end] to the grid's rectangle; false when a ray parallel to one of its
+// sides passes outside.
+inline bool ClipToGridRectangle(const Ray& ray, const Eigen::Vector2d& grid_origin, int grid_nx,
+                                int grid_ny, double* t_begin, double* t_end) {
   const double gx0 = grid_origin.x(), gy0 = grid_origin.y();
   const double gx1 = gx0 + grid_nx * kGridCell, gy1 = gy0 + grid_ny * kGridCell;
   for (int axis = 0; axis < 2; ++axis) {
     const double o = ray.origin[axis], inv = ray.inv_dir[axis];
     const double lo = axis == 0 ? gx0 : gy0, hi = axis == 0 ? gx1 : gy1;
     if (std::isinf(inv)) {
-      if (o < lo || o > hi) return -1;
+      if (o < lo || o > hi) return false;
       continue;
     }
     double a = (lo - o) * inv, b = (hi - o) * inv;
     if (a > b) std::swap(a, b);
-    t_begin = std::max(t_begin, a);
-    t_end = std::min(t_end, b);
+    *t_begin = std::max(*t_begin, a);
+    *t_end = std::min(*t_end, b);
   }
-  if (t_begin > t_end) return -1;
+  return true;
+}
 
+// State of the cell-by-cell walk of a ray over the ground grid: the current cell, the step
+// towards the next one, and the ray distances at which the next cell edges are crossed.
+struct GridWalk {
+  int ix = 0, iy = 0;
+  int step_x = 1, step_y = 1;
+  double delta_x = 0, delta_y = 0;
+  double next_x = kInf, next_y = kInf;
+};
+
+inline GridWalk StartGridWalk(const Ray& ray, double t_begin, const Eigen::Vector2d& grid_origin,
+                              int grid_nx, int grid_ny) {
+  const double gx0 = grid_origin.x(), gy0 = grid_origin.y();
   const double px = ray.origin.x() + t_begin * ray.dir.x();
   const double py = ray.origin.y() + t_begin * ray.dir.y();
-  int ix = std::clamp(static_cast<int>(std::floor((px - gx0) / kGridCell)), 0, grid_nx - 1);
-  int iy = std::clamp(static_cast<int>(std::floor((py - gy0) / kGridCell)), 0, grid_ny - 1);
-  const int step_x = ray.dir.x() > 0 ? 1 : -1, step_y = ray.dir.y() > 0 ? 1 : -1;
-  const double delta_x = std::abs(kGridCell * ray.inv_dir.x());
-  const double delta_y = std::abs(kGridCell * ray.inv_dir.y());
-  double next_x = kInf, next_y = kInf;
+  GridWalk walk;
+  walk.ix = std::clamp(static_cast<int>(std::floor((px - gx0) / kGridCell)), 0, grid_nx - 1);
+  walk.iy = std::clamp(static_cast<int>(std::floor((py - gy0) / kGridCell)), 0, grid_ny - 1);
+  walk.step_x = ray.dir.x() > 0 ? 1 : -1;
+  walk.step_y = ray.dir.y() > 0 ? 1 : -1;
+  walk.delta_x = std::abs(kGridCell * ray.inv_dir.x());
+  walk.delta_y = std::abs(kGridCell * ray.inv_dir.y());
   if (ray.dir.x() != 0) {
-    const double edge = gx0 + (ix + (step_x > 0 ? 1 : 0)) * kGridCell;
-    next_x = (edge - ray.origin.x()) * ray.inv_dir.x();
+    const double edge = gx0 + (walk.ix + (walk.step_x > 0 ? 1 : 0)) * kGridCell;
+    walk.next_x = (edge - ray.origin.x()) * ray.inv_dir.x();
   }
   if (ray.dir.y() != 0) {
-    const double edge = gy0 + (iy + (step_y > 0 ? 1 : 0)) * kGridCell;
-    next_y = (edge - ray.origin.y()) * ray.inv_dir.y();
+    const double edge = gy0 + (walk.iy + (walk.step_y > 0 ? 1 : 0)) * kGridCell;
+    walk.next_y = (edge - ray.origin.y()) * ray.inv_dir.y();
   }
+  return walk;
+}
+
+// Moves the walk into the next cell along the ray; false when that leaves the grid.
+inline bool StepGridWalk(int grid_nx, int grid_ny, GridWalk* walk) {
+  if (walk->next_x < walk->next_y) {
+    walk->ix += walk->step_x;
+    walk->next_x += walk->delta_x;
+    if (walk->ix < 0 || walk->ix >= grid_nx) return false;
+  } else {
+    walk->iy += walk->step_y;
+    walk->next_y += walk->delta_y;
+    if (walk->iy < 0 || walk->iy >= grid_ny) return false;
+  }
+  return true;
+}
+
+// The intersection test for the prim's shape; `detail` is the box axis or cylinder part hit.
+inline bool IntersectPrim(const Ray& ray, const Prim& p, double t_max, double* t, int* detail) {
+  switch (p.type) {
+    case PrimType::kBox:
+      return IntersectBox(ray, p.lo, p.hi, t_max, t, detail);
+    case PrimType::kCylinder:
+      return IntersectCylinder(ray, p, t_max, t, detail);
+    case PrimType::kEllipsoid:
+      return IntersectEllipsoid(ray, p, t_max, t);
+  }
+  return false;
+}
+
+}  // namespace
+
+int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* detail,
+                          bool any_hit) const {
+  // Limit the walk to the slab of heights that contains prims.
+  double t_begin = 0, t_end = t_max;
+  if (!ClipToPrimHeights(ray, max_height, &t_begin, &t_end)) return -1;
+  // Clip to the grid's rectangle.
+  if (!ClipToGridRectangle(ray, grid_origin, grid_nx, grid_ny, &t_begin, &t_end)) return -1;
+  if (t_begin > t_end) return -1;
+
+  GridWalk walk = StartGridWalk(ray, t_begin, grid_origin, grid_nx, grid_ny);
   double best = t_end;
   int best_prim = -1, best_detail = 0;
   while (true) {
-    const int cell = iy * grid_nx + ix;
+    const int cell = walk.iy * grid_nx + walk.ix;
     for (int k = cell_start[cell]; k < cell_start[cell + 1]; ++k) {
       const Prim& p = prims[static_cast<std::size_t>(cell_prims[k])];
       double t = 0;
       int d = 0;
-      bool hit = false;
-      switch (p.type) {
-        case PrimType::kBox:
-          hit = IntersectBox(ray, p.lo, p.hi, best, &t, &d);
-          break;
-        case PrimType::kCylinder:
-          hit = IntersectCylinder(ray, p, best, &t, &d);
-          break;
-        case PrimType::kEllipsoid:
-          hit = IntersectEllipsoid(ray, p, best, &t);
-          break;
-      }
+      const bool hit = IntersectPrim(ray, p, best, &t, &d);
       if (hit && t < best) {
         if (any_hit) {
           *t_hit = t;
@@ -464,18 +516,10 @@ int Renderer::Impl::Trace(const Ray& ray, double t_max, double* t_hit, int* deta
         best_detail = d;
       }
     }
-    const double cell_exit = std::min(next_x, next_y);
+    const double cell_exit = std::min(walk.next_x, walk.next_y);
     if (best_prim >= 0 && best <= cell_exit) break;
     if (cell_exit > t_end) break;
-    if (next_x < next_y) {
-      ix += step_x;
-      next_x += delta_x;
-      if (ix < 0 || ix >= grid_nx) break;
-    } else {
-      iy += step_y;
-      next_y += delta_y;
-      if (iy < 0 || iy >= grid_ny) break;
-    }
+    if (!StepGridWalk(grid_nx, grid_ny, &walk)) break;
   }
   if (best_prim >= 0) {
     *t_hit = best;
@@ -735,6 +779,102 @@ RayHit Renderer::CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
   return impl_->Cast(MakeRay(origin, direction.normalized()), kInf, &prim, &detail);
 }
 
+namespace {
+
+// Equirectangular bearings separate into a longitude per column and a latitude per row
+// (at every sub-pixel offset), so the trigonometry is done once per column and row.
+struct EquirectTables {
+  std::vector<double> sin_lon, cos_lon, sin_lat, cos_lat;
+};
+
+EquirectTables MakeEquirectTables(int width, int height, int ss) {
+  EquirectTables tables;
+  for (int x = 0; x < width * ss; ++x) {
+    const double u = (x + 0.5) / ss - 0.5;
+    const double lon = ((u + 0.5) / width - 0.5) * 2 * kPi;
+    tables.sin_lon.push_back(std::sin(lon));
+    tables.cos_lon.push_back(std::cos(lon));
+  }
+  for (int y = 0; y < height * ss; ++y) {
+    const double v = (y + 0.5) / ss - 0.5;
+    const double lat = ((v + 0.5) / height - 0.5) * kPi;
+    tables.sin_lat.push_back(std::sin(lat));
+    tables.cos_lat.push_back(std::cos(lat));
+  }
+  return tables;
+}
+
+// What the primary rays of one render need to find the bearing of a sub-pixel sample.
+struct SampleGeometry {
+  const Camera* camera = nullptr;
+  bool equirect = false;
+  bool simple_pinhole = false;
+  int ss = 1;                              // supersampling factor per axis
+  const EquirectTables* tables = nullptr;  // equirectangular cameras only
+};
+
+// Camera-frame bearing of sample `s` of pixel (x, y).
+Eigen::Vector3d SampleBearing(const SampleGeometry& g, int x, int y, int s) {
+  const int ss = g.ss;
+  const double du = ss == 1 ? 0.0 : ((s % 2) - 0.5) * 0.5;
+  const double dv = ss == 1 ? 0.0 : ((s / 2) - 0.5) * 0.5;
+  if (g.equirect) {
+    const EquirectTables& t = *g.tables;
+    const std::size_t col = static_cast<std::size_t>(x * ss + s % ss);
+    const std::size_t row = static_cast<std::size_t>(y * ss + s / ss);
+    return Eigen::Vector3d(t.cos_lat[row] * t.sin_lon[col], t.sin_lat[row],
+                           t.cos_lat[row] * t.cos_lon[col]);
+  }
+  const double u = x + du, v = y + dv;
+  const Camera& camera = *g.camera;
+  if (g.simple_pinhole) {
+    return Eigen::Vector3d((u - camera.cx()) / camera.fx(), (v - camera.cy()) / camera.fy(), 1)
+        .normalized();
+  }
+  return camera.Unproject(Eigen::Vector2d(u, v));
+}
+
+// The label and depth of a pixel from its samples: with supersampling, the most frequent
+// label, and the nearest depth among the samples that carry it.
+struct PixelLabel {
+  ObjectClass label;
+  float depth;
+};
+
+PixelLabel MergeSamples(int ss, const ObjectClass (&labels)[4], const float (&depths)[4]) {
+  ObjectClass label = labels[0];
+  float depth = depths[0];
+  if (ss > 1) {
+    int best_count = 0;
+    for (int a = 0; a < 4; ++a) {
+      int count = 0;
+      for (int b = 0; b < 4; ++b) count += labels[b] == labels[a];
+      if (count > best_count) {
+        best_count = count;
+        label = labels[a];
+      }
+    }
+    depth = std::numeric_limits<float>::infinity();
+    for (int a = 0; a < 4; ++a) {
+      if (labels[a] == label) depth = std::min(depth, depths[a]);
+    }
+  }
+  return {label, depth};
+}
+
+// The 8-bit BGR value of a pixel's radiance, with the sensor noise when `sigma` > 0.
+void WriteColor(const Rgb& sum, const Eigen::Vector3d& gain, double sigma, std::uint64_t noise_seed,
+                std::uint64_t pixel, cv::Vec3b* out) {
+  for (int ch = 0; ch < 3; ++ch) {
+    double value = sum[ch] * gain[ch];
+    if (sigma > 0) value += sigma * GaussianFromHash(HashMix(pixel * 3 + ch, noise_seed));
+    // BGR order.
+    (*out)[2 - ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+  }
+}
+
+}  // namespace
+
 RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
                               const Condition& condition, const RenderOptions& options) const {
   options.Check();
@@ -761,34 +901,13 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
     shadow_reach = impl_->ShadowReach(lighting.sun);
     lighting.shadow_reach = shadow_reach.get();
   }
-  // Equirectangular bearings separate into a longitude per column and a latitude per row
-  // (at every sub-pixel offset), so the trigonometry is done once per column and row.
-  std::vector<double> sin_lon, cos_lon, sin_lat, cos_lat;
-  if (equirect) {
-    for (int x = 0; x < width * ss; ++x) {
-      const double u = (x + 0.5) / ss - 0.5;
-      const double lon = ((u + 0.5) / width - 0.5) * 2 * kPi;
-      sin_lon.push_back(std::sin(lon));
-      cos_lon.push_back(std::cos(lon));
-    }
-    for (int y = 0; y < height * ss; ++y) {
-      const double v = (y + 0.5) / ss - 0.5;
-      const double lat = ((v + 0.5) / height - 0.5) * kPi;
-      sin_lat.push_back(std::sin(lat));
-      cos_lat.push_back(std::cos(lat));
-    }
-  }
+  EquirectTables tables;
+  if (equirect) tables = MakeEquirectTables(width, height, ss);
+  const SampleGeometry geometry{&camera, equirect, simple_pinhole, ss, &tables};
   // Every primary ray starts at the camera centre: rays above the skyline seen from there
   // (about the upper third of a panorama) see the sky without a walk through the grid.
   const Skyline skyline = impl_->SkylineAt(origin);
   const double sigma = options.sensor_noise ? condition.noise_sigma : 0.0;
-  auto bearing = [&](double u, double v) -> Eigen::Vector3d {
-    if (simple_pinhole) {
-      return Eigen::Vector3d((u - camera.cx()) / camera.fx(), (v - camera.cy()) / camera.fy(), 1)
-          .normalized();
-    }
-    return camera.Unproject(Eigen::Vector2d(u, v));
-  };
   ParallelFor(
       static_cast<std::size_t>(height),
       [&](std::size_t row_index) {
@@ -801,49 +920,16 @@ RenderResult Renderer::Render(const Camera& camera, const Rigid3d& world_from_ca
           ObjectClass labels[4];
           float depths[4];
           for (int s = 0; s < ss * ss; ++s) {
-            const double du = ss == 1 ? 0.0 : ((s % 2) - 0.5) * 0.5;
-            const double dv = ss == 1 ? 0.0 : ((s / 2) - 0.5) * 0.5;
-            Eigen::Vector3d dir;
-            if (equirect) {
-              const std::size_t col = static_cast<std::size_t>(x * ss + s % ss);
-              const std::size_t row = static_cast<std::size_t>(y * ss + s / ss);
-              dir = Eigen::Vector3d(cos_lat[row] * sin_lon[col], sin_lat[row],
-                                    cos_lat[row] * cos_lon[col]);
-            } else {
-              dir = bearing(x + du, y + dv);
-            }
+            const Eigen::Vector3d dir = SampleBearing(geometry, x, y, s);
             const Ray ray = MakeRay(origin, rotation * dir);
             sum += impl_->Radiance(ray, lighting, &skyline, &labels[s], &depths[s]);
           }
           sum /= ss * ss;
-          ObjectClass label = labels[0];
-          float depth = depths[0];
-          if (ss > 1) {
-            int best_count = 0;
-            for (int a = 0; a < 4; ++a) {
-              int count = 0;
-              for (int b = 0; b < 4; ++b) count += labels[b] == labels[a];
-              if (count > best_count) {
-                best_count = count;
-                label = labels[a];
-              }
-            }
-            depth = std::numeric_limits<float>::infinity();
-            for (int a = 0; a < 4; ++a) {
-              if (labels[a] == label) depth = std::min(depth, depths[a]);
-            }
-          }
-          label_row[x] = static_cast<std::uint8_t>(label);
-          depth_row[x] = depth;
+          const PixelLabel merged = MergeSamples(ss, labels, depths);
+          label_row[x] = static_cast<std::uint8_t>(merged.label);
+          depth_row[x] = merged.depth;
           const std::uint64_t pixel = static_cast<std::uint64_t>(y) * width + x;
-          cv::Vec3b& out = color_row[x];
-          for (int ch = 0; ch < 3; ++ch) {
-            double value = sum[ch] * gain[ch];
-            if (sigma > 0)
-              value += sigma * GaussianFromHash(HashMix(pixel * 3 + ch, options.noise_seed));
-            // BGR order.
-            out[2 - ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
-          }
+          WriteColor(sum, gain, sigma, options.noise_seed, pixel, &color_row[x]);
         }
       },
       options.threads);
