@@ -69,6 +69,10 @@ FeatureOptions FeatureOptions::FromJson(const nlohmann::json& json, const std::s
   flag("vertical_position", o.vertical_position);
   double bins = 0;
   number("gradient_bins", bins);
+  // Range-checked before the conversion: a double outside int's range makes it undefined.
+  if (!(bins >= 0 && bins <= 1024) || bins != std::floor(bins)) {
+    throw InputError(file, 0, "features.gradient_bins", "must be a whole number of bins");
+  }
   o.gradient_bins = static_cast<int>(bins);
   number("canny_low", o.canny_low);
   number("canny_high", o.canny_high);

@@ -241,6 +241,24 @@ TEST(WindowGrid, FromJsonRefusesGridsThatAreNotImages) {
   EXPECT_EQ(grid.count(), 192);
 }
 
+// The fuzzer's finding in tests/fuzz/findings/object_model/crash-gradient_bins-outside-int:
+// a gradient_bins of 1e113 was converted to int (undefined behaviour); a count that is not a
+// whole number in range is an InputError naming it now.
+TEST(FeatureOptions, FromJsonRefusesABinCountThatIsNotAWholeNumber) {
+  for (const double bins : {1.11111e113, -1e20, 4.5}) {
+    nlohmann::json json = FeatureOptions().ToJson();
+    json["gradient_bins"] = bins;
+    try {
+      FeatureOptions::FromJson(json, "objects.svm.json");
+      ADD_FAILURE() << "accepted gradient_bins " << bins;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "features.gradient_bins") << e.what();
+    }
+  }
+  EXPECT_EQ(FeatureOptions::FromJson(FeatureOptions().ToJson(), "x").gradient_bins,
+            FeatureOptions().gradient_bins);
+}
+
 TEST(ObjectRecognizer, LoadRefusesAFormatThatIsNotAString) {
   const auto dir = std::filesystem::temp_directory_path() / "viewseq_object_format_test";
   std::filesystem::create_directories(dir);
