@@ -481,6 +481,63 @@ int BucketIndex::CountInside(const Frustum& frustum, int limit) const {
   return std::min(count, limit);
 }
 
+bool BucketIndex::CountNodeExcept(int node, const Frustum& frustum, std::int64_t mask,
+                                  const Frustum& excluded, std::int64_t excluded_mask, int limit,
+                                  int* count) const {
+  const Node& n = nodes_[node];
+  mask = Classify(frustum, n.box_min, n.box_max, mask);
+  if (mask < 0) return true;
+  excluded_mask = Classify(excluded, n.box_min, n.box_max, excluded_mask);
+  if (excluded_mask == 0) return true;  // wholly inside the excluded region
+  if (excluded_mask < 0) return CountNode(node, frustum, mask, limit, count);
+  if (n.first_child < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      const Eigen::Vector3d& p = sorted_points_[i];
+      if (ContainsMasked(frustum, p, mask) && !ContainsMasked(excluded, p, excluded_mask) &&
+          ++*count >= limit) {
+        return false;
+      }
+    }
+    return true;
+  }
+  for (int c = 0; c < n.child_count; ++c) {
+    if (!CountNodeExcept(n.first_child + c, frustum, mask, excluded, excluded_mask, limit, count)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool BucketIndex::CountGroupExcept(int group, const Frustum& frustum, std::int64_t mask,
+                                   const Frustum& excluded, std::int64_t excluded_mask, int limit,
+                                   int* count) const {
+  const Group& g = groups_[group];
+  mask = Classify(frustum, g.box_min, g.box_max, mask);
+  if (mask < 0) return true;
+  excluded_mask = Classify(excluded, g.box_min, g.box_max, excluded_mask);
+  if (excluded_mask == 0) return true;
+  if (excluded_mask < 0) return CountGroup(group, frustum, mask, limit, count);
+  for (int c = g.begin; c < g.end; ++c) {
+    if (g.over_roots ? !CountNodeExcept(group_roots_[c], frustum, mask, excluded, excluded_mask,
+                                        limit, count)
+                     : !CountGroupExcept(c, frustum, mask, excluded, excluded_mask, limit, count)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+int BucketIndex::CountInsideExcept(const Frustum& frustum, const Frustum& excluded,
+                                   int limit) const {
+  limit = std::max(limit, 1);
+  int count = 0;
+  if (top_group_ >= 0) {
+    CountGroupExcept(top_group_, frustum, AllPlanes(frustum), excluded, AllPlanes(excluded), limit,
+                     &count);
+  }
+  return std::min(count, limit);
+}
+
 void BucketIndex::RunsOfNode(int node, const Frustum& frustum, std::int64_t mask,
                              std::vector<std::pair<int, int>>* runs) const {
   const Node& n = nodes_[node];

@@ -54,6 +54,9 @@ class BucketIndex {
   // Walks the tree of bucket groups and the buckets' octrees with their tight boxes; a box
   // inside the frustum counts all its points at once.
   int CountInside(const Frustum& frustum, int limit) const;
+  // The same for the points inside `frustum` but not inside `excluded`: min(those points,
+  // max(limit, 1)), in one walk that stops at the limit.
+  int CountInsideExcept(const Frustum& frustum, const Frustum& excluded, int limit) const;
   // The points inside `frustum` as runs [begin, end) of positions in sorted_points(): together
   // exactly the points of Query (sorted_indices() maps a position to the point's index), in
   // another order. Boxes inside the frustum are taken whole, without a test per point.
@@ -103,6 +106,11 @@ class BucketIndex {
   bool CountNode(int node, const Frustum& frustum, std::int64_t mask, int limit, int* count) const;
   bool CountGroup(int group, const Frustum& frustum, std::int64_t mask, int limit,
                   int* count) const;
+  bool CountNodeExcept(int node, const Frustum& frustum, std::int64_t mask, const Frustum& excluded,
+                       std::int64_t excluded_mask, int limit, int* count) const;
+  bool CountGroupExcept(int group, const Frustum& frustum, std::int64_t mask,
+                        const Frustum& excluded, std::int64_t excluded_mask, int limit,
+                        int* count) const;
   void RunsOfNode(int node, const Frustum& frustum, std::int64_t mask,
                   std::vector<std::pair<int, int>>* runs) const;
   void RunsOfGroup(int group, const Frustum& frustum, std::int64_t mask,

@@ -193,15 +193,10 @@ int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) co
     return index_.CountInside(line, limit);
   }
   // Points inside the new view's own pyramid to the patch are what the view itself sees in
-  // front of it (the window's nearer points): not in the source's way. Counted as the points
-  // of the source's pyramid less those inside both.
+  // front of it (the window's nearer points): not in the source's way.
   const Frustum own = PyramidTo(view_centre, patch.in_world, patch.in_world[4], 0.5,
                                 options_.line_of_sight_fraction * view_reach);
-  Frustum both = line;
-  both.planes.insert(both.planes.end(), own.planes.begin(), own.planes.end());
-  const int shared = index_.CountInside(both, std::numeric_limits<int>::max() - limit);
-  const int all = index_.CountInside(line, limit + shared);
-  return std::min(limit, all - shared);
+  return std::min(limit, index_.CountInsideExcept(line, own, limit));
 }
 
 void SourceChooser::SortByScore() {

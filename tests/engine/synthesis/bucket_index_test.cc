@@ -49,6 +49,35 @@ TEST(BucketIndex, ReturnsExactlyTheBruteForceFrustumPoints) {
   }
 }
 
+// CountInsideExcept (the line-of-sight test without the points the new view itself sees):
+// the points of one frustum outside another, point by point, up to the limit.
+TEST(BucketIndex, CountInsideExceptEqualsCountingPointByPoint) {
+  Rng rng = MakeRng(DefaultSeed(), 12);
+  std::uniform_real_distribution<double> xy(-40, 40), z(-1, 15), unit(0, 1);
+  std::vector<Eigen::Vector3d> points(20000);
+  for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
+  const BucketIndex index(points, 2.0);
+  long long counted = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Rigid3d pose =
+        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), 2 * kPi * unit(rng), 0.0);
+    const Rigid3d beside =
+        WorldFromCamFromHeading(pose.translation + Eigen::Vector3d(3 * unit(rng), 3 * unit(rng), 0),
+                                HeadingOfCamera(pose) + 0.3 * (unit(rng) - 0.5), 0.0);
+    const Frustum a = Frustum::ForView(camera, pose, 0.5, 40.0);
+    const Frustum b = Frustum::ForView(camera, beside, 0.5, 10 + 30 * unit(rng));
+    int outside_b = 0;
+    for (const Eigen::Vector3d& p : points) outside_b += a.Contains(p) && !b.Contains(p);
+    for (int limit : {1, 5, 100, 1 << 30}) {
+      ASSERT_EQ(index.CountInsideExcept(a, b, limit), std::min(outside_b, limit))
+          << "trial " << trial << " limit " << limit;
+    }
+    counted += outside_b;
+  }
+  EXPECT_GT(counted, 1000);  // non-trivial answers
+}
+
 TEST(BucketIndex, WindowBinningEqualsProjectingEveryPoint) {
   // Dense clusters (walls of points) so that whole octree nodes fall into one window, and a
   // uniform spread: the grouped binning must give exactly the per-point counts.
