@@ -13,6 +13,7 @@
 #include "engine/core/rng.h"
 #include "engine/pipeline/experiment.h"
 #include "engine/pipeline/experiment_data.h"
+#include "engine/pipeline/view_discrimination.h"
 
 namespace viewseq {
 namespace {
@@ -408,12 +409,15 @@ nlohmann::json FiniteOrNull(const std::vector<double>& values) {
 // One method's row of Table I with its per-location figures, agreements, beliefs and the
 // selected parameters of its location SVMs.
 nlohmann::json MethodResultToJson(const MethodResult& r, int method,
-                                  const std::vector<Location>& locations) {
+                                  const std::vector<Location>& locations,
+                                  const std::vector<std::vector<WindowRecognition>>& tests) {
   nlohmann::json mj = r.metrics.ToJson();
   for (std::size_t k = 0; k < mj["per_location"].size() && k < locations.size(); ++k) {
     mj["per_location"][k]["id"] = locations[k].id;
   }
   mj["single_view_accuracy"] = r.single_view_accuracy;
+  mj["view_discrimination"] =
+      MeasureViewDiscrimination(tests, r.true_location, r.view_windows).ToJson();
   mj["recognizer_accuracy_on_views"] = FiniteOrNull(r.recognizer_accuracy_on_views);
   mj["recognised_agreement_with_actual"] = FiniteOrNull(r.recognised_agreement);
   mj["label_agreement_with_actual"] = FiniteOrNull(r.label_agreement);
@@ -483,7 +487,7 @@ nlohmann::json ExperimentReport::ToJson() const {
   nlohmann::json table = nlohmann::json::object();
   for (int m = 0; m < kViewMethodCount; ++m) {
     table[ViewMethodName(static_cast<ViewMethod>(m))] =
-        MethodResultToJson(methods[m], m, locations);
+        MethodResultToJson(methods[m], m, locations, test_windows);
   }
   j["methods"] = table;
   j["window_classes"] = WindowClassesToJson(*this);
@@ -615,6 +619,13 @@ std::string ExperimentReport::ToMarkdown() const {
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(PaperTable::kHighestScoreRate[m]);
   md << " |\n| Single view, no filter (argmax)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
+  md << " | | | |\n| Nearest view by window classes, no SVM";
+  for (int m = 0; m < 3; ++m) {
+    md << " | "
+       << Fixed(MeasureViewDiscrimination(test_windows, methods[m].true_location,
+                                          methods[m].view_windows)
+                    .nearest_view_accuracy);
+  }
   md << " | | | |\n| Recogniser accuracy on the views (vs their label images)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(100 * methods[m].recognizer_accuracy_on_views);
   md << " | | | |\n\n";

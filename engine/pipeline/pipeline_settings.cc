@@ -346,6 +346,7 @@ void Fields(V& v, PhotometricJitter& o) {
   v("white_balance", o.white_balance);
   v("saturation_min", o.saturation_min);
   v("saturation_max", o.saturation_max);
+  v("blur_sigma_max_px", o.blur_sigma_max_px);
 }
 
 template <typename V>

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
@@ -37,12 +38,15 @@ void PhotometricJitter::Check() const {
   CheckOption(white_balance >= 0 && white_balance < 1, "white_balance", "must be in [0, 1)");
   CheckOption(saturation_min >= 0 && saturation_min <= saturation_max,
               "saturation_min/saturation_max", "must satisfy 0 <= min <= max");
+  CheckOption(blur_sigma_max_px >= 0 && blur_sigma_max_px <= 10, "blur_sigma_max_px",
+              "must be in [0, 10]");
 }
 
 nlohmann::json PhotometricJitter::ToJson() const {
   return {{"exposure", {exposure_min, exposure_max}},
           {"white_balance", white_balance},
-          {"saturation", {saturation_min, saturation_max}}};
+          {"saturation", {saturation_min, saturation_max}},
+          {"blur_sigma_max_px", blur_sigma_max_px}};
 }
 
 cv::Mat JitterImage(const cv::Mat& image_bgr, const PhotometricJitter& jitter,
@@ -68,6 +72,10 @@ cv::Mat JitterImage(const cv::Mat& image_bgr, const PhotometricJitter& jitter,
         o[x][c] = cv::saturate_cast<std::uint8_t>(v);
       }
     }
+  }
+  if (jitter.blur_sigma_max_px > 0) {
+    const double sigma = uniform(0.0, jitter.blur_sigma_max_px);
+    if (sigma > 0.05) cv::GaussianBlur(out, out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
   }
   return out;
 }

@@ -59,6 +59,9 @@ struct PhotometricJitter {
   double exposure_min = 0.75, exposure_max = 1.3;
   double white_balance = 0.12;  // each channel's gain in [1 - x, 1 + x]
   double saturation_min = 0.0, saturation_max = 1.2;
+  // Optical, not photometric: a Gaussian blur of sigma uniform in [0, blur_sigma_max_px]
+  // pixels, the softness of views resampled from keyframes (0: none, and no draw).
+  double blur_sigma_max_px = 0.0;
 
   void Check() const;
   nlohmann::json ToJson() const;

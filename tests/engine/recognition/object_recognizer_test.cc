@@ -95,6 +95,27 @@ TEST(PhotometricJitter, IdentityGreyAndReproducible) {
   EXPECT_THROW(JitterImage(image, bad, 1), OptionsError);
 }
 
+TEST(PhotometricJitter, BlurSoftensEdgesAndLeavesTheOtherDrawsAlone) {
+  cv::Mat image, labels;
+  MakeScene(3, image, labels);
+  const PhotometricJitter sharp;
+  PhotometricJitter soft = sharp;
+  soft.blur_sigma_max_px = 3.0;
+  const cv::Mat a = JitterImage(image, sharp, 11), b = JitterImage(image, soft, 11);
+  // The photometric draws come first, so the blurred copy is the same copy, softened.
+  auto edge_energy = [](const cv::Mat& m) {
+    cv::Mat grey, dx;
+    cv::cvtColor(m, grey, cv::COLOR_BGR2GRAY);
+    cv::Sobel(grey, dx, CV_32F, 1, 0);
+    return cv::norm(dx, cv::NORM_L1);
+  };
+  EXPECT_LT(edge_energy(b), 0.95 * edge_energy(a));
+  EXPECT_LT(std::abs(cv::mean(a)[1] - cv::mean(b)[1]), 1.0);
+  PhotometricJitter bad;
+  bad.blur_sigma_max_px = -1;
+  EXPECT_THROW(JitterImage(image, bad, 1), OptionsError);
+}
+
 TEST(WindowGrid, TilesFromTheTopLeft) {
   const WindowGrid grid(65, 40, 16);
   EXPECT_EQ(grid.cols(), 4);
