@@ -24,6 +24,15 @@ namespace viewseq {
 namespace fs = std::filesystem;
 namespace {
 
+// Opens a video file with the backends that read files (FFmpeg, then GStreamer), never a
+// camera backend: with any backend OpenCV also tries gPhoto2, which takes the file name for a
+// camera's, probes the USB bus for it and leaks what it found there.
+void OpenVideoFile(const std::string& file, cv::VideoCapture& capture) {
+  for (int backend : {cv::CAP_FFMPEG, cv::CAP_GSTREAMER}) {
+    if (capture.open(file, backend)) return;
+  }
+}
+
 std::string Seconds(double t) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.3f", t);
@@ -326,7 +335,7 @@ ImportReport ImportVideo(const fs::path& file, const fs::path& out,
   if (!fs::is_regular_file(file, error)) throw InputError(file.string(), 0, "", "is not a file");
   cv::VideoCapture capture;
   try {
-    capture.open(file.string());
+    OpenVideoFile(file.string(), capture);
   } catch (const cv::Exception& e) {
     throw InputError(file.string(), 0, "", std::string("OpenCV cannot open it: ") + e.what());
   }
@@ -349,7 +358,7 @@ ImportReport ImportVideo(const fs::path& file, const fs::path& out,
     if (count % 64 == 0) progress.Update(0, "counting frames");
   }
   capture.release();
-  capture.open(file.string());
+  OpenVideoFile(file.string(), capture);
   if (count == 0 || !capture.isOpened()) {
     throw InputError(file.string(), 0, "", "has no frame OpenCV can read");
   }
