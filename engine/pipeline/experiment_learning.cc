@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "engine/core/error.h"
@@ -406,6 +407,14 @@ nlohmann::json FiniteOrNull(const std::vector<double>& values) {
   return a;
 }
 
+// The views' discrimination of one method; none when the method has no evaluated inputs
+// (a method left out, or a report of a run that failed before the evaluation).
+std::optional<ViewDiscrimination> DiscriminationOf(
+    const MethodResult& r, const std::vector<std::vector<WindowRecognition>>& tests) {
+  if (tests.empty() || r.true_location.size() != tests.size()) return std::nullopt;
+  return MeasureViewDiscrimination(tests, r.true_location, r.view_windows);
+}
+
 // One method's row of Table I with its per-location figures, agreements, beliefs and the
 // selected parameters of its location SVMs.
 nlohmann::json MethodResultToJson(const MethodResult& r, int method,
@@ -416,8 +425,8 @@ nlohmann::json MethodResultToJson(const MethodResult& r, int method,
     mj["per_location"][k]["id"] = locations[k].id;
   }
   mj["single_view_accuracy"] = r.single_view_accuracy;
-  mj["view_discrimination"] =
-      MeasureViewDiscrimination(tests, r.true_location, r.view_windows).ToJson();
+  const std::optional<ViewDiscrimination> discrimination = DiscriminationOf(r, tests);
+  mj["view_discrimination"] = discrimination ? discrimination->ToJson() : nlohmann::json();
   mj["recognizer_accuracy_on_views"] = FiniteOrNull(r.recognizer_accuracy_on_views);
   mj["recognised_agreement_with_actual"] = FiniteOrNull(r.recognised_agreement);
   mj["label_agreement_with_actual"] = FiniteOrNull(r.label_agreement);
@@ -621,10 +630,9 @@ std::string ExperimentReport::ToMarkdown() const {
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
   md << " | | | |\n| Nearest view by window classes, no SVM";
   for (int m = 0; m < 3; ++m) {
-    md << " | "
-       << Fixed(MeasureViewDiscrimination(test_windows, methods[m].true_location,
-                                          methods[m].view_windows)
-                    .nearest_view_accuracy);
+    const std::optional<ViewDiscrimination> discrimination =
+        DiscriminationOf(methods[m], test_windows);
+    md << " | " << (discrimination ? Fixed(discrimination->nearest_view_accuracy) : "n/a");
   }
   md << " | | | |\n| Recogniser accuracy on the views (vs their label images)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(100 * methods[m].recognizer_accuracy_on_views);
