@@ -35,6 +35,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   o.neighbour_bracket_reach =
       static_cast<int>(args.GetInt("bracket-reach", o.neighbour_bracket_reach));
   o.neighbour_depth_min = static_cast<int>(args.GetInt("neighbour-depth", o.neighbour_depth_min));
+  o.plane_fit_min_points = static_cast<int>(args.GetInt("plane-fit", o.plane_fit_min_points));
   o.line_of_sight_candidates =
       static_cast<int>(args.GetInt("line-of-sight", o.line_of_sight_candidates));
   o.line_of_sight_nearest =
@@ -75,6 +76,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"neighbour-depth", "N",
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
        "0"},
+      {"plane-fit", "N",
+       "a window whose front points (N or more) lie on a plane takes that plane, not a "
+       "fronto-parallel one (0: off)",
+       "6"},
       {"line-of-sight", "N", "keyframes tried for a clear line of sight (0: off)", "64"},
       {"line-of-sight-nearest", "N",
        "no keyframe of the rule with a clear line of sight: the N nearest to the patch are tried "

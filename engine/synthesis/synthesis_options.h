@@ -82,8 +82,10 @@ struct SynthesisOptions {
   // A window whose front points (kFrontSurface's group, or all points) number at least
   // plane_fit_min_points and lie on a plane (residuals within 5 % of their depth, spread over
   // more than a line, not seen at a grazing angle) takes that plane instead of a
-  // fronto-parallel one: the ground and oblique facades map exactly. 0 turns it off.
-  int plane_fit_min_points = 0;
+  // fronto-parallel one: the ground and oblique facades map exactly. 0 turns it off. Six: on
+  // real photographs (Strecha, dense flow points) mean SSIM 0.684 -> 0.723, Table I unchanged
+  // within its noise (docs/modules/synthesis.md, "The tenth round").
+  int plane_fit_min_points = 6;
   // A window without points whose neighbours (8-neighbourhood) hold at least
   // neighbour_depth_min planes whose depths agree within front_surface_gap takes a
   // fronto-parallel plane at their median depth (rule neighbour_depth): the sparse map

@@ -206,9 +206,11 @@ TEST(ViewSynthesizer, HomographyRecordsReproduceTheWarp) {
           if (corner) {
             max_corner_error = std::max(max_corner_error, error);
             // H maps the window corner to the virtual view exactly: compare with projecting
-            // the point of the window's virtual plane seen through the corner.
-            const Eigen::Vector3d in_cam = w.plane_depth_m * options.camera.K().inverse() *
-                                           Eigen::Vector3d(pixel.x(), pixel.y(), 1);
+            // the point of the window's plane n . X = d (fronto-parallel at the plane depth,
+            // or fitted to the window's points) seen through the corner.
+            const Eigen::Vector3d ray =
+                options.camera.K().inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1);
+            const Eigen::Vector3d in_cam = w.plane_distance_m / w.plane_normal.dot(ray) * ray;
             const Eigen::Vector3d on_plane = target * in_cam;
             const Eigen::Vector3d in_virtual = virtual_from_source * (kf_pose.Inverse() * on_plane);
             const Eigen::Vector3d q = w.virtual_K * in_virtual;
