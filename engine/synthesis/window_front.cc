@@ -86,13 +86,18 @@ std::uint32_t BitsOf(float z) {
 }
 
 // One window by sorting its depths (the reference, and windows of a huge depth range).
+// The front group's depths are [*front_min, *front_max]: a group is a run of the sorted
+// depths, and equal depths never fall on two sides of a boundary.
 void FrontBySorting(const Eigen::Vector3f* points, int n, const FrontSurfaceSettings& s,
-                    std::vector<float>* depths, double* plane_depth, char* on_ground) {
+                    std::vector<float>* depths, double* plane_depth, char* on_ground,
+                    float* front_min, float* front_max) {
   depths->clear();
   for (int i = 0; i < n; ++i) depths->push_back(points[i].z());
   std::sort(depths->begin(), depths->end());
   const auto [begin, end] = FrontGroupOfSorted(*depths, s.gap);
   *plane_depth = (*depths)[begin + (end - begin) / 2];
+  *front_min = (*depths)[begin];
+  *front_max = (*depths)[end - 1];
   if (s.check_ground) {
     *on_ground =
         FrontOnGround(points, n, (*depths)[begin], (*depths)[end - 1], end - begin, s) ? 1 : 0;
@@ -192,7 +197,8 @@ float MedianOfGroup(const Eigen::Vector3f* points, int n, const BinGroup& group,
 
 // One window from depth bins; the same result as FrontBySorting.
 void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSettings& s, int bits,
-                 Bins* bins, double* plane_depth, char* on_ground) {
+                 Bins* bins, double* plane_depth, char* on_ground, float* front_min,
+                 float* front_max) {
   float zmin = points[0].z(), zmax = zmin;
   for (int i = 1; i < n; ++i) {
     zmin = std::min(zmin, points[i].z());
@@ -203,7 +209,7 @@ void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSetting
   const int shift = 23 - bits;
   if (bits < 0 || !(zmin > 0) || !std::isfinite(zmax) ||
       (BitsOf(zmax) >> shift) - (BitsOf(zmin) >> shift) >= kMaxBins) {
-    FrontBySorting(points, n, s, &bins->depths, plane_depth, on_ground);
+    FrontBySorting(points, n, s, &bins->depths, plane_depth, on_ground, front_min, front_max);
     return;
   }
   const std::uint32_t base = BitsOf(zmin) >> shift;
@@ -211,6 +217,8 @@ void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSetting
   FillBins(points, n, shift, base, bin_count, bins);
   const BinGroup group = FrontGroupOfBins(n, s, bin_count, *bins);
   *plane_depth = MedianOfGroup(points, n, group, bins);
+  *front_min = bins->min[group.first];
+  *front_max = bins->max[group.last];
   if (s.check_ground) {
     *on_ground =
         FrontOnGround(points, n, bins->min[group.first], bins->max[group.last], group.size, s) ? 1
@@ -225,6 +233,19 @@ void Prepare(const Camera& camera, int window_px, WindowFronts* fronts) {
   fronts->plane_depth.assign(windows, std::numeric_limits<double>::quiet_NaN());
   fronts->on_ground.assign(windows, 0);
   fronts->points_in_view = 0;
+  fronts->front_points.clear();
+  fronts->front_begin.assign(windows + 1, 0);
+}
+
+// keep_front_points: appends the points of window w whose depth lies in [lo, hi] and closes
+// the window's range (called for every window in order).
+void KeepFront(const Eigen::Vector3f* points, int n, float lo, float hi, std::size_t w,
+               WindowFronts* fronts) {
+  for (int i = 0; i < n; ++i) {
+    const float z = points[i].z();
+    if (z >= lo && z <= hi) fronts->front_points.push_back(points[i]);
+  }
+  fronts->front_begin[w + 1] = static_cast<int>(fronts->front_points.size());
 }
 
 }  // namespace
@@ -281,10 +302,15 @@ void FrontSurfaces(const BucketIndex& index, const Frustum& frustum, const Rigid
     for (std::size_t i = 0; i < total; ++i) grouped[next[window_of[i]]++] = in_camera[i];
   }
   const int bits = BinBits(settings.gap);
+  const float none = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t w = 0; w < counts.size(); ++w) {
-    if (counts[w] == 0 || counts[w] < settings.min_points) continue;
-    FrontByBins(grouped.data() + offsets[w], counts[w], settings, bits, &bins,
-                &fronts->plane_depth[w], &fronts->on_ground[w]);
+    float lo = none, hi = none;
+    if (counts[w] > 0 && counts[w] >= settings.min_points) {
+      FrontByBins(grouped.data() + offsets[w], counts[w], settings, bits, &bins,
+                  &fronts->plane_depth[w], &fronts->on_ground[w], &lo, &hi);
+    }
+    if (settings.keep_front_points)
+      KeepFront(grouped.data() + offsets[w], counts[w], lo, hi, w, fronts);
   }
 }
 
@@ -301,12 +327,16 @@ void FrontSurfacesBySorting(const BucketIndex& index, const Frustum& frustum,
   }
   fronts->points_in_view = static_cast<int>(inside.size());
   std::vector<float> depths;
+  const float none = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t w = 0; w < window_points.size(); ++w) {
     const int n = static_cast<int>(window_points[w].size());
     fronts->counts[w] = n;
-    if (n == 0 || n < settings.min_points) continue;
-    FrontBySorting(window_points[w].data(), n, settings, &depths, &fronts->plane_depth[w],
-                   &fronts->on_ground[w]);
+    float lo = none, hi = none;
+    if (n > 0 && n >= settings.min_points) {
+      FrontBySorting(window_points[w].data(), n, settings, &depths, &fronts->plane_depth[w],
+                     &fronts->on_ground[w], &lo, &hi);
+    }
+    if (settings.keep_front_points) KeepFront(window_points[w].data(), n, lo, hi, w, fronts);
   }
 }
 

@@ -21,6 +21,8 @@ struct FrontSurfaceSettings {
   bool check_ground = false;
   Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();
   double ground_distance = 0;
+  // Also keep every window's front group points (for the plane fit of plane_fit_min_points).
+  bool keep_front_points = false;
 };
 
 struct WindowFronts {
@@ -28,6 +30,11 @@ struct WindowFronts {
   std::vector<double> plane_depth;  // median depth of the front group; NaN below min_points
   std::vector<char> on_ground;      // front group on the ground (check_ground only)
   int points_in_view = 0;
+  // keep_front_points: the front group's points (camera frame, float) of window w are
+  // front_points[front_begin[w], front_begin[w + 1]), in no particular order; none for a window
+  // below min_points.
+  std::vector<Eigen::Vector3f> front_points;
+  std::vector<int> front_begin;
 };
 
 // For the points inside `frustum` (Frustum::ForView of `camera` at the inverse of

@@ -38,6 +38,20 @@ std::vector<std::vector<Eigen::Vector3f>> PointsPerWindow(
   return window_points;
 }
 
+// plane_fit_min_points: the plane through window w's front points, when they lie on one.
+void FitWindowPlane(const SynthesisOptions& options, const Camera& camera, const cv::Rect& r,
+                    const std::vector<Eigen::Vector3f>& front, std::size_t w,
+                    WindowPlanes* planes) {
+  const Eigen::Vector3d centre_ray((r.x + 0.5 * (r.width - 1) - camera.cx()) / camera.fx(),
+                                   (r.y + 0.5 * (r.height - 1) - camera.cy()) / camera.fy(), 1.0);
+  Eigen::Vector3d n;
+  double d = 0;
+  if (FitPlane(front, options.plane_fit_min_points, centre_ray, &n, &d)) {
+    planes->fitted_normal[w] = n;
+    planes->fitted_distance[w] = d;
+  }
+}
+
 // Plane depth, ground flag and fitted plane of window w from its own points (sorted here).
 void PlaneOfWindowPoints(const SynthesisOptions& options, const Camera& camera, const cv::Rect& r,
                          const GroundInView& ground, bool planes_on_ground,
@@ -59,8 +73,6 @@ void PlaneOfWindowPoints(const SynthesisOptions& options, const Camera& camera, 
   }
   const std::vector<Eigen::Vector3f> front(points->begin() + static_cast<long>(begin),
                                            points->begin() + static_cast<long>(end));
-  const Eigen::Vector3d centre_ray((r.x + 0.5 * (r.width - 1) - camera.cx()) / camera.fx(),
-                                   (r.y + 0.5 * (r.height - 1) - camera.cy()) / camera.fy(), 1.0);
   if (planes_on_ground) {
     std::size_t on = 0;
     for (const Eigen::Vector3f& p : front) {
@@ -69,12 +81,7 @@ void PlaneOfWindowPoints(const SynthesisOptions& options, const Camera& camera, 
     }
     planes->front_on_ground[w] = 4 * on >= 3 * front.size();
   }
-  Eigen::Vector3d n;
-  double d = 0;
-  if (FitPlane(front, options.plane_fit_min_points, centre_ray, &n, &d)) {
-    planes->fitted_normal[w] = n;
-    planes->fitted_distance[w] = d;
-  }
+  FitWindowPlane(options, camera, r, front, w, planes);
 }
 
 // neighbour_depth_min: an empty window with that many planes among its 8 neighbours, all
@@ -160,11 +167,10 @@ WindowPlanes FindWindowPlanes(const BucketIndex& index, const SynthesisOptions& 
   planes.fitted_distance.assign(windows, kNaN);
   planes.front_on_ground.assign(windows, 0);
 
-  // The front surface without plane fits comes from the index (window_front.h); plane fits
-  // and the mean depth of the paper's method need every window's points; the mean alone only
-  // their depth sums.
-  const bool fronts_from_index =
-      options.window_depth == WindowDepth::kFrontSurface && options.plane_fit_min_points == 0;
+  // The front surface comes from the index (window_front.h), with the front points kept for
+  // plane fits; plane fits on the mean depth need every window's points; the mean alone (the
+  // paper's method) only their depth sums.
+  const bool fronts_from_index = options.window_depth == WindowDepth::kFrontSurface;
   const bool points_needed =
       !fronts_from_index &&
       (options.window_depth == WindowDepth::kFrontSurface || options.plane_fit_min_points > 0);
@@ -175,14 +181,20 @@ WindowPlanes FindWindowPlanes(const BucketIndex& index, const SynthesisOptions& 
     settings.check_ground = planes_on_ground;
     settings.ground_normal = ground.normal;
     settings.ground_distance = ground.distance;
+    settings.keep_front_points = options.plane_fit_min_points > 0;
     WindowFronts fronts;
     FrontSurfaces(index, frustum, cam_from_world, camera, window_px, settings, &fronts);
     planes.counts = fronts.counts;
     planes.points_in_view = fronts.points_in_view;
+    std::vector<Eigen::Vector3f> front;
     for (std::size_t w = 0; w < windows; ++w) {
       if (planes.counts[w] < options.min_points_per_window) continue;
       planes.plane_depth[w] = fronts.plane_depth[w];
       planes.front_on_ground[w] = fronts.on_ground[w];
+      if (!settings.keep_front_points) continue;
+      front.assign(fronts.front_points.begin() + fronts.front_begin[w],
+                   fronts.front_points.begin() + fronts.front_begin[w + 1]);
+      FitWindowPlane(options, camera, rects[w], front, w, &planes);
     }
   } else if (points_needed) {
     std::vector<std::vector<Eigen::Vector3f>> window_points = PointsPerWindow(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,19 @@ void ExpectSame(const WindowFronts& fast, const WindowFronts& slow, const std::s
       EXPECT_EQ(fast.plane_depth[w], slow.plane_depth[w]) << what << " window " << w;
     }
   }
+  // The kept front points: the same points per window (in another order).
+  ASSERT_EQ(fast.front_begin, slow.front_begin) << what;
+  auto sorted = [](const WindowFronts& f, std::size_t w) {
+    std::vector<Eigen::Vector3f> p(f.front_points.begin() + f.front_begin[w],
+                                   f.front_points.begin() + f.front_begin[w + 1]);
+    std::sort(p.begin(), p.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+      return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+    });
+    return p;
+  };
+  for (std::size_t w = 0; w + 1 < slow.front_begin.size(); ++w) {
+    ASSERT_EQ(sorted(fast, w), sorted(slow, w)) << what << " window " << w;
+  }
 }
 
 TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
@@ -60,7 +74,7 @@ TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
   const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
   Rng rng = MakeRng(DefaultSeed(), 32);
   std::uniform_real_distribution<double> xy(-40, 40), unit(0, 1);
-  long long windows_with_points = 0, split_windows = 0, on_ground = 0;
+  long long windows_with_points = 0, split_windows = 0, on_ground = 0, front_smaller = 0;
   for (int trial = 0; trial < 24; ++trial) {
     // Every fourth view axis-aligned (equal depths on the lattice).
     const double heading = trial % 4 == 0 ? 0.5 * kPi * (trial / 4 % 4) : 2 * kPi * unit(rng);
@@ -78,6 +92,7 @@ TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
         settings.check_ground = true;
         settings.ground_normal = -(R * Eigen::Vector3d::UnitZ());
         settings.ground_distance = pose.translation.z();
+        settings.keep_front_points = true;
         WindowFronts fast, slow;
         FrontSurfaces(index, frustum, cam_from_world, camera, 32, settings, &fast);
         FrontSurfacesBySorting(index, frustum, cam_from_world, camera, 32, settings, &slow);
@@ -88,6 +103,17 @@ TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
           for (std::size_t w = 0; w < slow.counts.size(); ++w) {
             windows_with_points += slow.counts[w] > 0;
             on_ground += slow.on_ground[w];
+            const int kept = slow.front_begin[w + 1] - slow.front_begin[w];
+            EXPECT_LE(kept, slow.counts[w]);
+            front_smaller += kept > 0 && kept < slow.counts[w];
+            if (kept == 0) continue;
+            // The kept points are the front group: its median is the plane depth.
+            std::vector<float> z;
+            for (int i = slow.front_begin[w]; i < slow.front_begin[w + 1]; ++i) {
+              z.push_back(slow.front_points[i].z());
+            }
+            std::sort(z.begin(), z.end());
+            EXPECT_EQ(z[z.size() / 2], slow.plane_depth[w]) << "window " << w;
           }
         }
       }
@@ -108,6 +134,7 @@ TEST(WindowFront, BinsGiveExactlyTheSortedFrontSurface) {
   EXPECT_GT(windows_with_points, 3000);
   EXPECT_GT(split_windows, 100);
   EXPECT_GT(on_ground, 100);
+  EXPECT_GT(front_smaller, 100);  // kept front groups that leave points behind
 }
 
 TEST(WindowFront, FrontGroupOfSorted) {
