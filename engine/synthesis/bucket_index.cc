@@ -386,13 +386,20 @@ std::vector<int> BucketIndex::Query(const Frustum& frustum, int* buckets_visited
 namespace {
 
 // The planes of `frustum` among `mask` (bit i: plane i) that the box is not wholly inside, or
-// -1 when it lies wholly outside one of them: the box corner farthest along a plane's normal
+// -1 when it lies wholly outside one of them or outside the frustum's bounds (a box already
+// wholly inside, mask 0, stays so): the box corner farthest along a plane's normal
 // decides as in Frustum::MayIntersectBox, the least far one as in BoxInside. A box inside a
 // plane has every point in it (and every box of a subset of them) inside it too, also in
 // floating point (the same evaluation, rounding is monotonic), so its children test only the
 // planes left.
 std::int64_t Classify(const Frustum& frustum, const Eigen::Vector3d& box_min,
                       const Eigen::Vector3d& box_max, std::int64_t mask) {
+  if (frustum.has_bounds && mask != 0 &&
+      (box_max.x() < frustum.bounds_min.x() || box_min.x() > frustum.bounds_max.x() ||
+       box_max.y() < frustum.bounds_min.y() || box_min.y() > frustum.bounds_max.y() ||
+       box_max.z() < frustum.bounds_min.z() || box_min.z() > frustum.bounds_max.z())) {
+    return -1;
+  }
   for (std::size_t i = 0; i < frustum.planes.size(); ++i) {
     if (!((mask >> i) & 1)) continue;
     const Eigen::Vector4d& plane = frustum.planes[i];

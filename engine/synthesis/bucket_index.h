@@ -18,6 +18,11 @@ namespace viewseq {
 // (n, d). Built for a pinhole view (or one window of it) between a near and a far depth.
 struct Frustum {
   std::vector<Eigen::Vector4d> planes;  // (n.x, n.y, n.z, d), n pointing inwards
+  // Optional: an axis-aligned box holding the whole volume (with a margin against rounding).
+  // The index's walks (CountInside, CountInsideExcept, InsideRuns) take a box outside it as
+  // outside the volume without testing the planes: the same answers, fewer tests.
+  bool has_bounds = false;
+  Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero(), bounds_max = Eigen::Vector3d::Zero();
 
   // The pyramidal volume of the pixel rectangle `rect` of a pinhole camera at
   // `world_from_cam`, between depths near_m and far_m along the optical axis. The side planes

@@ -30,6 +30,35 @@ Frustum PyramidTo(const Eigen::Vector3d& apex, const Eigen::Vector3d* corners,
   }
   f.planes.push_back(Eigen::Vector4d(axis.x(), axis.y(), axis.z(), -axis.dot(apex) - near_m));
   f.planes.push_back(Eigen::Vector4d(-axis.x(), -axis.y(), -axis.z(), axis.dot(apex) + far_m));
+  // When every corner ray runs forwards along the axis and lies inside the four side planes
+  // (the quadrilateral is convex as the apex sees it), the volume is the hull of its eight
+  // vertices, the rays cut at near_m and far_m along the axis; their box, widened against
+  // rounding, lets the index's walks drop boxes far from the pyramid without its planes. A
+  // degenerate patch (an apex almost on it) gets no box.
+  for (int p = 0; p < 4; ++p) {
+    const Eigen::Vector3d n = f.planes[static_cast<std::size_t>(p)].head<3>();
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d ray = corners[c] - apex;
+      if (n.dot(ray) < -1e-9 * n.norm() * ray.norm()) return f;
+    }
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d ray = corners[c] - apex;
+    const double along = ray.dot(axis);
+    if (!(along > 1e-6 * ray.norm())) return f;
+    for (const double depth : {near_m, far_m}) {
+      const Eigen::Vector3d vertex = apex + ray * (depth / along);
+      lo = lo.cwiseMin(vertex);
+      hi = hi.cwiseMax(vertex);
+    }
+  }
+  const Eigen::Vector3d margin =
+      Eigen::Vector3d::Constant(1e-6 * (1.0 + lo.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff()));
+  f.has_bounds = true;
+  f.bounds_min = lo - margin;
+  f.bounds_max = hi + margin;
   return f;
 }
 

@@ -78,6 +78,68 @@ TEST(BucketIndex, CountInsideExceptEqualsCountingPointByPoint) {
   EXPECT_GT(counted, 1000);  // non-trivial answers
 }
 
+// Frustum bounds (a box holding the volume) change no answer of the walks; a box that cuts
+// the volume does (so the walks do use them).
+TEST(BucketIndex, FrustumBoundsLeaveEveryCountAsItWas) {
+  Rng rng = MakeRng(DefaultSeed(), 13);
+  std::uniform_real_distribution<double> xy(-40, 40), z(-1, 15), unit(0, 1);
+  std::vector<Eigen::Vector3d> points(20000);
+  for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
+  const BucketIndex index(points, 2.0);
+  // The box of the view frustum's eight vertices (the image's outer pixel edges at near, far).
+  auto bounded = [&](const Rigid3d& pose, double near_m, double far_m, double shrink) {
+    Frustum f = Frustum::ForView(camera, pose, near_m, far_m);
+    f.has_bounds = true;
+    f.bounds_min = Eigen::Vector3d::Constant(1e300);
+    f.bounds_max = -f.bounds_min;
+    for (double u : {-0.5, camera.width() - 0.5}) {
+      for (double v : {-0.5, camera.height() - 0.5}) {
+        for (double depth : {near_m, far_m}) {
+          const Eigen::Vector3d ray((u - camera.cx()) / camera.fx(),
+                                    (v - camera.cy()) / camera.fy(), 1.0);
+          const Eigen::Vector3d vertex = pose * (depth * ray);
+          f.bounds_min = f.bounds_min.cwiseMin(vertex);
+          f.bounds_max = f.bounds_max.cwiseMax(vertex);
+        }
+      }
+    }
+    const Eigen::Vector3d centre = 0.5 * (f.bounds_min + f.bounds_max);
+    const Eigen::Vector3d half = 0.5 * (f.bounds_max - f.bounds_min) * shrink;
+    f.bounds_min = centre - half - Eigen::Vector3d::Constant(1e-6);
+    f.bounds_max = centre + half + Eigen::Vector3d::Constant(1e-6);
+    return f;
+  };
+  long long counted = 0, cut_differs = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Rigid3d pose =
+        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), 2 * kPi * unit(rng), 0.0);
+    const Rigid3d beside =
+        WorldFromCamFromHeading(pose.translation + Eigen::Vector3d(3 * unit(rng), 3 * unit(rng), 0),
+                                HeadingOfCamera(pose) + 0.3 * (unit(rng) - 0.5), 0.0);
+    const double far_b = 10 + 30 * unit(rng);
+    const Frustum a = Frustum::ForView(camera, pose, 0.5, 40.0);
+    const Frustum b = Frustum::ForView(camera, beside, 0.5, far_b);
+    const Frustum a_bounded = bounded(pose, 0.5, 40.0, 1.0);
+    const Frustum b_bounded = bounded(beside, 0.5, far_b, 1.0);
+    for (int limit : {1, 5, 100, 1 << 30}) {
+      ASSERT_EQ(index.CountInside(a_bounded, limit), index.CountInside(a, limit)) << trial;
+      ASSERT_EQ(index.CountInsideExcept(a_bounded, b_bounded, limit),
+                index.CountInsideExcept(a, b, limit))
+          << "trial " << trial << " limit " << limit;
+    }
+    std::vector<std::pair<int, int>> runs, runs_bounded;
+    index.InsideRuns(a, &runs);
+    index.InsideRuns(a_bounded, &runs_bounded);
+    ASSERT_EQ(runs_bounded, runs) << trial;
+    counted += index.CountInsideExcept(a, b, 1 << 30);
+    cut_differs +=
+        index.CountInside(bounded(pose, 0.5, 40.0, 0.5), 1 << 30) != index.CountInside(a, 1 << 30);
+  }
+  EXPECT_GT(counted, 1000);
+  EXPECT_GT(cut_differs, 20);  // a box that cuts the volume is used by the walks
+}
+
 TEST(BucketIndex, WindowBinningEqualsProjectingEveryPoint) {
   // Dense clusters (walls of points) so that whole octree nodes fall into one window, and a
   // uniform spread: the grouped binning must give exactly the per-point counts.
