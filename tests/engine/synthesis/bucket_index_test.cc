@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -49,24 +50,39 @@ TEST(BucketIndex, ReturnsExactlyTheBruteForceFrustumPoints) {
   }
 }
 
+// 20 000 points spread over an 80 m square up to 15 m high, and pairs of poses: a view and
+// another up to 3 m beside it, turned by up to 0.15 rad (the line-of-sight tests' pyramids).
+struct TwoViewScene {
+  explicit TwoViewScene(std::uint64_t stream) : rng(MakeRng(DefaultSeed(), stream)) {
+    points.resize(20000);
+    for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  }
+  std::pair<Rigid3d, Rigid3d> NextPoses() {
+    const Rigid3d pose =
+        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), 2 * kPi * Unit(), 0.0);
+    const Rigid3d beside =
+        WorldFromCamFromHeading(pose.translation + Eigen::Vector3d(3 * Unit(), 3 * Unit(), 0),
+                                HeadingOfCamera(pose) + 0.3 * (Unit() - 0.5), 0.0);
+    return {pose, beside};
+  }
+  double Unit() { return unit(rng); }
+  Rng rng;
+  std::uniform_real_distribution<double> xy{-40, 40}, z{-1, 15}, unit{0, 1};
+  std::vector<Eigen::Vector3d> points;
+};
+
 // CountInsideExcept (the line-of-sight test without the points the new view itself sees):
 // the points of one frustum outside another, point by point, up to the limit.
 TEST(BucketIndex, CountInsideExceptEqualsCountingPointByPoint) {
-  Rng rng = MakeRng(DefaultSeed(), 12);
-  std::uniform_real_distribution<double> xy(-40, 40), z(-1, 15), unit(0, 1);
-  std::vector<Eigen::Vector3d> points(20000);
-  for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  TwoViewScene scene(12);
+  const std::vector<Eigen::Vector3d>& points = scene.points;
   const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
   const BucketIndex index(points, 2.0);
   long long counted = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const Rigid3d pose =
-        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), 2 * kPi * unit(rng), 0.0);
-    const Rigid3d beside =
-        WorldFromCamFromHeading(pose.translation + Eigen::Vector3d(3 * unit(rng), 3 * unit(rng), 0),
-                                HeadingOfCamera(pose) + 0.3 * (unit(rng) - 0.5), 0.0);
+    const auto [pose, beside] = scene.NextPoses();
     const Frustum a = Frustum::ForView(camera, pose, 0.5, 40.0);
-    const Frustum b = Frustum::ForView(camera, beside, 0.5, 10 + 30 * unit(rng));
+    const Frustum b = Frustum::ForView(camera, beside, 0.5, 10 + 30 * scene.Unit());
     int outside_b = 0;
     for (const Eigen::Vector3d& p : points) outside_b += a.Contains(p) && !b.Contains(p);
     for (int limit : {1, 5, 100, 1 << 30}) {
@@ -81,12 +97,9 @@ TEST(BucketIndex, CountInsideExceptEqualsCountingPointByPoint) {
 // Frustum bounds (a box holding the volume) change no answer of the walks; a box that cuts
 // the volume does (so the walks do use them).
 TEST(BucketIndex, FrustumBoundsLeaveEveryCountAsItWas) {
-  Rng rng = MakeRng(DefaultSeed(), 13);
-  std::uniform_real_distribution<double> xy(-40, 40), z(-1, 15), unit(0, 1);
-  std::vector<Eigen::Vector3d> points(20000);
-  for (auto& p : points) p = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+  TwoViewScene scene(13);
   const Camera camera = Camera::PinholeFromHfov(640, 480, 70);
-  const BucketIndex index(points, 2.0);
+  const BucketIndex index(scene.points, 2.0);
   // The box of the view frustum's eight vertices (the image's outer pixel edges at near, far).
   auto bounded = [&](const Rigid3d& pose, double near_m, double far_m, double shrink) {
     Frustum f = Frustum::ForView(camera, pose, near_m, far_m);
@@ -112,12 +125,8 @@ TEST(BucketIndex, FrustumBoundsLeaveEveryCountAsItWas) {
   };
   long long counted = 0, cut_differs = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const Rigid3d pose =
-        WorldFromCamFromHeading(Eigen::Vector3d(xy(rng), xy(rng), 1.2), 2 * kPi * unit(rng), 0.0);
-    const Rigid3d beside =
-        WorldFromCamFromHeading(pose.translation + Eigen::Vector3d(3 * unit(rng), 3 * unit(rng), 0),
-                                HeadingOfCamera(pose) + 0.3 * (unit(rng) - 0.5), 0.0);
-    const double far_b = 10 + 30 * unit(rng);
+    const auto [pose, beside] = scene.NextPoses();
+    const double far_b = 10 + 30 * scene.Unit();
     const Frustum a = Frustum::ForView(camera, pose, 0.5, 40.0);
     const Frustum b = Frustum::ForView(camera, beside, 0.5, far_b);
     const Frustum a_bounded = bounded(pose, 0.5, 40.0, 1.0);
