@@ -509,6 +509,10 @@
         <source>unfilled pixels: %1</source>
         <translation>未充填の画素: %1</translation>
     </message>
+    <message>
+        <source>tilted plane: n (%1, %2, %3), d %4 m</source>
+        <translation>傾いた平面: 法線 (%1, %2, %3)、距離 %4 m</translation>
+    </message>
 </context>
 <context>
     <name>viewseq::widgets::ImageBrowser</name>

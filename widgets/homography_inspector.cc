@@ -376,6 +376,14 @@ void HomographyInspector::UpdateDetails() {
   lines << tr("points: %1").arg(r.point_count);
   lines << (r.plane_depth_m > 0 ? tr("plane depth: %1 m").arg(r.plane_depth_m, 0, 'f', 2)
                                 : tr("plane depth: none"));
+  // A plane not facing the camera: fitted to the window's points, or the ground.
+  if (r.rule == FillRule::kHomography && r.plane_normal != Eigen::Vector3d::UnitZ()) {
+    lines << tr("tilted plane: n (%1, %2, %3), d %4 m")
+                 .arg(r.plane_normal.x(), 0, 'f', 3)
+                 .arg(r.plane_normal.y(), 0, 'f', 3)
+                 .arg(r.plane_normal.z(), 0, 'f', 3)
+                 .arg(r.plane_distance_m, 0, 'f', 2);
+  }
   lines << tr("rule: %1").arg(FillRuleName(r.rule));
   if (r.source_keyframe >= 0) {
     lines << tr("source: keyframe %1").arg(r.source_keyframe);

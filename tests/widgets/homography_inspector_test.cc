@@ -172,7 +172,7 @@ class HomographyInspectorTest : public QObject {
     inspector.show();
     QVERIFY(QTest::qWaitForWindowExposed(&inspector));
     QSignalSpy selected(&inspector, &HomographyInspector::WindowSelected);
-    int homography_windows = 0;
+    int homography_windows = 0, tilted_windows = 0;
     for (int w = 0; w < static_cast<int>(s.view.windows.size()); ++w) {
       const WindowRecord& record = s.view.windows[w];
       ViewCanvas* canvas = inspector.viewCanvas();
@@ -195,6 +195,10 @@ class HomographyInspectorTest : public QObject {
       if (record.rule == FillRule::kHomography) {
         ++homography_windows;
         QVERIFY(details.contains(QStringLiteral("%1 m").arg(record.plane_depth_m, 0, 'f', 2)));
+        // A fitted or ground plane is shown with its normal; a fronto-parallel one is not.
+        const bool tilted = record.plane_normal != Eigen::Vector3d::UnitZ();
+        QCOMPARE(details.contains(QStringLiteral("tilted plane: n (")), tilted);
+        tilted_windows += tilted;
         QVERIFY(inspector.sourceCanvas()->HasImage());
         // The points handed to the map view are the window's own: as many as the record says.
         QCOMPARE(static_cast<int>(inspector.view().windows[w].point_ids.size()),
@@ -203,6 +207,7 @@ class HomographyInspectorTest : public QObject {
     }
     // The wall fills the lower part: some windows have planes, the upper ones are sky.
     QVERIFY(homography_windows > 4);
+    QVERIFY(tilted_windows > 0);  // the wall's points take its own plane
     QVERIFY(homography_windows < 20);
   }
 
