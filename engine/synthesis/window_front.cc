@@ -99,8 +99,7 @@ void FrontBySorting(const Eigen::Vector3f* points, int n, const FrontSurfaceSett
   *front_min = (*depths)[begin];
   *front_max = (*depths)[end - 1];
   if (s.check_ground) {
-    *on_ground =
-        FrontOnGround(points, n, (*depths)[begin], (*depths)[end - 1], end - begin, s) ? 1 : 0;
+    *on_ground = FrontOnGround(points, n, *front_min, *front_max, end - begin, s) ? 1 : 0;
   }
 }
 
@@ -220,9 +219,7 @@ void FrontByBins(const Eigen::Vector3f* points, int n, const FrontSurfaceSetting
   *front_min = bins->min[group.first];
   *front_max = bins->max[group.last];
   if (s.check_ground) {
-    *on_ground =
-        FrontOnGround(points, n, bins->min[group.first], bins->max[group.last], group.size, s) ? 1
-                                                                                               : 0;
+    *on_ground = FrontOnGround(points, n, *front_min, *front_max, group.size, s) ? 1 : 0;
   }
 }
 

@@ -40,8 +40,7 @@ std::vector<std::vector<Eigen::Vector3f>> PointsPerWindow(
 
 // plane_fit_min_points: the plane through window w's front points, when they lie on one.
 void FitWindowPlane(const SynthesisOptions& options, const Camera& camera, const cv::Rect& r,
-                    const std::vector<Eigen::Vector3f>& front, std::size_t w,
-                    WindowPlanes* planes) {
+                    std::span<const Eigen::Vector3f> front, std::size_t w, WindowPlanes* planes) {
   const Eigen::Vector3d centre_ray((r.x + 0.5 * (r.width - 1) - camera.cx()) / camera.fx(),
                                    (r.y + 0.5 * (r.height - 1) - camera.cy()) / camera.fy(), 1.0);
   Eigen::Vector3d n;
@@ -186,15 +185,16 @@ WindowPlanes FindWindowPlanes(const BucketIndex& index, const SynthesisOptions& 
     FrontSurfaces(index, frustum, cam_from_world, camera, window_px, settings, &fronts);
     planes.counts = fronts.counts;
     planes.points_in_view = fronts.points_in_view;
-    std::vector<Eigen::Vector3f> front;
     for (std::size_t w = 0; w < windows; ++w) {
       if (planes.counts[w] < options.min_points_per_window) continue;
       planes.plane_depth[w] = fronts.plane_depth[w];
       planes.front_on_ground[w] = fronts.on_ground[w];
       if (!settings.keep_front_points) continue;
-      front.assign(fronts.front_points.begin() + fronts.front_begin[w],
-                   fronts.front_points.begin() + fronts.front_begin[w + 1]);
-      FitWindowPlane(options, camera, rects[w], front, w, &planes);
+      const std::span<const Eigen::Vector3f> front(fronts.front_points);
+      FitWindowPlane(
+          options, camera, rects[w],
+          front.subspan(fronts.front_begin[w], fronts.front_begin[w + 1] - fronts.front_begin[w]),
+          w, &planes);
     }
   } else if (points_needed) {
     std::vector<std::vector<Eigen::Vector3f>> window_points = PointsPerWindow(
@@ -228,8 +228,8 @@ WindowPlanes FindWindowPlanes(const BucketIndex& index, const SynthesisOptions& 
   return planes;
 }
 
-bool FitPlane(const std::vector<Eigen::Vector3f>& points, int min_points,
-              const Eigen::Vector3d& ray, Eigen::Vector3d* normal, double* distance) {
+bool FitPlane(std::span<const Eigen::Vector3f> points, int min_points, const Eigen::Vector3d& ray,
+              Eigen::Vector3d* normal, double* distance) {
   if (min_points <= 0 || static_cast<int>(points.size()) < min_points) return false;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : points) mean += p.cast<double>();

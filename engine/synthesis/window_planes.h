@@ -1,5 +1,6 @@
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,7 +50,7 @@ WindowPlanes FindWindowPlanes(const BucketIndex& index, const SynthesisOptions& 
 // A plane n . X = d (camera frame, n away from the camera) through `points` when they
 // support one: at least `min_points`, spread over more than a line, residuals within 5 % of
 // their depth, and not seen at a grazing angle along `ray`.
-bool FitPlane(const std::vector<Eigen::Vector3f>& points, int min_points,
-              const Eigen::Vector3d& ray, Eigen::Vector3d* normal, double* distance);
+bool FitPlane(std::span<const Eigen::Vector3f> points, int min_points, const Eigen::Vector3d& ray,
+              Eigen::Vector3d* normal, double* distance);
 
 }  // namespace viewseq::synthesis_detail
