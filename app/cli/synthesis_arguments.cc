@@ -21,6 +21,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("occluded-ground-nearby")) o.occluded_ground_nearby = true;
   if (args.Has("no-ground-source-nearest")) o.ground_source_nearest = false;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
+  if (args.Has("no-sky-above-surface")) o.sky_above_surface = false;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.angle_source_reach = args.GetDouble("angle-reach", o.angle_source_reach);
   o.sky_visibility_margin_px =
@@ -60,6 +61,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
       {"no-sky-column", "",
        "the nearby panoramas' check for map points covers the window only, not its column up to "
        "80 degrees elevation",
+       ""},
+      {"no-sky-above-surface", "",
+       "the nearby panoramas' check does not ask that a panorama sees over the top of the "
+       "surface the view sees below an empty window",
        ""},
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "

@@ -167,6 +167,7 @@ void Fields(V& v, SynthesisOptions& o) {
   v("sky_visibility_margin_px", o.sky_visibility_margin_px);
   v("sky_visibility_column", o.sky_visibility_column);
   v("sky_lift_max_deg", o.sky_lift_max_deg);
+  v("sky_above_surface", o.sky_above_surface);
   v("ground_fallback", o.ground_fallback);
   v("ground_max_source_distance_m", o.ground_max_source_distance_m);
   v("ground_under_planes", o.ground_under_planes);

@@ -87,6 +87,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.sky_visibility_margin_px = ours.sky_visibility_margin_px;
     o.sky_visibility_column = ours.sky_visibility_column;
     o.sky_lift_max_deg = ours.sky_lift_max_deg;
+    o.sky_above_surface = ours.sky_above_surface;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
     o.neighbour_bracket_reach = ours.neighbour_bracket_reach;
@@ -110,6 +111,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.sky_visibility_margin_px = 0;
   o.sky_visibility_column = false;
   o.sky_lift_max_deg = 0;
+  o.sky_above_surface = false;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
   o.neighbour_bracket_reach = 0;
@@ -152,6 +154,7 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"sky_visibility_margin_px", o.sky_visibility_margin_px},
           {"sky_visibility_column", o.sky_visibility_column},
           {"sky_lift_max_deg", o.sky_lift_max_deg},
+          {"sky_above_surface", o.sky_above_surface},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},
           {"neighbour_bracket_reach", o.neighbour_bracket_reach},

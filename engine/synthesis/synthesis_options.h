@@ -145,6 +145,13 @@ struct SynthesisOptions {
   // there, the panoramas on the road see what rises beside it. 0 turns it off. 40 degrees:
   // five seeds of the study, docs/modules/synthesis.md "The fourth round".
   double sky_lift_max_deg = 40;
+  // With sky_visibility_candidates: a panorama counts as seeing an empty window's directions
+  // free only if its ray along the window's lowest direction passes above the top edge of
+  // the nearest surface the new view sees below the window in its column (the plane of the
+  // first window with one): a panorama close to a facade sees the facade where the new view,
+  // farther away, sees the sky above it, even where the map has no point on the facade's
+  // upper part.
+  bool sky_above_surface = true;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

@@ -301,7 +301,7 @@ class WindowMapper {
                                      RayOf(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
     const WindowPlane plane = PlaneOf(w, rays, &record);
     if (plane.empty) {
-      FillEmpty(rays[4], &record, view);
+      FillEmpty(w, rays[4], &record, view);
       ++view->empty_windows;
       return;
     }
@@ -408,20 +408,41 @@ class WindowMapper {
 
   // A window without a plane: above the horizon the sky from a nearby panorama
   // (sky_from_nearest_panorama), else the 5-degree rule.
-  void FillEmpty(const Eigen::Vector3d& centre_ray, WindowRecord* record, GeneratedView* view) {
+  void FillEmpty(std::size_t w, const Eigen::Vector3d& centre_ray, WindowRecord* record,
+                 GeneratedView* view) {
     const bool above_horizon = (world_from_cam_.rotation * centre_ray).normalized().z() > 1e-9;
     if (around_.nearest_panorama < 0 || !above_horizon) {
       FillRotation(record, around_.sky_keyframe, around_.sky_within_limit);
       return;
     }
-    const SkySource sky = ChooseSkyPanorama(index_, options_, around_, camera_, world_from_cam_,
-                                            record->rect, centre_ray);
+    const cv::Rect& r = record->rect;
+    const double u = r.x + 0.5 * (r.width - 1);
+    Eigen::Vector3d top;
+    const bool with_top = options_.sky_above_surface && SurfaceTopBelow(w, u, &top);
+    const Eigen::Vector3d lowest_ray = world_from_cam_.rotation * RayOf(u, r.y + r.height - 0.5);
+    const SkySource sky = ChooseSkyPanorama(index_, options_, around_, camera_, world_from_cam_, r,
+                                            centre_ray, with_top ? &top : nullptr, lowest_ray);
     FillRotation(record, sky.keyframe, true, sky.lift);
     if (sky.lift_deg > 0) {
       record->rule = FillRule::kSkyLifted;
       record->sky_lift_deg = sky.lift_deg;
       ++view->sky_lifted_windows;
     }
+  }
+
+  // sky_above_surface: the world point at the top edge of the first window below window w in
+  // its column with a fronto-parallel plane that is not on the ground, at pixel column u.
+  bool SurfaceTopBelow(std::size_t w, double u, Eigen::Vector3d* top) const {
+    const std::size_t cols =
+        static_cast<std::size_t>((camera_.width() + options_.window_px - 1) / options_.window_px);
+    for (std::size_t b = w + cols; b < planes_.plane_depth.size(); b += cols) {
+      const double depth = planes_.plane_depth[b];
+      if (!std::isfinite(depth) || planes_.front_on_ground[b]) continue;
+      const double v = static_cast<double>(b / cols) * options_.window_px - 0.5;
+      *top = world_from_cam_ * (RayOf(u, v) * depth);
+      return true;
+    }
+    return false;
   }
 
   // The rotation-only mapping from keyframe k, its directions first turned by `lift` (world

@@ -16,6 +16,8 @@ constexpr int kSkyPointCap = 256;
 constexpr double kSkyLiftStepDeg = 5.0;
 // sky_visibility_column: the column checked above an empty window reaches this elevation.
 constexpr double kSkyColumnTopDeg = 80.0;
+// Edge of the cells of the keyframe grid (KeyframesAroundView), metres.
+constexpr double kKeyframeCellM = 8.0;
 
 // The pyramid from `apex` through the quadrilateral `corners` (in order), from `near_m`
 // beyond the apex up to `far_m` along the direction to `centre`.
@@ -64,6 +66,92 @@ Frustum PyramidTo(const Eigen::Vector3d& apex, const Eigen::Vector3d* corners,
 
 }  // namespace
 
+namespace {
+
+// The grid of KeyframesAroundView over the keyframe centres of around->geometry.
+void BuildKeyframeGrid(KeyframesAroundView* around) {
+  const std::size_t count = around->geometry.size();
+  if (count == 0) return;
+  Eigen::Vector2d lo = around->geometry[0].centre.head<2>(), hi = lo;
+  for (const KeyframeGeometry& g : around->geometry) {
+    lo = lo.cwiseMin(g.centre.head<2>());
+    hi = hi.cwiseMax(g.centre.head<2>());
+  }
+  around->grid_origin = lo;
+  around->grid_cell_m = kKeyframeCellM;
+  around->grid_cols = static_cast<int>((hi.x() - lo.x()) / kKeyframeCellM) + 1;
+  around->grid_rows = static_cast<int>((hi.y() - lo.y()) / kKeyframeCellM) + 1;
+  const std::size_t cells = static_cast<std::size_t>(around->grid_cols) * around->grid_rows;
+  if (cells > 4 * count + 1024) {  // scattered far apart: no grid, the balls scan them all
+    around->grid_cols = around->grid_rows = 0;
+    return;
+  }
+  std::vector<int> cell_of(count);
+  around->cell_begin.assign(cells + 1, 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector2d at = (around->geometry[k].centre.head<2>() - lo) / kKeyframeCellM;
+    const int col = std::min(around->grid_cols - 1, static_cast<int>(at.x()));
+    const int row = std::min(around->grid_rows - 1, static_cast<int>(at.y()));
+    cell_of[k] = row * around->grid_cols + col;
+    ++around->cell_begin[static_cast<std::size_t>(cell_of[k]) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) around->cell_begin[c + 1] += around->cell_begin[c];
+  around->cell_keyframes.resize(count);
+  std::vector<int> next(around->cell_begin.begin(), around->cell_begin.end() - 1);
+  for (std::size_t k = 0; k < count; ++k) {
+    around->cell_keyframes[static_cast<std::size_t>(next[static_cast<std::size_t>(cell_of[k])]++)] =
+        static_cast<int>(k);
+  }
+}
+
+}  // namespace
+
+bool KeyframesWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+                     std::vector<int>* keyframes) {
+  if (around.grid_cols == 0 || !(radius < 1e7)) return false;
+  const double cell = around.grid_cell_m;
+  // The cells of the ball's box, widened against rounding (the test below is exact).
+  const double widened = radius * (1 + 1e-9) + 1e-9;
+  const auto first = [&](double v, double origin) {
+    return static_cast<int>(std::floor((v - widened - origin) / cell));
+  };
+  const auto last = [&](double v, double origin) {
+    return static_cast<int>(std::floor((v + widened - origin) / cell));
+  };
+  const int c0 = std::max(0, first(point.x(), around.grid_origin.x()));
+  const int c1 = std::min(around.grid_cols - 1, last(point.x(), around.grid_origin.x()));
+  const int r0 = std::max(0, first(point.y(), around.grid_origin.y()));
+  const int r1 = std::min(around.grid_rows - 1, last(point.y(), around.grid_origin.y()));
+  keyframes->clear();
+  if (c0 > c1 || r0 > r1) return true;
+  const std::size_t covered = static_cast<std::size_t>(c1 - c0 + 1) * (r1 - r0 + 1);
+  if (covered > around.geometry.size()) return false;
+  const double radius2 = radius * radius;
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t cell_index = static_cast<std::size_t>(r) * around.grid_cols + c;
+      for (int i = around.cell_begin[cell_index]; i < around.cell_begin[cell_index + 1]; ++i) {
+        const int k = around.cell_keyframes[static_cast<std::size_t>(i)];
+        if (!((around.geometry[static_cast<std::size_t>(k)].centre - point).squaredNorm() >
+              radius2)) {
+          keyframes->push_back(k);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+bool RayPassesAbove(const Eigen::Vector3d& centre, const Eigen::Vector3d& direction,
+                    const Eigen::Vector3d& top) {
+  const double horizontal = direction.head<2>().norm();
+  if (horizontal < 1e-9) return direction.z() > 0;
+  const Eigen::Vector2d along = direction.head<2>() / horizontal;
+  const double reach = (top - centre).head<2>().dot(along);
+  if (reach <= 0) return true;
+  return centre.z() + reach * direction.z() / horizontal >= top.z();
+}
+
 KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
                                             const SynthesisOptions& options,
                                             const Rigid3d& world_from_cam) {
@@ -94,6 +182,7 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
       around.sky_keyframe = static_cast<int>(k);
     }
   }
+  BuildKeyframeGrid(&around);
   around.sky_within_limit = around.sky_keyframe >= 0;
   if (!around.sky_within_limit) around.sky_keyframe = closest_direction;
   if (!options.sky_from_nearest_panorama) return around;
@@ -130,7 +219,11 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
 SkySource ChooseSkyPanorama(const BucketIndex& index, const SynthesisOptions& options,
                             const KeyframesAroundView& around, const Camera& camera,
                             const Rigid3d& world_from_cam, const cv::Rect& window,
-                            const Eigen::Vector3d& centre_ray) {
+                            const Eigen::Vector3d& centre_ray, const Eigen::Vector3d* surface_top,
+                            const Eigen::Vector3d& lowest_ray) {
+  const auto above_surface = [&](const Eigen::Vector3d& centre, const Eigen::Quaterniond& turn) {
+    return surface_top == nullptr || RayPassesAbove(centre, turn * lowest_ray, *surface_top);
+  };
   // The directions checked: the window widened by sky_visibility_margin_px on every side and,
   // with sky_visibility_column, up to kSkyColumnTopDeg above the horizon.
   const int margin = options.sky_visibility_margin_px;
@@ -149,6 +242,7 @@ SkySource ChooseSkyPanorama(const BucketIndex& index, const SynthesisOptions& op
   int fewest = options.sky_fewest_points ? kSkyPointCap : 1;
   bool free = false;
   for (int k : around.panoramas_by_distance) {
+    if (!above_surface(around.geometry[k].centre, Eigen::Quaterniond::Identity())) continue;
     const Rigid3d at_panorama(world_from_cam.rotation, around.geometry[k].centre);
     const Frustum directions =
         Frustum::ForWindow(camera, at_panorama, checked, options.near_m, options.far_m);
@@ -171,13 +265,21 @@ SkySource ChooseSkyPanorama(const BucketIndex& index, const SynthesisOptions& op
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d axis =
       (world_from_cam.rotation * centre_ray).normalized().cross(up).normalized();
-  for (double deg = kSkyLiftStepDeg; deg <= options.sky_lift_max_deg + 1e-9;
-       deg += kSkyLiftStepDeg) {
+  // Over a surface the view sees below the window, the lift may go as far as the window's
+  // centre direction reaching kSkyColumnTopDeg: a panorama close to a tall facade sees the
+  // sky over it only high up.
+  double max_lift = options.sky_lift_max_deg;
+  if (surface_top != nullptr) {
+    const Eigen::Vector3d d = (world_from_cam.rotation * centre_ray).normalized();
+    const double elevation = RadToDeg(std::asin(std::clamp(d.z(), -1.0, 1.0)));
+    max_lift = std::max(max_lift, kSkyColumnTopDeg - elevation);
+  }
+  for (double deg = kSkyLiftStepDeg; deg <= max_lift + 1e-9; deg += kSkyLiftStepDeg) {
     const Eigen::Quaterniond turn(Eigen::AngleAxisd(DegToRad(deg), axis));
     const Rigid3d at_panorama(turn * world_from_cam.rotation, around.geometry[sky.keyframe].centre);
     const Frustum directions =
         Frustum::ForWindow(camera, at_panorama, checked, options.near_m, options.far_m);
-    if (index.CountInside(directions, 1) == 0) {
+    if (above_surface(at_panorama.translation, turn) && index.CountInside(directions, 1) == 0) {
       sky.lift_deg = deg;
       sky.lift = turn;
       break;
@@ -228,19 +330,36 @@ int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) co
   return std::min(limit, index_.CountInsideExcept(line, own, limit));
 }
 
-void SourceChooser::SortByScore() {
-  if (!order_.empty()) return;
-  order_.resize(keyframes_.size());
-  for (std::size_t k = 0; k < keyframes_.size(); ++k) order_[k] = static_cast<int>(k);
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return score_[a] < score_[b]; });
+void SourceChooser::Rank(Ranking* ranking, const std::vector<double>& key) const {
+  ranking->key = &key;
+  ranking->order = pool_;
+  ranking->sorted = 0;
 }
 
-void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen) {
-  SortByScore();
+int SourceChooser::At(Ranking* ranking, std::size_t i) const {
+  std::vector<int>& order = ranking->order;
+  if (i >= order.size()) return -1;
+  if (i >= ranking->sorted) {
+    // Every keyframe not yet sorted ranks after those that are: sort the next ones only.
+    const std::size_t upto =
+        std::min(order.size(), std::max({i + 1, 2 * ranking->sorted, std::size_t{32}}));
+    const std::vector<double>& key = *ranking->key;
+    std::partial_sort(order.begin() + static_cast<long>(ranking->sorted),
+                      order.begin() + static_cast<long>(upto), order.end(),
+                      [&](int a, int b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+    ranking->sorted = upto;
+  }
+  return order[i];
+}
+
+void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen,
+                                           bool* exhausted) {
+  Rank(&by_score_, score_);
   int tried = 0;
   // Points in the way of the chosen candidate (without the fewest rule 1 means some).
   int fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
-  for (int k : order_) {
+  std::size_t i = 0;
+  for (int k; (k = At(&by_score_, i)) >= 0; ++i) {
     if (tried >= options_.line_of_sight_candidates) break;
     if (!Sees(patch, k, true)) continue;
     if (chosen->keyframe < 0) chosen->keyframe = k;
@@ -256,15 +375,18 @@ void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSourc
       fewest = in_the_way;
     }
   }
+  *exhausted |= fewest > 0 && tried < options_.line_of_sight_candidates;
   // line_of_sight_nearest: none of the rule's candidates is clear; the keyframes nearest to
   // the patch may see it from beside whatever stands in front of it along the ray.
   if (chosen->keyframe >= 0 && fewest > 0 && options_.line_of_sight_nearest > 0) {
-    nearest_order_.resize(keyframes_.size());
-    for (std::size_t k = 0; k < keyframes_.size(); ++k) nearest_order_[k] = static_cast<int>(k);
-    std::sort(nearest_order_.begin(), nearest_order_.end(),
-              [&](int a, int b) { return distance2_[a] < distance2_[b]; });
+    Rank(&by_distance_, distance2_);
     int nearest_tried = 0;
-    for (int k : nearest_order_) {
+    for (std::size_t j = 0;; ++j) {
+      const int k = At(&by_distance_, j);
+      if (k < 0) {
+        *exhausted = true;
+        break;
+      }
       if (nearest_tried >= options_.line_of_sight_nearest) break;
       if (!Sees(patch, k, true)) continue;
       ++nearest_tried;
@@ -283,9 +405,28 @@ void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSourc
 
 ChosenSource SourceChooser::Choose(const WindowPatch& patch, bool by_distance) {
   const Eigen::Vector3d& centre = patch.in_world[4];
+  const double reach = options_.angle_source_reach * (centre - world_from_cam_.translation).norm();
+  // Within the reach the angle rule ranks every keyframe before those beyond it, and a ball
+  // about the patch holds the first ones by distance: the search there decides unless it runs
+  // out of keyframes.
+  if (reach > 0 && KeyframesWithin(around_, centre, reach, &pool_) && !pool_.empty()) {
+    bool exhausted = false;
+    const ChosenSource chosen = ChooseAmong(patch, by_distance, &exhausted);
+    if (!exhausted) return chosen;
+  }
+  pool_.resize(keyframes_.size());
+  for (std::size_t k = 0; k < keyframes_.size(); ++k) pool_[k] = static_cast<int>(k);
+  bool exhausted = false;
+  return ChooseAmong(patch, by_distance, &exhausted);
+}
+
+ChosenSource SourceChooser::ChooseAmong(const WindowPatch& patch, bool by_distance,
+                                        bool* exhausted) {
+  const Eigen::Vector3d& centre = patch.in_world[4];
   const Eigen::Vector3d view_ray = (centre - world_from_cam_.translation).normalized();
   const double reach = options_.angle_source_reach * (centre - world_from_cam_.translation).norm();
-  for (std::size_t k = 0; k < keyframes_.size(); ++k) {
+  int nearest = -1;
+  for (const int k : pool_) {
     const Eigen::Vector3d& kf_centre = around_.geometry[k].centre;
     distance2_[k] = (kf_centre - centre).squaredNorm();
     if (by_distance) {
@@ -296,32 +437,34 @@ ChosenSource SourceChooser::Choose(const WindowPatch& patch, bool by_distance) {
       // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
       score_[k] = 1.0 - view_ray.dot((centre - kf_centre).normalized());
     }
+    if (nearest < 0 || score_[k] < score_[nearest] ||
+        (score_[k] == score_[nearest] && k < nearest)) {
+      nearest = k;
+    }
   }
-  const int nearest =
-      static_cast<int>(std::min_element(score_.begin(), score_.end()) - score_.begin());
   ChosenSource chosen;
-  order_.clear();
-  if (options_.line_of_sight_candidates > 0) ChooseClearLineOfSight(patch, &chosen);
+  by_score_.sorted = 0;
+  by_score_.order.clear();
+  if (options_.line_of_sight_candidates > 0) ChooseClearLineOfSight(patch, &chosen, exhausted);
   if (chosen.keyframe < 0 && Sees(patch, nearest, true)) {
     chosen.keyframe = nearest;
   } else if (chosen.keyframe < 0) {
     // The first by the rule that sees the whole patch, else the first that sees its centre.
-    SortByScore();
-    for (int k : order_) {
-      if (Sees(patch, k, true)) {
-        chosen.keyframe = k;
-        break;
-      }
-    }
-    if (chosen.keyframe < 0) {
-      chosen.whole = false;
-      for (int k : order_) {
-        if (Sees(patch, k, false)) {
+    if (by_score_.key == nullptr || by_score_.order.empty()) Rank(&by_score_, score_);
+    for (const bool whole : {true, false}) {
+      chosen.whole = whole;
+      for (std::size_t i = 0;; ++i) {
+        const int k = At(&by_score_, i);
+        if (k < 0) break;
+        if (Sees(patch, k, whole)) {
           chosen.keyframe = k;
           break;
         }
       }
+      if (chosen.keyframe >= 0) break;
     }
+    // Not found among the pool: a keyframe outside it may see the patch.
+    if (chosen.keyframe < 0 || !chosen.whole) *exhausted = true;
   }
   if (chosen.keyframe >= 0) chosen.distance_squared = distance2_[chosen.keyframe];
   return chosen;

@@ -36,7 +36,18 @@ struct KeyframesAroundView {
   // the sky_visibility_candidates nearest panoramas, nearest first.
   int nearest_panorama = -1;
   std::vector<int> panoramas_by_distance;
+  // The keyframe centres on a grid of the ground plane (x, y), for the balls of the source
+  // choice: keyframes of cell c are cell_keyframes[cell_begin[c] .. cell_begin[c + 1]).
+  Eigen::Vector2d grid_origin = Eigen::Vector2d::Zero();
+  double grid_cell_m = 1;
+  int grid_cols = 0, grid_rows = 0;
+  std::vector<int> cell_begin, cell_keyframes;
 };
+
+// The keyframes whose centre lies within `radius` of `point` (any order), or false when the
+// ball covers more grid cells than there are keyframes (then scanning them all is cheaper).
+bool KeyframesWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+                     std::vector<int>* keyframes);
 
 KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
                                             const SynthesisOptions& options,
@@ -46,7 +57,10 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
 // candidate panorama that sees the window's directions (its column with
 // sky_visibility_column) free of map points; with none, the nearest panorama's directions
 // turned upwards by `lift` (sky_lift_max_deg, lift_deg > 0), or the fewest points'
-// (sky_fewest_points), or the nearest panorama.
+// (sky_fewest_points), or the nearest panorama. With `surface_top` (sky_above_surface: the
+// world point at the top edge of the nearest surface the view sees below the window in its
+// column), only panoramas whose ray along the window's lowest direction `lowest_ray` (world)
+// passes above that point count as seeing the directions free.
 struct SkySource {
   int keyframe = -1;
   double lift_deg = 0;
@@ -55,7 +69,14 @@ struct SkySource {
 SkySource ChooseSkyPanorama(const BucketIndex& index, const SynthesisOptions& options,
                             const KeyframesAroundView& around, const Camera& camera,
                             const Rigid3d& world_from_cam, const cv::Rect& window,
-                            const Eigen::Vector3d& centre_ray);
+                            const Eigen::Vector3d& centre_ray,
+                            const Eigen::Vector3d* surface_top = nullptr,
+                            const Eigen::Vector3d& lowest_ray = Eigen::Vector3d::Zero());
+
+// Whether the ray from `centre` along `direction` (world, z up) passes above `top` where it
+// reaches it horizontally (true when `top` is not ahead of `centre` along the direction).
+bool RayPassesAbove(const Eigen::Vector3d& centre, const Eigen::Vector3d& direction,
+                    const Eigen::Vector3d& top);
 
 // A window's patch on its plane n . X = d (new camera frame): the four corner rays and the
 // centre ray cut by it, in the world frame.
@@ -76,7 +97,10 @@ struct ChosenSource {
 
 // The third step: the source keyframe of each window's patch, by the options' source rule
 // (angle at the patch within angle_source_reach, or distance) with the line-of-sight search.
-// Keeps its rankings between calls; one per thread.
+// The search runs first among the keyframes within the rule's reach of the patch, which rank
+// before all others, and over all keyframes only when it runs out of those: the same choice,
+// at a cost that grows with the keyframes near the patch rather than with the map's. Keeps
+// its buffers between calls; one per thread.
 class SourceChooser {
  public:
   SourceChooser(const BucketIndex& index, const SynthesisOptions& options,
@@ -92,10 +116,21 @@ class SourceChooser {
   // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit, less
   // those inside the new view's own pyramid to the patch (unless line_of_sight_view_points).
   int PointsInTheWay(const WindowPatch& patch, int k, int limit) const;
-  void SortByScore();
+  // The keyframes of pool_ in order of `key` (then of index), sorted as far as they are read.
+  struct Ranking {
+    const std::vector<double>* key = nullptr;
+    std::vector<int> order;
+    std::size_t sorted = 0;
+  };
+  void Rank(Ranking* ranking, const std::vector<double>& key) const;
+  // The i-th keyframe of the ranking, or -1 past its end.
+  int At(Ranking* ranking, std::size_t i) const;
+  // The choice among pool_; `*exhausted` is set when a search ran out of pool_ before it
+  // ended by its own rule (then a larger pool could choose differently).
+  ChosenSource ChooseAmong(const WindowPatch& patch, bool by_distance, bool* exhausted);
   // line_of_sight_candidates: the first keyframe by the rule that sees the whole patch with
   // nothing in front of it (or the fewest points in the way), then the nearest ones.
-  void ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen);
+  void ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen, bool* exhausted);
 
   const BucketIndex& index_;
   const SynthesisOptions& options_;
@@ -103,7 +138,8 @@ class SourceChooser {
   const KeyframesAroundView& around_;
   Rigid3d world_from_cam_, cam_from_world_;
   std::vector<double> distance2_, score_;
-  std::vector<int> order_, nearest_order_;
+  std::vector<int> pool_;  // the keyframes considered for the current patch
+  Ranking by_score_, by_distance_;
 };
 
 }  // namespace viewseq::synthesis_detail

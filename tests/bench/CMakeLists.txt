@@ -37,3 +37,7 @@ target_link_libraries(mapping_bench PRIVATE viewseq_mapping viewseq_world benchm
 target_compile_definitions(mapping_bench PRIVATE
   VIEWSEQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 viewseq_set_warnings(mapping_bench)
+
+add_executable(scale_bench scale_bench.cc)
+target_link_libraries(scale_bench PRIVATE viewseq_synthesis viewseq_mapping)
+viewseq_set_warnings(scale_bench)

@@ -894,6 +894,56 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
   EXPECT_GT(switched, 0);
 }
 
+TEST(ViewSynthesizer, SkyFromAPanoramaThatSeesOverTheSurfaceBelow) {
+  // A wall 30 m ahead of the new view, mapped only 6 m wide and up to 2.2 m high; panorama 0
+  // stands 4 m before the wall and 5 m to its left, panorama 1 30 m behind the view. From
+  // panorama 0 the empty windows' directions above the wall pass beside the mapped points,
+  // so the check for map points takes it (the nearest); but its rays there run into the
+  // wall's plane below the wall's top, where the view sees over the wall. With
+  // sky_above_surface those windows come from panorama 1.
+  Map map;
+  std::vector<cv::Mat> images;
+  const Rigid3d near_wall = WorldFromCamFromHeading(Eigen::Vector3d(26, 5, 1.2), 0.0);
+  const Rigid3d behind = WorldFromCamFromHeading(Eigen::Vector3d(-30, 0, 1.2), 0.0);
+  AddPanoramaKeyframes({near_wall, behind}, Camera::Equirectangular(1024, 512), &map, &images);
+  for (int i = 0; i <= 60; ++i) {
+    for (int j = 0; j <= 17; ++j) {
+      MapPoint p;
+      p.point_in_world = Eigen::Vector3d(30, -3 + 0.1 * i, 0.5 + 0.1 * j);
+      map.points.push_back(p);
+    }
+  }
+  const auto sources = std::make_shared<KeyframeImages>(images);
+  const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(0, 0, 1.2), 0.0);
+  SynthesisOptions options = SmallOptions();
+  options.sky_visibility_candidates = 2;
+  const Camera& camera = options.camera;
+  int below_top_from_near[2] = {0, 0}, over_the_wall = 0;
+  for (const bool above_surface : {false, true}) {
+    options.sky_above_surface = above_surface;
+    const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
+    for (const WindowRecord& w : view.windows) {
+      const bool is_above = w.rect.y + 0.5 * w.rect.height < camera.cy();
+      if (!is_above || w.rule == FillRule::kHomography) continue;
+      // The window's lowest ray from panorama 0, where it reaches the wall's plane (x = 30).
+      const double u = w.rect.x + 0.5 * (w.rect.width - 1), v = w.rect.y + w.rect.height - 0.5;
+      const Eigen::Vector3d ray =
+          target.rotation *
+          Eigen::Vector3d((u - camera.cx()) / camera.fx(), (v - camera.cy()) / camera.fy(), 1);
+      const Eigen::Vector3d at_wall = near_wall.translation + ray * (4.0 / ray.x());
+      // Windows over the wall's mapped width whose ray from panorama 0 meets the plane
+      // clearly below the wall's top (2.2 m; the view's estimate is its window's top edge).
+      const bool over_wall = std::abs(std::atan2(ray.y(), ray.x())) < std::atan(2.5 / 30.0);
+      if (!over_wall || at_wall.z() > 2.0) continue;
+      over_the_wall += above_surface;
+      below_top_from_near[above_surface] += w.source_keyframe == 0;
+    }
+  }
+  EXPECT_GE(over_the_wall, 4);
+  EXPECT_GE(below_top_from_near[0], 4);  // the check for map points alone takes panorama 0
+  EXPECT_EQ(below_top_from_near[1], 0);
+}
+
 TEST(ViewSynthesizer, SkyLiftedAboveWhatTheOnlyPanoramaSees) {
   // As above, but panorama 0 is the only one: an empty window above the horizon whose
   // directions hold cluster points seen from it takes its directions turned upwards until
