@@ -114,6 +114,10 @@ struct MethodResult {
   std::vector<std::vector<double>> likelihoods;
   // Per-input argmax of the raw SVM likelihoods, without the filter (for the report).
   double single_view_accuracy = 0;
+  // The highest-score rate with the location SVMs trained again on other draws of the folds
+  // of libsvm's probability fit (kFoldDraws in all, this result's own first; empty when not
+  // measured): how much of the figure is the folds' luck.
+  std::vector<double> highest_score_rate_over_fold_draws;
   std::shared_ptr<LocationModels> models;
   // Training views per location (five consecutive views) and their window recognitions.
   std::vector<std::vector<cv::Mat>> views;

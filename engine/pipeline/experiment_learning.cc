@@ -229,6 +229,39 @@ MethodResult EvaluateMethod(ViewMethod method, const ExperimentData& data, const
   return result;
 }
 
+// Draws of the location SVMs' probability folds in the experiment's report, and the step
+// between their seeds (above any location count).
+constexpr int kFoldDraws = 5;
+constexpr unsigned long long kFoldDrawSeedStep = 100003;
+
+// `main`'s highest-score rate, then the rates of kFoldDraws - 1 more trainings of the
+// method's location SVMs that differ from it only in the seed of libsvm's folds.
+std::vector<double> HighestScoreRateOverFoldDraws(ViewMethod method, const ExperimentData& data,
+                                                  const Recognitions& rec, const WindowGrid& grid,
+                                                  LocationEncoding encoding,
+                                                  const ExperimentOptions& options,
+                                                  const std::vector<Location>& locations,
+                                                  const MethodResult& main) {
+  const int m = static_cast<int>(method);
+  const int n = static_cast<int>(rec.views[m].size());
+  const std::vector<std::vector<std::vector<double>>> encoded =
+      EncodeTrainingViews(method, rec, encoding, locations, n);
+  std::vector<double> rates = {main.metrics.highest_score_rate};
+  for (int draw = 1; draw < kFoldDraws; ++draw) {
+    LocationModelsOptions lo = options.location;
+    lo.encoding = encoding;
+    lo.svm.seed = options.seed + 17 * m + kFoldDrawSeedStep * draw;
+    MethodResult other;
+    other.models =
+        std::make_shared<LocationModels>(LocationModels::Train(encoded, grid, lo, Progress()));
+    FilterTestInputs(data, rec, encoding, options, n, other);
+    rates.push_back(ComputeLocalizationMetrics(other.beliefs, data.test_true_location, n,
+                                               options.filter.nonzero_epsilon)
+                        .highest_score_rate);
+  }
+  return rates;
+}
+
 void CheckGrids(const ExperimentData& data, const WindowGrid& grid) {
   auto check = [&](const cv::Mat& image, const std::string& what) {
     if (!grid.Fits(image.size())) {
@@ -384,6 +417,9 @@ void RunLearningAndEvaluation(const ExperimentData& data, const ExperimentOption
     report.methods[m] = EvaluateMethod(static_cast<ViewMethod>(m), data, rec, report.grid,
                                        options.location.encoding, options, report.locations,
                                        progress.Sub(0.6 + 0.1 * m, 0.7 + 0.1 * m));
+    report.methods[m].highest_score_rate_over_fold_draws = HighestScoreRateOverFoldDraws(
+        static_cast<ViewMethod>(m), data, rec, report.grid, options.location.encoding, options,
+        report.locations, report.methods[m]);
   }
   stage_done("location SVMs and Markov filter");
 
@@ -415,6 +451,17 @@ std::optional<ViewDiscrimination> DiscriminationOf(
   return MeasureViewDiscrimination(tests, r.true_location, r.view_windows);
 }
 
+// "mean (min-max)" of a method's highest-score rates over the fold draws, or "n/a".
+std::string FoldDrawsCell(const MethodResult& r) {
+  const std::vector<double>& rates = r.highest_score_rate_over_fold_draws;
+  if (rates.empty()) return "n/a";
+  double sum = 0;
+  for (double rate : rates) sum += rate;
+  const auto [lo, hi] = std::minmax_element(rates.begin(), rates.end());
+  return Fixed(sum / static_cast<double>(rates.size())) + " (" + Fixed(*lo) + "-" + Fixed(*hi) +
+         ")";
+}
+
 // One method's row of Table I with its per-location figures, agreements, beliefs and the
 // selected parameters of its location SVMs.
 nlohmann::json MethodResultToJson(const MethodResult& r, int method,
@@ -425,6 +472,7 @@ nlohmann::json MethodResultToJson(const MethodResult& r, int method,
     mj["per_location"][k]["id"] = locations[k].id;
   }
   mj["single_view_accuracy"] = r.single_view_accuracy;
+  mj["highest_score_rate_over_fold_draws"] = r.highest_score_rate_over_fold_draws;
   const std::optional<ViewDiscrimination> discrimination = DiscriminationOf(r, tests);
   mj["view_discrimination"] = discrimination ? discrimination->ToJson() : nlohmann::json();
   mj["recognizer_accuracy_on_views"] = FiniteOrNull(r.recognizer_accuracy_on_views);
@@ -626,7 +674,10 @@ std::string ExperimentReport::ToMarkdown() const {
   md << " |\n| Highest-score rate";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].metrics.highest_score_rate);
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(PaperTable::kHighestScoreRate[m]);
-  md << " |\n| Single view, no filter (argmax)";
+  md << " |\n| Highest-score rate, mean of " << kFoldDraws
+     << " draws of the SVMs' probability folds (min-max)";
+  for (int m = 0; m < 3; ++m) md << " | " << FoldDrawsCell(methods[m]);
+  md << " | | | |\n| Single view, no filter (argmax)";
   for (int m = 0; m < 3; ++m) md << " | " << Fixed(methods[m].single_view_accuracy);
   md << " | | | |\n| Nearest view by window classes, no SVM";
   for (int m = 0; m < 3; ++m) {

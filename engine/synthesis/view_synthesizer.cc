@@ -4,14 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
-#include "engine/core/parallel.h"
 #include "engine/synthesis/second_source.h"
 #include "engine/synthesis/window_planes.h"
 #include "engine/synthesis/window_sampling.h"
@@ -62,117 +59,6 @@ FillRule FillRuleFromName(const std::string& name) {
     if (name == FillRuleName(rule)) return rule;
   }
   throw InputError("unknown fill rule '" + name + "'");
-}
-
-// ---------------------------------------------------------------------------------------------
-// Source images
-
-struct KeyframeImages::Impl {
-  struct Slot {
-    std::once_flag once;
-    cv::Mat image;
-    cv::Mat labels;
-  };
-  std::vector<std::filesystem::path> image_paths;
-  std::vector<std::filesystem::path> label_paths;
-  std::vector<std::unique_ptr<Slot>> slots;
-  bool has_labels = false;
-
-  void Load(int i) const {
-    Slot& slot = *slots[i];
-    std::call_once(slot.once, [&] {
-      if (i < static_cast<int>(image_paths.size())) {
-        cv::Mat image = cv::imread(image_paths[i].string(), cv::IMREAD_COLOR);
-        if (image.empty()) {
-          throw IoError("cannot read keyframe image '" + image_paths[i].string() + "'");
-        }
-        cv::Mat labels;
-        if (i < static_cast<int>(label_paths.size()) && !label_paths[i].empty()) {
-          labels = cv::imread(label_paths[i].string(), cv::IMREAD_UNCHANGED);
-          if (labels.empty()) {
-            throw IoError("cannot read keyframe label image '" + label_paths[i].string() + "'");
-          }
-          if (labels.channels() > 1) cv::extractChannel(labels, labels, 0);
-          if (labels.depth() != CV_8U) labels.convertTo(labels, CV_8U);
-        }
-        slot.image = image;
-        slot.labels = labels;
-      }
-    });
-  }
-};
-
-KeyframeImages::KeyframeImages(std::vector<std::filesystem::path> image_paths,
-                               std::vector<std::filesystem::path> label_paths)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->image_paths = std::move(image_paths);
-  impl_->label_paths = std::move(label_paths);
-  impl_->has_labels = !impl_->label_paths.empty();
-  for (const auto& p : impl_->label_paths) impl_->has_labels &= !p.empty();
-  for (std::size_t i = 0; i < impl_->image_paths.size(); ++i) {
-    impl_->slots.push_back(std::make_unique<Impl::Slot>());
-  }
-}
-
-KeyframeImages::KeyframeImages(std::vector<cv::Mat> images, std::vector<cv::Mat> labels)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->has_labels = !labels.empty() && labels.size() == images.size();
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    auto slot = std::make_unique<Impl::Slot>();
-    if (images[i].type() == CV_8UC1) {
-      cv::cvtColor(images[i], slot->image, cv::COLOR_GRAY2BGR);
-    } else if (images[i].type() == CV_8UC3) {
-      slot->image = images[i];
-    } else {
-      throw InputError("keyframe image " + std::to_string(i) + " must be CV_8UC3 or CV_8UC1");
-    }
-    if (impl_->has_labels) {
-      if (labels[i].type() != CV_8UC1 || labels[i].size() != images[i].size()) {
-        throw InputError("keyframe label image " + std::to_string(i) +
-                         " must be CV_8UC1 of the image's size");
-      }
-      slot->labels = labels[i];
-    }
-    std::call_once(slot->once, [] {});
-    impl_->slots.push_back(std::move(slot));
-  }
-}
-
-KeyframeImages::~KeyframeImages() = default;
-
-std::size_t KeyframeImages::size() const { return impl_->slots.size(); }
-bool KeyframeImages::has_labels() const { return impl_->has_labels; }
-
-const cv::Mat& KeyframeImages::Image(int i) const {
-  impl_->Load(i);
-  return impl_->slots[i]->image;
-}
-
-const cv::Mat& KeyframeImages::Labels(int i) const {
-  impl_->Load(i);
-  return impl_->slots[i]->labels;
-}
-
-void KeyframeImages::LoadAll() const {
-  ParallelFor(size(), [this](std::size_t i) { impl_->Load(static_cast<int>(i)); });
-}
-
-std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset) {
-  std::vector<std::filesystem::path> images, labels;
-  bool all_labels = dataset != nullptr;
-  for (const Keyframe& keyframe : map.keyframes) {
-    images.push_back(keyframe.image_path);
-    std::filesystem::path label;
-    if (dataset) {
-      for (const DatasetFrame& frame : dataset->frames) {
-        if (frame.index == keyframe.id && frame.label_path) label = *frame.label_path;
-      }
-    }
-    all_labels &= !label.empty();
-    labels.push_back(label);
-  }
-  if (!all_labels) labels.clear();
-  return std::make_shared<KeyframeImages>(std::move(images), std::move(labels));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -17,6 +17,7 @@
 #include "engine/io/dataset.h"
 #include "engine/mapping/map.h"
 #include "engine/synthesis/bucket_index.h"
+#include "engine/synthesis/keyframe_images.h"
 #include "engine/synthesis/synthesis_options.h"
 
 namespace viewseq {
@@ -121,39 +122,6 @@ struct GeneratedView {
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"
 };
-
-// The source images of a synthesizer: one colour image (and optionally one label image) per
-// map keyframe, loaded once on first use. Safe to use from many threads.
-class KeyframeImages {
- public:
-  // Images are read from the keyframes' image_path on first use; label images from
-  // `label_paths` (same order as the keyframes; empty for none).
-  KeyframeImages(std::vector<std::filesystem::path> image_paths,
-                 std::vector<std::filesystem::path> label_paths = {});
-  // Images given in memory (tests, the studio). Labels may be empty.
-  KeyframeImages(std::vector<cv::Mat> images, std::vector<cv::Mat> labels = {});
-  ~KeyframeImages();
-  KeyframeImages(const KeyframeImages&) = delete;
-  KeyframeImages& operator=(const KeyframeImages&) = delete;
-
-  std::size_t size() const;
-  bool has_labels() const;
-  // The colour image of keyframe i (CV_8UC3). Throws IoError naming the file when it cannot be
-  // read.
-  const cv::Mat& Image(int i) const;
-  // The label image of keyframe i, or an empty Mat.
-  const cv::Mat& Labels(int i) const;
-  // Loads every image now (optionally in parallel) so that later calls never touch the disk.
-  void LoadAll() const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-// Source images of a map: the keyframes' image paths, and label images from `dataset` (the
-// frames whose index equals a keyframe id) when every keyframe has one. Images load lazily.
-std::shared_ptr<KeyframeImages> KeyframeImagesForMap(const Map& map, const Dataset* dataset);
 
 // World z of the ground plane of a metric visual-odometry map: the median keyframe height
 // minus the camera height the mapping assumed (map provenance). NaN for maps without one.
