@@ -763,6 +763,18 @@ struct SkyScene {
   std::vector<cv::Mat> images;
 };
 
+// The windows of `view` above the horizon (centre above the principal point) that have no
+// plane: those the sky rules fill.
+std::vector<const WindowRecord*> SkyWindows(const GeneratedView& view, const Camera& camera) {
+  std::vector<const WindowRecord*> sky;
+  for (const WindowRecord& w : view.windows) {
+    if (w.rect.y + 0.5 * w.rect.height < camera.cy() && w.rule != FillRule::kHomography) {
+      sky.push_back(&w);
+    }
+  }
+  return sky;
+}
+
 TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
   // The new view at the origin, no map point in its frustum. Panorama 0 stands 2 m to the
   // side with a cluster of map points 3 m in front of it, above the horizon; panorama 1
@@ -800,9 +812,8 @@ TEST(ViewSynthesizer, SkyFromThePanoramaThatSeesTheDirectionFree) {
     options.sky_visibility_candidates = candidates;
     const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
     int switched = 0;
-    for (const WindowRecord& w : view.windows) {
-      const bool is_above = w.rect.y + 0.5 * w.rect.height < options.camera.cy();
-      if (!is_above || w.rule == FillRule::kHomography) continue;
+    for (const WindowRecord* window : SkyWindows(view, options.camera)) {
+      const WindowRecord& w = *window;
       bool blocked = false;
       for (const MapPoint& p : map.points) {
         blocked |= in_window(p.point_in_world, near_pose.translation, w.rect);
@@ -863,9 +874,8 @@ TEST(ViewSynthesizer, SkyColumnSkipsPanoramasThatSeeMapPointsAboveTheWindow) {
   for (const bool column : {false, true}) {
     options.sky_visibility_column = column;
     const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
-    for (const WindowRecord& w : view.windows) {
-      const bool is_above = w.rect.y + 0.5 * w.rect.height < camera.cy();
-      if (!is_above || w.rule == FillRule::kHomography) continue;
+    for (const WindowRecord* window : SkyWindows(view, camera)) {
+      const WindowRecord& w = *window;
       const double sky = -1e9, top = w.rect.y - 0.5, bottom = w.rect.y + w.rect.height - 0.5;
       // Each decision with the directions shrunk and grown by a pixel: windows where they
       // differ are left out (a point on a border).
@@ -922,9 +932,8 @@ TEST(ViewSynthesizer, SkyFromAPanoramaThatSeesOverTheSurfaceBelow) {
   for (const bool above_surface : {false, true}) {
     options.sky_above_surface = above_surface;
     const GeneratedView view = ViewSynthesizer(map, sources, options).Generate(target);
-    for (const WindowRecord& w : view.windows) {
-      const bool is_above = w.rect.y + 0.5 * w.rect.height < camera.cy();
-      if (!is_above || w.rule == FillRule::kHomography) continue;
+    for (const WindowRecord* window : SkyWindows(view, camera)) {
+      const WindowRecord& w = *window;
       // The window's lowest ray from panorama 0, where it reaches the wall's plane (x = 30).
       const double u = w.rect.x + 0.5 * (w.rect.width - 1), v = w.rect.y + w.rect.height - 0.5;
       const Eigen::Vector3d ray =
