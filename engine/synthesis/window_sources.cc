@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "engine/core/options.h"
@@ -77,6 +78,12 @@ void BuildKeyframeGrid(KeyframesAroundView* around) {
     lo = lo.cwiseMin(g.centre.head<2>());
     hi = hi.cwiseMax(g.centre.head<2>());
   }
+  around->grid_z_min = around->geometry[0].centre.z();
+  around->grid_z_max = around->grid_z_min;
+  for (const KeyframeGeometry& g : around->geometry) {
+    around->grid_z_min = std::min(around->grid_z_min, g.centre.z());
+    around->grid_z_max = std::max(around->grid_z_max, g.centre.z());
+  }
   around->grid_origin = lo;
   around->grid_cell_m = kKeyframeCellM;
   around->grid_cols = static_cast<int>((hi.x() - lo.x()) / kKeyframeCellM) + 1;
@@ -106,11 +113,11 @@ void BuildKeyframeGrid(KeyframesAroundView* around) {
 
 }  // namespace
 
-bool KeyframesWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
-                     std::vector<int>* keyframes) {
+bool GridCellsWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+                     std::vector<int>* cells) {
   if (around.grid_cols == 0 || !(radius < 1e7)) return false;
   const double cell = around.grid_cell_m;
-  // The cells of the ball's box, widened against rounding (the test below is exact).
+  // The cells of the ball's box, widened against rounding (keyframes are tested exactly).
   const double widened = radius * (1 + 1e-9) + 1e-9;
   const auto first = [&](double v, double origin) {
     return static_cast<int>(std::floor((v - widened - origin) / cell));
@@ -122,20 +129,16 @@ bool KeyframesWithin(const KeyframesAroundView& around, const Eigen::Vector3d& p
   const int c1 = std::min(around.grid_cols - 1, last(point.x(), around.grid_origin.x()));
   const int r0 = std::max(0, first(point.y(), around.grid_origin.y()));
   const int r1 = std::min(around.grid_rows - 1, last(point.y(), around.grid_origin.y()));
-  keyframes->clear();
+  cells->clear();
   if (c0 > c1 || r0 > r1) return true;
   const std::size_t covered = static_cast<std::size_t>(c1 - c0 + 1) * (r1 - r0 + 1);
   if (covered > around.geometry.size()) return false;
-  const double radius2 = radius * radius;
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
-      const std::size_t cell_index = static_cast<std::size_t>(r) * around.grid_cols + c;
-      for (int i = around.cell_begin[cell_index]; i < around.cell_begin[cell_index + 1]; ++i) {
-        const int k = around.cell_keyframes[static_cast<std::size_t>(i)];
-        if (!((around.geometry[static_cast<std::size_t>(k)].centre - point).squaredNorm() >
-              radius2)) {
-          keyframes->push_back(k);
-        }
+      const int index = r * around.grid_cols + c;
+      if (around.cell_begin[static_cast<std::size_t>(index)] <
+          around.cell_begin[static_cast<std::size_t>(index) + 1]) {
+        cells->push_back(index);
       }
     }
   }
@@ -297,8 +300,7 @@ SourceChooser::SourceChooser(const BucketIndex& index, const SynthesisOptions& o
       around_(around),
       world_from_cam_(world_from_cam),
       cam_from_world_(world_from_cam.Inverse()),
-      distance2_(keyframes.size()),
-      score_(keyframes.size()) {}
+      distance2_(keyframes.size()) {}
 
 bool SourceChooser::Sees(const WindowPatch& patch, int k, bool whole) const {
   const KeyframeGeometry& g = around_.geometry[k];
@@ -312,7 +314,16 @@ bool SourceChooser::Sees(const WindowPatch& patch, int k, bool whole) const {
   return true;
 }
 
-int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) const {
+int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) {
+  for (const LineOfSightCount& known : in_the_way_) {
+    if (known.keyframe == k && known.limit == limit) return known.count;
+  }
+  const int count = CountPointsInTheWay(patch, k, limit);
+  in_the_way_.push_back({k, limit, count});
+  return count;
+}
+
+int SourceChooser::CountPointsInTheWay(const WindowPatch& patch, int k, int limit) const {
   const Eigen::Vector3d& centre = around_.geometry[k].centre;
   const double reach = (patch.in_world[4] - centre).norm();
   if (reach * options_.line_of_sight_fraction <= 0.5) return 0;
@@ -330,31 +341,106 @@ int SourceChooser::PointsInTheWay(const WindowPatch& patch, int k, int limit) co
   return std::min(limit, index_.CountInsideExcept(line, own, limit));
 }
 
-void SourceChooser::Rank(Ranking* ranking, const std::vector<double>& key) const {
-  ranking->key = &key;
-  ranking->order = pool_;
-  ranking->sorted = 0;
+void SourceChooser::StartRanking(Ranking* ranking, bool by_distance) const {
+  ranking->by_distance = by_distance;
+  ranking->cells.clear();
+  ranking->heap.clear();
+  ranking->order.clear();
+  if (!with_ball_) {
+    ranking->cells.push_back({-std::numeric_limits<double>::infinity(), -1});
+    return;
+  }
+  for (const int c : ball_cells_) ranking->cells.push_back({CellBound(c, by_distance), c});
+  std::make_heap(ranking->cells.begin(), ranking->cells.end(),
+                 std::greater<std::pair<double, int>>());
 }
 
-int SourceChooser::At(Ranking* ranking, std::size_t i) const {
-  std::vector<int>& order = ranking->order;
-  if (i >= order.size()) return -1;
-  if (i >= ranking->sorted) {
-    // Every keyframe not yet sorted ranks after those that are: sort the next ones only.
-    const std::size_t upto =
-        std::min(order.size(), std::max({i + 1, 2 * ranking->sorted, std::size_t{32}}));
-    const std::vector<double>& key = *ranking->key;
-    std::partial_sort(order.begin() + static_cast<long>(ranking->sorted),
-                      order.begin() + static_cast<long>(upto), order.end(),
-                      [&](int a, int b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
-    ranking->sorted = upto;
+double SourceChooser::Key(int k, bool by_distance) {
+  const Eigen::Vector3d& kf_centre = around_.geometry[static_cast<std::size_t>(k)].centre;
+  const double d2 = (kf_centre - patch_centre_).squaredNorm();
+  distance2_[static_cast<std::size_t>(k)] = d2;
+  if (by_distance) return d2;
+  if (reach_ > 0 && d2 > reach_ * reach_) return 2.0 + std::sqrt(d2);  // after all within
+  // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
+  return 1.0 - view_ray_.dot((patch_centre_ - kf_centre).normalized());
+}
+
+double SourceChooser::CellBound(int c, bool by_distance) const {
+  const double cell = around_.grid_cell_m;
+  const int col = c % around_.grid_cols, row = c / around_.grid_cols;
+  const Eigen::Vector3d lo(around_.grid_origin.x() + col * cell,
+                           around_.grid_origin.y() + row * cell, around_.grid_z_min);
+  const Eigen::Vector3d hi(lo.x() + cell, lo.y() + cell, around_.grid_z_max);
+  // Kept below the exact bound, against the rounding of the keys.
+  constexpr double kSlack = 1e-9;
+  const Eigen::Vector3d gap =
+      (lo - patch_centre_).cwiseMax(patch_centre_ - hi).cwiseMax(Eigen::Vector3d::Zero());
+  if (by_distance) return gap.squaredNorm() * (1 - kSlack) - kSlack;
+  // A box wholly beyond the reach holds keys of 2 + distance only.
+  if (reach_ > 0 && gap.squaredNorm() > reach_ * reach_ * (1 + kSlack) + kSlack) {
+    return (2.0 + std::sqrt(gap.squaredNorm())) * (1 - kSlack) - kSlack;
   }
-  return order[i];
+  // The angle at the patch between the view's ray back to the viewpoint and any point of the
+  // cell's box, at least that to the box's centre less the half-angle of its enclosing sphere.
+  const Eigen::Vector3d to_centre = 0.5 * (lo + hi) - patch_centre_;
+  const double distance = to_centre.norm(), radius = 0.5 * (hi - lo).norm();
+  if (distance <= radius * (1 + kSlack) + kSlack) return -kSlack;
+  // With A the angle to the centre and B the sphere's half-angle: 1 - cos(A - B), 0 when
+  // A <= B.
+  const double cos_a = std::clamp((-view_ray_).dot(to_centre) / distance, -1.0, 1.0);
+  const double sin_b = std::min(1.0, radius / distance);
+  const double cos_b = std::sqrt(1.0 - sin_b * sin_b);
+  if (cos_a >= cos_b) return -kSlack;
+  const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+  return (1.0 - (cos_a * cos_b + sin_a * sin_b)) * (1 - kSlack) - kSlack;
+}
+
+int SourceChooser::At(Ranking* ranking, std::size_t i) {
+  // Min-heap by (key, index): the order of sorting by key with ties by index.
+  const auto later = std::greater<std::pair<double, int>>();
+  while (ranking->order.size() <= i) {
+    const double next_bound = !ranking->cells.empty() ? ranking->cells.front().first
+                                                      : std::numeric_limits<double>::infinity();
+    // Every keyframe of a cell not yet scored has a key of at least that cell's bound.
+    if (!ranking->heap.empty() && ranking->heap.front().first < next_bound) {
+      std::pop_heap(ranking->heap.begin(), ranking->heap.end(), later);
+      ranking->order.push_back(ranking->heap.back().second);
+      ranking->heap.pop_back();
+      continue;
+    }
+    if (!ranking->cells.empty()) {
+      std::pop_heap(ranking->cells.begin(), ranking->cells.end(), later);
+      const int c = ranking->cells.back().second;
+      ranking->cells.pop_back();
+      if (c < 0) {
+        for (std::size_t k = 0; k < keyframes_.size(); ++k) {
+          const int kf = static_cast<int>(k);
+          ranking->heap.push_back({Key(kf, ranking->by_distance), kf});
+        }
+        std::make_heap(ranking->heap.begin(), ranking->heap.end(), later);
+        continue;
+      }
+      const double radius2 = ball_radius_ * ball_radius_;
+      for (int j = around_.cell_begin[static_cast<std::size_t>(c)];
+           j < around_.cell_begin[static_cast<std::size_t>(c) + 1]; ++j) {
+        const int kf = around_.cell_keyframes[static_cast<std::size_t>(j)];
+        const double key = Key(kf, ranking->by_distance);
+        if (distance2_[static_cast<std::size_t>(kf)] > radius2) continue;  // outside the ball
+        ranking->heap.push_back({key, kf});
+        std::push_heap(ranking->heap.begin(), ranking->heap.end(), later);
+      }
+      continue;
+    }
+    if (ranking->heap.empty()) return -1;
+    std::pop_heap(ranking->heap.begin(), ranking->heap.end(), later);
+    ranking->order.push_back(ranking->heap.back().second);
+    ranking->heap.pop_back();
+  }
+  return ranking->order[i];
 }
 
 void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSource* chosen,
                                            bool* exhausted) {
-  Rank(&by_score_, score_);
   int tried = 0;
   // Points in the way of the chosen candidate (without the fewest rule 1 means some).
   int fewest = options_.line_of_sight_fewest ? kLineOfSightCountLimit + 1 : 1;
@@ -379,7 +465,7 @@ void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSourc
   // line_of_sight_nearest: none of the rule's candidates is clear; the keyframes nearest to
   // the patch may see it from beside whatever stands in front of it along the ray.
   if (chosen->keyframe >= 0 && fewest > 0 && options_.line_of_sight_nearest > 0) {
-    Rank(&by_distance_, distance2_);
+    StartRanking(&by_distance_, true);
     int nearest_tried = 0;
     for (std::size_t j = 0;; ++j) {
       const int k = At(&by_distance_, j);
@@ -404,53 +490,43 @@ void SourceChooser::ChooseClearLineOfSight(const WindowPatch& patch, ChosenSourc
 }
 
 ChosenSource SourceChooser::Choose(const WindowPatch& patch, bool by_distance) {
-  const Eigen::Vector3d& centre = patch.in_world[4];
-  const double reach = options_.angle_source_reach * (centre - world_from_cam_.translation).norm();
+  patch_centre_ = patch.in_world[4];
+  view_ray_ = (patch_centre_ - world_from_cam_.translation).normalized();
+  reach_ = options_.angle_source_reach * (patch_centre_ - world_from_cam_.translation).norm();
   // Within the reach the angle rule ranks every keyframe before those beyond it, and a ball
   // about the patch holds the first ones by distance: the search there decides unless it runs
   // out of keyframes.
-  if (reach > 0 && KeyframesWithin(around_, centre, reach, &pool_) && !pool_.empty()) {
+  in_the_way_.clear();
+  // A ball of keyframes is a prefix of both rankings (beyond the reach the angle rule ranks
+  // by distance), so a search that does not run out of it decides; one that does is run
+  // again in a ball four times as wide (the line-of-sight counts kept), and last over all.
+  for (double radius = reach_;
+       radius > 0 && GridCellsWithin(around_, patch_centre_, radius, &ball_cells_); radius *= 4) {
+    with_ball_ = true;
+    ball_radius_ = radius;
     bool exhausted = false;
     const ChosenSource chosen = ChooseAmong(patch, by_distance, &exhausted);
     if (!exhausted) return chosen;
   }
-  pool_.resize(keyframes_.size());
-  for (std::size_t k = 0; k < keyframes_.size(); ++k) pool_[k] = static_cast<int>(k);
+  with_ball_ = false;
   bool exhausted = false;
   return ChooseAmong(patch, by_distance, &exhausted);
 }
 
 ChosenSource SourceChooser::ChooseAmong(const WindowPatch& patch, bool by_distance,
                                         bool* exhausted) {
-  const Eigen::Vector3d& centre = patch.in_world[4];
-  const Eigen::Vector3d view_ray = (centre - world_from_cam_.translation).normalized();
-  const double reach = options_.angle_source_reach * (centre - world_from_cam_.translation).norm();
-  int nearest = -1;
-  for (const int k : pool_) {
-    const Eigen::Vector3d& kf_centre = around_.geometry[k].centre;
-    distance2_[k] = (kf_centre - centre).squaredNorm();
-    if (by_distance) {
-      score_[k] = distance2_[k];
-    } else if (reach > 0 && distance2_[k] > reach * reach) {
-      score_[k] = 2.0 + std::sqrt(distance2_[k]);  // after every keyframe within the reach
-    } else {
-      // 1 - cos of the angle at the patch between this view's ray and the keyframe's.
-      score_[k] = 1.0 - view_ray.dot((centre - kf_centre).normalized());
-    }
-    if (nearest < 0 || score_[k] < score_[nearest] ||
-        (score_[k] == score_[nearest] && k < nearest)) {
-      nearest = k;
-    }
-  }
+  StartRanking(&by_score_, by_distance);
   ChosenSource chosen;
-  by_score_.sorted = 0;
-  by_score_.order.clear();
+  const int nearest = At(&by_score_, 0);
+  if (nearest < 0) {  // an empty ball
+    *exhausted = true;
+    return chosen;
+  }
   if (options_.line_of_sight_candidates > 0) ChooseClearLineOfSight(patch, &chosen, exhausted);
   if (chosen.keyframe < 0 && Sees(patch, nearest, true)) {
     chosen.keyframe = nearest;
   } else if (chosen.keyframe < 0) {
     // The first by the rule that sees the whole patch, else the first that sees its centre.
-    if (by_score_.key == nullptr || by_score_.order.empty()) Rank(&by_score_, score_);
     for (const bool whole : {true, false}) {
       chosen.whole = whole;
       for (std::size_t i = 0;; ++i) {
@@ -463,10 +539,14 @@ ChosenSource SourceChooser::ChooseAmong(const WindowPatch& patch, bool by_distan
       }
       if (chosen.keyframe >= 0) break;
     }
-    // Not found among the pool: a keyframe outside it may see the patch.
+    // Not found among them: a keyframe outside may see the patch.
     if (chosen.keyframe < 0 || !chosen.whole) *exhausted = true;
   }
-  if (chosen.keyframe >= 0) chosen.distance_squared = distance2_[chosen.keyframe];
+  if (chosen.keyframe >= 0) {
+    chosen.distance_squared =
+        (around_.geometry[static_cast<std::size_t>(chosen.keyframe)].centre - patch_centre_)
+            .squaredNorm();
+  }
   return chosen;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,13 +42,15 @@ struct KeyframesAroundView {
   Eigen::Vector2d grid_origin = Eigen::Vector2d::Zero();
   double grid_cell_m = 1;
   int grid_cols = 0, grid_rows = 0;
+  double grid_z_min = 0, grid_z_max = 0;  // of every keyframe centre
   std::vector<int> cell_begin, cell_keyframes;
 };
 
-// The keyframes whose centre lies within `radius` of `point` (any order), or false when the
-// ball covers more grid cells than there are keyframes (then scanning them all is cheaper).
-bool KeyframesWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
-                     std::vector<int>* keyframes);
+// The grid cells of `around` that may hold keyframe centres within `radius` of `point`, or
+// false when the ball covers more cells than there are keyframes (then scanning them all is
+// cheaper).
+bool GridCellsWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+                     std::vector<int>* cells);
 
 KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
                                             const SynthesisOptions& options,
@@ -115,18 +118,30 @@ class SourceChooser {
   bool Sees(const WindowPatch& patch, int k, bool whole) const;
   // Map points in the pyramid from keyframe k's centre to the patch, counted up to limit, less
   // those inside the new view's own pyramid to the patch (unless line_of_sight_view_points).
-  int PointsInTheWay(const WindowPatch& patch, int k, int limit) const;
-  // The keyframes of pool_ in order of `key` (then of index), sorted as far as they are read.
+  // Counted once per patch, keyframe and limit (a search run again in a wider ball asks
+  // again).
+  int PointsInTheWay(const WindowPatch& patch, int k, int limit);
+  int CountPointsInTheWay(const WindowPatch& patch, int k, int limit) const;
+  // Keyframes in order of a key (then of index), found as far as they are read: the grid
+  // cells of the ball (or, without one, all keyframes as one cell) in order of a lower bound
+  // of the key, each cell's keyframes scored once the bound is reached.
   struct Ranking {
-    const std::vector<double>* key = nullptr;
+    bool by_distance = false;  // key: squared distance to the patch, else the rule's score
+    // Cells not yet scored, a min-heap of (lower bound, cell; -1: every keyframe).
+    std::vector<std::pair<double, int>> cells;
+    std::vector<std::pair<double, int>> heap;  // scored, not yet in order (a min-heap)
     std::vector<int> order;
-    std::size_t sorted = 0;
   };
-  void Rank(Ranking* ranking, const std::vector<double>& key) const;
+  void StartRanking(Ranking* ranking, bool by_distance) const;
   // The i-th keyframe of the ranking, or -1 past its end.
-  int At(Ranking* ranking, std::size_t i) const;
-  // The choice among pool_; `*exhausted` is set when a search ran out of pool_ before it
-  // ended by its own rule (then a larger pool could choose differently).
+  int At(Ranking* ranking, std::size_t i);
+  // The key of keyframe k for the current patch (its squared distance kept in distance2_).
+  double Key(int k, bool by_distance);
+  // A lower bound of the key over the keyframes of grid cell c.
+  double CellBound(int c, bool by_distance) const;
+  // The choice for the current patch among the ball's keyframes (with_ball_) or all; sets
+  // `*exhausted` when a search ran out of keyframes before it ended by its own rule (then a
+  // larger set could choose differently).
   ChosenSource ChooseAmong(const WindowPatch& patch, bool by_distance, bool* exhausted);
   // line_of_sight_candidates: the first keyframe by the rule that sees the whole patch with
   // nothing in front of it (or the fewest points in the way), then the nearest ones.
@@ -137,8 +152,17 @@ class SourceChooser {
   const std::vector<Keyframe>& keyframes_;
   const KeyframesAroundView& around_;
   Rigid3d world_from_cam_, cam_from_world_;
-  std::vector<double> distance2_, score_;
-  std::vector<int> pool_;  // the keyframes considered for the current patch
+  std::vector<double> distance2_;
+  // The current patch: its centre, the view's ray to it, the angle rule's reach, and the
+  // ball's radius and grid cells (with_ball_).
+  Eigen::Vector3d patch_centre_ = Eigen::Vector3d::Zero(), view_ray_ = Eigen::Vector3d::Zero();
+  double reach_ = 0, ball_radius_ = 0;
+  bool with_ball_ = false;
+  std::vector<int> ball_cells_;
+  struct LineOfSightCount {
+    int keyframe, limit, count;
+  };
+  std::vector<LineOfSightCount> in_the_way_;  // of the current patch
   Ranking by_score_, by_distance_;
 };
 
