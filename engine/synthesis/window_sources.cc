@@ -65,26 +65,18 @@ Frustum PyramidTo(const Eigen::Vector3d& apex, const Eigen::Vector3d* corners,
   return f;
 }
 
-}  // namespace
-
-namespace {
-
 // The grid of KeyframesAroundView over the keyframe centres of around->geometry.
 void BuildKeyframeGrid(KeyframesAroundView* around) {
   const std::size_t count = around->geometry.size();
   if (count == 0) return;
-  Eigen::Vector2d lo = around->geometry[0].centre.head<2>(), hi = lo;
+  Eigen::Vector3d lo = around->geometry[0].centre, hi = lo;
   for (const KeyframeGeometry& g : around->geometry) {
-    lo = lo.cwiseMin(g.centre.head<2>());
-    hi = hi.cwiseMax(g.centre.head<2>());
+    lo = lo.cwiseMin(g.centre);
+    hi = hi.cwiseMax(g.centre);
   }
-  around->grid_z_min = around->geometry[0].centre.z();
-  around->grid_z_max = around->grid_z_min;
-  for (const KeyframeGeometry& g : around->geometry) {
-    around->grid_z_min = std::min(around->grid_z_min, g.centre.z());
-    around->grid_z_max = std::max(around->grid_z_max, g.centre.z());
-  }
-  around->grid_origin = lo;
+  around->grid_z_min = lo.z();
+  around->grid_z_max = hi.z();
+  around->grid_origin = lo.head<2>();
   around->grid_cell_m = kKeyframeCellM;
   around->grid_cols = static_cast<int>((hi.x() - lo.x()) / kKeyframeCellM) + 1;
   around->grid_rows = static_cast<int>((hi.y() - lo.y()) / kKeyframeCellM) + 1;
@@ -96,7 +88,8 @@ void BuildKeyframeGrid(KeyframesAroundView* around) {
   std::vector<int> cell_of(count);
   around->cell_begin.assign(cells + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
-    const Eigen::Vector2d at = (around->geometry[k].centre.head<2>() - lo) / kKeyframeCellM;
+    const Eigen::Vector2d at =
+        (around->geometry[k].centre.head<2>() - around->grid_origin) / kKeyframeCellM;
     const int col = std::min(around->grid_cols - 1, static_cast<int>(at.x()));
     const int row = std::min(around->grid_rows - 1, static_cast<int>(at.y()));
     cell_of[k] = row * around->grid_cols + col;
@@ -493,9 +486,6 @@ ChosenSource SourceChooser::Choose(const WindowPatch& patch, bool by_distance) {
   patch_centre_ = patch.in_world[4];
   view_ray_ = (patch_centre_ - world_from_cam_.translation).normalized();
   reach_ = options_.angle_source_reach * (patch_centre_ - world_from_cam_.translation).norm();
-  // Within the reach the angle rule ranks every keyframe before those beyond it, and a ball
-  // about the patch holds the first ones by distance: the search there decides unless it runs
-  // out of keyframes.
   in_the_way_.clear();
   // A ball of keyframes is a prefix of both rankings (beyond the reach the angle rule ranks
   // by distance), so a search that does not run out of it decides; one that does is run
