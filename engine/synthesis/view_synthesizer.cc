@@ -102,6 +102,8 @@ ViewSynthesizer::ViewSynthesizer(const Map& map, std::shared_ptr<const KeyframeI
                        " has a non-finite pose");
     }
   }
+  keyframe_layout_ = std::make_shared<const synthesis_detail::KeyframeLayout>(
+      synthesis_detail::LayOutKeyframes(keyframes_));
   std::vector<Eigen::Vector3d> points;
   points.reserve(map.points.size());
   for (const MapPoint& p : map.points) points.push_back(p.point_in_world);
@@ -458,7 +460,8 @@ GeneratedView ViewSynthesizer::Generate(const Rigid3d& world_from_cam, const Cam
   view.points_in_view = planes.points_in_view;
 
   // 2. The keyframes as this view sees them; 3. each window's source and homography.
-  const KeyframesAroundView around = FindKeyframesAroundView(keyframes_, options_, world_from_cam);
+  const KeyframesAroundView around =
+      FindKeyframesAroundView(keyframes_, *keyframe_layout_, options_, world_from_cam);
   WindowMapper mapper(*this, camera, world_from_cam, planes, ground, around);
   view.windows.resize(rects.size());
   for (std::size_t w = 0; w < rects.size(); ++w) mapper.Map(w, rects[w], &view);

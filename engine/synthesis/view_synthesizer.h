@@ -22,6 +22,10 @@
 
 namespace viewseq {
 
+namespace synthesis_detail {
+struct KeyframeLayout;
+}  // namespace synthesis_detail
+
 // Which rule filled a window of a generated view.
 enum class FillRule {
   kHomography,             // points in the window: plane at their mean depth, homography
@@ -161,6 +165,8 @@ class ViewSynthesizer {
   // Height (world z) of the ground plane used for empty windows; NaN when unknown or off.
   double ground_z_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<Keyframe> keyframes_;
+  // The keyframes' geometry and the grid of their centres (window_sources.h), built once.
+  std::shared_ptr<const synthesis_detail::KeyframeLayout> keyframe_layout_;
   std::shared_ptr<const KeyframeImages> images_;
   BucketIndex index_;
   Eigen::Vector3d points_min_ = Eigen::Vector3d::Zero(), points_max_ = Eigen::Vector3d::Zero();

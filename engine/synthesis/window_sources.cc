@@ -65,51 +65,51 @@ Frustum PyramidTo(const Eigen::Vector3d& apex, const Eigen::Vector3d* corners,
   return f;
 }
 
-// The grid of KeyframesAroundView over the keyframe centres of around->geometry.
-void BuildKeyframeGrid(KeyframesAroundView* around) {
-  const std::size_t count = around->geometry.size();
+// The grid of a layout over the keyframe centres of layout->geometry.
+void BuildKeyframeGrid(KeyframeLayout* layout) {
+  const std::size_t count = layout->geometry.size();
   if (count == 0) return;
-  Eigen::Vector3d lo = around->geometry[0].centre, hi = lo;
-  for (const KeyframeGeometry& g : around->geometry) {
+  Eigen::Vector3d lo = layout->geometry[0].centre, hi = lo;
+  for (const KeyframeGeometry& g : layout->geometry) {
     lo = lo.cwiseMin(g.centre);
     hi = hi.cwiseMax(g.centre);
   }
-  around->grid_z_min = lo.z();
-  around->grid_z_max = hi.z();
-  around->grid_origin = lo.head<2>();
-  around->grid_cell_m = kKeyframeCellM;
-  around->grid_cols = static_cast<int>((hi.x() - lo.x()) / kKeyframeCellM) + 1;
-  around->grid_rows = static_cast<int>((hi.y() - lo.y()) / kKeyframeCellM) + 1;
-  const std::size_t cells = static_cast<std::size_t>(around->grid_cols) * around->grid_rows;
+  layout->grid_z_min = lo.z();
+  layout->grid_z_max = hi.z();
+  layout->grid_origin = lo.head<2>();
+  layout->grid_cell_m = kKeyframeCellM;
+  layout->grid_cols = static_cast<int>((hi.x() - lo.x()) / kKeyframeCellM) + 1;
+  layout->grid_rows = static_cast<int>((hi.y() - lo.y()) / kKeyframeCellM) + 1;
+  const std::size_t cells = static_cast<std::size_t>(layout->grid_cols) * layout->grid_rows;
   if (cells > 4 * count + 1024) {  // scattered far apart: no grid, the balls scan them all
-    around->grid_cols = around->grid_rows = 0;
+    layout->grid_cols = layout->grid_rows = 0;
     return;
   }
   std::vector<int> cell_of(count);
-  around->cell_begin.assign(cells + 1, 0);
+  layout->cell_begin.assign(cells + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Vector2d at =
-        (around->geometry[k].centre.head<2>() - around->grid_origin) / kKeyframeCellM;
-    const int col = std::min(around->grid_cols - 1, static_cast<int>(at.x()));
-    const int row = std::min(around->grid_rows - 1, static_cast<int>(at.y()));
-    cell_of[k] = row * around->grid_cols + col;
-    ++around->cell_begin[static_cast<std::size_t>(cell_of[k]) + 1];
+        (layout->geometry[k].centre.head<2>() - layout->grid_origin) / kKeyframeCellM;
+    const int col = std::min(layout->grid_cols - 1, static_cast<int>(at.x()));
+    const int row = std::min(layout->grid_rows - 1, static_cast<int>(at.y()));
+    cell_of[k] = row * layout->grid_cols + col;
+    ++layout->cell_begin[static_cast<std::size_t>(cell_of[k]) + 1];
   }
-  for (std::size_t c = 0; c < cells; ++c) around->cell_begin[c + 1] += around->cell_begin[c];
-  around->cell_keyframes.resize(count);
-  std::vector<int> next(around->cell_begin.begin(), around->cell_begin.end() - 1);
+  for (std::size_t c = 0; c < cells; ++c) layout->cell_begin[c + 1] += layout->cell_begin[c];
+  layout->cell_keyframes.resize(count);
+  std::vector<int> next(layout->cell_begin.begin(), layout->cell_begin.end() - 1);
   for (std::size_t k = 0; k < count; ++k) {
-    around->cell_keyframes[static_cast<std::size_t>(next[static_cast<std::size_t>(cell_of[k])]++)] =
+    layout->cell_keyframes[static_cast<std::size_t>(next[static_cast<std::size_t>(cell_of[k])]++)] =
         static_cast<int>(k);
   }
 }
 
 }  // namespace
 
-bool GridCellsWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+bool GridCellsWithin(const KeyframeLayout& layout, const Eigen::Vector3d& point, double radius,
                      std::vector<int>* cells) {
-  if (around.grid_cols == 0 || !(radius < 1e7)) return false;
-  const double cell = around.grid_cell_m;
+  if (layout.grid_cols == 0 || !(radius < 1e7)) return false;
+  const double cell = layout.grid_cell_m;
   // The cells of the ball's box, widened against rounding (keyframes are tested exactly).
   const double widened = radius * (1 + 1e-9) + 1e-9;
   const auto first = [&](double v, double origin) {
@@ -118,19 +118,19 @@ bool GridCellsWithin(const KeyframesAroundView& around, const Eigen::Vector3d& p
   const auto last = [&](double v, double origin) {
     return static_cast<int>(std::floor((v + widened - origin) / cell));
   };
-  const int c0 = std::max(0, first(point.x(), around.grid_origin.x()));
-  const int c1 = std::min(around.grid_cols - 1, last(point.x(), around.grid_origin.x()));
-  const int r0 = std::max(0, first(point.y(), around.grid_origin.y()));
-  const int r1 = std::min(around.grid_rows - 1, last(point.y(), around.grid_origin.y()));
+  const int c0 = std::max(0, first(point.x(), layout.grid_origin.x()));
+  const int c1 = std::min(layout.grid_cols - 1, last(point.x(), layout.grid_origin.x()));
+  const int r0 = std::max(0, first(point.y(), layout.grid_origin.y()));
+  const int r1 = std::min(layout.grid_rows - 1, last(point.y(), layout.grid_origin.y()));
   cells->clear();
   if (c0 > c1 || r0 > r1) return true;
   const std::size_t covered = static_cast<std::size_t>(c1 - c0 + 1) * (r1 - r0 + 1);
-  if (covered > around.geometry.size()) return false;
+  if (covered > layout.geometry.size()) return false;
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
-      const int index = r * around.grid_cols + c;
-      if (around.cell_begin[static_cast<std::size_t>(index)] <
-          around.cell_begin[static_cast<std::size_t>(index) + 1]) {
+      const int index = r * layout.grid_cols + c;
+      if (layout.cell_begin[static_cast<std::size_t>(index)] <
+          layout.cell_begin[static_cast<std::size_t>(index) + 1]) {
         cells->push_back(index);
       }
     }
@@ -148,23 +148,35 @@ bool RayPassesAbove(const Eigen::Vector3d& centre, const Eigen::Vector3d& direct
   return centre.z() + reach * direction.z() / horizontal >= top.z();
 }
 
+KeyframeLayout LayOutKeyframes(const std::vector<Keyframe>& keyframes) {
+  KeyframeLayout layout;
+  layout.geometry.resize(keyframes.size());
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    const Rigid3d& world_from_kf = keyframes[k].world_from_cam;
+    KeyframeGeometry& g = layout.geometry[k];
+    g.cam_from_world = world_from_kf.Inverse();
+    g.centre = world_from_kf.translation;
+    g.forward = world_from_kf.rotation * Eigen::Vector3d::UnitZ();
+  }
+  BuildKeyframeGrid(&layout);
+  return layout;
+}
+
 KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
+                                            const KeyframeLayout& layout,
                                             const SynthesisOptions& options,
                                             const Rigid3d& world_from_cam) {
   KeyframesAroundView around;
   const std::size_t keyframe_count = keyframes.size();
-  around.geometry.resize(keyframe_count);
+  around.layout = &layout;
+  around.geometry = layout.geometry;
   around.forward = world_from_cam.rotation * Eigen::Vector3d::UnitZ();
   int closest_direction = -1;
   double sky_distance = std::numeric_limits<double>::infinity();
   double closest_angle = std::numeric_limits<double>::infinity();
   const double max_angle = DegToRad(options.sky_max_angle_deg);
   for (std::size_t k = 0; k < keyframe_count; ++k) {
-    const Rigid3d& world_from_kf = keyframes[k].world_from_cam;
-    KeyframeGeometry& g = around.geometry[k];
-    g.cam_from_world = world_from_kf.Inverse();
-    g.centre = world_from_kf.translation;
-    g.forward = world_from_kf.rotation * Eigen::Vector3d::UnitZ();
+    const KeyframeGeometry& g = around.geometry[k];
     const double angle = std::acos(std::clamp(g.forward.dot(around.forward), -1.0, 1.0));
     if (angle < closest_angle) {
       closest_angle = angle;
@@ -178,7 +190,6 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
       around.sky_keyframe = static_cast<int>(k);
     }
   }
-  BuildKeyframeGrid(&around);
   around.sky_within_limit = around.sky_keyframe >= 0;
   if (!around.sky_within_limit) around.sky_keyframe = closest_direction;
   if (!options.sky_from_nearest_panorama) return around;
@@ -359,11 +370,12 @@ double SourceChooser::Key(int k, bool by_distance) {
 }
 
 double SourceChooser::CellBound(int c, bool by_distance) const {
-  const double cell = around_.grid_cell_m;
-  const int col = c % around_.grid_cols, row = c / around_.grid_cols;
-  const Eigen::Vector3d lo(around_.grid_origin.x() + col * cell,
-                           around_.grid_origin.y() + row * cell, around_.grid_z_min);
-  const Eigen::Vector3d hi(lo.x() + cell, lo.y() + cell, around_.grid_z_max);
+  const double cell = around_.layout->grid_cell_m;
+  const int col = c % around_.layout->grid_cols, row = c / around_.layout->grid_cols;
+  const Eigen::Vector3d lo(around_.layout->grid_origin.x() + col * cell,
+                           around_.layout->grid_origin.y() + row * cell,
+                           around_.layout->grid_z_min);
+  const Eigen::Vector3d hi(lo.x() + cell, lo.y() + cell, around_.layout->grid_z_max);
   // Kept below the exact bound, against the rounding of the keys.
   constexpr double kSlack = 1e-9;
   const Eigen::Vector3d gap =
@@ -414,9 +426,9 @@ int SourceChooser::At(Ranking* ranking, std::size_t i) {
         continue;
       }
       const double radius2 = ball_radius_ * ball_radius_;
-      for (int j = around_.cell_begin[static_cast<std::size_t>(c)];
-           j < around_.cell_begin[static_cast<std::size_t>(c) + 1]; ++j) {
-        const int kf = around_.cell_keyframes[static_cast<std::size_t>(j)];
+      for (int j = around_.layout->cell_begin[static_cast<std::size_t>(c)];
+           j < around_.layout->cell_begin[static_cast<std::size_t>(c) + 1]; ++j) {
+        const int kf = around_.layout->cell_keyframes[static_cast<std::size_t>(j)];
         const double key = Key(kf, ranking->by_distance);
         if (distance2_[static_cast<std::size_t>(kf)] > radius2) continue;  // outside the ball
         ranking->heap.push_back({key, kf});
@@ -491,7 +503,8 @@ ChosenSource SourceChooser::Choose(const WindowPatch& patch, bool by_distance) {
   // by distance), so a search that does not run out of it decides; one that does is run
   // again in a ball four times as wide (the line-of-sight counts kept), and last over all.
   for (double radius = reach_;
-       radius > 0 && GridCellsWithin(around_, patch_centre_, radius, &ball_cells_); radius *= 4) {
+       radius > 0 && GridCellsWithin(*around_.layout, patch_centre_, radius, &ball_cells_);
+       radius *= 4) {
     with_ball_ = true;
     ball_radius_ = radius;
     bool exhausted = false;

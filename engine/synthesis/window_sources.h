@@ -1,5 +1,6 @@
 #pragma once
 
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -24,10 +25,26 @@ struct KeyframeGeometry {
   Eigen::Vector3d forward;
 };
 
+// The keyframes' geometry and a grid of their centres on the ground plane (x, y), the same
+// for every view of a synthesizer (built once, LayOutKeyframes). Keyframes of grid cell c are
+// cell_keyframes[cell_begin[c] .. cell_begin[c + 1]); without a grid (keyframes scattered far
+// apart) grid_cols is 0.
+struct KeyframeLayout {
+  std::vector<KeyframeGeometry> geometry;  // one per keyframe
+  Eigen::Vector2d grid_origin = Eigen::Vector2d::Zero();
+  double grid_cell_m = 1;
+  int grid_cols = 0, grid_rows = 0;
+  double grid_z_min = 0, grid_z_max = 0;  // of every keyframe centre
+  std::vector<int> cell_begin, cell_keyframes;
+};
+
+KeyframeLayout LayOutKeyframes(const std::vector<Keyframe>& keyframes);
+
 // The keyframes as one new view sees them: the second step of ViewSynthesizer::Generate.
 struct KeyframesAroundView {
-  std::vector<KeyframeGeometry> geometry;  // one per keyframe
-  Eigen::Vector3d forward;                 // the new view's forward axis (world)
+  const KeyframeLayout* layout = nullptr;
+  std::span<const KeyframeGeometry> geometry;  // the layout's, one per keyframe
+  Eigen::Vector3d forward;                     // the new view's forward axis (world)
   // The 5-degree rule's keyframe for windows without points: the nearest of those looking
   // within sky_max_angle_deg of the view, or, with none (sky_within_limit false), the one
   // closest in direction.
@@ -37,22 +54,16 @@ struct KeyframesAroundView {
   // the sky_visibility_candidates nearest panoramas, nearest first.
   int nearest_panorama = -1;
   std::vector<int> panoramas_by_distance;
-  // The keyframe centres on a grid of the ground plane (x, y), for the balls of the source
-  // choice: keyframes of cell c are cell_keyframes[cell_begin[c] .. cell_begin[c + 1]).
-  Eigen::Vector2d grid_origin = Eigen::Vector2d::Zero();
-  double grid_cell_m = 1;
-  int grid_cols = 0, grid_rows = 0;
-  double grid_z_min = 0, grid_z_max = 0;  // of every keyframe centre
-  std::vector<int> cell_begin, cell_keyframes;
 };
 
-// The grid cells of `around` that may hold keyframe centres within `radius` of `point`, or
+// The grid cells of `layout` that may hold keyframe centres within `radius` of `point`, or
 // false when the ball covers more cells than there are keyframes (then scanning them all is
 // cheaper).
-bool GridCellsWithin(const KeyframesAroundView& around, const Eigen::Vector3d& point, double radius,
+bool GridCellsWithin(const KeyframeLayout& layout, const Eigen::Vector3d& point, double radius,
                      std::vector<int>* cells);
 
 KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyframes,
+                                            const KeyframeLayout& layout,
                                             const SynthesisOptions& options,
                                             const Rigid3d& world_from_cam);
 
