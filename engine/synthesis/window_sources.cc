@@ -175,11 +175,18 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
   double sky_distance = std::numeric_limits<double>::infinity();
   double closest_angle = std::numeric_limits<double>::infinity();
   const double max_angle = DegToRad(options.sky_max_angle_deg);
+  // The angle is needed only where the cosine could make it the closest so far or within the
+  // limit (acos never increases with its argument; the limit's cosine taken with a margin).
+  double closest_cos = -std::numeric_limits<double>::infinity();
+  const double limit_cos = std::cos(max_angle) - 1e-9;
   for (std::size_t k = 0; k < keyframe_count; ++k) {
     const KeyframeGeometry& g = around.geometry[k];
-    const double angle = std::acos(std::clamp(g.forward.dot(around.forward), -1.0, 1.0));
+    const double cos_angle = std::clamp(g.forward.dot(around.forward), -1.0, 1.0);
+    if (cos_angle < closest_cos && cos_angle < limit_cos) continue;
+    const double angle = std::acos(cos_angle);
     if (angle < closest_angle) {
       closest_angle = angle;
+      closest_cos = cos_angle;
       closest_direction = static_cast<int>(k);
     }
     // Among the keyframes within the angle limit, the nearest: sky is at infinity, but a
@@ -214,8 +221,11 @@ KeyframesAroundView FindKeyframesAroundView(const std::vector<Keyframe>& keyfram
     }
     const std::size_t keep =
         std::min(by_distance.size(), static_cast<std::size_t>(options.sky_visibility_candidates));
-    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<long>(keep),
-                      by_distance.end());
+    // (distance, index) pairs are all different: selecting then sorting the first ones gives
+    // the order of sorting them all.
+    std::nth_element(by_distance.begin(), by_distance.begin() + static_cast<long>(keep) - 1,
+                     by_distance.end());
+    std::sort(by_distance.begin(), by_distance.begin() + static_cast<long>(keep));
     for (std::size_t i = 0; i < keep; ++i) {
       around.panoramas_by_distance.push_back(by_distance[i].second);
     }
