@@ -158,6 +158,13 @@ RungFigures FiguresOf(const MethodResult& r) {
   RungFigures f;
   f.recognition_rate = r.metrics.recognition_rate;
   f.highest_score_rate = r.metrics.highest_score_rate;
+  f.highest_score_rate_fold_mean = f.highest_score_rate;
+  if (!r.highest_score_rate_over_fold_draws.empty()) {
+    double draws = 0;
+    for (double rate : r.highest_score_rate_over_fold_draws) draws += rate;
+    f.highest_score_rate_fold_mean =
+        draws / static_cast<double>(r.highest_score_rate_over_fold_draws.size());
+  }
   f.single_view_accuracy = r.single_view_accuracy;
   double sum = 0;
   int count = 0;

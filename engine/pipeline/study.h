@@ -62,6 +62,9 @@ struct StudyOptions {
 struct RungFigures {
   double recognition_rate = 0;
   double highest_score_rate = 0;
+  // The mean over the draws of the location SVMs' probability folds (the experiment's
+  // highest_score_rate_over_fold_draws; highest_score_rate when there are none).
+  double highest_score_rate_fold_mean = 0;
   double single_view_accuracy = 0;
   double recall_at_1 = 0;  // single view, true location within one location of the top k
   double recall_at_5 = 0;

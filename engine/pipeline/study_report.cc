@@ -23,6 +23,7 @@ constexpr std::array<double, 30> kT975 = {12.706, 4.303, 3.182, 2.776, 2.571, 2.
 double FieldOf(const RungFigures& f, const std::string& figure) {
   if (figure == "recognition_rate") return f.recognition_rate;
   if (figure == "highest_score_rate") return f.highest_score_rate;
+  if (figure == "highest_score_rate_fold_mean") return f.highest_score_rate_fold_mean;
   if (figure == "single_view_accuracy") return f.single_view_accuracy;
   if (figure == "recall_at_1") return f.recall_at_1;
   if (figure == "recall_at_5") return f.recall_at_5;
@@ -47,6 +48,7 @@ nlohmann::json FiguresToJson(const RungFigures& f) {
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   return {{"recognition_rate", f.recognition_rate},
           {"highest_score_rate", f.highest_score_rate},
+          {"highest_score_rate_fold_mean", f.highest_score_rate_fold_mean},
           {"single_view_accuracy", f.single_view_accuracy},
           {"recall_at_1", f.recall_at_1},
           {"recall_at_5", f.recall_at_5},
@@ -202,8 +204,9 @@ nlohmann::json StudyReport::ToJson() const {
     b["seen_fraction"] = {seen.mean, seen.half_width};
     for (int k = 0; k < kStudyRungCount; ++k) {
       nlohmann::json rung = nlohmann::json::object();
-      for (const char* figure : {"recognition_rate", "highest_score_rate", "single_view_accuracy",
-                                 "recall_at_1", "recall_at_5", "pr_auc", "label_agreement"}) {
+      for (const char* figure :
+           {"recognition_rate", "highest_score_rate", "highest_score_rate_fold_mean",
+            "single_view_accuracy", "recall_at_1", "recall_at_5", "pr_auc", "label_agreement"}) {
         const MeanInterval m = Figure(band, static_cast<StudyRung>(k), figure);
         rung[figure] = {m.mean, m.half_width};
       }
@@ -241,6 +244,8 @@ std::string StudyReport::ToMarkdown() const {
     md << "\n";
   };
   table("highest_score_rate", "Highest-score rate (%)", 1);
+  table("highest_score_rate_fold_mean",
+        "Highest-score rate, mean over five draws of the location SVMs' folds (%)", 1);
   table("recognition_rate", "Recognition rate (%)", 1);
   table("single_view_accuracy", "Single-view accuracy (%)", 1);
   table("recall_at_1", "Recall@1, one location tolerance (%)", 1);
