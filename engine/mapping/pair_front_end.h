@@ -64,14 +64,4 @@ std::optional<RelativePoseResult> EstimatePairPose(const ImageFeatures& a, const
                                                    const Camera& camera,
                                                    const PairFrontEndOptions& options);
 
-// Minimises the Sampson error of the epipolar constraint (on the sphere: the residual divided by
-// its gradient in the tangent planes of both bearings, an angle) over the correspondences
-// `indices`, with a Cauchy loss of scale `scale_rad`, starting from `cam2_from_cam1` (unit
-// translation). Returns the refined pose with a unit translation, or the start when no step
-// lowers the cost.
-Rigid3d RefineRelativePoseSampson(const std::vector<Eigen::Vector3d>& bearings1,
-                                  const std::vector<Eigen::Vector3d>& bearings2,
-                                  const std::vector<int>& indices, double scale_rad, int iterations,
-                                  const Rigid3d& cam2_from_cam1);
-
 }  // namespace viewseq

@@ -14,11 +14,14 @@
 #include "engine/core/error.h"
 #include "engine/core/options.h"
 #include "engine/core/statistics.h"
+#include "engine/mapping/relative_pose_refinement.h"
 
 namespace viewseq {
 namespace {
 
 using Problem = opengv::sac_problems::relative_pose::CentralRelativePoseSacProblem;
+
+constexpr int kRefineIterations = 30;
 
 // OpenGV seeds its sampler from the clock or from one fixed constant; runs must be
 // reproducible for a given seed, so the sampler is reseeded here.
@@ -58,10 +61,11 @@ std::optional<RelativePoseResult> EstimateRelativePose(
   }
   if (static_cast<int>(bearings1.size()) < options.min_inliers) return std::nullopt;
 
-  opengv::bearingVectors_t b1(bearings1.begin(), bearings1.end());
-  opengv::bearingVectors_t b2(bearings2.begin(), bearings2.end());
-  for (auto& b : b1) b.normalize();
-  for (auto& b : b2) b.normalize();
+  std::vector<Eigen::Vector3d> unit1 = bearings1, unit2 = bearings2;
+  for (auto& b : unit1) b.normalize();
+  for (auto& b : unit2) b.normalize();
+  opengv::bearingVectors_t b1(unit1.begin(), unit1.end());
+  opengv::bearingVectors_t b2(unit2.begin(), unit2.end());
   opengv::relative_pose::CentralRelativeAdapter adapter(b1, b2);
 
   opengv::sac::Ransac<Problem> ransac;
@@ -81,9 +85,22 @@ std::optional<RelativePoseResult> EstimateRelativePose(
   opengv::transformation_t model = ransac.model_coefficients_;
   std::vector<int> inliers = ransac.inliers_;
   if (options.refine) {
-    adapter.sett12(model.col(3));
-    adapter.setR12(model.block<3, 3>(0, 0));
-    opengv::transformation_t refined = opengv::relative_pose::optimize_nonlinear(adapter, inliers);
+    opengv::transformation_t refined;
+    if (options.refine_through_triangulation) {
+      adapter.sett12(model.col(3));
+      adapter.setR12(model.block<3, 3>(0, 0));
+      refined = opengv::relative_pose::optimize_nonlinear(adapter, inliers);
+    } else {
+      // The Sampson refinement with a Cauchy loss at the inlier threshold: the inliers are
+      // already within it, so it is nearly least squares on the epipolar angles.
+      const Rigid3d start = Rigid3d(model.block<3, 3>(0, 0), model.col(3)).Inverse();
+      const Rigid3d cam1_from_cam2 =
+          RefineRelativePoseSampson(unit1, unit2, inliers, DegToRad(options.ransac_threshold_deg),
+                                    kRefineIterations, start)
+              .Inverse();
+      refined.block<3, 3>(0, 0) = cam1_from_cam2.RotationMatrix();
+      refined.col(3) = cam1_from_cam2.translation;
+    }
     if (refined.allFinite() && refined.col(3).norm() > 1e-12) {
       std::vector<int> refined_inliers;
       problem->selectWithinDistance(refined, threshold, refined_inliers);

@@ -23,8 +23,13 @@ struct RelativePoseOptions {
   double ransac_threshold_deg = 0.15;
   int max_iterations = 500;  // RANSAC iterations at most
   double probability = 0.999;
-  int min_inliers = 30;        // fewer inliers: no pose (the caller falls back)
-  bool refine = true;          // Levenberg-Marquardt on the inliers after RANSAC
+  int min_inliers = 30;  // fewer inliers: no pose (the caller falls back)
+  bool refine = true;    // Levenberg-Marquardt on the inliers after RANSAC
+  // How the refinement measures a correspondence: false, the Sampson angle of the epipolar
+  // constraint (RefineRelativePoseSampson); true, OpenGV's reprojection of a point triangulated
+  // anew at every evaluation with numeric derivatives (slower; the same trajectories within
+  // noise, docs/modules/mapping.md).
+  bool refine_through_triangulation = false;
   std::uint64_t seed = 12345;  // RANSAC is deterministic for a given seed
 
   void Check() const;

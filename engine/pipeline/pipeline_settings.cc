@@ -208,6 +208,7 @@ void Fields(V& v, RelativePoseOptions& o) {
   v("probability", o.probability);
   v("min_inliers", o.min_inliers);
   v("refine", o.refine);
+  v("refine_through_triangulation", o.refine_through_triangulation);
   v("seed", o.seed);
 }
 

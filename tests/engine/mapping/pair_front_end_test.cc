@@ -7,6 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/rng.h"
+#include "engine/mapping/relative_pose_refinement.h"
 
 namespace viewseq {
 namespace {

@@ -153,5 +153,30 @@ TEST(RelativePose, PureRotationHasNoTranslation) {
   }
 }
 
+// The Sampson refinement against OpenGV's (a point triangulated at every evaluation), inside
+// the whole estimate, over noisy omnidirectional scenes with outliers: as accurate.
+TEST(RelativePose, SampsonRefinementAsAccurateAsRefiningThroughTriangulation) {
+  double rotation_error[2] = {0, 0}, translation_error[2] = {0, 0};
+  constexpr int kScenes = 12;
+  for (int scene = 0; scene < kScenes; ++scene) {
+    const Scenario s = MakeScenario(500, 0.04, 0.25, true, 100 + scene);
+    for (int triangulation = 0; triangulation < 2; ++triangulation) {
+      RelativePoseOptions options;
+      options.refine_through_triangulation = triangulation == 1;
+      const auto result = EstimateRelativePose(s.b1, s.b2, options);
+      ASSERT_TRUE(result.has_value());
+      rotation_error[triangulation] += RadToDeg(
+          RotationAngleBetween(result->cam2_from_cam1.rotation, s.cam2_from_cam1.rotation));
+      translation_error[triangulation] +=
+          TranslationDirectionErrorDeg(result->cam2_from_cam1, s.cam2_from_cam1);
+    }
+  }
+  EXPECT_LT(rotation_error[0], 1.15 * rotation_error[1] + 1e-4);
+  EXPECT_LT(translation_error[0], 1.15 * translation_error[1] + 1e-3);
+  // Refinement must help at all: both means well below the unrefined solver's noise level.
+  EXPECT_LT(rotation_error[0] / kScenes, 0.02);
+  EXPECT_LT(translation_error[0] / kScenes, 0.5);
+}
+
 }  // namespace
 }  // namespace viewseq
