@@ -274,10 +274,11 @@ class SequenceMapper {
   Map TakeMap(std::vector<Rigid3d>* world_from_cam, std::vector<Rigid3d>* odometry_world_from_cam);
 
  private:
-  // Frame k + 1 is read and tracked on a second thread while the pose of frame k is
-  // estimated: the tracker does not depend on the poses, so its calls come in the same order
-  // and return the same features as on one thread.
-  TrackedFrame ReadAndTrack(int k);
+  // Frame k + 1 is tracked on a second thread while the pose of frame k is estimated, and
+  // frame k + 2 is read (decoded) on a third: the tracker does not depend on the poses, so its
+  // calls come in the same order and return the same features as on one thread.
+  std::future<cv::Mat> ReadAhead(int k) const;
+  TrackedFrame TrackImage(cv::Mat image);
   void CheckImage(const TrackedFrame& tracked, const DatasetFrame& frame) const;
   Correspondences WithReference(const TrackedFrame& tracked) const;
   // The motion cam_f <- cam_reference (f > 0) and how it was found; the correspondences
@@ -319,9 +320,15 @@ class SequenceMapper {
   std::vector<int> no_translation_frames_;  // without odometry: no parallax after rotation
 };
 
-TrackedFrame SequenceMapper::ReadAndTrack(int k) {
+std::future<cv::Mat> SequenceMapper::ReadAhead(int k) const {
+  return std::async(std::launch::async, [path = dataset_.frames[k].image_path] {
+    return cv::imread(path.string(), cv::IMREAD_COLOR);
+  });
+}
+
+TrackedFrame SequenceMapper::TrackImage(cv::Mat image) {
   TrackedFrame tracked;
-  tracked.image = cv::imread(dataset_.frames[k].image_path.string(), cv::IMREAD_COLOR);
+  tracked.image = std::move(image);
   if (tracked.image.cols != camera_.width() || tracked.image.rows != camera_.height()) {
     return tracked;  // refused by CheckImage, with the file's name
   }
@@ -344,17 +351,22 @@ void SequenceMapper::CheckImage(const TrackedFrame& tracked, const DatasetFrame&
 }
 
 void SequenceMapper::TrackSequence(const Progress& progress, const MappingObserver& observer) {
-  std::future<TrackedFrame> next_frame =
-      std::async(std::launch::async, [this, k = range_.first] { return ReadAndTrack(k); });
+  std::future<cv::Mat> next_image = ReadAhead(range_.first);
+  auto track_next = [&](int k) {
+    std::future<cv::Mat> image = std::move(next_image);
+    if (k + 1 < range_.end) next_image = ReadAhead(k + 1);
+    return std::async(std::launch::async, [this, image = std::move(image)]() mutable {
+      return TrackImage(image.get());
+    });
+  };
+  std::future<TrackedFrame> next_frame = track_next(range_.first);
   for (int k = range_.first; k < range_.end; ++k) {
     const int f = k - range_.first;
     progress.Update(0.85 * f / range_.count, "tracking");
     const Clock::time_point t0 = Clock::now();
     const TrackedFrame tracked = next_frame.get();
     CheckImage(tracked, dataset_.frames[k]);
-    if (k + 1 < range_.end) {
-      next_frame = std::async(std::launch::async, [this, k] { return ReadAndTrack(k + 1); });
-    }
+    if (k + 1 < range_.end) next_frame = track_next(k + 1);
     FramePoseRecord record;
     record.frame_index = k;
     const Correspondences pairs = WithReference(tracked);
