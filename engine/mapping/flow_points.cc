@@ -114,10 +114,6 @@ std::vector<MapPoint> PointsOfPair(const Keyframe& first, const Keyframe& second
   std::vector<MapPoint> found;
   const cv::Mat a = ReadGrey(first.image_path), b = ReadGrey(second.image_path);
   if (a.size() != b.size()) return found;
-  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
-  cv::Mat forward, backward;
-  dis->calc(a, b, forward);
-  dis->calc(b, a, backward);
   TriangulationOptions triangulation;
   triangulation.min_parallax_deg = options.min_parallax_deg;
   const Camera& camera = first.camera;
@@ -131,6 +127,16 @@ std::vector<MapPoint> PointsOfPair(const Keyframe& first, const Keyframe& second
         static_cast<int>(std::ceil(a.rows / 2.0 - options.max_latitude_deg * rows_per_deg));
     rows_end = static_cast<int>(std::floor(a.rows / 2.0 + options.max_latitude_deg * rows_per_deg));
   }
+  // The flow is computed on the band of rows the grid samples and a margin of a sixteenth of
+  // the image's height, where tracked content can move to or come from (a 512-row panorama:
+  // 320 rows instead of 512); `top` is the band's first row in the image.
+  const int margin = a.rows / 16;
+  const int top = std::max(0, rows_begin - margin);
+  const int bottom = std::min(a.rows, rows_end + margin);
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+  cv::Mat forward, backward;
+  dis->calc(a.rowRange(top, bottom), b.rowRange(top, bottom), forward);
+  dis->calc(b.rowRange(top, bottom), a.rowRange(top, bottom), backward);
   // Degrees per pixel: a panorama spans 360 degrees over its width; a pinhole camera about
   // 1 / fx radians per pixel at its centre.
   const double deg_per_px = wrap ? 360.0 / camera.width() : RadToDeg(1.0 / camera.fx());
@@ -139,10 +145,10 @@ std::vector<MapPoint> PointsOfPair(const Keyframe& first, const Keyframe& second
   for (int v = rows_begin + step / 2; v < rows_end; v += step) {
     for (int u = step / 2; u < a.cols; u += step) {
       ++(*count)[0];
-      const cv::Point2f f = forward.at<cv::Point2f>(v, u);
+      const cv::Point2f f = forward.at<cv::Point2f>(v - top, u);
       const double u2 = u + f.x, v2 = v + f.y;
       cv::Point2f back;
-      if (!FlowAt(backward, u2, v2, wrap, &back) ||
+      if (!FlowAt(backward, u2, v2 - top, wrap, &back) ||
           std::hypot(u2 + back.x - u, v2 + back.y - v) > options.max_round_trip_px) {
         ++(*count)[1];
         continue;
