@@ -104,6 +104,8 @@ void BM_CampusTrackingOneCore(benchmark::State& state) {
   const MappingOptions mapping;
   RelativePoseOptions relative_pose = mapping.relative_pose;
   relative_pose.ransac_threshold_deg = mapping.ransac_threshold_px * 360.0 / camera.width();
+  // Argument 1: OpenGV's refinement through triangulation instead of the Sampson one.
+  relative_pose.refine_through_triangulation = state.range(0) == 1;
   const int opencv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
   double cpu_seconds = 0;
@@ -129,14 +131,15 @@ void BM_CampusTrackingOneCore(benchmark::State& state) {
   cv::setNumThreads(opencv_threads);
   const double per_frame = cpu_seconds / (static_cast<double>(state.iterations()) * frames);
   std::printf(
-      "\ntracking + relative pose, %dx%d, %d frames, one core: %.1f ms per frame, %.1f "
-      "frames/s (%d of %d poses found)\n",
-      camera.width(), camera.height(), frames, 1e3 * per_frame, 1.0 / per_frame,
+      "\ntracking + relative pose (%s refinement), %dx%d, %d frames, one core: %.1f ms per "
+      "frame, %.1f frames/s (%d of %d poses found)\n",
+      relative_pose.refine_through_triangulation ? "OpenGV" : "Sampson", camera.width(),
+      camera.height(), frames, 1e3 * per_frame, 1.0 / per_frame,
       poses / static_cast<int>(state.iterations()), frames - 1);
   state.counters["cpu_ms_per_frame"] = 1e3 * per_frame;
   state.counters["fps_one_core"] = 1.0 / per_frame;
 }
-BENCHMARK(BM_CampusTrackingOneCore)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_CampusTrackingOneCore)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_StrechaPairs(benchmark::State& state) {
   const char* scenes[] = {"fountain-P11", "Herz-Jesus-P8", "entry-P10", "castle-P19"};
