@@ -23,6 +23,7 @@ MappingOptions MappingOptionsFromArgs(const Args& args) {
   o.tracker.max_features = static_cast<int>(args.GetInt("max-features", o.tracker.max_features));
   o.tracker.lk_window_px = static_cast<int>(args.GetInt("lk-window", o.tracker.lk_window_px));
   o.tracker.pole_mask_deg = args.GetDouble("pole-mask", o.tracker.pole_mask_deg);
+  o.sky_coloured_min_rise_m = args.GetDouble("sky-coloured-min-rise", o.sky_coloured_min_rise_m);
   o.ransac_threshold_px = args.GetDouble("ransac-px", o.ransac_threshold_px);
   if (args.Has("solver")) {
     const std::string solver = args.GetOr("solver", "");
@@ -161,6 +162,8 @@ const CommandRegistrar kMap({
         {"min-parallax", "DEG", "parallax angle a point needs", "2"},
         {"max-reprojection-px", "PX", "reprojection error allowed in every frame", "1.5"},
         {"max-distance", "M", "points farther from the camera are dropped", "80"},
+        {"sky-coloured-min-rise", "M",
+         "drop blue-sky-coloured tracked points this far above their camera (0: keep)", "1.8"},
         {"camera-height", "M", "camera height above the ground (odometry is planar)", "1.2"},
         {"no-planar", "", "with odometry: full 6-DOF poses instead of ground-plane motion", ""},
         {"scale", "M", "without odometry: translation per frame pair (0 = unit, up to scale)", "0"},

@@ -39,6 +39,7 @@ nlohmann::json MappingReport::ToJson() const {
   j["frames"] = frames;
   j["keyframes"] = keyframes;
   j["points"] = points;
+  j["sky_coloured_points_dropped"] = sky_coloured_points_dropped;
   if (!flow_points.is_null()) j["flow_points"] = flow_points;
   j["frames_visual"] = frames_visual;
   j["frames_odometry"] = frames_odometry;

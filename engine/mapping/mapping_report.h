@@ -49,10 +49,11 @@ struct MappingReport {
   int frames = 0;
   int keyframes = 0;
   int points = 0;
-  int frames_visual = 0;        // frames whose rotation is visual
-  int frames_odometry = 0;      // frames that fell back to odometry (either kind)
-  double tracking_seconds = 0;  // wall time of tracking + relative pose (one thread)
-  double tracking_fps = 0;      // frames / tracking_seconds
+  int sky_coloured_points_dropped = 0;  // MappingOptions::sky_coloured_min_rise_m
+  int frames_visual = 0;                // frames whose rotation is visual
+  int frames_odometry = 0;              // frames that fell back to odometry (either kind)
+  double tracking_seconds = 0;          // wall time of tracking + relative pose (one thread)
+  double tracking_fps = 0;              // frames / tracking_seconds
   double total_seconds = 0;
   std::vector<FramePoseRecord> frame_records;
   std::vector<std::string> warnings;

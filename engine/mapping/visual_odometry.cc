@@ -32,6 +32,10 @@ struct Track {
   std::uint8_t r = 200, g = 200, b = 200;
 };
 
+// The colour of a clear blue sky and of clouds lit by it (MappingOptions::
+// sky_coloured_min_rise_m).
+bool IsSkyColoured(int r, int g, int b) { return b > r + 30 && b > g + 10; }
+
 // One frame as the tracker left it: its image (empty when unreadable), its features and, per
 // feature, its index in the previous frame's features (-1: detected here).
 struct TrackedFrame {
@@ -210,6 +214,7 @@ nlohmann::json MappingOptionsJson(const MappingOptions& options, const SequenceR
       {"camera_height_m", options.camera_height_m},
       {"planar_motion", options.planar_motion && range.has_odometry},
       {"min_track_length", options.min_track_length},
+      {"sky_coloured_min_rise_m", options.sky_coloured_min_rise_m},
       {"min_parallax_deg", options.min_parallax_deg},
       {"max_reprojection_deg", options.max_reprojection_deg},
       {"max_point_distance_m", options.max_point_distance_m},
@@ -605,6 +610,15 @@ void SequenceMapper::Triangulate(const Track& track) {
   const std::optional<Eigen::Vector3d> position = TriangulateTrack(
       track.observations, world_from_cam_, world_from_cam_rotation_, triangulation_);
   if (!position) return;
+  if (options_.sky_coloured_min_rise_m > 0 && IsSkyColoured(track.r, track.g, track.b)) {
+    const int first = track.observations.front().frame;
+    const double rise =
+        position->z() - world_from_cam_[static_cast<std::size_t>(first)].translation.z();
+    if (rise > options_.sky_coloured_min_rise_m) {
+      ++report_.sky_coloured_points_dropped;
+      return;
+    }
+  }
   MapPoint point;
   point.point_in_world = *position;
   point.r = track.r;
@@ -731,6 +745,7 @@ void MappingOptions::Check() const {
   CheckOption(max_reprojection_px >= 0 && max_reprojection_px < 50, "max_reprojection_px",
               "must be in [0, 50)");
   CheckOption(max_point_distance_m > 0, "max_point_distance_m", "must be positive");
+  CheckOption(sky_coloured_min_rise_m >= 0, "sky_coloured_min_rise_m", "must not be negative");
   CheckOption(bucket_size_m > 0, "bucket_size_m", "must be positive");
   CheckOption(min_motion_parallax_px >= 0, "min_motion_parallax_px", "must not be negative");
   if (scale_from.frame_a >= 0 || scale_from.frame_b >= 0 || scale_from.metres != 0) {

@@ -65,7 +65,14 @@ struct MappingOptions {
   double min_parallax_deg = 2.0;      // at the point, between the two rays
   double max_reprojection_deg = 0.3;  // angular residual in every frame of the track
   double max_point_distance_m = 80;   // from the nearer of the two cameras
-  double bucket_size_m = 2.0;         // written to the map for the synthesis index
+  // Tracked points whose colour is a blue sky's (blue at least 30 above red and 10 above
+  // green, at the track's first pixel) and that lie more than this far above the camera that
+  // first saw them are dropped (0: kept). On the campus they are tracks on cloud edges and on
+  // crown silhouettes against the sky, triangulated 5-15 m above the square where nothing
+  // stands (docs/modules/mapping.md, "Sky-coloured points"); a blue object above the camera
+  // is dropped with them, and grey or white skies are not recognised.
+  double sky_coloured_min_rise_m = 1.8;
+  double bucket_size_m = 2.0;  // written to the map for the synthesis index
   // Densify the map at the end with points from dense optical flow between keyframe pairs
   // (flow_points.h): the tracked points alone leave most windows of views away from the
   // acquisition road empty (docs/modules/study.md). The report's point error is that of the

@@ -239,6 +239,7 @@ void Fields(V& v, MappingOptions& o) {
   v("camera_height_m", o.camera_height_m);
   v("planar_motion", o.planar_motion);
   v("min_track_length", o.min_track_length);
+  v("sky_coloured_min_rise_m", o.sky_coloured_min_rise_m);
   v("refine_points_with_all_observations", o.refine_points_with_all_observations);
   v("min_parallax_deg", o.min_parallax_deg);
   v("max_reprojection_deg", o.max_reprojection_deg);

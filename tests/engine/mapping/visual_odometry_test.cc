@@ -126,5 +126,30 @@ TEST(VisualOdometry, TriangulatedPointsLieOnTheTrueSurfaces) {
   EXPECT_LT(*report.point_error_median_percent, 3.5);
 }
 
+// Blue-sky-coloured tracked points above the camera are dropped and counted; with the rule off
+// the same run keeps them, and nothing else changes.
+TEST(VisualOdometry, SkyColouredPointsAboveTheCameraAreDropped) {
+  const Dataset& dataset = SharedRun();
+  MappingOptions options;
+  options.flow_points = false;
+  MappingReport with_rule, without_rule;
+  const Map kept = BuildMapFromSequence(dataset, options, Progress(), &with_rule);
+  options.sky_coloured_min_rise_m = 0;
+  const Map all = BuildMapFromSequence(dataset, options, Progress(), &without_rule);
+  EXPECT_EQ(without_rule.sky_coloured_points_dropped, 0);
+  EXPECT_GT(with_rule.sky_coloured_points_dropped, 0);
+  EXPECT_EQ(all.points.size(), kept.points.size() + with_rule.sky_coloured_points_dropped);
+  auto sky_coloured_and_high = [&](const MapPoint& p) {
+    return p.b > p.r + 30 && p.b > p.g + 10 &&
+           p.point_in_world.z() > MappingOptions().camera_height_m + 1.8 + 0.5;
+  };
+  EXPECT_EQ(std::count_if(kept.points.begin(), kept.points.end(), sky_coloured_and_high), 0);
+  EXPECT_GE(std::count_if(all.points.begin(), all.points.end(), sky_coloured_and_high), 1);
+  // The trajectory does not depend on the points.
+  ASSERT_EQ(kept.keyframes.size(), all.keyframes.size());
+  EXPECT_EQ(kept.keyframes.back().world_from_cam.translation,
+            all.keyframes.back().world_from_cam.translation);
+}
+
 }  // namespace
 }  // namespace viewseq
