@@ -37,6 +37,10 @@ const char* StudyRungName(StudyRung rung) {
       return "information_bound";
     case StudyRung::kPerfectGeometry:
       return "perfect_geometry";
+    case StudyRung::kSparseTruePoints:
+      return "sparse_true_points";
+    case StudyRung::kDenseAtMapPoses:
+      return "dense_at_map_poses";
     case StudyRung::kProduct:
       return "product";
     case StudyRung::kScaling:
@@ -191,6 +195,8 @@ struct SeedContext {
   const DepthPanoramas* panoramas = nullptr;
   const ViewSynthesizer* product = nullptr;
   const ViewSynthesizer* perfect = nullptr;
+  const ViewSynthesizer* sparse_true = nullptr;  // perfect geometry thinned to the map's count
+  const ViewSynthesizer* map_poses = nullptr;    // dense points at the map's poses
   const ScalingSynthesizer* scaling = nullptr;
   std::shared_ptr<ObjectRecognizer> recognizer;  // trained on the first route
   ExperimentData recognizer_images;
@@ -239,11 +245,17 @@ struct StudyViewJobs {
   std::vector<std::pair<int, int>> jobs;
 };
 
-// Plans the views of the route, sizes the views of a and b to hold them and sets the route's
+// The views of a route by rung: a (actual, product, scaling), b (actual, perfect geometry,
+// information bound) and c (actual, sparse true points, dense points at the map's poses).
+struct StudyRungViews {
+  ExperimentData a, b, c;
+};
+
+// Plans the views of the route, sizes every set of `views` to hold them and sets the route's
 // mean distance from the acquisition run.
 StudyViewJobs PlanStudyViews(const SeedContext& seed, const ExperimentOptions& options,
                              const Route& route, const std::vector<Location>& locations,
-                             StudyRoute& out, ExperimentData& a, ExperimentData& b) {
+                             StudyRoute& out, StudyRungViews& views) {
   const int n = static_cast<int>(locations.size());
   StudyViewJobs plan;
   std::vector<std::vector<Rigid3d>>& viewpoints = plan.viewpoints;
@@ -258,7 +270,7 @@ StudyViewJobs PlanStudyViews(const SeedContext& seed, const ExperimentOptions& o
     }
     out.mean_distance_m += best / n;
   }
-  for (ExperimentData* d : {&a, &b}) {
+  for (ExperimentData* d : {&views.a, &views.b, &views.c}) {
     for (auto& m : d->views) {
       m.assign(n, {});
       for (int l = 0; l < n; ++l) m[l].resize(viewpoints[l].size());
@@ -274,12 +286,14 @@ struct StudyViewRecords {
   std::vector<double> seen_fraction;
 };
 
-// Renders every rung's view of every job into a (actual, product, scaling) and b (actual,
-// perfect geometry, information bound).
+// Renders every rung's view of every job into the three sets of `views`.
 StudyViewRecords RenderStudyViews(const SeedContext& seed, const ExperimentOptions& options,
                                   const StudyOptions& study, const Camera& camera,
                                   const StudyViewJobs& plan, std::uint64_t stream,
-                                  ExperimentData& a, ExperimentData& b) {
+                                  StudyRungViews& views) {
+  ExperimentData& a = views.a;
+  ExperimentData& b = views.b;
+  ExperimentData& c = views.c;
   const std::vector<std::pair<int, int>>& jobs = plan.jobs;
   StudyViewRecords records;
   std::vector<std::vector<WindowRecord>>& product_records = records.product;
@@ -296,7 +310,7 @@ StudyViewRecords RenderStudyViews(const SeedContext& seed, const ExperimentOptio
     r.threads = 1;
     r.noise_seed = HashMix(options.seed, HashMix(stream, j));
     const RenderResult actual = seed.renderer->Render(camera, pose, condition, r);
-    a.views[0][l][v] = b.views[0][l][v] = {actual.color, actual.labels};
+    a.views[0][l][v] = b.views[0][l][v] = c.views[0][l][v] = {actual.color, actual.labels};
     const cv::Mat seen = SeenMask(*seed.panoramas, camera, pose, actual.depth);
     seen_fraction[j] = cv::countNonZero(seen) / static_cast<double>(seen.total());
     LabelledImage bound{actual.color.clone(), actual.labels.clone()};
@@ -310,39 +324,62 @@ StudyViewRecords RenderStudyViews(const SeedContext& seed, const ExperimentOptio
     perfect_records[j] = std::move(g.windows);
     GeneratedView s = seed.scaling->Generate(pose, camera);
     a.views[2][l][v] = {s.image, s.labels};
+    GeneratedView t = seed.sparse_true->Generate(pose, camera);
+    c.views[1][l][v] = {t.image, t.labels};
+    GeneratedView m = seed.map_poses->Generate(pose, camera);
+    c.views[2][l][v] = {m.image, m.labels};
   });
   return records;
 }
 
-// Trains (on the seed's first route) or reuses the recogniser, evaluates a and b and stores
-// every rung's figures.
+// The evaluation of each set of a route's views.
+struct StudyRungReports {
+  ExperimentReport a, b, c;
+};
+
+// Trains (on the seed's first route) or reuses the recogniser, evaluates a, b and c and
+// stores every rung's figures.
 void EvaluateRungs(SeedContext& seed, const ExperimentOptions& options,
                    const std::vector<Location>& locations, const Progress& progress,
-                   ExperimentData& a, ExperimentData& b, ExperimentReport& ra, ExperimentReport& rb,
-                   StudyRoute& out) {
+                   StudyRungViews& views, StudyRungReports& reports, StudyRoute& out) {
+  ExperimentData& a = views.a;
+  ExperimentData& b = views.b;
+  ExperimentData& c = views.c;
+  ExperimentReport& ra = reports.a;
+  ExperimentReport& rb = reports.b;
+  ExperimentReport& rc = reports.c;
   if (seed.recognizer) {
     a.given_recognizer = seed.recognizer;
   } else {
     a.recognizer_train = seed.recognizer_images.recognizer_train;
     a.recognizer_test = seed.recognizer_images.recognizer_test;
   }
-  ra.locations = rb.locations = locations;
+  ra.locations = rb.locations = rc.locations = locations;
   auto no_stage = [](const std::string&) {};
-  RunLearningAndEvaluation(a, options, ra, progress.Sub(0.5, 0.75), no_stage);
+  RunLearningAndEvaluation(a, options, ra, progress.Sub(0.5, 0.67), no_stage);
   seed.recognizer = ra.recognizer;
-  b.given_recognizer = seed.recognizer;
-  RunLearningAndEvaluation(b, options, rb, progress.Sub(0.75, 1.0), no_stage);
+  b.given_recognizer = c.given_recognizer = seed.recognizer;
+  RunLearningAndEvaluation(b, options, rb, progress.Sub(0.67, 0.83), no_stage);
+  RunLearningAndEvaluation(c, options, rc, progress.Sub(0.83, 1.0), no_stage);
   out.rungs[static_cast<int>(StudyRung::kActual)] = FiguresOf(ra.methods[0]);
   out.rungs[static_cast<int>(StudyRung::kProduct)] = FiguresOf(ra.methods[1]);
   out.rungs[static_cast<int>(StudyRung::kScaling)] = FiguresOf(ra.methods[2]);
   out.rungs[static_cast<int>(StudyRung::kPerfectGeometry)] = FiguresOf(rb.methods[1]);
   out.rungs[static_cast<int>(StudyRung::kInformationBound)] = FiguresOf(rb.methods[2]);
+  out.rungs[static_cast<int>(StudyRung::kSparseTruePoints)] = FiguresOf(rc.methods[1]);
+  out.rungs[static_cast<int>(StudyRung::kDenseAtMapPoses)] = FiguresOf(rc.methods[2]);
 }
 
 // The middle view of the middle location, every rung with its recognised labels.
 void DrawRouteStrip(const std::string& band, const std::vector<Location>& locations,
-                    const StudyViewJobs& plan, const ExperimentData& a, const ExperimentData& b,
-                    const ExperimentReport& ra, const ExperimentReport& rb, cv::Mat* strip) {
+                    const StudyViewJobs& plan, const StudyRungViews& views,
+                    const StudyRungReports& reports, cv::Mat* strip) {
+  const ExperimentData& a = views.a;
+  const ExperimentData& b = views.b;
+  const ExperimentData& c = views.c;
+  const ExperimentReport& ra = reports.a;
+  const ExperimentReport& rb = reports.b;
+  const ExperimentReport& rc = reports.c;
   const int n = static_cast<int>(locations.size());
   const int l = n / 2;
   const int v = static_cast<int>(plan.viewpoints[l].size()) / 2;
@@ -353,6 +390,10 @@ void DrawRouteStrip(const std::string& band, const std::vector<Location>& locati
                  "information bound"),
       TitledView(b.views[1][l][v].image, grid, rb.methods[1].view_windows[l][v],
                  "perfect geometry"),
+      TitledView(c.views[1][l][v].image, grid, rc.methods[1].view_windows[l][v],
+                 "sparse true points"),
+      TitledView(c.views[2][l][v].image, grid, rc.methods[2].view_windows[l][v],
+                 "dense at map poses"),
       TitledView(a.views[1][l][v].image, grid, ra.methods[1].view_windows[l][v], "product"),
       TitledView(a.views[2][l][v].image, grid, ra.methods[2].view_windows[l][v], "scaling")};
   cv::hconcat(columns, *strip);
@@ -382,30 +423,33 @@ StudyRoute EvaluateStudyRoute(SeedContext& seed, const ExperimentOptions& option
   for (const Location& l : locations) out.location_ids.push_back(l.id);
   const Camera camera =
       Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
-  // a: actual, product, scaling; b: actual, perfect geometry, information bound.
-  ExperimentData a, b;
-  a.camera = b.camera = camera;
-  const StudyViewJobs plan = PlanStudyViews(seed, options, route, locations, out, a, b);
+  StudyRungViews views;
+  ExperimentData& a = views.a;
+  ExperimentData& b = views.b;
+  a.camera = b.camera = views.c.camera = camera;
+  const StudyViewJobs plan = PlanStudyViews(seed, options, route, locations, out, views);
   const std::vector<std::pair<int, int>>& jobs = plan.jobs;
   const StudyViewRecords records =
-      RenderStudyViews(seed, options, study, camera, plan, stream, a, b);
+      RenderStudyViews(seed, options, study, camera, plan, stream, views);
   const std::vector<double>& seen_fraction = records.seen_fraction;
   out.seen_fraction = std::accumulate(seen_fraction.begin(), seen_fraction.end(), 0.0) /
                       static_cast<double>(seen_fraction.size());
   progress.Update(0.4, "route " + band + ": views");
   RenderTestTraversal(*seed.renderer, locations, route.camera_height_m, options, stream, a);
-  b.test_inputs = a.test_inputs;
-  b.test_labels = a.test_labels;
-  b.test_true_location = a.test_true_location;
-  ExperimentReport ra, rb;
-  EvaluateRungs(seed, options, locations, progress, a, b, ra, rb, out);
+  for (ExperimentData* d : {&b, &views.c}) {
+    d->test_inputs = a.test_inputs;
+    d->test_labels = a.test_labels;
+    d->test_true_location = a.test_true_location;
+  }
+  StudyRungReports reports;
+  EvaluateRungs(seed, options, locations, progress, views, reports, out);
   out.product_windows =
       DiagnoseGeneratedViews(jobs, records.product, a, 1, camera, locations, options.window_px);
   out.perfect_windows =
       DiagnoseGeneratedViews(jobs, records.perfect, b, 1, camera, locations, options.window_px);
   out.product_windows.erase("per_location");
   out.perfect_windows.erase("per_location");
-  if (strip) DrawRouteStrip(band, locations, plan, a, b, ra, rb, strip);
+  if (strip) DrawRouteStrip(band, locations, plan, views, reports, strip);
   return out;
 }
 
@@ -471,9 +515,13 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
   const DepthPanoramas panoramas =
       RenderDepthPanoramas(renderer, context.truth, study.depth_frame_step, study.depth_width);
   context.panoramas = &panoramas;
-  const Map dense =
-      PerfectGeometryMap(map.keyframes, context.truth, panoramas, study.dense_map_frame_step,
+  auto dense_map = [&](DenseMapPoses poses) {
+    return DenseDepthMap(map.keyframes, context.truth, panoramas, poses, study.dense_map_frame_step,
                          study.dense_map_pixel_step, study.dense_map_max_depth_m);
+  };
+  const Map dense = dense_map(DenseMapPoses::kTrue);
+  const Map dense_at_map_poses = dense_map(DenseMapPoses::kMap);
+  const Map sparse_true = ThinnedMap(dense, map.points.size(), HashMix(seed_value, 0x5ba75e));
   out.dense_map_points = static_cast<int>(dense.points.size());
   const Camera camera =
       Camera::PinholeFromHfov(options.view_width, options.view_height, options.view_hfov_deg);
@@ -481,9 +529,15 @@ StudySeed RunStudySeed(const StudyOptions& study, std::uint64_t seed_value,
   images->LoadAll();
   const ViewSynthesizer product(map, images, ExperimentSynthesisOptions(options, camera));
   const ViewSynthesizer perfect(dense, images, ExperimentSynthesisOptions(options, camera));
+  const ViewSynthesizer sparse_true_synthesizer(sparse_true, images,
+                                                ExperimentSynthesisOptions(options, camera));
+  const ViewSynthesizer map_poses_synthesizer(dense_at_map_poses, images,
+                                              ExperimentSynthesisOptions(options, camera));
   const ScalingSynthesizer scaling(map, images, ExperimentScalingOptions(options, camera));
   context.product = &product;
   context.perfect = &perfect;
+  context.sparse_true = &sparse_true_synthesizer;
+  context.map_poses = &map_poses_synthesizer;
   context.scaling = &scaling;
   context.recognizer_images.camera = camera;
   RenderRecognizerImages(renderer, simulation.truth, {SceneRoute(scene, "test")},

@@ -19,10 +19,16 @@ enum class StudyRung {
   kActual = 0,            // rendered at the viewpoint
   kInformationBound = 1,  // the actual view, grey where no acquisition frame saw the surface
   kPerfectGeometry = 2,   // the synthesis on a dense map from rendered depth and true poses
-  kProduct = 3,           // the synthesis on the visual-odometry map
-  kScaling = 4,           // the scaling baseline (visual-odometry map)
+  // Perfect geometry with its points thinned at random to the visual-odometry map's count:
+  // what the map's sparsity alone costs.
+  kSparseTruePoints = 3,
+  // The dense rendered-depth points lifted at the visual-odometry poses, keyframes there too:
+  // what the poses alone cost.
+  kDenseAtMapPoses = 4,
+  kProduct = 5,  // the synthesis on the visual-odometry map
+  kScaling = 6,  // the scaling baseline (visual-odometry map)
 };
-constexpr int kStudyRungCount = 5;
+constexpr int kStudyRungCount = 7;
 const char* StudyRungName(StudyRung rung);
 
 // Options of the distance study: test routes at controlled lateral distances from the

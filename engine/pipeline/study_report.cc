@@ -58,8 +58,9 @@ nlohmann::json FiguresToJson(const RungFigures& f) {
 }
 
 const std::array<cv::Scalar, kStudyRungCount> kRungColours = {
-    cv::Scalar(40, 40, 40), cv::Scalar(160, 160, 160), cv::Scalar(200, 120, 0),
-    cv::Scalar(30, 30, 220), cv::Scalar(0, 160, 60)};
+    cv::Scalar(40, 40, 40),   cv::Scalar(160, 160, 160), cv::Scalar(200, 120, 0),
+    cv::Scalar(220, 80, 200), cv::Scalar(0, 170, 230),   cv::Scalar(30, 30, 220),
+    cv::Scalar(0, 160, 60)};
 
 // A plot frame: axes from x 0..x_max m and y 0..y_max, returns the pixel of a value.
 struct PlotFrame {
@@ -226,8 +227,13 @@ std::string StudyReport::ToMarkdown() const {
      << options.first_seed + seeds.size() - 1 << "), " << total_seconds
      << " s. Every figure is the mean over the seeds ± the half-width of its 95 % Student-t "
         "interval.\n\n";
-  const char* kRungTitles[kStudyRungCount] = {"actual", "information bound", "perfect geometry",
-                                              "product (VO map)", "scaling"};
+  const char* kRungTitles[kStudyRungCount] = {"actual",
+                                              "information bound",
+                                              "perfect geometry",
+                                              "sparse true points",
+                                              "dense at map poses",
+                                              "product (VO map)",
+                                              "scaling"};
   auto table = [&](const std::string& figure, const std::string& title, int digits) {
     md << "## " << title << "\n\n| band (m) | seen fraction |";
     for (const char* t : kRungTitles) md << " " << t << " |";
@@ -255,14 +261,18 @@ std::string StudyReport::ToMarkdown() const {
   md << "## Where the highest-score gap goes\n\n"
         "Points of highest-score rate lost between rungs: information (actual to information "
         "bound), method (information bound to perfect geometry), map (perfect geometry to "
-        "product).\n\n| band (m) | actual - product | information | method | map |\n"
-        "|---|---|---|---|---|\n";
+        "product); of the map, what its sparsity alone costs (perfect geometry to sparse true "
+        "points) and what its poses alone cost (perfect geometry to dense at map poses).\n\n"
+        "| band (m) | actual - product | information | method | map | of it: sparsity | of it: "
+        "poses |\n|---|---|---|---|---|---|---|\n";
   for (const std::string& band : Bands()) {
     auto rate = [&](StudyRung r) { return Figure(band, r, "highest_score_rate").mean; };
     md << "| " << band << " | " << Fixed(rate(StudyRung::kActual) - rate(StudyRung::kProduct))
        << " | " << Fixed(rate(StudyRung::kActual) - rate(StudyRung::kInformationBound)) << " | "
        << Fixed(rate(StudyRung::kInformationBound) - rate(StudyRung::kPerfectGeometry)) << " | "
-       << Fixed(rate(StudyRung::kPerfectGeometry) - rate(StudyRung::kProduct)) << " |\n";
+       << Fixed(rate(StudyRung::kPerfectGeometry) - rate(StudyRung::kProduct)) << " | "
+       << Fixed(rate(StudyRung::kPerfectGeometry) - rate(StudyRung::kSparseTruePoints)) << " | "
+       << Fixed(rate(StudyRung::kPerfectGeometry) - rate(StudyRung::kDenseAtMapPoses)) << " |\n";
   }
   md << "\n## Product windows against the actual views (seed means of label agreement)\n\n"
         "| band (m) | points, above | points, below | no points, above | no points, below |\n"
@@ -306,15 +316,15 @@ cv::Mat DrawStudyCurve(const StudyReport& report, const std::string& figure) {
   }
   plot.x_max = std::ceil(x_max / 5) * 5;
   plot.Axes(figure + " against distance (mean, 95 % interval)", "%", 20);
-  const char* kNames[kStudyRungCount] = {"actual", "info bound", "perfect geom.", "product",
-                                         "scaling"};
+  const char* kNames[kStudyRungCount] = {"actual",    "info bound", "perfect geom.", "sparse true",
+                                         "map poses", "product",    "scaling"};
   for (int k = 0; k < kStudyRungCount; ++k) {
     std::vector<std::pair<double, MeanInterval>> points;
     for (const std::string& band : report.Bands()) {
       if (band == "test") continue;
       points.push_back({std::stod(band), report.Figure(band, static_cast<StudyRung>(k), figure)});
     }
-    plot.Series(points, kRungColours[k], 2 * k - 4);
+    plot.Series(points, kRungColours[k], 2 * k - kStudyRungCount + 1);
     plot.Legend(k, kNames[k], kRungColours[k]);
   }
   return plot.image;

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "engine/core/parallel.h"
+#include "engine/core/rng.h"
 #include "engine/world/condition.h"
 
 namespace viewseq {
@@ -15,6 +17,7 @@ DepthPanoramas RenderDepthPanoramas(const Renderer& renderer,
   DepthPanoramas out;
   out.camera = Camera::Equirectangular(width, width / 2);
   for (std::size_t i = 0; i < world_from_cam.size(); i += static_cast<std::size_t>(frame_step)) {
+    out.frame.push_back(static_cast<int>(i));
     out.world_from_cam.push_back(world_from_cam[i]);
     out.cam_from_world.push_back(world_from_cam[i].Inverse());
   }
@@ -106,31 +109,66 @@ void ApplySeenMask(const cv::Mat& seen, int gray, cv::Mat* color, cv::Mat* label
   if (labels && !labels->empty()) labels->setTo(cv::Scalar(0), unseen);
 }
 
-Map PerfectGeometryMap(const std::vector<Keyframe>& keyframes, const std::vector<Rigid3d>& truth,
-                       const DepthPanoramas& panoramas, int frame_step, int pixel_step,
-                       double max_depth_m) {
+Map DenseDepthMap(const std::vector<Keyframe>& keyframes, const std::vector<Rigid3d>& truth,
+                  const DepthPanoramas& panoramas, DenseMapPoses poses, int frame_step,
+                  int pixel_step, double max_depth_m) {
   Map map;
-  map.id = "perfect-geometry";
   map.keyframes = keyframes;
+  std::map<int, Rigid3d> keyframe_pose;
   for (Keyframe& k : map.keyframes) {
-    if (k.id >= 0 && k.id < static_cast<int>(truth.size())) k.world_from_cam = truth[k.id];
+    if (poses == DenseMapPoses::kTrue && k.id >= 0 && k.id < static_cast<int>(truth.size())) {
+      k.world_from_cam = truth[k.id];
+    }
+    keyframe_pose[k.id] = k.world_from_cam;
   }
+  map.id = poses == DenseMapPoses::kTrue ? "perfect-geometry" : "dense-at-map-poses";
   // The campus ground is the plane z = 0.
-  map.provenance = {{"method", "rendered_depth_true_poses"}, {"ground_height_m", 0.0}};
+  map.provenance = {{"method", poses == DenseMapPoses::kTrue ? "rendered_depth_true_poses"
+                                                             : "rendered_depth_map_poses"},
+                    {"ground_height_m", 0.0}};
   for (std::size_t k = 0; k < panoramas.depth.size(); k += static_cast<std::size_t>(frame_step)) {
+    Rigid3d world_from_cam = panoramas.world_from_cam[k];
+    if (poses == DenseMapPoses::kMap) {
+      const auto found = keyframe_pose.find(panoramas.frame[k]);
+      if (found == keyframe_pose.end()) continue;
+      world_from_cam = found->second;
+    }
     const cv::Mat& depth = panoramas.depth[k];
     for (int v = pixel_step / 2; v < depth.rows; v += pixel_step) {
       for (int u = pixel_step / 2; u < depth.cols; u += pixel_step) {
         const float d = depth.at<float>(v, u);
         if (!std::isfinite(d) || d > max_depth_m) continue;
         MapPoint point;
-        point.point_in_world = panoramas.world_from_cam[k] *
-                               (d * panoramas.camera.Unproject(Eigen::Vector2d(u, v)).normalized());
+        point.point_in_world =
+            world_from_cam * (d * panoramas.camera.Unproject(Eigen::Vector2d(u, v)).normalized());
         map.points.push_back(point);
       }
     }
   }
   return map;
+}
+
+Map ThinnedMap(const Map& map, std::size_t count, std::uint64_t seed) {
+  Map out;
+  out.id = map.id + "-thinned";
+  out.keyframes = map.keyframes;
+  out.provenance = map.provenance;
+  if (count >= map.points.size()) {
+    out.points = map.points;
+    return out;
+  }
+  std::vector<std::size_t> order(map.points.size());
+  std::iota(order.begin(), order.end(), 0);
+  // Ordered by a hash of the index: the same draw on every platform.
+  std::vector<std::uint64_t> key(order.size());
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = HashMix(seed, i);
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  order.resize(count);
+  std::sort(order.begin(), order.end());
+  out.points.reserve(count);
+  for (std::size_t i : order) out.points.push_back(map.points[i]);
+  return out;
 }
 
 }  // namespace viewseq

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -15,7 +16,8 @@ namespace viewseq {
 
 // Depth panoramas of the acquisition frames at their true poses.
 struct DepthPanoramas {
-  Camera camera;  // equirectangular
+  Camera camera;           // equirectangular
+  std::vector<int> frame;  // the acquisition frame of each panorama
   std::vector<Rigid3d> world_from_cam;
   std::vector<Rigid3d> cam_from_world;
   std::vector<cv::Mat> depth;  // CV_32FC1, metres along the ray, +inf for sky
@@ -38,11 +40,18 @@ cv::Mat SeenMask(const DepthPanoramas& panoramas, const Camera& camera,
 // The information bound: `color` with unseen pixels set to `gray`, `labels` with them void.
 void ApplySeenMask(const cv::Mat& seen, int gray, cv::Mat* color, cv::Mat* labels);
 
-// A map with `keyframes` at their true poses (`truth` indexed by keyframe id) and dense
-// points from every `frame_step`-th depth panorama, every `pixel_step`-th pixel, up to
-// `max_depth_m`.
-Map PerfectGeometryMap(const std::vector<Keyframe>& keyframes, const std::vector<Rigid3d>& truth,
-                       const DepthPanoramas& panoramas, int frame_step, int pixel_step,
-                       double max_depth_m);
+// Where a dense map puts its keyframes and lifts the panoramas' depth: at the true poses
+// (perfect geometry) or at the poses of the visual-odometry map whose keyframes it takes.
+enum class DenseMapPoses { kTrue, kMap };
+
+// A map with `keyframes` (at their true poses, `truth` indexed by keyframe id, or at their
+// own) and dense points from every `frame_step`-th depth panorama, every `pixel_step`-th
+// pixel, up to `max_depth_m`. With kMap a panorama whose frame is no keyframe is skipped.
+Map DenseDepthMap(const std::vector<Keyframe>& keyframes, const std::vector<Rigid3d>& truth,
+                  const DepthPanoramas& panoramas, DenseMapPoses poses, int frame_step,
+                  int pixel_step, double max_depth_m);
+
+// `map` with `count` of its points drawn at random (reproducible from `seed`), in their order.
+Map ThinnedMap(const Map& map, std::size_t count, std::uint64_t seed);
 
 }  // namespace viewseq

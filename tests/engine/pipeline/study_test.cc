@@ -61,7 +61,8 @@ TEST(Study, FailedSeedIsNamedAndLeavesNoReport) {
 
 // Two bands of one quick seed: orderings that must hold on any seed. What the acquisition saw
 // does not grow with the distance from its road; near the road, the generated views localise
-// better than the scaled ones; the actual views localise; every figure is in the report.
+// better than the scaled ones; the actual views localise; every rung's figures are in the
+// report.
 TEST(Study, QuickBandsKeepTheirOrderings) {
   StudyOptions o = StudyOptions::Quick();
   o.seeds = 1;
@@ -83,12 +84,21 @@ TEST(Study, QuickBandsKeepTheirOrderings) {
     return r.rungs[static_cast<int>(rung)].highest_score_rate;
   };
   EXPECT_GT(rate(near, StudyRung::kProduct), rate(near, StudyRung::kScaling));
+  // The rungs that split the map's share: true points at the map's count, dense points at the
+  // map's poses; both carry the geometry the scaled views lack.
+  EXPECT_GT(rate(near, StudyRung::kSparseTruePoints), rate(near, StudyRung::kScaling));
+  EXPECT_GT(rate(near, StudyRung::kDenseAtMapPoses), rate(near, StudyRung::kScaling));
   EXPECT_GE(rate(near, StudyRung::kActual), 80.0);
   EXPECT_GE(rate(near, StudyRung::kInformationBound), 70.0);
   EXPECT_GT(report.seeds[0].dense_map_points, 10 * report.seeds[0].map_points);
   const nlohmann::json json = nlohmann::json::parse(ReadFileToString(dir / "report.json"));
   EXPECT_TRUE(json["complete"].get<bool>());
   EXPECT_EQ(json["seeds"][0]["routes"].size(), 2u);
+  for (int k = 0; k < kStudyRungCount; ++k) {
+    EXPECT_TRUE(
+        json["seeds"][0]["routes"][0]["rungs"].contains(StudyRungName(static_cast<StudyRung>(k))))
+        << k;
+  }
   for (const char* file : {"report.md", "curve_highest_score_rate.png", "seen_fraction.png",
                            "strip_3.png", "strip_20.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
