@@ -49,6 +49,8 @@ QColor RuleColour(FillRule rule) {
       return QColor(150, 210, 255);
     case FillRule::kGroundNearby:
       return QColor(120, 120, 200);
+    case FillRule::kSweptPlane:
+      return QColor(240, 110, 170);
   }
   return QColor(230, 30, 30);
 }
@@ -293,7 +295,7 @@ void HomographyInspector::UpdateTints() {
         for (const InspectedWindow& w : view_.windows) n += w.record.rule == rule ? 1 : 0;
         if (n == 0 && (rule == FillRule::kScaling || rule == FillRule::kNeighbourDepth ||
                        rule == FillRule::kPlaneOnGround || rule == FillRule::kSkyLifted ||
-                       rule == FillRule::kGroundNearby)) {
+                       rule == FillRule::kGroundNearby || rule == FillRule::kSweptPlane)) {
           continue;
         }
         legend +=

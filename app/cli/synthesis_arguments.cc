@@ -22,6 +22,7 @@ void ApplySynthesisRuleArgs(const Args& args, SynthesisOptions* options) {
   if (args.Has("no-ground-source-nearest")) o.ground_source_nearest = false;
   if (args.Has("no-sky-column")) o.sky_visibility_column = false;
   if (args.Has("no-sky-above-surface")) o.sky_above_surface = false;
+  if (args.Has("sweep-empty")) o.sweep_empty_windows = true;
   o.sky_lift_max_deg = args.GetDouble("sky-lift", o.sky_lift_max_deg);
   o.angle_source_reach = args.GetDouble("angle-reach", o.angle_source_reach);
   o.sky_visibility_margin_px =
@@ -66,6 +67,10 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "the nearby panoramas' check does not ask that a panorama sees over the top of the "
        "surface the view sees below an empty window",
        ""},
+      {"sweep-empty", "",
+       "empty windows above the horizon take the depth at which three nearby keyframes agree "
+       "best, when clearly better than at infinity (rule swept_plane)",
+       ""},
       {"sky-lift", "DEG",
        "empty windows above the horizon that no nearby panorama sees free: the nearest one's "
        "sky above them, turned up by at most DEG (0: off)",
@@ -80,7 +85,7 @@ std::vector<OptionSpec> WithSynthesisRuleOptions(std::vector<OptionSpec> own) {
        "0"},
       {"neighbour-depth", "N",
        "an empty window with N agreeing planes among its 8 neighbours takes their depth (0: off)",
-       "0"},
+       "3"},
       {"plane-fit", "N",
        "a window whose front points (N or more) lie on a plane takes that plane, not a "
        "fronto-parallel one (0: off)",

@@ -168,6 +168,8 @@ void Fields(V& v, SynthesisOptions& o) {
   v("sky_visibility_column", o.sky_visibility_column);
   v("sky_lift_max_deg", o.sky_lift_max_deg);
   v("sky_above_surface", o.sky_above_surface);
+  v("sweep_empty_windows", o.sweep_empty_windows);
+  v("sweep_baseline_m", o.sweep_baseline_m);
   v("ground_fallback", o.ground_fallback);
   v("ground_max_source_distance_m", o.ground_max_source_distance_m);
   v("ground_under_planes", o.ground_under_planes);

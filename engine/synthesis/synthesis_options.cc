@@ -88,6 +88,8 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
     o.sky_visibility_column = ours.sky_visibility_column;
     o.sky_lift_max_deg = ours.sky_lift_max_deg;
     o.sky_above_surface = ours.sky_above_surface;
+    o.sweep_empty_windows = ours.sweep_empty_windows;
+    o.sweep_baseline_m = ours.sweep_baseline_m;
     o.plane_fit_min_points = ours.plane_fit_min_points;
     o.neighbour_depth_min = ours.neighbour_depth_min;
     o.neighbour_bracket_reach = ours.neighbour_bracket_reach;
@@ -112,6 +114,7 @@ void ApplySynthesisMethod(SynthesisMethod method, SynthesisOptions* options) {
   o.sky_visibility_column = false;
   o.sky_lift_max_deg = 0;
   o.sky_above_surface = false;
+  o.sweep_empty_windows = false;
   o.plane_fit_min_points = 0;
   o.neighbour_depth_min = 0;
   o.neighbour_bracket_reach = 0;
@@ -155,6 +158,8 @@ nlohmann::json SynthesisOptionsToJson(const SynthesisOptions& o) {
           {"sky_visibility_column", o.sky_visibility_column},
           {"sky_lift_max_deg", o.sky_lift_max_deg},
           {"sky_above_surface", o.sky_above_surface},
+          {"sweep_empty_windows", o.sweep_empty_windows},
+          {"sweep_baseline_m", o.sweep_baseline_m},
           {"plane_fit_min_points", o.plane_fit_min_points},
           {"neighbour_depth_min", o.neighbour_depth_min},
           {"neighbour_bracket_reach", o.neighbour_bracket_reach},

@@ -89,8 +89,10 @@ struct SynthesisOptions {
   // A window without points whose neighbours (8-neighbourhood) hold at least
   // neighbour_depth_min planes whose depths agree within front_surface_gap takes a
   // fronto-parallel plane at their median depth (rule neighbour_depth): the sparse map
-  // leaves holes inside surfaces it saw. 0 turns it off.
-  int neighbour_depth_min = 0;
+  // leaves holes inside surfaces it saw. 0 turns it off. Three: the distance study +1.0 ± 0.8
+  // paired over seeds 1-5, Table I's fast path +0.7 (docs/modules/synthesis.md, "The
+  // thirteenth round").
+  int neighbour_depth_min = 3;
   // An empty window between two windows with planes in its row (or else its column), each at
   // most this many windows away, whose depths agree within front_surface_gap, takes the depth
   // interpolated between them (rule neighbour_depth). 0 turns it off.
@@ -152,6 +154,13 @@ struct SynthesisOptions {
   // farther away, sees the sky above it, even where the map has no point on the facade's
   // upper part.
   bool sky_above_surface = true;
+  // An empty window above the horizon takes the depth at which the nearest panorama and two
+  // keyframes sweep_baseline_m before and after it agree best, when they agree clearly
+  // better than at infinity (rule swept_plane; engine/synthesis/plane_sweep.h): the facades
+  // across an open square have no map points (too little parallax from the road), and the
+  // sky rule pastes them as if at infinity, too low in a view nearer to them.
+  bool sweep_empty_windows = false;
+  double sweep_baseline_m = 4.0;
   // Windows without points whose four corner rays all meet the ground plane within far_m are
   // mapped through that plane (the nearest keyframe that sees the patch) instead of by the
   // rotation-only rule, which would paste the ground seen from a distant keyframe. The plane

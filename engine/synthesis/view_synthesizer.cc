@@ -9,6 +9,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/options.h"
+#include "engine/synthesis/plane_sweep.h"
 #include "engine/synthesis/second_source.h"
 #include "engine/synthesis/window_planes.h"
 #include "engine/synthesis/window_sampling.h"
@@ -42,6 +43,8 @@ const char* FillRuleName(FillRule rule) {
       return "sky_lifted";
     case FillRule::kGroundNearby:
       return "ground_nearby";
+    case FillRule::kSweptPlane:
+      return "swept_plane";
   }
   return "unfilled";
 }
@@ -135,6 +138,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using synthesis_detail::ChooseSkyPanorama;
+using synthesis_detail::ChooseSweepSources;
 using synthesis_detail::ChosenSource;
 using synthesis_detail::FindKeyframesAroundView;
 using synthesis_detail::FindWindowPlanes;
@@ -142,6 +146,9 @@ using synthesis_detail::GroundInView;
 using synthesis_detail::KeyframesAroundView;
 using synthesis_detail::SkySource;
 using synthesis_detail::SourceChooser;
+using synthesis_detail::SweepDepths;
+using synthesis_detail::SweepSources;
+using synthesis_detail::SweepWindowDepth;
 using synthesis_detail::WindowPatch;
 using synthesis_detail::WindowPlanes;
 
@@ -177,7 +184,13 @@ class WindowMapper {
         with_ground_(ground.known && options_.ground_fallback),
         planes_on_ground_(ground.known && options_.ground_under_planes),
         around_(around),
-        chooser_(index_, options_, keyframes_, around, world_from_cam) {}
+        chooser_(index_, options_, keyframes_, around, world_from_cam),
+        images_(synthesizer.images()) {
+    if (options_.sweep_empty_windows) {
+      sweep_sources_ =
+          ChooseSweepSources(keyframes_, around_.nearest_panorama, options_.sweep_baseline_m);
+    }
+  }
 
   void Map(std::size_t w, const cv::Rect& r, GeneratedView* view) {
     WindowRecord& record = view->windows[w];
@@ -187,7 +200,18 @@ class WindowMapper {
                  y1 = r.y + r.height - 0.5;
     const Eigen::Vector3d rays[5] = {RayOf(x0, y0), RayOf(x1, y0), RayOf(x1, y1), RayOf(x0, y1),
                                      RayOf(0.5 * (x0 + x1), 0.5 * (y0 + y1))};
-    const WindowPlane plane = PlaneOf(w, rays, &record);
+    WindowPlane plane = PlaneOf(w, rays, &record);
+    // sweep_empty_windows: an empty window above the horizon at the depth the images agree on.
+    bool swept = false;
+    if (plane.empty && sweep_sources_.reference >= 0 && AboveHorizon(rays[4])) {
+      const double depth = SweptDepth(r);
+      if (depth > 0) {
+        plane.empty = false;
+        plane.distance = depth;
+        record.plane_depth_m = depth;
+        swept = true;
+      }
+    }
     if (plane.empty) {
       FillEmpty(w, rays[4], &record, view);
       ++view->empty_windows;
@@ -244,6 +268,10 @@ class WindowMapper {
       return;
     }
     SetPlaneHomography(plane, patch, on_ground, chosen, &record);
+    if (swept && !on_ground) {
+      record.rule = FillRule::kSweptPlane;
+      ++view->swept_plane_windows;
+    }
     if (on_ground) ++view->plane_on_ground_windows;
     if (plane.ground) ++view->ground_windows;
   }
@@ -294,11 +322,32 @@ class WindowMapper {
     return plane;
   }
 
+  bool AboveHorizon(const Eigen::Vector3d& ray) const {
+    return (world_from_cam_.rotation * ray).normalized().z() > 1e-9;
+  }
+
+  // The swept depth of window `r` (0: none wins): 6 x 6 sample rays over the window.
+  double SweptDepth(const cv::Rect& r) const {
+    static const std::vector<double> kDepths = SweepDepths(5.0, 160.0, 16);
+    constexpr int kSamples = 6;
+    std::vector<Eigen::Vector3d> rays;
+    rays.reserve(kSamples * kSamples);
+    for (int j = 0; j < kSamples; ++j) {
+      for (int i = 0; i < kSamples; ++i) {
+        rays.push_back(RayOf(r.x + (i + 0.5) * r.width / kSamples - 0.5,
+                             r.y + (j + 0.5) * r.height / kSamples - 0.5));
+      }
+    }
+    return SweepWindowDepth(images_, keyframes_, sweep_sources_, world_from_cam_, rays, kDepths,
+                            /*min_texture_grey=*/4.0, /*min_score=*/0.7, /*min_margin=*/0.15)
+        .depth;
+  }
+
   // A window without a plane: above the horizon the sky from a nearby panorama
   // (sky_from_nearest_panorama), else the 5-degree rule.
   void FillEmpty(std::size_t w, const Eigen::Vector3d& centre_ray, WindowRecord* record,
                  GeneratedView* view) {
-    const bool above_horizon = (world_from_cam_.rotation * centre_ray).normalized().z() > 1e-9;
+    const bool above_horizon = AboveHorizon(centre_ray);
     if (around_.nearest_panorama < 0 || !above_horizon) {
       FillRotation(record, around_.sky_keyframe, around_.sky_within_limit);
       return;
@@ -402,6 +451,8 @@ class WindowMapper {
   const bool with_ground_, planes_on_ground_;
   const KeyframesAroundView& around_;
   SourceChooser chooser_;
+  const KeyframeImages& images_;
+  SweepSources sweep_sources_;
 };
 
 // Every window warped from its source (ViewWarper), then the pixels the sources do not see
@@ -559,6 +610,7 @@ nlohmann::json GeneratedViewRecordsToJson(const GeneratedView& view) {
           {"ground_windows", view.ground_windows},
           {"plane_on_ground_windows", view.plane_on_ground_windows},
           {"sky_lifted_windows", view.sky_lifted_windows},
+          {"swept_plane_windows", view.swept_plane_windows},
           {"ground_nearby_windows", view.ground_nearby_windows},
           {"unfilled_pixels", view.unfilled_pixels},
           {"timings_ms",

@@ -39,12 +39,15 @@ enum class FillRule {
                   // panorama's sky above them (SynthesisOptions::sky_lift_max_deg)
   kGroundNearby,  // a ground patch no keyframe sees clear: rotation only, as empty windows
                   // below the horizon (SynthesisOptions::occluded_ground_nearby)
+  kSweptPlane,    // no points above the horizon: the plane at the depth where three nearby
+                  // keyframes agree (SynthesisOptions::sweep_empty_windows)
 };
 // Every rule, in the order of the enum (legends, name lookup).
-constexpr std::array<FillRule, 9> kAllFillRules = {
+constexpr std::array<FillRule, 10> kAllFillRules = {
     FillRule::kHomography,    FillRule::kSkyRotation, FillRule::kSkyRotationBeyond5Deg,
     FillRule::kUnfilled,      FillRule::kScaling,     FillRule::kNeighbourDepth,
-    FillRule::kPlaneOnGround, FillRule::kSkyLifted,   FillRule::kGroundNearby};
+    FillRule::kPlaneOnGround, FillRule::kSkyLifted,   FillRule::kGroundNearby,
+    FillRule::kSweptPlane};
 const char* FillRuleName(FillRule rule);
 // Inverse of FillRuleName; throws InputError for an unknown name.
 FillRule FillRuleFromName(const std::string& name);
@@ -122,6 +125,7 @@ struct GeneratedView {
   int ground_windows = 0;           // windows without points filled through the ground plane
   int plane_on_ground_windows = 0;  // windows with a plane standing on the ground
   int sky_lifted_windows = 0;       // windows of the rule kSkyLifted
+  int swept_plane_windows = 0;      // windows of the rule kSweptPlane
   int ground_nearby_windows = 0;    // windows of the rule kGroundNearby
   SynthesisTimings timings;
   std::vector<std::string> warnings;  // e.g. "no map point visible"

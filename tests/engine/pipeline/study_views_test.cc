@@ -60,8 +60,8 @@ TEST(StudyViews, DenseMapLiftsDepthAtTheChosenPoses) {
     EXPECT_NEAR((truth_map.points[i].point_in_world - true_centre).norm(), 5.0, 1e-9);
   }
   // Depth beyond the limit is left out.
-  EXPECT_TRUE(
-      DenseDepthMap(s.keyframes, s.truth, s.panoramas, DenseMapPoses::kTrue, 1, 1, 4).points.empty());
+  EXPECT_TRUE(DenseDepthMap(s.keyframes, s.truth, s.panoramas, DenseMapPoses::kTrue, 1, 1, 4)
+                  .points.empty());
 }
 
 TEST(StudyViews, ThinnedMapDrawsTheCountReproducibly) {

@@ -247,7 +247,8 @@ TEST(ViewSynthesizer, SkyWindowsUseTheRotationRule) {
   for (const Keyframe& k : scene.map.keyframes) {
     images.push_back(RenderScene(k.camera, k.world_from_cam, false));
   }
-  const SynthesisOptions options = SmallOptions();
+  SynthesisOptions options = SmallOptions();
+  options.neighbour_depth_min = 0;  // the sky rule itself, not the neighbours' planes
   const ViewSynthesizer synthesizer(scene.map, std::make_shared<KeyframeImages>(images), options);
   const Rigid3d target = Pose(0, 0, 0, 0);
   const GeneratedView view = synthesizer.Generate(target);
@@ -549,6 +550,7 @@ TEST(ViewSynthesizer, GroundNoKeyframeSeesClearIsPastedFromNearby) {
   }
   SynthesisOptions options = SmallOptions();
   options.ground_height_m = kPlaneZ;
+  options.neighbour_depth_min = 0;  // the ground rules themselves
   const Rigid3d target = WorldFromCamFromHeading(Eigen::Vector3d(1.5, 0.5, h), 0.0, DegToRad(-40));
   auto generate = [&](bool nearby, bool fewest) {
     options.occluded_ground_nearby = nearby;
