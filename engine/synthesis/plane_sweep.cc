@@ -156,9 +156,8 @@ SweepResult SweepWindowDepth(const KeyframeImages& images, const std::vector<Key
   std::vector<Rigid3d> cam_from_world;
   for (const Keyframe* k : used) cam_from_world.push_back(k->world_from_cam.Inverse());
   std::vector<double> reference_values;
-  result.infinity_score =
-      ScoreAt(used_images, used, cam_from_world, world_from_cam, rays,
-              std::numeric_limits<double>::infinity(), &reference_values);
+  result.infinity_score = ScoreAt(used_images, used, cam_from_world, world_from_cam, rays,
+                                  std::numeric_limits<double>::infinity(), &reference_values);
   if (!std::isfinite(result.infinity_score) ||
       StandardDeviation(reference_values) < min_texture_grey) {
     return result;
@@ -166,9 +165,8 @@ SweepResult SweepWindowDepth(const KeyframeImages& images, const std::vector<Key
   double best = -2;
   std::size_t best_index = depths_m.size();
   for (std::size_t i = 0; i < depths_m.size(); ++i) {
-    const double score =
-        ScoreAt(used_images, used, cam_from_world, world_from_cam, rays, depths_m[i],
-                &reference_values);
+    const double score = ScoreAt(used_images, used, cam_from_world, world_from_cam, rays,
+                                 depths_m[i], &reference_values);
     if (std::isfinite(score) && score > best) {
       best = score;
       best_index = i;

@@ -36,7 +36,8 @@ cv::Mat RenderPanorama(const Camera& camera, const Rigid3d& world_from_cam) {
       if (d.x() > 1e-6) {
         const double t = (kWallX - world_from_cam.translation.x()) / d.x();
         const Eigen::Vector3d hit = world_from_cam.translation + t * d;
-        if (std::abs(hit.y()) < 30 && hit.z() > 0 && hit.z() < 15) grey = WallGrey(hit.y(), hit.z());
+        if (std::abs(hit.y()) < 30 && hit.z() > 0 && hit.z() < 15)
+          grey = WallGrey(hit.y(), hit.z());
       }
       image.at<cv::Vec3b>(v, u) = cv::Vec3b::all(static_cast<uchar>(std::clamp(grey, 0.0, 255.0)));
     }
